@@ -1,0 +1,53 @@
+cmake_minimum_required(VERSION 3.18)
+# C is needed as well: PCL's config asks for MPI::MPI_C through its VTK dependency chain.
+project(memnav VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(MEMNAV_BUILD_PYTHON "Build the pybind11 module memnav._core" ${SKBUILD})
+option(MEMNAV_BUILD_TESTS "Build the GoogleTest suite" OFF)
+option(MEMNAV_BUILD_APPS "Build the C++ benchmark executables" OFF)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/third_party/cmake)
+include(MemnavDependencies)
+
+add_library(memnav_core STATIC
+  cpp/src/mapping/beam_scan.cpp
+  cpp/src/mapping/occupancy_grid.cpp
+  cpp/src/mapping/occupancy_grid_pcl.cpp
+  cpp/src/scene/grid_dbscan.cpp
+  cpp/src/scene/marching_squares.cpp
+  cpp/src/scene/resample.cpp
+  cpp/src/scene/scene_extractor.cpp
+)
+target_include_directories(memnav_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cpp/include)
+target_link_libraries(memnav_core PUBLIC Eigen3::Eigen memnav::pcl)
+target_compile_options(memnav_core PRIVATE
+  $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic>)
+
+if(MEMNAV_BUILD_PYTHON)
+  find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+  memnav_find_pybind11()
+  pybind11_add_module(_core
+    cpp/bindings/module.cpp
+    cpp/bindings/bind_mapping.cpp
+    cpp/bindings/bind_scene.cpp
+  )
+  target_link_libraries(_core PRIVATE memnav_core)
+  install(TARGETS _core LIBRARY DESTINATION memnav)
+endif()
+
+if(MEMNAV_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests/cpp)
+endif()
+
+if(MEMNAV_BUILD_APPS)
+  add_subdirectory(cpp/apps)
+endif()

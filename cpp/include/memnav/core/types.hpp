@@ -1,0 +1,30 @@
+#pragma once
+// Plain value types shared by every module. Units SI, angles in radians, world frame as
+// REP-103 (x forward, y left, z up) anchored at the robot's start pose.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <vector>
+
+namespace memnav {
+
+using Vec2 = Eigen::Vector2d;
+using Vec3 = Eigen::Vector3d;
+
+/// N x 3 points, one row per point, in metres. Row-major so a C-contiguous numpy array
+/// maps onto it without a copy.
+using PointsXYZ = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+/// N x 2 points in the world xy plane, in metres.
+using PointsXY = Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>;
+
+/// A tracked dynamic obstacle (a person, usually) in the world frame.
+struct Track {
+  int id = -1;
+  Vec2 position = Vec2::Zero();  ///< centre [m]
+  Vec2 velocity = Vec2::Zero();  ///< [m/s]
+  double radius = 0.3;           ///< footprint radius [m]
+};
+
+using Tracks = std::vector<Track>;
+
+}  // namespace memnav

@@ -1,0 +1,59 @@
+#pragma once
+// Turns one 3-D LiDAR scan into N planar beams (paper Sec. III-C): drop non-finite points,
+// keep the world-frame height band, project to xy and keep the nearest return per beam.
+
+#include <cstddef>
+#include <vector>
+
+#include "memnav/core/types.hpp"
+
+namespace memnav {
+
+struct BeamScanConfig {
+  int num_beams = 720;      ///< beams over 360 degrees
+  double z_min = 0.1;       ///< lowest kept point, world frame [m]
+  double z_max = 1.8;       ///< highest kept point, world frame [m]
+  double min_range = 0.2;   ///< planar returns nearer than this are the robot itself [m]
+  double max_range = 10.0;  ///< beyond this a return only clears space [m]
+};
+
+/// Counts of what happened to the points of one scan.
+struct ScanStats {
+  std::size_t points_in = 0;
+  std::size_t non_finite = 0;     ///< NaN or Inf in any coordinate, dropped
+  std::size_t out_of_band = 0;    ///< outside [z_min, z_max] in the world frame
+  std::size_t too_close = 0;      ///< planar range below min_range
+  std::size_t used = 0;           ///< binned into a beam
+  std::size_t beams_hit = 0;      ///< beams with a return within max_range
+  std::size_t beams_clear = 0;    ///< beams with no return, or only beyond max_range
+};
+
+/// Nearest return of one beam, in the world xy plane.
+struct Beam {
+  float range = 0.0f;  ///< planar distance from the sensor [m]; +inf when no return
+  float end_x = 0.0f;  ///< world x of the return [m] (undefined when no return)
+  float end_y = 0.0f;  ///< world y of the return [m]
+  bool has_return() const { return range < kNoReturn; }
+  static constexpr float kNoReturn = 3.0e38f;
+};
+
+struct BeamScan {
+  Vec2 origin = Vec2::Zero();  ///< sensor position in the world xy plane [m]
+  std::vector<Beam> beams;     ///< beam i covers bearings [-pi + i*2pi/N, -pi + (i+1)*2pi/N)
+  ScanStats stats;
+
+  /// World bearing of the centre of beam i [rad].
+  double bearing(int i) const;
+};
+
+/// atan2 with an absolute error below 1e-5 rad, about ten times cheaper than std::atan2;
+/// enough for binning.
+float fast_atan2(float y, float x);
+
+/// Bins points given in the sensor frame. `xyz` holds n points with `stride` values between
+/// consecutive points (3 for an N x 3 array, 4 for pcl::PointXYZ).
+template <class Scalar>
+BeamScan project_to_beams(const Scalar* xyz, std::size_t n, std::size_t stride,
+                          const Eigen::Isometry3d& sensor_to_world, const BeamScanConfig& config);
+
+}  // namespace memnav

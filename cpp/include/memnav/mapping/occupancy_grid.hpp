@@ -1,0 +1,137 @@
+#pragma once
+// Persistent 2-D occupancy grid with binary Bayes log-odds updates, ray tracing and the
+// vacate reset for tracked people (paper Sec. III-C).
+//
+// The grid has no bounds: cells live in square tiles allocated the first time a scan
+// touches them, so memory follows the explored area and the cost of one integrate()
+// follows the scan, not the map.
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "memnav/core/types.hpp"
+#include "memnav/mapping/beam_scan.hpp"
+
+namespace memnav {
+
+struct GridConfig {
+  double resolution = 0.05;  ///< cell side [m]
+  // Log-odds (Elfes 1989). A cell starts at l_init and is occupied when l > l_thr.
+  double l_init = 0.0;
+  double l_free = -0.4;  ///< added to every cell a beam passes through (< 0)
+  double l_occ = 0.85;   ///< added to the cell of a return (> 0)
+  double l_min = -2.0;   ///< clamp floor; also the value a vacated cell is reset to
+  double l_max = 3.5;    ///< clamp ceiling
+  double l_thr = 0.5;    ///< occupancy threshold
+  // How a scan becomes beams.
+  int num_beams = 720;
+  double z_min = 0.1;       ///< [m], world frame
+  double z_max = 1.8;       ///< [m], world frame
+  double min_range = 0.2;   ///< [m]
+  double max_range = 10.0;  ///< [m]
+
+  BeamScanConfig beam_config() const { return {num_beams, z_min, z_max, min_range, max_range}; }
+  /// Throws std::invalid_argument naming the first bad key, its value and the allowed range.
+  void validate() const;
+};
+
+/// What one integrate() did.
+struct IntegrateStats {
+  ScanStats scan;
+  std::size_t cells_free = 0;      ///< cells updated with l_free
+  std::size_t cells_occupied = 0;  ///< cells updated with l_occ
+  std::size_t cells_vacated = 0;   ///< cells reset because a tracked person left them
+  std::size_t tiles_allocated = 0; ///< tiles created by this call
+};
+
+/// Inclusive box of cells.
+struct CellBox {
+  int x_min = 0, y_min = 0, x_max = -1, y_max = -1;
+  bool empty() const { return x_max < x_min || y_max < y_min; }
+  int width() const { return empty() ? 0 : x_max - x_min + 1; }
+  int height() const { return empty() ? 0 : y_max - y_min + 1; }
+};
+
+class OccupancyGrid {
+ public:
+  static constexpr int kTileBits = 6;
+  static constexpr int kTileSize = 1 << kTileBits;  ///< cells per tile side
+  using Tile = std::array<float, kTileSize * kTileSize>;
+
+  explicit OccupancyGrid(const GridConfig& config = GridConfig{});
+
+  const GridConfig& config() const { return config_; }
+  double resolution() const { return config_.resolution; }
+
+  /// Integrates one scan. `points` are in the sensor frame [m]; `sensor_to_world` maps
+  /// them into the world frame; `tracks` are the people tracked at the scan time.
+  /// Order: vacate reset first (the people's old cells), then the scan's evidence.
+  IntegrateStats integrate(const Eigen::Ref<const PointsXYZ>& points,
+                           const Eigen::Isometry3d& sensor_to_world, const Tracks& tracks);
+
+  /// Same as integrate() over raw memory: n points, `stride` scalars apart (4 for
+  /// pcl::PointXYZ). See mapping/occupancy_grid_pcl.hpp for the PCL overload.
+  template <class Scalar>
+  IntegrateStats integrate_raw(const Scalar* xyz, std::size_t n, std::size_t stride,
+                               const Eigen::Isometry3d& sensor_to_world, const Tracks& tracks);
+
+  /// Vacate reset alone: cells inside a track's disc last call and inside none now are
+  /// reset to l_min. Returns the number of reset cells. integrate() calls it.
+  std::size_t update_tracks(const Tracks& tracks);
+
+  // ---- cells -------------------------------------------------------------------------
+  /// Cell containing a world point; cell (i, j) covers [i*res, (i+1)*res) x [j*res, (j+1)*res).
+  Eigen::Vector2i cell_of(const Vec2& xy) const;
+  Vec2 cell_center(int cx, int cy) const;
+  /// l_init for cells never touched.
+  float logodds(int cx, int cy) const;
+  bool occupied(int cx, int cy) const { return logodds(cx, cy) > config_.l_thr; }
+  /// True when the cell's tile has been allocated (the cell was in reach of some update).
+  bool allocated(int cx, int cy) const;
+  /// Sets one cell, clamped to [l_min, l_max].
+  void set_logodds(int cx, int cy, float value);
+
+  // ---- regions -----------------------------------------------------------------------
+  /// Copies log-odds of the box into out (row-major, box.height() rows of box.width(),
+  /// row 0 = y_min). Cells in unallocated tiles get `unknown`.
+  void read_region(const CellBox& box, float* out, float unknown) const;
+  /// Writes log-odds into the box (same layout as read_region); NaN entries are skipped.
+  void write_region(const CellBox& box, const float* values);
+  /// The cells covered by allocated tiles; empty for a new grid.
+  CellBox allocated_bounds() const;
+
+  std::size_t num_tiles() const { return tiles_.size(); }
+  /// Bytes held by tiles and their index.
+  std::size_t memory_bytes() const;
+  void clear();
+
+ private:
+  static std::uint64_t tile_key(int tx, int ty) {
+    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(tx)) << 32) |
+           static_cast<std::uint32_t>(ty);
+  }
+  static std::uint64_t cell_key(int cx, int cy) { return tile_key(cx, cy); }
+  static int cell_index(int cx, int cy) {
+    return ((cy & (kTileSize - 1)) << kTileBits) | (cx & (kTileSize - 1));
+  }
+  const Tile* find_tile(int tx, int ty) const;
+  Tile* find_tile(int tx, int ty);
+  Tile& tile_for_cell(int cx, int cy, std::size_t* created);
+  float clamp(float value) const;
+
+  GridConfig config_;
+  std::unordered_map<std::uint64_t, std::unique_ptr<Tile>> tiles_;
+  std::vector<std::uint64_t> masked_cells_;  ///< sorted keys of cells in last call's track discs
+  std::vector<std::uint64_t> vacated_now_;   ///< sorted keys reset in the current integrate()
+
+  // Per-scan scratch around the sensor, reused between calls; reset through `touched_`.
+  enum Mark : std::uint8_t { kUntouched = 0, kFree = 1, kHit = 2 };
+  std::vector<std::uint8_t> marks_;
+  std::vector<std::int32_t> touched_;
+};
+
+}  // namespace memnav

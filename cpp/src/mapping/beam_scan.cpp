@@ -1,0 +1,105 @@
+#include "memnav/mapping/beam_scan.hpp"
+
+#include <cmath>
+
+namespace memnav {
+
+double BeamScan::bearing(int i) const {
+  const double width = 2.0 * M_PI / static_cast<double>(beams.size());
+  return -M_PI + (static_cast<double>(i) + 0.5) * width;
+}
+
+float fast_atan2(float y, float x) {
+  // Abramowitz and Stegun 4.4.49: atan(t) on [0, 1] as an odd polynomial, |error| <= 1e-5.
+  const float ax = std::fabs(x);
+  const float ay = std::fabs(y);
+  if (ax == 0.0f && ay == 0.0f) return 0.0f;
+  const bool swap = ay > ax;
+  const float t = swap ? ax / ay : ay / ax;
+  const float t2 = t * t;
+  float a = t * (0.9998660f +
+                 t2 * (-0.3302995f + t2 * (0.1801410f + t2 * (-0.0851330f + t2 * 0.0208351f))));
+  if (swap) a = static_cast<float>(M_PI_2) - a;
+  if (x < 0.0f) a = static_cast<float>(M_PI) - a;
+  return y < 0.0f ? -a : a;
+}
+
+template <class Scalar>
+BeamScan project_to_beams(const Scalar* xyz, std::size_t n, std::size_t stride,
+                          const Eigen::Isometry3d& sensor_to_world, const BeamScanConfig& config) {
+  BeamScan scan;
+  const int num_beams = config.num_beams;
+  scan.beams.assign(static_cast<std::size_t>(num_beams), Beam{Beam::kNoReturn, 0.0f, 0.0f});
+  scan.origin = sensor_to_world.translation().head<2>();
+  ScanStats& stats = scan.stats;
+  stats.points_in = n;
+
+  // Single precision is ample inside one scan (sub-millimetre within 100 m) and lets the
+  // compiler vectorise the transform.
+  const Eigen::Matrix3f rotation = sensor_to_world.linear().cast<float>();
+  const Eigen::Vector3f translation = sensor_to_world.translation().cast<float>();
+  const float ox = translation.x();
+  const float oy = translation.y();
+  const float z_min = static_cast<float>(config.z_min);
+  const float z_max = static_cast<float>(config.z_max);
+  const float min_range2 = static_cast<float>(config.min_range * config.min_range);
+  const float bins_per_rad = static_cast<float>(num_beams / (2.0 * M_PI));
+  const float pi = static_cast<float>(M_PI);
+
+  for (std::size_t i = 0; i < n; ++i) {
+    const Scalar* p = xyz + i * stride;
+    const float px = static_cast<float>(p[0]);
+    const float py = static_cast<float>(p[1]);
+    const float pz = static_cast<float>(p[2]);
+    if (!std::isfinite(px) || !std::isfinite(py) || !std::isfinite(pz)) {
+      ++stats.non_finite;
+      continue;
+    }
+    const float wz = rotation(2, 0) * px + rotation(2, 1) * py + rotation(2, 2) * pz + translation.z();
+    if (wz < z_min || wz > z_max) {
+      ++stats.out_of_band;
+      continue;
+    }
+    const float wx = rotation(0, 0) * px + rotation(0, 1) * py + rotation(0, 2) * pz + ox;
+    const float wy = rotation(1, 0) * px + rotation(1, 1) * py + rotation(1, 2) * pz + oy;
+    const float dx = wx - ox;
+    const float dy = wy - oy;
+    const float r2 = dx * dx + dy * dy;
+    if (r2 < min_range2) {
+      ++stats.too_close;
+      continue;
+    }
+    int bin = static_cast<int>((fast_atan2(dy, dx) + pi) * bins_per_rad);
+    if (bin >= num_beams) bin = num_beams - 1;  // atan2 == pi exactly
+    if (bin < 0) bin = 0;
+    Beam& beam = scan.beams[static_cast<std::size_t>(bin)];
+    if (r2 < beam.range) {  // range holds the squared range until the end of the loop
+      beam.range = r2;
+      beam.end_x = wx;
+      beam.end_y = wy;
+    }
+    ++stats.used;
+  }
+
+  const float max_range = static_cast<float>(config.max_range);
+  for (Beam& beam : scan.beams) {
+    if (!beam.has_return()) {
+      ++stats.beams_clear;
+      continue;
+    }
+    beam.range = std::sqrt(beam.range);
+    if (beam.range <= max_range) {
+      ++stats.beams_hit;
+    } else {
+      ++stats.beams_clear;
+    }
+  }
+  return scan;
+}
+
+template BeamScan project_to_beams<double>(const double*, std::size_t, std::size_t,
+                                           const Eigen::Isometry3d&, const BeamScanConfig&);
+template BeamScan project_to_beams<float>(const float*, std::size_t, std::size_t,
+                                          const Eigen::Isometry3d&, const BeamScanConfig&);
+
+}  // namespace memnav

@@ -1,0 +1,285 @@
+#include "memnav/mapping/occupancy_grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <iterator>
+#include <sstream>
+#include <stdexcept>
+
+#include "memnav/mapping/bresenham.hpp"
+
+namespace memnav {
+
+namespace {
+
+[[noreturn]] void bad_key(const char* key, double value, const char* allowed) {
+  std::ostringstream msg;
+  msg << "grid." << key << " = " << value << " is out of range: allowed " << allowed;
+  throw std::invalid_argument(msg.str());
+}
+
+int floor_div_tile(int c) { return c >> OccupancyGrid::kTileBits; }  // arithmetic shift floors
+
+}  // namespace
+
+void GridConfig::validate() const {
+  if (!(resolution > 0.0 && resolution <= 1.0)) bad_key("resolution", resolution, "(0, 1] m");
+  if (!(l_free < 0.0)) bad_key("l_free", l_free, "< 0");
+  if (!(l_occ > 0.0)) bad_key("l_occ", l_occ, "> 0");
+  if (!(l_min < l_max)) bad_key("l_min", l_min, "< l_max");
+  if (!(l_init >= l_min && l_init <= l_max)) bad_key("l_init", l_init, "[l_min, l_max]");
+  if (!(l_thr > l_min && l_thr < l_max)) bad_key("l_thr", l_thr, "(l_min, l_max)");
+  if (!(num_beams >= 8 && num_beams <= 65536)) bad_key("num_beams", num_beams, "[8, 65536]");
+  if (!(z_min < z_max)) bad_key("z_min", z_min, "< z_max");
+  if (!(min_range >= 0.0)) bad_key("min_range", min_range, ">= 0 m");
+  if (!(max_range > min_range && max_range <= 100.0)) bad_key("max_range", max_range, "(min_range, 100] m");
+}
+
+OccupancyGrid::OccupancyGrid(const GridConfig& config) : config_(config) { config_.validate(); }
+
+Eigen::Vector2i OccupancyGrid::cell_of(const Vec2& xy) const {
+  return {static_cast<int>(std::floor(xy.x() / config_.resolution)),
+          static_cast<int>(std::floor(xy.y() / config_.resolution))};
+}
+
+Vec2 OccupancyGrid::cell_center(int cx, int cy) const {
+  return {(cx + 0.5) * config_.resolution, (cy + 0.5) * config_.resolution};
+}
+
+const OccupancyGrid::Tile* OccupancyGrid::find_tile(int tx, int ty) const {
+  const auto it = tiles_.find(tile_key(tx, ty));
+  return it == tiles_.end() ? nullptr : it->second.get();
+}
+
+OccupancyGrid::Tile* OccupancyGrid::find_tile(int tx, int ty) {
+  const auto it = tiles_.find(tile_key(tx, ty));
+  return it == tiles_.end() ? nullptr : it->second.get();
+}
+
+OccupancyGrid::Tile& OccupancyGrid::tile_for_cell(int cx, int cy, std::size_t* created) {
+  auto& slot = tiles_[tile_key(floor_div_tile(cx), floor_div_tile(cy))];
+  if (!slot) {
+    slot = std::make_unique<Tile>();
+    slot->fill(static_cast<float>(config_.l_init));
+    if (created) ++*created;
+  }
+  return *slot;
+}
+
+float OccupancyGrid::clamp(float value) const {
+  return std::min(std::max(value, static_cast<float>(config_.l_min)), static_cast<float>(config_.l_max));
+}
+
+float OccupancyGrid::logodds(int cx, int cy) const {
+  const Tile* tile = find_tile(floor_div_tile(cx), floor_div_tile(cy));
+  return tile ? (*tile)[cell_index(cx, cy)] : static_cast<float>(config_.l_init);
+}
+
+bool OccupancyGrid::allocated(int cx, int cy) const {
+  return find_tile(floor_div_tile(cx), floor_div_tile(cy)) != nullptr;
+}
+
+void OccupancyGrid::set_logodds(int cx, int cy, float value) {
+  tile_for_cell(cx, cy, nullptr)[cell_index(cx, cy)] = clamp(value);
+}
+
+std::size_t OccupancyGrid::update_tracks(const Tracks& tracks) {
+  std::vector<std::uint64_t> masked;
+  const double res = config_.resolution;
+  for (const Track& track : tracks) {
+    if (!track.position.allFinite() || !std::isfinite(track.radius) || track.radius < 0.0) {
+      throw std::invalid_argument("track " + std::to_string(track.id) +
+                                  ": position and radius must be finite and radius >= 0");
+    }
+    const Eigen::Vector2i lo = cell_of(track.position.array() - track.radius);
+    const Eigen::Vector2i hi = cell_of(track.position.array() + track.radius);
+    const double r2 = track.radius * track.radius;
+    for (int cy = lo.y(); cy <= hi.y(); ++cy) {
+      for (int cx = lo.x(); cx <= hi.x(); ++cx) {
+        const double dx = (cx + 0.5) * res - track.position.x();
+        const double dy = (cy + 0.5) * res - track.position.y();
+        if (dx * dx + dy * dy <= r2) masked.push_back(cell_key(cx, cy));
+      }
+    }
+  }
+  std::sort(masked.begin(), masked.end());
+  masked.erase(std::unique(masked.begin(), masked.end()), masked.end());
+
+  vacated_now_.clear();
+  std::set_difference(masked_cells_.begin(), masked_cells_.end(), masked.begin(), masked.end(),
+                      std::back_inserter(vacated_now_));
+  const float l_min = static_cast<float>(config_.l_min);
+  std::size_t reset = 0;
+  for (const std::uint64_t key : vacated_now_) {
+    const int cx = static_cast<int>(static_cast<std::uint32_t>(key >> 32));
+    const int cy = static_cast<int>(static_cast<std::uint32_t>(key & 0xffffffffULL));
+    // A cell whose tile was never allocated was never observed: there is nothing to clear.
+    if (Tile* tile = find_tile(floor_div_tile(cx), floor_div_tile(cy))) {
+      (*tile)[cell_index(cx, cy)] = l_min;
+      ++reset;
+    }
+  }
+  masked_cells_ = std::move(masked);
+  return reset;
+}
+
+IntegrateStats OccupancyGrid::integrate(const Eigen::Ref<const PointsXYZ>& points,
+                                        const Eigen::Isometry3d& sensor_to_world,
+                                        const Tracks& tracks) {
+  // Eigen::Ref of a row-major N x 3 matrix may still carry an outer stride.
+  return integrate_raw(points.data(), static_cast<std::size_t>(points.rows()),
+                       static_cast<std::size_t>(points.outerStride()), sensor_to_world, tracks);
+}
+
+template <class Scalar>
+IntegrateStats OccupancyGrid::integrate_raw(const Scalar* xyz, std::size_t n, std::size_t stride,
+                                            const Eigen::Isometry3d& sensor_to_world,
+                                            const Tracks& tracks) {
+  IntegrateStats stats;
+  stats.cells_vacated = update_tracks(tracks);
+  const BeamScan scan = project_to_beams(xyz, n, stride, sensor_to_world, config_.beam_config());
+  stats.scan = scan.stats;
+
+  const double res = config_.resolution;
+  const Eigen::Vector2i sensor_cell = cell_of(scan.origin);
+  // The scratch window holds every cell a beam can reach: max_range plus a cell of slack
+  // for the rounding of the end cell.
+  const int half = static_cast<int>(std::ceil(config_.max_range / res)) + 2;
+  const int side = 2 * half + 1;
+  const int x0 = sensor_cell.x() - half;
+  const int y0 = sensor_cell.y() - half;
+  if (marks_.size() != static_cast<std::size_t>(side) * side) {
+    marks_.assign(static_cast<std::size_t>(side) * side, kUntouched);
+  }
+  touched_.clear();
+
+  auto mark = [&](int cx, int cy, Mark value) {
+    const std::int32_t idx = (cy - y0) * side + (cx - x0);
+    std::uint8_t& m = marks_[static_cast<std::size_t>(idx)];
+    if (m == kUntouched) touched_.push_back(idx);
+    // A return wins over a pass-through from another beam of the same scan.
+    if (value > m) m = value;
+  };
+
+  const double max_range = config_.max_range;
+  for (std::size_t i = 0; i < scan.beams.size(); ++i) {
+    const Beam& beam = scan.beams[i];
+    const bool hit = beam.has_return() && beam.range <= max_range;
+    Vec2 end;
+    if (hit) {
+      end = {beam.end_x, beam.end_y};
+    } else {
+      // Clear along the return's own bearing when there is one, else the beam centre.
+      double bearing = scan.bearing(static_cast<int>(i));
+      if (beam.has_return()) bearing = std::atan2(beam.end_y - scan.origin.y(), beam.end_x - scan.origin.x());
+      end = scan.origin + max_range * Vec2(std::cos(bearing), std::sin(bearing));
+    }
+    const Eigen::Vector2i end_cell = cell_of(end);
+    bresenham(sensor_cell.x(), sensor_cell.y(), end_cell.x(), end_cell.y(), [&](int cx, int cy) {
+      const bool last = cx == end_cell.x() && cy == end_cell.y();
+      mark(cx, cy, (last && hit) ? kHit : kFree);
+      return true;
+    });
+  }
+
+  // Apply one update per touched cell: each scan is one measurement of each cell it saw.
+  const int tx_min = floor_div_tile(x0);
+  const int ty_min = floor_div_tile(y0);
+  const int tiles_x = floor_div_tile(x0 + side - 1) - tx_min + 1;
+  const int tiles_y = floor_div_tile(y0 + side - 1) - ty_min + 1;
+  std::vector<Tile*> window_tiles(static_cast<std::size_t>(tiles_x) * tiles_y, nullptr);
+  const float l_free = static_cast<float>(config_.l_free);
+  const float l_occ = static_cast<float>(config_.l_occ);
+  const float l_init = static_cast<float>(config_.l_init);
+  for (const std::int32_t idx : touched_) {
+    std::uint8_t& m = marks_[static_cast<std::size_t>(idx)];
+    const int cx = x0 + idx % side;
+    const int cy = y0 + idx / side;
+    Tile*& tile = window_tiles[static_cast<std::size_t>((floor_div_tile(cy) - ty_min) * tiles_x +
+                                                        (floor_div_tile(cx) - tx_min))];
+    if (!tile) tile = &tile_for_cell(cx, cy, &stats.tiles_allocated);
+    float& l = (*tile)[cell_index(cx, cy)];
+    if (m == kHit) {
+      // A return inside a cell that was vacated this very cycle is new evidence of a
+      // static object: start it from l_init rather than from the reset floor, so walls
+      // next to a person who walks away do not flicker out for several scans.
+      if (!vacated_now_.empty() &&
+          std::binary_search(vacated_now_.begin(), vacated_now_.end(), cell_key(cx, cy))) {
+        l = l_init;
+      }
+      l = clamp(l + l_occ);
+      ++stats.cells_occupied;
+    } else {
+      l = clamp(l + l_free);
+      ++stats.cells_free;
+    }
+    m = kUntouched;
+  }
+  touched_.clear();
+  return stats;
+}
+
+template IntegrateStats OccupancyGrid::integrate_raw<double>(const double*, std::size_t, std::size_t,
+                                                             const Eigen::Isometry3d&, const Tracks&);
+template IntegrateStats OccupancyGrid::integrate_raw<float>(const float*, std::size_t, std::size_t,
+                                                            const Eigen::Isometry3d&, const Tracks&);
+
+void OccupancyGrid::read_region(const CellBox& box, float* out, float unknown) const {
+  if (box.empty()) return;
+  const int w = box.width();
+  std::fill(out, out + static_cast<std::size_t>(w) * box.height(), unknown);
+  for (int ty = floor_div_tile(box.y_min); ty <= floor_div_tile(box.y_max); ++ty) {
+    for (int tx = floor_div_tile(box.x_min); tx <= floor_div_tile(box.x_max); ++tx) {
+      const Tile* tile = find_tile(tx, ty);
+      if (!tile) continue;
+      const int cy0 = std::max(box.y_min, ty * kTileSize);
+      const int cy1 = std::min(box.y_max, ty * kTileSize + kTileSize - 1);
+      const int cx0 = std::max(box.x_min, tx * kTileSize);
+      const int cx1 = std::min(box.x_max, tx * kTileSize + kTileSize - 1);
+      for (int cy = cy0; cy <= cy1; ++cy) {
+        const float* src = tile->data() + cell_index(cx0, cy);
+        std::copy(src, src + (cx1 - cx0 + 1),
+                  out + static_cast<std::size_t>(cy - box.y_min) * w + (cx0 - box.x_min));
+      }
+    }
+  }
+}
+
+void OccupancyGrid::write_region(const CellBox& box, const float* values) {
+  const int w = box.width();
+  for (int cy = box.y_min; cy <= box.y_max; ++cy) {
+    for (int cx = box.x_min; cx <= box.x_max; ++cx) {
+      const float v = values[static_cast<std::size_t>(cy - box.y_min) * w + (cx - box.x_min)];
+      if (!std::isnan(v)) set_logodds(cx, cy, v);
+    }
+  }
+}
+
+CellBox OccupancyGrid::allocated_bounds() const {
+  if (tiles_.empty()) return {};
+  int tx_min = INT32_MAX, ty_min = INT32_MAX, tx_max = INT32_MIN, ty_max = INT32_MIN;
+  for (const auto& entry : tiles_) {
+    const int tx = static_cast<int>(static_cast<std::uint32_t>(entry.first >> 32));
+    const int ty = static_cast<int>(static_cast<std::uint32_t>(entry.first & 0xffffffffULL));
+    tx_min = std::min(tx_min, tx);
+    ty_min = std::min(ty_min, ty);
+    tx_max = std::max(tx_max, tx);
+    ty_max = std::max(ty_max, ty);
+  }
+  return {tx_min * kTileSize, ty_min * kTileSize, tx_max * kTileSize + kTileSize - 1,
+          ty_max * kTileSize + kTileSize - 1};
+}
+
+std::size_t OccupancyGrid::memory_bytes() const {
+  // Tile payloads plus a per-entry estimate for the hash index (node, key, pointer, bucket).
+  constexpr std::size_t kIndexEntry = sizeof(std::uint64_t) + sizeof(void*) * 3;
+  return tiles_.size() * (sizeof(Tile) + kIndexEntry) + tiles_.bucket_count() * sizeof(void*);
+}
+
+void OccupancyGrid::clear() {
+  tiles_.clear();
+  masked_cells_.clear();
+  vacated_now_.clear();
+}
+
+}  // namespace memnav

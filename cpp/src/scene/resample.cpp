@@ -1,0 +1,82 @@
+#include "memnav/scene/resample.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+#include <unordered_set>
+#include <utility>
+#include <vector>
+
+#include "memnav/core/random.hpp"
+
+namespace memnav {
+
+namespace {
+
+struct PairHash {
+  std::size_t operator()(const std::pair<long long, long long>& p) const {
+    return static_cast<std::size_t>(hash_mix(static_cast<std::uint64_t>(p.first),
+                                             static_cast<std::uint64_t>(p.second)));
+  }
+};
+
+}  // namespace
+
+PointsXY remove_coincident(const Eigen::Ref<const PointsXY>& points, double tolerance) {
+  if (!(tolerance > 0.0)) throw std::invalid_argument("remove_coincident: tolerance must be > 0");
+  std::unordered_set<std::pair<long long, long long>, PairHash> seen;
+  seen.reserve(static_cast<std::size_t>(points.rows()) * 2);
+  std::vector<Eigen::Index> kept;
+  kept.reserve(static_cast<std::size_t>(points.rows()));
+  for (Eigen::Index i = 0; i < points.rows(); ++i) {
+    const auto key = std::make_pair(std::llround(points(i, 0) / tolerance),
+                                    std::llround(points(i, 1) / tolerance));
+    if (seen.insert(key).second) kept.push_back(i);
+  }
+  PointsXY out(static_cast<Eigen::Index>(kept.size()), 2);
+  for (std::size_t k = 0; k < kept.size(); ++k) out.row(static_cast<Eigen::Index>(k)) = points.row(kept[k]);
+  return out;
+}
+
+PointsXY resample_points(const Eigen::Ref<const PointsXY>& points, int n_s, double jitter_sigma,
+                         std::uint64_t seed) {
+  if (n_s < 1) throw std::invalid_argument("resample_points: n_s must be >= 1");
+  if (!(jitter_sigma >= 0.0)) throw std::invalid_argument("resample_points: jitter_sigma must be >= 0");
+  const Eigen::Index m = points.rows();
+  if (m == 0 || m == n_s) return points;
+  Rng rng(seed);
+  PointsXY out(n_s, 2);
+  if (m > n_s) {
+    // Partial Fisher-Yates: the first n_s slots end up a uniform sample without replacement.
+    std::vector<Eigen::Index> index(static_cast<std::size_t>(m));
+    std::iota(index.begin(), index.end(), 0);
+    for (int k = 0; k < n_s; ++k) {
+      const auto pick = static_cast<std::size_t>(k) + rng.below(static_cast<std::uint64_t>(m - k));
+      std::swap(index[static_cast<std::size_t>(k)], index[pick]);
+    }
+    std::sort(index.begin(), index.begin() + n_s);
+    for (int k = 0; k < n_s; ++k) out.row(k) = points.row(index[static_cast<std::size_t>(k)]);
+    return out;
+  }
+  out.topRows(m) = points;
+  for (Eigen::Index k = m; k < n_s; ++k) {
+    const auto source = static_cast<Eigen::Index>(rng.below(static_cast<std::uint64_t>(m)));
+    const double dx = jitter_sigma * rng.normal();
+    const double dy = jitter_sigma * rng.normal();
+    out(k, 0) = points(source, 0) + dx;
+    out(k, 1) = points(source, 1) + dy;
+  }
+  return out;
+}
+
+std::uint64_t hash_points(const Eigen::Ref<const PointsXY>& points) {
+  std::uint64_t hash = static_cast<std::uint64_t>(points.rows());
+  for (Eigen::Index i = 0; i < points.rows(); ++i) {
+    hash = hash_mix(hash, points(i, 0));
+    hash = hash_mix(hash, points(i, 1));
+  }
+  return hash;
+}
+
+}  // namespace memnav

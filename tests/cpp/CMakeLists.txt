@@ -1,0 +1,14 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_executable(memnav_tests
+  test_bresenham.cpp
+  test_beam_scan.cpp
+  test_occupancy_grid.cpp
+  test_grid_dbscan.cpp
+  test_marching_squares.cpp
+  test_resample.cpp
+  test_scene_extractor.cpp
+)
+target_link_libraries(memnav_tests PRIVATE memnav_core GTest::gtest_main)
+gtest_discover_tests(memnav_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,223 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "memnav/mapping/occupancy_grid.hpp"
+#include "memnav/mapping/occupancy_grid_pcl.hpp"
+#include "planar_scan.hpp"
+
+namespace memnav {
+namespace {
+
+using test::Disc;
+using test::planar_scan;
+using test::Segment;
+using test::sensor_pose;
+
+PointsXYZ single_point(double x, double y) {
+  PointsXYZ p(1, 3);
+  p << x, y, 0.0;
+  return p;
+}
+
+TEST(OccupancyGrid, RayClearsCellsAndMarksEndpoint) {
+  GridConfig config;
+  config.num_beams = 360;
+  OccupancyGrid grid(config);
+  // One return 2 m ahead (bearing 0.5 degrees keeps it inside a single beam).
+  const double a = 0.5 * M_PI / 180.0;
+  grid.integrate(single_point(2.0 * std::cos(a), 2.0 * std::sin(a)), sensor_pose({0.02, 0.02}), {});
+  const Eigen::Vector2i end = grid.cell_of({0.02 + 2.0 * std::cos(a), 0.02 + 2.0 * std::sin(a)});
+  EXPECT_FLOAT_EQ(grid.logodds(end.x(), end.y()), config.l_occ);
+  EXPECT_TRUE(grid.occupied(end.x(), end.y()));
+  for (int cx = 0; cx < end.x(); ++cx) {
+    EXPECT_FLOAT_EQ(grid.logodds(cx, 0), config.l_free) << "cell " << cx;
+  }
+  // Beams with no return clear out to max range along their centre bearing (179.5 deg).
+  const Vec2 back(std::cos(M_PI - a), std::sin(M_PI - a));
+  const Eigen::Vector2i behind = grid.cell_of(Vec2(0.02, 0.02) + 9.5 * back);
+  EXPECT_FLOAT_EQ(grid.logodds(behind.x(), behind.y()), config.l_free);
+  const Eigen::Vector2i beyond = grid.cell_of(Vec2(0.02, 0.02) + 10.5 * back);
+  EXPECT_FLOAT_EQ(grid.logodds(beyond.x(), beyond.y()), config.l_init);
+}
+
+TEST(OccupancyGrid, RepeatedHitsSaturateAtLmaxAndFreesAtLmin) {
+  GridConfig config;
+  config.num_beams = 360;
+  OccupancyGrid grid(config);
+  const double a = 0.5 * M_PI / 180.0;
+  const PointsXYZ hit = single_point(3.0 * std::cos(a), 3.0 * std::sin(a));
+  const Eigen::Vector2i end = grid.cell_of({3.0 * std::cos(a) + 0.01, 3.0 * std::sin(a) + 0.01});
+  float previous = config.l_init;
+  for (int k = 0; k < 20; ++k) {
+    grid.integrate(hit, sensor_pose({0.01, 0.01}), {});
+    const float l = grid.logodds(end.x(), end.y());
+    EXPECT_GE(l, previous);
+    EXPECT_LE(l, config.l_max);
+    previous = l;
+  }
+  EXPECT_FLOAT_EQ(previous, config.l_max);
+  EXPECT_FLOAT_EQ(grid.logodds(end.x() - 10, end.y()), config.l_min);
+  grid.set_logodds(0, 0, 1e6f);
+  EXPECT_FLOAT_EQ(grid.logodds(0, 0), config.l_max);
+}
+
+TEST(OccupancyGrid, OneUpdatePerCellPerScan) {
+  // Many beams pass through the cells next to the sensor; each cell still gets one l_free.
+  OccupancyGrid grid;
+  grid.integrate(planar_scan({0, 0}, {{{-3, -3}, {-3, 3}}, {{3, -3}, {3, 3}}, {{-3, 3}, {3, 3}}, {{-3, -3}, {3, -3}}}, {}),
+                 sensor_pose({0.01, 0.01}), {});
+  EXPECT_FLOAT_EQ(grid.logodds(1, 0), grid.config().l_free);
+  EXPECT_FLOAT_EQ(grid.logodds(0, 0), grid.config().l_free);
+}
+
+TEST(OccupancyGrid, VacateClearsPathOfWalkingDiscAndKeepsWalls) {
+  // A corridor 2 m wide along x; a person of radius 0.3 walks down it close to the north
+  // wall while the robot watches from one end. The track's disc (0.45 m) reaches the wall.
+  const std::vector<Segment> walls = {{{-1, -1.01}, {12, -1.01}}, {{-1, 1.01}, {12, 1.01}}};
+  const Vec2 robot(-0.5, 0.0);
+  OccupancyGrid grid, reference;
+  std::vector<Vec2> path;
+  for (int step = 0; step <= 50; ++step) {
+    const Vec2 person(1.0 + 0.16 * step, 0.6);
+    path.push_back(person);
+    const Tracks tracks = {Track{7, person, {1.6, 0.0}, 0.45}};
+    grid.integrate(planar_scan(robot, walls, {{person, 0.3}}), sensor_pose(robot), tracks);
+    reference.integrate(planar_scan(robot, walls, {}), sensor_pose(robot), {});
+  }
+  // The person walked out of view; the last scan comes with no track.
+  grid.integrate(planar_scan(robot, walls, {}), sensor_pose(robot), {});
+  reference.integrate(planar_scan(robot, walls, {}), sensor_pose(robot), {});
+
+  for (const Vec2& p : path) {
+    for (double dy = -0.3; dy <= 0.3; dy += 0.05) {
+      const Eigen::Vector2i c = grid.cell_of(p + Vec2(0.0, dy));
+      EXPECT_FALSE(grid.occupied(c.x(), c.y())) << "ghost cell at x=" << p.x() << " dy=" << dy;
+    }
+  }
+  // Every wall cell the empty corridor shows as occupied is still occupied.
+  int wall_cells = 0;
+  for (int cx = grid.cell_of({-1.0, 0}).x(); cx <= grid.cell_of({12.0, 0}).x(); ++cx) {
+    for (const double y : {-1.01, 1.01}) {
+      const int cy = grid.cell_of({0.0, y}).y();
+      if (!reference.occupied(cx, cy)) continue;
+      ++wall_cells;
+      EXPECT_TRUE(grid.occupied(cx, cy)) << "wall cell " << cx << "," << cy << " lost";
+    }
+  }
+  EXPECT_GT(wall_cells, 80);
+}
+
+TEST(OccupancyGrid, VacateResetsAStandingPersonAtOnceRayTracingAloneDoesNot) {
+  // A person stands 2 m ahead for ten scans, then walks away. Ray tracing alone needs many
+  // scans to clear the saturated cells of the person's near side; the vacate reset clears
+  // them in the first scan without the track.
+  const Vec2 robot(0.0, 0.0);
+  const Vec2 person(2.0, 0.0);
+  const Eigen::Vector2i near_side = OccupancyGrid().cell_of({1.701, 0.003});
+  OccupancyGrid plain, with_tracks;
+  const Tracks standing = {Track{1, person, {0, 0}, 0.35}};
+  for (int k = 0; k < 10; ++k) {
+    plain.integrate(planar_scan(robot, {}, {{person, 0.3}}), sensor_pose(robot), {});
+    with_tracks.integrate(planar_scan(robot, {}, {{person, 0.3}}), sensor_pose(robot), standing);
+  }
+  ASSERT_TRUE(plain.occupied(near_side.x(), near_side.y()));
+  ASSERT_TRUE(with_tracks.occupied(near_side.x(), near_side.y()));
+
+  plain.integrate(planar_scan(robot, {}, {}), sensor_pose(robot), {});
+  EXPECT_TRUE(plain.occupied(near_side.x(), near_side.y())) << "one pass should not clear a saturated cell";
+  const IntegrateStats stats = with_tracks.integrate(planar_scan(robot, {}, {}), sensor_pose(robot), {});
+  EXPECT_GT(stats.cells_vacated, 0u);
+  EXPECT_FALSE(with_tracks.occupied(near_side.x(), near_side.y()));
+  EXPECT_FLOAT_EQ(with_tracks.logodds(near_side.x(), near_side.y()), with_tracks.config().l_min);
+}
+
+TEST(OccupancyGrid, HitInAJustVacatedCellCountsFromLinit) {
+  // A track leaves a cell that the same scan sees occupied (a wall the person stood at):
+  // the cell is occupied right away instead of climbing from l_min.
+  GridConfig config;
+  config.num_beams = 360;
+  OccupancyGrid grid(config);
+  const double a = 0.5 * M_PI / 180.0;
+  const Vec2 wall(2.0 * std::cos(a), 2.0 * std::sin(a));
+  grid.integrate(single_point(wall.x(), wall.y()), sensor_pose({0, 0}), {Track{1, wall, {0, 0}, 0.3}});
+  grid.integrate(single_point(wall.x(), wall.y()), sensor_pose({0, 0}), {});
+  const Eigen::Vector2i c = grid.cell_of(wall);
+  EXPECT_FLOAT_EQ(grid.logodds(c.x(), c.y()), config.l_init + config.l_occ);
+  EXPECT_TRUE(grid.occupied(c.x(), c.y()));
+}
+
+TEST(OccupancyGrid, GrowsByTilesWhenTheSensorLeavesTheFirstTile) {
+  GridConfig config;
+  config.max_range = 2.0;
+  OccupancyGrid grid(config);
+  const std::vector<Segment> none;
+  grid.integrate(planar_scan({0, 0}, none, {}), sensor_pose({0.1, 0.1}), {});
+  const std::size_t first = grid.num_tiles();
+  const CellBox before = grid.allocated_bounds();
+  EXPECT_GT(first, 0u);
+  EXPECT_LE(first, 9u);  // a 2 m disc spans at most 3 x 3 tiles of 3.2 m
+  // 20 m away: new tiles, old ones kept.
+  grid.integrate(planar_scan({0, 0}, none, {}), sensor_pose({20.0, 0.1}), {});
+  EXPECT_GT(grid.num_tiles(), first);
+  const CellBox after = grid.allocated_bounds();
+  EXPECT_EQ(after.x_min, before.x_min);
+  EXPECT_GT(after.x_max, before.x_max + static_cast<int>(17.0 / config.resolution));
+  EXPECT_FLOAT_EQ(grid.logodds(2, 2), config.l_free);  // memory of the first place
+  EXPECT_EQ(grid.memory_bytes() > grid.num_tiles() * sizeof(OccupancyGrid::Tile), true);
+  // Negative coordinates allocate too (the tile index must floor, not truncate).
+  grid.integrate(planar_scan({0, 0}, none, {}), sensor_pose({-30.0, -30.0}), {});
+  EXPECT_FLOAT_EQ(grid.logodds(grid.cell_of({-30.5, -30.5}).x(), grid.cell_of({-30.5, -30.5}).y()), config.l_free);
+}
+
+TEST(OccupancyGrid, RegionRoundTripAndUnknownFill) {
+  OccupancyGrid grid;
+  grid.set_logodds(-3, 5, 2.0f);
+  grid.set_logodds(70, -1, -1.0f);
+  const CellBox box{-5, -2, 72, 6};
+  std::vector<float> values(static_cast<std::size_t>(box.width()) * box.height());
+  grid.read_region(box, values.data(), -99.0f);
+  auto at = [&](int cx, int cy) { return values[static_cast<std::size_t>(cy - box.y_min) * box.width() + (cx - box.x_min)]; };
+  EXPECT_FLOAT_EQ(at(-3, 5), 2.0f);
+  EXPECT_FLOAT_EQ(at(70, -1), -1.0f);
+  EXPECT_FLOAT_EQ(at(-4, 5), 0.0f);    // allocated tile, untouched cell
+  OccupancyGrid copy;
+  copy.write_region(box, values.data());
+  EXPECT_FLOAT_EQ(copy.logodds(-3, 5), 2.0f);
+  EXPECT_FLOAT_EQ(copy.logodds(70, -1), -1.0f);
+}
+
+TEST(OccupancyGrid, PclCloudGivesTheSameGridAsAnArray) {
+  const std::vector<Segment> room = {{{-2, -2}, {-2, 2}}, {{2, -2}, {2, 2}}, {{-2, 2}, {2, 2}}, {{-2, -2}, {2, -2}}};
+  const PointsXYZ points = planar_scan({0.3, 0.1}, room, {{{1.0, 0.5}, 0.3}});
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  for (Eigen::Index i = 0; i < points.rows(); ++i) {
+    cloud.push_back(pcl::PointXYZ(static_cast<float>(points(i, 0)), static_cast<float>(points(i, 1)),
+                                  static_cast<float>(points(i, 2))));
+  }
+  OccupancyGrid from_array, from_cloud;
+  const IntegrateStats a = from_array.integrate(points, sensor_pose({0.3, 0.1}), {});
+  const IntegrateStats b = integrate_cloud(from_cloud, cloud, sensor_pose({0.3, 0.1}), {});
+  EXPECT_EQ(a.cells_free, b.cells_free);
+  EXPECT_EQ(a.cells_occupied, b.cells_occupied);
+  for (int cy = -45; cy <= 45; ++cy) {
+    for (int cx = -45; cx <= 45; ++cx) ASSERT_EQ(from_array.logodds(cx, cy), from_cloud.logodds(cx, cy));
+  }
+}
+
+TEST(OccupancyGrid, RejectsBadConfigAndTracks) {
+  GridConfig config;
+  config.l_free = 0.3;
+  try {
+    OccupancyGrid grid(config);
+    FAIL() << "accepted l_free > 0";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("grid.l_free = 0.3"), std::string::npos) << e.what();
+  }
+  OccupancyGrid grid;
+  const Tracks bad = {Track{3, {std::nan(""), 0.0}, {0, 0}, 0.3}};
+  EXPECT_THROW(grid.update_tracks(bad), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace memnav
