@@ -1,0 +1,17 @@
+// memnav._core: thin pybind11 layer over the C++ core. Logic lives in cpp/src; the Python
+// package (python/memnav) adds input checking, configuration and docs for users.
+
+#include <pybind11/pybind11.h>
+
+namespace py = pybind11;
+
+namespace memnav::bindings {
+void bind_mapping(py::module_& m);
+void bind_scene(py::module_& m);
+}  // namespace memnav::bindings
+
+PYBIND11_MODULE(_core, m) {
+  m.doc() = "memnav C++ core (mapping, scene extraction)";
+  memnav::bindings::bind_mapping(m);
+  memnav::bindings::bind_scene(m);
+}

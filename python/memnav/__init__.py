@@ -1,0 +1,23 @@
+"""memnav: memory-aware multi-sensor navigation (LiDAR + RGB perception, persistent
+occupancy memory, GPDF distance fields, stage-adaptive MCBF-QP control).
+
+Units are SI (m, s, rad); frames follow REP-103 with the world frame at the robot's start.
+"""
+
+from importlib.metadata import PackageNotFoundError, version
+
+from . import _core
+from .config import ConfigError, GridConfig, MemnavConfig, RobotConfig, SceneConfig
+from .geometry import Track, pose_matrix
+from .mapping import GridArray, OccupancyGrid
+from .scene import SceneExtractor
+
+try:
+    __version__ = version("memnav")
+except PackageNotFoundError:  # running from a source tree without an install
+    __version__ = "0.0.0"
+
+__all__ = [
+    "ConfigError", "GridConfig", "MemnavConfig", "RobotConfig", "SceneConfig",
+    "Track", "pose_matrix", "GridArray", "OccupancyGrid", "SceneExtractor", "_core",
+]

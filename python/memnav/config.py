@@ -1,0 +1,231 @@
+"""Typed configuration of memnav, with units, ranges and one YAML file of defaults.
+
+Every tunable is a field of a section dataclass below. Its metadata carries the unit, the
+allowed range and a one-line meaning; ``defaults.yaml`` next to this file holds the same
+defaults and is checked against them by the tests. A bad value raises :class:`ConfigError`
+naming the key, the value and the allowed range.
+
+Example::
+
+    cfg = memnav.MemnavConfig.from_yaml("my_robot.yaml")   # overrides over the defaults
+    grid = memnav.OccupancyGrid(cfg.grid)
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import difflib
+import math
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+from typing import Any, Mapping
+
+import yaml
+
+from . import _core
+
+__all__ = ["ConfigError", "RobotConfig", "GridConfig", "SceneConfig", "MemnavConfig", "describe"]
+
+
+class ConfigError(ValueError):
+    """A configuration key has a bad value, a bad type, or does not exist."""
+
+
+def _param(default: Any, unit: str, doc: str, *, ge=None, gt=None, le=None, lt=None, optional=False):
+    """A config field: default, unit, meaning and bounds (ge/gt/le/lt), as dataclass metadata."""
+    meta = {"unit": unit, "doc": doc, "ge": ge, "gt": gt, "le": le, "lt": lt, "optional": optional}
+    return field(default=default, metadata=meta)
+
+
+def _allowed(meta: Mapping[str, Any]) -> str:
+    lo = f"[{meta['ge']}" if meta["ge"] is not None else (f"({meta['gt']}" if meta["gt"] is not None else "(-inf")
+    hi = f"{meta['le']}]" if meta["le"] is not None else (f"{meta['lt']})" if meta["lt"] is not None else "inf)")
+    unit = f" {meta['unit']}" if meta["unit"] else ""
+    return f"{lo}, {hi}{unit}"
+
+
+class _Section:
+    """Shared validation and conversion for the config sections."""
+
+    _name: str = ""
+
+    def __post_init__(self) -> None:
+        for f in dataclasses.fields(self):
+            self._check_field(f)
+        self._check_relations()
+
+    def _check_field(self, f: dataclasses.Field) -> None:
+        key = f"{self._name}.{f.name}"
+        value = getattr(self, f.name)
+        meta = f.metadata
+        if value is None and meta.get("optional"):
+            return
+        want = type(f.default) if f.default is not None else float
+        if want is float and isinstance(value, int) and not isinstance(value, bool):
+            value = float(value)
+            object.__setattr__(self, f.name, value)
+        if want is int and isinstance(value, float) and value.is_integer():
+            value = int(value)
+            object.__setattr__(self, f.name, value)
+        if isinstance(value, bool) or not isinstance(value, want):
+            raise ConfigError(f"{key} = {value!r} has type {type(value).__name__}; expected {want.__name__}")
+        if want in (int, float):
+            if isinstance(value, float) and not math.isfinite(value):
+                raise ConfigError(f"{key} = {value!r} is not finite; allowed {_allowed(meta)}")
+            ok = (
+                (meta["ge"] is None or value >= meta["ge"])
+                and (meta["gt"] is None or value > meta["gt"])
+                and (meta["le"] is None or value <= meta["le"])
+                and (meta["lt"] is None or value < meta["lt"])
+            )
+            if not ok:
+                raise ConfigError(f"{key} = {value!r} is out of range: allowed {_allowed(meta)}")
+
+    def _check_relations(self) -> None:
+        """Constraints between keys of one section; overridden where there are some."""
+
+    def _fail(self, key: str, rule: str) -> None:
+        raise ConfigError(f"{self._name}.{key} = {getattr(self, key)!r} is out of range: {rule}")
+
+    def to_dict(self) -> dict:
+        return dataclasses.asdict(self)
+
+    @classmethod
+    def from_dict(cls, values: Mapping[str, Any]):
+        known = {f.name for f in dataclasses.fields(cls)}
+        for key in values:
+            if key not in known:
+                hint = difflib.get_close_matches(key, known, n=1)
+                suggestion = f"; did you mean '{cls._name}.{hint[0]}'?" if hint else ""
+                raise ConfigError(f"unknown key '{cls._name}.{key}'{suggestion}")
+        return cls(**values)
+
+    def _to_core(self, core_type, **overrides):
+        out = core_type()
+        for f in dataclasses.fields(self):
+            setattr(out, f.name, overrides.get(f.name, getattr(self, f.name)))
+        return out
+
+
+@dataclass(frozen=True)
+class RobotConfig(_Section):
+    """The robot's body."""
+
+    _name = "robot"
+    radius: float = _param(0.25, "m", "radius of the disc covering the footprint", gt=0.0, le=5.0)
+
+
+@dataclass(frozen=True)
+class GridConfig(_Section):
+    """Occupancy grid (paper Sec. III-C): log-odds model and how a scan becomes beams."""
+
+    _name = "grid"
+    resolution: float = _param(0.05, "m", "cell side", gt=0.0, le=1.0)
+    l_init: float = _param(0.0, "log-odds", "value of a cell never observed")
+    l_free: float = _param(-0.4, "log-odds", "update of a cell a beam passes through", lt=0.0)
+    l_occ: float = _param(0.85, "log-odds", "update of the cell of a return", gt=0.0)
+    l_min: float = _param(-2.0, "log-odds", "clamp floor; value of a vacated cell")
+    l_max: float = _param(3.5, "log-odds", "clamp ceiling")
+    l_thr: float = _param(0.5, "log-odds", "a cell is occupied when its value exceeds this")
+    num_beams: int = _param(720, "", "beams over 360 degrees; the nearest return per beam is kept", ge=8, le=65536)
+    z_min: float = _param(0.1, "m", "lowest kept point, world frame (drops the floor)")
+    z_max: float = _param(1.8, "m", "highest kept point, world frame (drops what is above the robot)")
+    min_range: float = _param(0.2, "m", "planar returns nearer than this are the robot itself", ge=0.0)
+    max_range: float = _param(10.0, "m", "returns beyond this only clear space", gt=0.0, le=100.0)
+
+    def _check_relations(self) -> None:
+        if not self.l_min < self.l_max:
+            self._fail("l_min", f"must be < grid.l_max = {self.l_max}")
+        if not self.l_min <= self.l_init <= self.l_max:
+            self._fail("l_init", f"allowed [grid.l_min, grid.l_max] = [{self.l_min}, {self.l_max}]")
+        if not self.l_min < self.l_thr < self.l_max:
+            self._fail("l_thr", f"allowed (grid.l_min, grid.l_max) = ({self.l_min}, {self.l_max})")
+        if not self.z_min < self.z_max:
+            self._fail("z_min", f"must be < grid.z_max = {self.z_max}")
+        if not self.min_range < self.max_range:
+            self._fail("min_range", f"must be < grid.max_range = {self.max_range}")
+
+    def to_core(self) -> _core.GridConfig:
+        return self._to_core(_core.GridConfig)
+
+
+@dataclass(frozen=True)
+class SceneConfig(_Section):
+    """Scene extraction (paper Sec. III-D): crop, DBSCAN, contours, dynamic split, resampling."""
+
+    _name = "scene"
+    r_proc: float = _param(5.0, "m", "occupied cells farther from the robot are ignored", gt=0.0, le=50.0)
+    eps: float | None = _param(
+        None, "m", "DBSCAN radius; null means 2 x robot.radius, so gaps the robot cannot pass join clusters",
+        gt=0.0, le=5.0, optional=True)
+    min_pts: int = _param(3, "cells", "DBSCAN core threshold, the cell itself included", ge=1)
+    r_dyn: float = _param(0.5, "m", "contour points this close to a track are dynamic", ge=0.0, le=5.0)
+    n_min: int = _param(5, "points", "sets with fewer points after the split are dropped as noise", ge=1)
+    n_s: int = _param(200, "points", "points per resampled set (the GPDF size)", ge=1, le=10000)
+    jitter_sigma: float = _param(0.01, "m", "standard deviation of the jitter copies", ge=0.0, le=0.5)
+    seed: int = _param(0, "", "base seed of every random choice", ge=0, le=2**63 - 1)
+
+    def to_core(self, robot: RobotConfig) -> _core.SceneConfig:
+        eps = self.eps if self.eps is not None else 2.0 * robot.radius
+        return self._to_core(_core.SceneConfig, eps=eps)
+
+
+_SECTIONS = {"robot": RobotConfig, "grid": GridConfig, "scene": SceneConfig}
+
+
+@dataclass(frozen=True)
+class MemnavConfig:
+    """All of memnav's settings, one section per module."""
+
+    robot: RobotConfig = field(default_factory=RobotConfig)
+    grid: GridConfig = field(default_factory=GridConfig)
+    scene: SceneConfig = field(default_factory=SceneConfig)
+
+    @classmethod
+    def from_dict(cls, values: Mapping[str, Any] | None) -> "MemnavConfig":
+        """Overrides over the defaults: ``{"grid": {"resolution": 0.1}}``."""
+        values = dict(values or {})
+        for section in values:
+            if section not in _SECTIONS:
+                hint = difflib.get_close_matches(section, _SECTIONS, n=1)
+                raise ConfigError(f"unknown section '{section}'" + (f"; did you mean '{hint[0]}'?" if hint else ""))
+            if not isinstance(values[section], Mapping):
+                raise ConfigError(f"section '{section}' must be a mapping, got {type(values[section]).__name__}")
+        return cls(**{name: kind.from_dict(values.get(name, {})) for name, kind in _SECTIONS.items()})
+
+    @classmethod
+    def from_yaml(cls, path: str | Path) -> "MemnavConfig":
+        path = Path(path)
+        if not path.is_file():
+            raise ConfigError(f"config file not found: {path}")
+        with path.open() as f:
+            try:
+                values = yaml.safe_load(f)
+            except yaml.YAMLError as e:
+                raise ConfigError(f"{path}: not valid YAML: {e}") from None
+        if values is not None and not isinstance(values, Mapping):
+            raise ConfigError(f"{path}: the top level must be a mapping of sections")
+        return cls.from_dict(values)
+
+    @classmethod
+    def defaults_yaml(cls) -> dict:
+        """The packaged defaults file, parsed."""
+        text = resources.files("memnav").joinpath("defaults.yaml").read_text()
+        return yaml.safe_load(text)
+
+    def to_dict(self) -> dict:
+        return {name: getattr(self, name).to_dict() for name in _SECTIONS}
+
+    def to_yaml(self, path: str | Path) -> None:
+        Path(path).write_text(yaml.safe_dump(self.to_dict(), sort_keys=False))
+
+
+def describe() -> str:
+    """A table of every key: default, unit, allowed range and meaning."""
+    rows = ["| key | default | unit | allowed | meaning |", "|---|---|---|---|---|"]
+    for name, kind in _SECTIONS.items():
+        for f in dataclasses.fields(kind):
+            m = f.metadata
+            rows.append(f"| {name}.{f.name} | {f.default} | {m['unit']} | {_allowed(m)} | {m['doc']} |")
+    return "\n".join(rows)

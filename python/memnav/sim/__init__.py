@@ -1,0 +1,5 @@
+"""Simulation helpers."""
+
+from .raster_lidar import RasterLidar
+
+__all__ = ["RasterLidar"]

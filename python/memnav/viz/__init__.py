@@ -1,0 +1,5 @@
+"""Pictures."""
+
+from .grid_plot import plot_grid
+
+__all__ = ["plot_grid"]

@@ -1,0 +1,73 @@
+"""Configuration: defaults in one place, clear errors for bad values."""
+
+import dataclasses
+
+import pytest
+
+import memnav
+from memnav import _core
+from memnav.config import ConfigError, GridConfig, MemnavConfig, SceneConfig, describe
+
+
+def test_yaml_defaults_match_the_dataclasses():
+    assert MemnavConfig.defaults_yaml() == MemnavConfig().to_dict()
+
+
+@pytest.mark.parametrize("section, core_type", [(GridConfig, _core.GridConfig), (SceneConfig, _core.SceneConfig)])
+def test_cpp_defaults_match_python_defaults(section, core_type):
+    core = core_type()
+    for f in dataclasses.fields(section):
+        if f.default is None:
+            continue
+        assert getattr(core, f.name) == pytest.approx(f.default), f.name
+    assert core_type().eps == pytest.approx(2 * memnav.RobotConfig().radius) if core_type is _core.SceneConfig else True
+
+
+@pytest.mark.parametrize("overrides, message", [
+    ({"grid": {"l_free": 0.3}}, r"grid.l_free = 0.3 is out of range: allowed \(-inf, 0.0\)"),
+    ({"grid": {"resolution": 0}}, r"grid.resolution = 0.0 is out of range: allowed \(0.0, 1.0\] m"),
+    ({"grid": {"num_beams": 3}}, r"grid.num_beams = 3 is out of range: allowed \[8, 65536\]"),
+    ({"grid": {"num_beams": 7.5}}, r"grid.num_beams = 7.5 has type float; expected int"),
+    ({"grid": {"l_thr": 9.0}}, r"grid.l_thr = 9.0 is out of range: allowed \(grid.l_min, grid.l_max\)"),
+    ({"grid": {"z_min": 2.0}}, r"grid.z_min = 2.0 is out of range: must be < grid.z_max = 1.8"),
+    ({"grid": {"max_range": float("nan")}}, r"grid.max_range = nan is not finite"),
+    ({"scene": {"n_s": 0}}, r"scene.n_s = 0 is out of range: allowed \[1, 10000\] points"),
+    ({"scene": {"eps": -1}}, r"scene.eps = -1.0 is out of range"),
+    ({"scene": {"min_pts": True}}, r"scene.min_pts = True has type bool"),
+    ({"grid": {"resolutoin": 0.1}}, r"unknown key 'grid.resolutoin'; did you mean 'grid.resolution'\?"),
+    ({"gird": {}}, r"unknown section 'gird'; did you mean 'grid'\?"),
+])
+def test_bad_values_name_key_value_and_range(overrides, message):
+    with pytest.raises(ConfigError, match=message):
+        MemnavConfig.from_dict(overrides)
+
+
+def test_yaml_file_overrides_and_errors(tmp_path):
+    path = tmp_path / "robot.yaml"
+    path.write_text("grid:\n  resolution: 0.1\nscene:\n  eps: 0.7\nrobot:\n  radius: 0.3\n")
+    cfg = MemnavConfig.from_yaml(path)
+    assert cfg.grid.resolution == 0.1 and cfg.grid.l_occ == GridConfig().l_occ
+    assert memnav.SceneExtractor(cfg.scene, cfg.robot).eps == pytest.approx(0.7)
+    assert memnav.SceneExtractor(SceneConfig(), cfg.robot).eps == pytest.approx(0.6)
+    path.write_text("grid: [1, 2]\n")
+    with pytest.raises(ConfigError, match="section 'grid' must be a mapping"):
+        MemnavConfig.from_yaml(path)
+    with pytest.raises(ConfigError, match="config file not found"):
+        MemnavConfig.from_yaml(tmp_path / "missing.yaml")
+    out = tmp_path / "round.yaml"
+    cfg.to_yaml(out)
+    assert MemnavConfig.from_yaml(out) == cfg
+
+
+def test_cpp_side_rejects_bad_values_too():
+    core = _core.GridConfig()
+    core.l_occ = -1.0
+    with pytest.raises(ValueError, match=r"grid.l_occ = -1 is out of range"):
+        _core.OccupancyGrid(core)
+
+
+def test_describe_lists_every_key():
+    table = describe()
+    for section in (memnav.RobotConfig, GridConfig, SceneConfig):
+        for f in dataclasses.fields(section):
+            assert f".{f.name} |" in table
