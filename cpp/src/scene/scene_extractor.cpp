@@ -52,42 +52,42 @@ Scene SceneExtractor::extract(const OccupancyGrid& grid, const Vec2& robot_xy, c
   const int h = box.height();
   const std::size_t n = static_cast<std::size_t>(w) * h;
 
-  // 1. Occupied cells whose centre lies within r_proc of the robot.
+  // 1. Occupied cells whose centre lies within r_proc of the robot, in window
+  // coordinates, sorted by row then column as the clustering wants them.
   logodds_.resize(n);
-  occupied_.assign(n, 0);
   grid.read_region(box, logodds_.data(), static_cast<float>(grid.config().l_init));
   const float thr = static_cast<float>(grid.config().l_thr);
   const double r2 = config_.r_proc * config_.r_proc;
+  cells_.clear();
   for (int y = 0; y < h; ++y) {
     const double dy = (box.y_min + y + 0.5) * res - robot_xy.y();
+    const float* row = &logodds_[static_cast<std::size_t>(y) * w];
     for (int x = 0; x < w; ++x) {
-      const std::size_t i = static_cast<std::size_t>(y) * w + x;
-      if (logodds_[i] <= thr) continue;
+      if (row[x] <= thr) continue;
       const double dx = (box.x_min + x + 0.5) * res - robot_xy.x();
-      if (dx * dx + dy * dy <= r2) {
-        occupied_[i] = 1;
-        ++scene.stats.occupied_cells;
-      }
+      if (dx * dx + dy * dy <= r2) cells_.emplace_back(x, y);
     }
   }
+  scene.stats.occupied_cells = cells_.size();
 
   // 2. DBSCAN; eps in cells is at least one cell so 4-neighbours always connect.
-  const GridDbscanResult clusters =
-      grid_dbscan(occupied_.data(), w, h, std::max(1.0, config_.eps / res), config_.min_pts);
+  const GridDbscanResult& clusters = dbscan_.run(cells_, std::max(1.0, config_.eps / res), config_.min_pts);
   scene.stats.clusters = static_cast<std::size_t>(clusters.num_clusters);
   std::vector<CellBox> bounds(static_cast<std::size_t>(clusters.num_clusters),
                               CellBox{INT32_MAX, INT32_MAX, INT32_MIN, INT32_MIN});
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      const int label = clusters.labels[static_cast<std::size_t>(y) * w + x];
-      if (label == GridDbscanResult::kNoise) ++scene.stats.noise_cells;
-      if (label < 0) continue;
-      CellBox& b = bounds[static_cast<std::size_t>(label)];
-      b.x_min = std::min(b.x_min, x);
-      b.y_min = std::min(b.y_min, y);
-      b.x_max = std::max(b.x_max, x);
-      b.y_max = std::max(b.y_max, y);
+  std::vector<std::vector<int>> members(static_cast<std::size_t>(clusters.num_clusters));
+  for (std::size_t i = 0; i < cells_.size(); ++i) {
+    const int label = clusters.labels[i];
+    if (label == GridDbscanResult::kNoise) {
+      ++scene.stats.noise_cells;
+      continue;
     }
+    CellBox& b = bounds[static_cast<std::size_t>(label)];
+    b.x_min = std::min(b.x_min, cells_[i].x());
+    b.y_min = std::min(b.y_min, cells_[i].y());
+    b.x_max = std::max(b.x_max, cells_[i].x());
+    b.y_max = std::max(b.y_max, cells_[i].y());
+    members[static_cast<std::size_t>(label)].push_back(static_cast<int>(i));
   }
 
   for (int label = 0; label < clusters.num_clusters; ++label) {
@@ -96,9 +96,8 @@ Scene SceneExtractor::extract(const OccupancyGrid& grid, const Vec2& robot_xy, c
     const int bw = b.width();
     const int bh = b.height();
     cluster_mask_.assign(static_cast<std::size_t>(bw) * bh, 0);
-    for (int y = 0; y < bh; ++y) {
-      const int* row = &clusters.labels[static_cast<std::size_t>(b.y_min + y) * w + b.x_min];
-      for (int x = 0; x < bw; ++x) cluster_mask_[static_cast<std::size_t>(y) * bw + x] = row[x] == label;
+    for (const int i : members[static_cast<std::size_t>(label)]) {
+      cluster_mask_[static_cast<std::size_t>(cells_[i].y() - b.y_min) * bw + (cells_[i].x() - b.x_min)] = 1;
     }
     const std::vector<Contour> loops = marching_squares(cluster_mask_.data(), bw, bh);
 

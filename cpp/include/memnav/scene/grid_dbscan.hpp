@@ -1,28 +1,42 @@
 #pragma once
-// DBSCAN (Ester et al. 1996) over the occupied cells of a binary image. Exact, with the
-// eps-disc evaluated through per-row prefix counts, so the cost per cell grows with the
-// disc radius in cells rather than with its area.
+// DBSCAN (Ester et al. 1996) over occupied grid cells. Exact; the eps-disc is walked row
+// by row through per-row prefix counts, so each cell costs O(eps in cells), not O(eps^2).
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <vector>
 
 namespace memnav {
 
 struct GridDbscanResult {
-  static constexpr int kEmpty = -2;  ///< cell not occupied
+  static constexpr int kEmpty = -2;  ///< (images only) cell not occupied
   static constexpr int kNoise = -1;  ///< occupied, but in no cluster
-  int width = 0;
-  int height = 0;
   int num_clusters = 0;
-  std::vector<int> labels;           ///< row-major; kEmpty, kNoise or a cluster id 0..k-1
-  std::vector<std::uint8_t> core;    ///< row-major; 1 for core cells
+  std::vector<int> labels;           ///< per input cell: kNoise or a cluster id 0..k-1
+  std::vector<std::uint8_t> core;    ///< per input cell: 1 for core cells
 };
 
-/// `occupied` is row-major, `width` x `height`, non-zero for occupied cells. Two cells are
-/// neighbours when their centres are at most `eps_cells` apart; a core cell has at least
-/// `min_pts` occupied cells (itself included) in its neighbourhood. Cluster ids follow the
-/// row-major order of each cluster's first core cell. A border cell joins the cluster of
-/// its nearest core cell (ties: the lower row, then the lower column).
+/// Reusable clustering: keeps its work buffers between calls.
+class GridDbscan {
+ public:
+  /// `cells` are distinct (x, y) cells sorted by y, then x. Two cells are neighbours when
+  /// their centres are at most `eps_cells` apart; a core cell has at least `min_pts`
+  /// cells (itself included) in its neighbourhood. Cluster ids follow the order of each
+  /// cluster's first core cell. A border cell joins the cluster of its nearest core cell
+  /// (ties: the lower row, then the lower column).
+  const GridDbscanResult& run(const std::vector<Eigen::Vector2i>& cells, double eps_cells, int min_pts);
+
+ private:
+  GridDbscanResult result_;
+  std::vector<std::uint8_t> state_;  // dense window: 0 empty, 1 occupied, 2 core
+  std::vector<int> occupied_prefix_, core_prefix_, row_core_begin_, core_cells_, parent_, cluster_of_root_;
+};
+
+/// One-off clustering of a cell list; see GridDbscan::run.
+GridDbscanResult grid_dbscan(const std::vector<Eigen::Vector2i>& cells, double eps_cells, int min_pts);
+
+/// The same over a row-major `width` x `height` image (non-zero = occupied); `labels`
+/// and `core` come back as images, with kEmpty for unoccupied cells.
 GridDbscanResult grid_dbscan(const std::uint8_t* occupied, int width, int height, double eps_cells,
                              int min_pts);
 

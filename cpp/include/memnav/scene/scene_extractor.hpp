@@ -7,6 +7,7 @@
 
 #include "memnav/core/types.hpp"
 #include "memnav/mapping/occupancy_grid.hpp"
+#include "memnav/scene/grid_dbscan.hpp"
 #include "memnav/scene/marching_squares.hpp"
 
 namespace memnav {
@@ -64,7 +65,8 @@ class SceneExtractor {
  private:
   SceneConfig config_;
   std::vector<float> logodds_;
-  std::vector<std::uint8_t> occupied_;
+  std::vector<Eigen::Vector2i> cells_;
+  GridDbscan dbscan_;
   std::vector<std::uint8_t> cluster_mask_;
 };
 

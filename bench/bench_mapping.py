@@ -1,0 +1,158 @@
+"""Mapping benchmarks: integrate(), scene extraction, and cost/memory against explored area.
+
+Prints markdown tables (median, p99, ratio to the reference measured in the same run).
+Pinned to one core. Run from the repository root after scripts/setup.sh:
+
+    .venv/bin/python bench/bench_mapping.py [--quick]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import platform
+import time
+
+import numpy as np
+
+import memnav
+from memnav.io import load_ros_map, read_ros_map
+from memnav.reference.grid_numpy import NumpyGrid
+from memnav.sim import RasterLidar
+from memnav.worlds import load_world
+
+
+def timed(fn, repeats: int) -> np.ndarray:
+    """Wall time of each call [ms]."""
+    out = np.empty(repeats)
+    for i in range(repeats):
+        t0 = time.perf_counter()
+        fn(i)
+        out[i] = (time.perf_counter() - t0) * 1e3
+    return out
+
+
+def row(name, samples_ms, target_ms=None, reference_ms=None):
+    med, p99 = np.median(samples_ms), np.percentile(samples_ms, 99)
+    target = f"{target_ms:g}" if target_ms else "-"
+    verdict = ("yes" if med <= target_ms else "NO") if target_ms else "-"
+    ref = f"{np.median(reference_ms) / med:.0f}x" if reference_ms is not None else "-"
+    return f"| {name} | {med:.3f} | {p99:.3f} | {target} | {verdict} | {ref} |"
+
+
+HEADER = ["| case | median [ms] | p99 [ms] | target [ms] | met | reference / ours |", "|---|---|---|---|---|---|"]
+
+
+def hospital_scans(n_scans: int, channels: int = 32, rays: int = 1024):
+    """32 x 1024 scans along scenario H1's reference path, with 4 mm range noise."""
+    world = load_world("hospital")
+    truth = read_ros_map(world.map_yaml)
+    lidar = RasterLidar(truth, channels=channels, horizontal_rays=rays, range_noise=0.004, seed=3,
+                        vertical_fov=(np.radians(-22.5), np.radians(22.5)))
+    from memnav.mapping_demo import sample_path
+
+    poses = sample_path(world.scenario("H1").reference_path, 0.1)
+    poses = poses[np.linspace(0, len(poses) - 1, n_scans).astype(int)]
+    scans = [lidar.scan(*p) for p in poses]
+    sensors = [memnav.pose_matrix(p[0], p[1], 0.5, p[2]) for p in poses]
+    return scans, sensors
+
+
+def bench_integrate(repeats: int):
+    scans, sensors = hospital_scans(40)
+    grid = memnav.OccupancyGrid()
+    for s, p in zip(scans, sensors):  # warm: tiles allocated, caches primed
+        grid.integrate(s, p)
+    ours = timed(lambda i: grid.integrate(scans[i % len(scans)], sensors[i % len(sensors)]), repeats)
+    cfg = grid.config
+    ref_grid = NumpyGrid(cfg, -600, -900, 1200, 1200)
+    ref = timed(lambda i: ref_grid.integrate(scans[i % len(scans)], sensors[i % len(sensors)]), max(5, repeats // 100))
+    points = np.median([len(s) for s in scans])
+    return row(f"integrate, 32x1024 scan ({points:.0f} points in band or not), 0.05 m", ours, 1.0, ref)
+
+
+def bench_scene(repeats: int):
+    from skimage import measure
+    from sklearn.cluster import DBSCAN
+
+    world = load_world("hospital")
+    grid = load_ros_map(world.map_yaml)  # the full map: every piece of furniture, as cluttered as it gets
+    extractor = memnav.SceneExtractor(memnav.SceneConfig(r_proc=5.0))
+    robots = [(-8.5, -12.0), (-9.0, 4.0), (9.5, -20.0), (0.0, -4.0)]  # wards with beds, a room, the centre block
+    ours = timed(lambda i: extractor.extract(grid, robots[i % len(robots)]), repeats)
+    scene = extractor.extract(grid, robots[0])
+
+    def reference(i):
+        x, y = robots[i % len(robots)]
+        cx, cy = grid.cell_of(x, y)
+        reach = 101
+        box = memnav._core.CellBox(cx - reach, cy - reach, cx + reach, cy + reach)
+        occ = grid.to_array(box).logodds > grid.config.l_thr
+        yy, xx = np.mgrid[0:occ.shape[0], 0:occ.shape[1]]
+        occ &= np.hypot(xx - reach, yy - reach) * grid.resolution <= 5.0
+        pts = np.argwhere(occ)
+        labels = DBSCAN(eps=extractor.eps / grid.resolution, min_samples=3).fit(pts).labels_
+        for k in range(labels.max() + 1):
+            mask = np.zeros_like(occ)
+            mask[tuple(pts[labels == k].T)] = True
+            measure.find_contours(np.pad(mask.astype(float), 1), 0.5)
+
+    ref = timed(reference, max(4, repeats // 50))
+    name = (f"scene, r_proc 5 m, hospital wards ({scene.stats.occupied_cells} occupied cells, "
+            f"{scene.stats.clusters} clusters)")
+    return row(name, ours, 1.0, ref) + "\n" + "(scene reference: scikit-learn DBSCAN + scikit-image contours, no split or resampling)"
+
+
+def synthetic_room_scan(rng, rays=1024, channels=32):
+    """Returns at 2-9 m around the sensor, in the height band: a room-like scan."""
+    bearings = np.linspace(-np.pi, np.pi, rays, endpoint=False)
+    walls = 2.0 + 7.0 * (0.5 + 0.5 * np.sin(3 * bearings + rng.uniform(0, 6)))
+    r = np.tile(walls, channels)
+    z = np.repeat(np.linspace(-0.3, 0.9, channels), rays)
+    b = np.tile(bearings, channels)
+    return np.stack([r * np.cos(b), r * np.sin(b), z], axis=1)
+
+
+def bench_area(repeats: int):
+    rng = np.random.default_rng(0)
+    probe = synthetic_room_scan(rng)
+    lines, results = [], {}
+    for side in (20.0, 200.0):
+        grid = memnav.OccupancyGrid()
+        spacing = 8.0
+        xs = np.arange(-side / 2 + 4.0, side / 2 - 3.9, spacing)
+        for x in xs:
+            for y in xs:
+                grid.integrate(synthetic_room_scan(rng), memnav.pose_matrix(x, y, 0.5, rng.uniform(-np.pi, np.pi)))
+        sensor = memnav.pose_matrix(0.3, 0.2, 0.5, 0.0)
+        cost = timed(lambda i: grid.integrate(probe, sensor), repeats)
+        results[side] = (np.median(cost), grid.memory_bytes, grid.num_tiles)
+        explored = (len(xs) * spacing) ** 2
+        lines.append(f"| {side:.0f} x {side:.0f} m | {np.median(cost):.3f} | {np.percentile(cost, 99):.3f} | "
+                     f"{grid.num_tiles} | {grid.memory_bytes / 1e6:.1f} | {grid.memory_bytes / explored:.0f} |")
+    ratio_cost = results[200.0][0] / results[20.0][0]
+    ratio_mem = results[200.0][1] / results[20.0][1]
+    table = ["| explored | update median [ms] | p99 [ms] | tiles | memory [MB] | bytes per explored m^2 |",
+             "|---|---|---|---|---|---|", *lines,
+             f"\nupdate cost 200 m / 20 m: {ratio_cost:.2f} (target 0.8..1.2); memory 200 m / 20 m: {ratio_mem:.0f} "
+             f"(area ratio 100)"]
+    return "\n".join(table)
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--quick", action="store_true", help="fewer repeats")
+    args = parser.parse_args()
+    if hasattr(os, "sched_setaffinity"):
+        os.sched_setaffinity(0, {sorted(os.sched_getaffinity(0))[0]})
+    repeats = 200 if args.quick else 1000
+    print(f"memnav {memnav.__version__}, {platform.processor() or platform.machine()}, one core, {repeats} repeats\n")
+    print("\n".join(HEADER))
+    print(bench_integrate(repeats))
+    print(bench_scene(repeats // 2))
+    print()
+    print(bench_area(repeats // 2))
+
+
+if __name__ == "__main__":
+    main()
