@@ -68,7 +68,7 @@ def bench_integrate(repeats: int):
     ref_grid = NumpyGrid(cfg, -600, -900, 1200, 1200)
     ref = timed(lambda i: ref_grid.integrate(scans[i % len(scans)], sensors[i % len(sensors)]), max(5, repeats // 100))
     points = np.median([len(s) for s in scans])
-    return row(f"integrate, 32x1024 scan ({points:.0f} points in band or not), 0.05 m", ours, 1.0, ref)
+    return row(f"integrate, 32x1024 scan of the hospital ({points:.0f} returns), 0.05 m", ours, 1.0, ref)
 
 
 def bench_scene(repeats: int):
@@ -114,29 +114,36 @@ def synthetic_room_scan(rng, rays=1024, channels=32):
 
 
 def bench_area(repeats: int):
+    """Explore a square by scanning on an 8 m lattice, then time one update at the centre."""
     rng = np.random.default_rng(0)
     probe = synthetic_room_scan(rng)
     lines, results = [], {}
     for side in (20.0, 200.0):
         grid = memnav.OccupancyGrid()
-        spacing = 8.0
-        xs = np.arange(-side / 2 + 4.0, side / 2 - 3.9, spacing)
+        xs = np.arange(-side / 2 + 4.0, side / 2 - 3.9, 8.0)
         for x in xs:
             for y in xs:
                 grid.integrate(synthetic_room_scan(rng), memnav.pose_matrix(x, y, 0.5, rng.uniform(-np.pi, np.pi)))
         sensor = memnav.pose_matrix(0.3, 0.2, 0.5, 0.0)
         cost = timed(lambda i: grid.integrate(probe, sensor), repeats)
-        results[side] = (np.median(cost), grid.memory_bytes, grid.num_tiles)
-        explored = (len(xs) * spacing) ** 2
+        tile_side = _core_tile_side(grid)
+        allocated = grid.num_tiles * tile_side ** 2
+        results[side] = (np.median(cost), grid.memory_bytes)
         lines.append(f"| {side:.0f} x {side:.0f} m | {np.median(cost):.3f} | {np.percentile(cost, 99):.3f} | "
-                     f"{grid.num_tiles} | {grid.memory_bytes / 1e6:.1f} | {grid.memory_bytes / explored:.0f} |")
+                     f"{grid.num_tiles} | {allocated:.0f} | {grid.memory_bytes / 1e6:.1f} | "
+                     f"{grid.memory_bytes / allocated:.0f} |")
     ratio_cost = results[200.0][0] / results[20.0][0]
     ratio_mem = results[200.0][1] / results[20.0][1]
-    table = ["| explored | update median [ms] | p99 [ms] | tiles | memory [MB] | bytes per explored m^2 |",
-             "|---|---|---|---|---|---|", *lines,
-             f"\nupdate cost 200 m / 20 m: {ratio_cost:.2f} (target 0.8..1.2); memory 200 m / 20 m: {ratio_mem:.0f} "
-             f"(area ratio 100)"]
-    return "\n".join(table)
+    return "\n".join([
+        "| explored square | update median [ms] | p99 [ms] | tiles | allocated [m^2] | memory [MB] | bytes per m^2 |",
+        "|---|---|---|---|---|---|---|", *lines, "",
+        f"update cost 200 m / 20 m: {ratio_cost:.2f} (target 0.8 to 1.2); memory 200 m / 20 m: {ratio_mem:.0f} "
+        "(scans reach 10 m past the lattice, so the allocated areas are about (20+20)^2 and (200+20)^2 m^2)"])
+
+
+def _core_tile_side(grid) -> float:
+    """Tile side [m]."""
+    return memnav._core.OccupancyGrid.tile_size * grid.resolution
 
 
 def main():

@@ -145,6 +145,9 @@ class GridConfig(_Section):
             self._fail("z_min", f"must be < grid.z_max = {self.z_max}")
         if not self.min_range < self.max_range:
             self._fail("min_range", f"must be < grid.max_range = {self.max_range}")
+        if self.max_range / self.resolution > 4000:
+            self._fail("max_range", f"must be <= 4000 cells, i.e. <= {4000 * self.resolution:g} m at "
+                                    f"grid.resolution = {self.resolution}")
 
     def to_core(self) -> _core.GridConfig:
         return self._to_core(_core.GridConfig)

@@ -15,6 +15,10 @@ Track = _core.Track
 __all__ = ["Track", "pose_matrix", "as_pose_matrix", "as_tracks", "as_points_xyz"]
 
 
+_EYE3 = np.eye(3)
+_LAST_ROW = np.array([0.0, 0.0, 0.0, 1.0])
+
+
 def pose_matrix(x: float, y: float, z: float = 0.0, yaw: float = 0.0, pitch: float = 0.0,
                 roll: float = 0.0) -> np.ndarray:
     """4x4 homogeneous transform from a child frame (e.g. the LiDAR) into the world.
@@ -42,7 +46,8 @@ def as_pose_matrix(pose, name: str = "sensor_pose") -> np.ndarray:
     if not np.all(np.isfinite(m)):
         raise ValueError(f"{name} contains NaN or Inf")
     r = m[:3, :3]
-    if not np.allclose(r @ r.T, np.eye(3), atol=1e-6) or not np.allclose(m[3], (0, 0, 0, 1)):
+    # Plain max-abs checks: np.allclose costs more than the rest of a scan's set-up.
+    if np.abs(r @ r.T - _EYE3).max() > 1e-6 or np.abs(m[3] - _LAST_ROW).max() > 1e-12:
         raise ValueError(f"{name} is not a rigid transform: the rotation block must be orthonormal, the last row 0 0 0 1")
     return m
 

@@ -31,6 +31,7 @@ def test_cpp_defaults_match_python_defaults(section, core_type):
     ({"grid": {"l_thr": 9.0}}, r"grid.l_thr = 9.0 is out of range: allowed \(grid.l_min, grid.l_max\)"),
     ({"grid": {"z_min": 2.0}}, r"grid.z_min = 2.0 is out of range: must be < grid.z_max = 1.8"),
     ({"grid": {"max_range": float("nan")}}, r"grid.max_range = nan is not finite"),
+    ({"grid": {"resolution": 0.001}}, r"grid.max_range = 10.0 is out of range: must be <= 4000 cells"),
     ({"scene": {"n_s": 0}}, r"scene.n_s = 0 is out of range: allowed \[1, 10000\] points"),
     ({"scene": {"eps": -1}}, r"scene.eps = -1.0 is out of range"),
     ({"scene": {"min_pts": True}}, r"scene.min_pts = True has type bool"),

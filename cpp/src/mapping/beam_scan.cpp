@@ -9,21 +9,6 @@ double BeamScan::bearing(int i) const {
   return -M_PI + (static_cast<double>(i) + 0.5) * width;
 }
 
-float fast_atan2(float y, float x) {
-  // Abramowitz and Stegun 4.4.49: atan(t) on [0, 1] as an odd polynomial, |error| <= 1e-5.
-  const float ax = std::fabs(x);
-  const float ay = std::fabs(y);
-  if (ax == 0.0f && ay == 0.0f) return 0.0f;
-  const bool swap = ay > ax;
-  const float t = swap ? ax / ay : ay / ax;
-  const float t2 = t * t;
-  float a = t * (0.9998660f +
-                 t2 * (-0.3302995f + t2 * (0.1801410f + t2 * (-0.0851330f + t2 * 0.0208351f))));
-  if (swap) a = static_cast<float>(M_PI_2) - a;
-  if (x < 0.0f) a = static_cast<float>(M_PI) - a;
-  return y < 0.0f ? -a : a;
-}
-
 template <class Scalar>
 BeamScan project_to_beams(const Scalar* xyz, std::size_t n, std::size_t stride,
                           const Eigen::Isometry3d& sensor_to_world, const BeamScanConfig& config) {

@@ -33,9 +33,21 @@ void GridConfig::validate() const {
   if (!(z_min < z_max)) bad_key("z_min", z_min, "< z_max");
   if (!(min_range >= 0.0)) bad_key("min_range", min_range, ">= 0 m");
   if (!(max_range > min_range && max_range <= 100.0)) bad_key("max_range", max_range, "(min_range, 100] m");
+  // The per-scan window spans 2 * max_range; its cells are addressed with 16 bits a side.
+  if (!(max_range / resolution <= kMaxRangeCells)) {
+    bad_key("max_range", max_range, "<= 4000 cells (grid.resolution * 4000 m)");
+  }
 }
 
-OccupancyGrid::OccupancyGrid(const GridConfig& config) : config_(config) { config_.validate(); }
+OccupancyGrid::OccupancyGrid(const GridConfig& config) : config_(config) {
+  config_.validate();
+  // Unit vectors of the beam centres, for beams without a return.
+  BeamScan layout;
+  layout.beams.resize(static_cast<std::size_t>(config_.num_beams));
+  for (int i = 0; i < config_.num_beams; ++i) {
+    beam_directions_.emplace_back(std::cos(layout.bearing(i)), std::sin(layout.bearing(i)));
+  }
+}
 
 Eigen::Vector2i OccupancyGrid::cell_of(const Vec2& xy) const {
   return {static_cast<int>(std::floor(xy.x() / config_.resolution)),
@@ -64,10 +76,6 @@ OccupancyGrid::Tile& OccupancyGrid::tile_for_cell(int cx, int cy, std::size_t* c
     if (created) ++*created;
   }
   return *slot;
-}
-
-float OccupancyGrid::clamp(float value) const {
-  return std::min(std::max(value, static_cast<float>(config_.l_min)), static_cast<float>(config_.l_max));
 }
 
 float OccupancyGrid::logodds(int cx, int cy) const {
@@ -153,10 +161,12 @@ IntegrateStats OccupancyGrid::integrate_raw(const Scalar* xyz, std::size_t n, st
   }
   touched_.clear();
 
+  // Touched cells are kept as (row << 16 | column) in the window: no division to undo.
   auto mark = [&](int cx, int cy, Mark value) {
-    const std::int32_t idx = (cy - y0) * side + (cx - x0);
-    std::uint8_t& m = marks_[static_cast<std::size_t>(idx)];
-    if (m == kUntouched) touched_.push_back(idx);
+    const int lx = cx - x0;
+    const int ly = cy - y0;
+    std::uint8_t& m = marks_[static_cast<std::size_t>(ly) * side + lx];
+    if (m == kUntouched) touched_.push_back((static_cast<std::uint32_t>(ly) << 16) | static_cast<std::uint32_t>(lx));
     // A return wins over a pass-through from another beam of the same scan.
     if (value > m) m = value;
   };
@@ -168,11 +178,11 @@ IntegrateStats OccupancyGrid::integrate_raw(const Scalar* xyz, std::size_t n, st
     Vec2 end;
     if (hit) {
       end = {beam.end_x, beam.end_y};
+    } else if (beam.has_return()) {
+      // Clear along the far return's own bearing, up to max_range.
+      end = scan.origin + (Vec2(beam.end_x, beam.end_y) - scan.origin) * (max_range / beam.range);
     } else {
-      // Clear along the return's own bearing when there is one, else the beam centre.
-      double bearing = scan.bearing(static_cast<int>(i));
-      if (beam.has_return()) bearing = std::atan2(beam.end_y - scan.origin.y(), beam.end_x - scan.origin.x());
-      end = scan.origin + max_range * Vec2(std::cos(bearing), std::sin(bearing));
+      end = scan.origin + max_range * beam_directions_[i];
     }
     const Eigen::Vector2i end_cell = cell_of(end);
     bresenham(sensor_cell.x(), sensor_cell.y(), end_cell.x(), end_cell.y(), [&](int cx, int cy) {
@@ -191,10 +201,12 @@ IntegrateStats OccupancyGrid::integrate_raw(const Scalar* xyz, std::size_t n, st
   const float l_free = static_cast<float>(config_.l_free);
   const float l_occ = static_cast<float>(config_.l_occ);
   const float l_init = static_cast<float>(config_.l_init);
-  for (const std::int32_t idx : touched_) {
-    std::uint8_t& m = marks_[static_cast<std::size_t>(idx)];
-    const int cx = x0 + idx % side;
-    const int cy = y0 + idx / side;
+  for (const std::uint32_t packed : touched_) {
+    const int lx = static_cast<int>(packed & 0xffffu);
+    const int ly = static_cast<int>(packed >> 16);
+    std::uint8_t& m = marks_[static_cast<std::size_t>(ly) * side + lx];
+    const int cx = x0 + lx;
+    const int cy = y0 + ly;
     Tile*& tile = window_tiles[static_cast<std::size_t>((floor_div_tile(cy) - ty_min) * tiles_x +
                                                         (floor_div_tile(cx) - tx_min))];
     if (!tile) tile = &tile_for_cell(cx, cy, &stats.tiles_allocated);

@@ -6,6 +6,7 @@
 // touches them, so memory follows the explored area and the cost of one integrate()
 // follows the scan, not the map.
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <memory>
@@ -17,6 +18,9 @@
 #include "memnav/mapping/beam_scan.hpp"
 
 namespace memnav {
+
+/// Longest beam in cells: the per-scan window must fit 16-bit coordinates.
+inline constexpr double kMaxRangeCells = 4000.0;
 
 struct GridConfig {
   double resolution = 0.05;  ///< cell side [m]
@@ -121,9 +125,12 @@ class OccupancyGrid {
   const Tile* find_tile(int tx, int ty) const;
   Tile* find_tile(int tx, int ty);
   Tile& tile_for_cell(int cx, int cy, std::size_t* created);
-  float clamp(float value) const;
+  float clamp(float value) const {
+    return std::min(std::max(value, static_cast<float>(config_.l_min)), static_cast<float>(config_.l_max));
+  }
 
   GridConfig config_;
+  std::vector<Vec2> beam_directions_;  ///< unit vector of each beam's centre bearing
   std::unordered_map<std::uint64_t, std::unique_ptr<Tile>> tiles_;
   std::vector<std::uint64_t> masked_cells_;  ///< sorted keys of cells in last call's track discs
   std::vector<std::uint64_t> vacated_now_;   ///< sorted keys reset in the current integrate()
@@ -131,7 +138,7 @@ class OccupancyGrid {
   // Per-scan scratch around the sensor, reused between calls; reset through `touched_`.
   enum Mark : std::uint8_t { kUntouched = 0, kFree = 1, kHit = 2 };
   std::vector<std::uint8_t> marks_;
-  std::vector<std::int32_t> touched_;
+  std::vector<std::uint32_t> touched_;
 };
 
 }  // namespace memnav

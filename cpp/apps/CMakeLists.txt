@@ -1,0 +1,2 @@
+add_executable(memnav_bench_mapping bench_mapping.cpp)
+target_link_libraries(memnav_bench_mapping PRIVATE memnav_core)
