@@ -114,26 +114,35 @@ def synthetic_room_scan(rng, rays=1024, channels=32):
 
 
 def bench_area(repeats: int):
-    """Explore a square by scanning on an 8 m lattice, then time one update at the centre."""
+    """Explore squares of 20 and 200 m by scanning on an 8 m lattice, then time the same
+    update at the centre of each, alternating between the two grids so that machine noise
+    falls on both alike."""
     rng = np.random.default_rng(0)
     probe = synthetic_room_scan(rng)
-    lines, results = [], {}
+    sensor = memnav.pose_matrix(0.3, 0.2, 0.5, 0.0)
+    grids = {}
     for side in (20.0, 200.0):
         grid = memnav.OccupancyGrid()
         xs = np.arange(-side / 2 + 4.0, side / 2 - 3.9, 8.0)
         for x in xs:
             for y in xs:
                 grid.integrate(synthetic_room_scan(rng), memnav.pose_matrix(x, y, 0.5, rng.uniform(-np.pi, np.pi)))
-        sensor = memnav.pose_matrix(0.3, 0.2, 0.5, 0.0)
-        cost = timed(lambda i: grid.integrate(probe, sensor), repeats)
-        tile_side = _core_tile_side(grid)
-        allocated = grid.num_tiles * tile_side ** 2
-        results[side] = (np.median(cost), grid.memory_bytes)
+        grids[side] = grid
+    costs = {side: np.empty(repeats) for side in grids}
+    for i in range(repeats):
+        for side, grid in grids.items():
+            t0 = time.perf_counter()
+            grid.integrate(probe, sensor)
+            costs[side][i] = (time.perf_counter() - t0) * 1e3
+    lines = []
+    for side, grid in grids.items():
+        allocated = grid.num_tiles * _core_tile_side(grid) ** 2
+        cost = costs[side]
         lines.append(f"| {side:.0f} x {side:.0f} m | {np.median(cost):.3f} | {np.percentile(cost, 99):.3f} | "
                      f"{grid.num_tiles} | {allocated:.0f} | {grid.memory_bytes / 1e6:.1f} | "
                      f"{grid.memory_bytes / allocated:.0f} |")
-    ratio_cost = results[200.0][0] / results[20.0][0]
-    ratio_mem = results[200.0][1] / results[20.0][1]
+    ratio_cost = np.median(costs[200.0]) / np.median(costs[20.0])
+    ratio_mem = grids[200.0].memory_bytes / grids[20.0].memory_bytes
     return "\n".join([
         "| explored square | update median [ms] | p99 [ms] | tiles | allocated [m^2] | memory [MB] | bytes per m^2 |",
         "|---|---|---|---|---|---|---|", *lines, "",

@@ -49,10 +49,24 @@ def random_mask(rng, shape=(80, 90)):
     return mask
 
 
-@pytest.mark.parametrize("seed", range(6))
-@pytest.mark.parametrize("eps, min_pts", [(1.5, 2), (3.0, 4), (6.2, 10)])
-def test_dbscan_matches_scikit_learn(seed, eps, min_pts):
-    mask = random_mask(np.random.default_rng(seed))
+def dense_mask(rng, shape=(60, 70), density=0.35):
+    """Random speckle at a given density plus thick blobs and a hollow box: many cells
+    whose neighbours above or beside are core, the cases the union step shortcuts."""
+    mask = (rng.random(shape) < density).astype(np.uint8)
+    mask[10:25, 5:30] = 1
+    mask[35:55, 40:65] = 1
+    mask[40:50, 45:60] = 0
+    return mask
+
+
+MASKS = [("clutter", random_mask), ("dense", dense_mask), ("sparse", lambda rng: dense_mask(rng, density=0.08))]
+
+
+@pytest.mark.parametrize("seed", range(4))
+@pytest.mark.parametrize("kind, make", MASKS, ids=[m[0] for m in MASKS])
+@pytest.mark.parametrize("eps, min_pts", [(1.5, 2), (3.0, 4), (4.5, 12), (6.2, 10)])
+def test_dbscan_matches_scikit_learn(seed, kind, make, eps, min_pts):
+    mask = make(np.random.default_rng(seed))
     labels, core, n = _core.grid_dbscan(mask, eps, min_pts)
     ys, xs = np.nonzero(mask)
     pts = np.stack([xs, ys], axis=1).astype(float)

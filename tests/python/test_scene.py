@@ -53,6 +53,18 @@ def test_r_proc_crops_and_extraction_is_deterministic(room_walls):
         assert np.hypot(*s.boundary.T).max() <= 5.0 + grid.resolution
 
 
+def test_boundary_points_are_distinct_on_a_cluttered_map():
+    from memnav.io import load_ros_map
+    from memnav.worlds import load_world
+
+    grid = load_ros_map(load_world("hospital").map_yaml)
+    scene = memnav.SceneExtractor().extract(grid, (-8.5, -12.0))
+    assert scene.stats.clusters >= 3
+    for s in scene.environment:
+        assert len(np.unique(s.boundary, axis=0)) == len(s.boundary)
+        assert s.points.shape == (200, 2)
+
+
 def test_bad_robot_position_is_rejected(room_walls):
     with pytest.raises(ValueError, match="robot_xy"):
         memnav.SceneExtractor().extract(build_grid(room_walls), (np.nan, 0.0))

@@ -123,18 +123,45 @@ const GridDbscanResult& GridDbscan::run(const std::vector<Eigen::Vector2i>& cell
     return {base + core_prefix_[prefix_at(lo, y)], base + core_prefix_[prefix_at(hi + 1, y)]};
   };
 
-  // Union core cells within eps. In one row the core cells of a segment no wider than
-  // 2*eps+1 form at most two runs already joined by that row's own dy = 0 step (two gaps
-  // wider than eps would not fit), so joining the segment's first and last core cell is
-  // enough. Positions in core_cells_ serve as the union-find ids.
+  // Union core cells within eps, each pair once from its lower cell c = (x, y):
+  //  - in c's row, the next core cell to the right if within eps (rows become runs);
+  //  - if (x, y+1) is core, that cell alone: every core cell in a higher row within eps
+  //    of c is nearer still to (x, y+1), so the pair is joined from there;
+  //  - else if (x-1, y) and (x+1, y) are core, the nearest core cell straight above:
+  //    cells above-left and above-right are nearer to those neighbours, and those
+  //    straight above are nearer to the nearest one;
+  //  - else, in each higher row within eps, the first and last core cell of c's segment:
+  //    a segment no wider than 2*eps+1 holds at most two runs (two gaps wider than eps
+  //    would not fit), already joined by their row.
+  // Each shortcut hands the pair to a pair with a smaller row gap, or the same row gap
+  // and a smaller column gap, so by induction every pair within eps ends up joined.
+  // Positions in core_cells_ serve as the union-find ids.
   parent_.resize(core_cells_.size());
   std::iota(parent_.begin(), parent_.end(), 0);
+  auto is_core = [&](int x, int y) {
+    return x >= x_min && x <= x_max && y >= y_min && y < y_min + height && state_[at(x, y)] == 2;
+  };
+  // Position in core_cells_ of the core cell (x, y).
+  auto core_position = [&](int x, int y) { return core_span(y, x, x).first; };
   for (std::size_t c = 0; c < core_cells_.size(); ++c) {
     const Eigen::Vector2i& p = cells[static_cast<std::size_t>(core_cells_[c])];
     const int self = static_cast<int>(c);
     if (c + 1 < core_cells_.size()) {
       const Eigen::Vector2i& q = cells[static_cast<std::size_t>(core_cells_[c + 1])];
       if (q.y() == p.y() && q.x() - p.x() <= reach) unite(parent_, self, self + 1);
+    }
+    if (is_core(p.x(), p.y() + 1)) {
+      unite(parent_, self, core_position(p.x(), p.y() + 1));
+      continue;
+    }
+    if (is_core(p.x() - 1, p.y()) && is_core(p.x() + 1, p.y())) {
+      for (int dy = 2; dy <= reach; ++dy) {
+        if (is_core(p.x(), p.y() + dy)) {
+          unite(parent_, self, core_position(p.x(), p.y() + dy));
+          break;
+        }
+      }
+      continue;
     }
     for (int dy = 1; dy <= reach; ++dy) {
       const int w = hw[dy];

@@ -140,7 +140,9 @@ Scene SceneExtractor::extract(const OccupancyGrid& grid, const Vec2& robot_xy, c
       PointsXY raw(static_cast<Eigen::Index>(builder.points.size()), 2);
       for (std::size_t k = 0; k < builder.points.size(); ++k) raw.row(static_cast<Eigen::Index>(k)) = builder.points[k];
       ObstacleSet set;
-      set.boundary = remove_coincident(raw);
+      // No coincident points to remove: marching squares gives one vertex per crossed
+      // cell edge, and the loops of one cluster never share an edge.
+      set.boundary = std::move(raw);
       if (set.boundary.rows() < config_.n_min) {
         ++scene.stats.dropped_sets;
         return;

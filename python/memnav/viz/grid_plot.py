@@ -17,15 +17,22 @@ __all__ = ["plot_grid"]
 
 
 def _shade_image(grid: OccupancyGrid):
-    """RGB image of the grid: saturated free white, saturated occupied black, log-odds in
-    between as grey; cells never observed (unallocated, or still at l_init) light blue."""
+    """RGB image of the grid: free cells white to grey by log-odds, occupied cells black,
+    cells never observed (unallocated, or still at l_init) light blue."""
     cfg = grid.config
     dense = grid.to_array()
     l = dense.logodds.astype(np.float64)
     shade = np.where(l < 0, 0.5 + 0.5 * np.clip(l / cfg.l_min, 0, 1), 0.5 - 0.5 * np.clip(l / cfg.l_max, 0, 1))
-    shade[l > cfg.l_thr] = np.minimum(shade[l > cfg.l_thr], 0.2)  # occupied cells stay dark
     rgb = np.repeat(shade[..., None], 3, axis=2)
     rgb[~dense.known | (dense.logodds == cfg.l_init)] = (0.78, 0.83, 0.92)
+    # Walls are one cell thin; drawn three cells wide so they survive the figure's scale.
+    occupied = l > cfg.l_thr
+    wide = occupied.copy()
+    wide[1:] |= occupied[:-1]
+    wide[:-1] |= occupied[1:]
+    wide[:, 1:] |= occupied[:, :-1]
+    wide[:, :-1] |= occupied[:, 1:]
+    rgb[wide] = 0.0
     return rgb, dense.extent
 
 
