@@ -32,9 +32,11 @@ class ConfigError(ValueError):
     """A configuration key has a bad value, a bad type, or does not exist."""
 
 
-def _param(default: Any, unit: str, doc: str, *, ge=None, gt=None, le=None, lt=None, optional=False):
-    """A config field: default, unit, meaning and bounds (ge/gt/le/lt), as dataclass metadata."""
-    meta = {"unit": unit, "doc": doc, "ge": ge, "gt": gt, "le": le, "lt": lt, "optional": optional}
+def _param(default: Any, unit: str, doc: str, *, ge=None, gt=None, le=None, lt=None, optional=False, rule=""):
+    """A config field: default, unit, meaning and bounds (ge/gt/le/lt), as dataclass
+    metadata. ``rule`` documents a constraint against other keys, checked in
+    ``_check_relations``."""
+    meta = {"unit": unit, "doc": doc, "ge": ge, "gt": gt, "le": le, "lt": lt, "optional": optional, "rule": rule}
     return field(default=default, metadata=meta)
 
 
@@ -122,17 +124,20 @@ class GridConfig(_Section):
 
     _name = "grid"
     resolution: float = _param(0.05, "m", "cell side", gt=0.0, le=1.0)
-    l_init: float = _param(0.0, "log-odds", "value of a cell never observed")
+    l_init: float = _param(0.0, "log-odds", "value of a cell never observed", rule="in [l_min, l_max]")
     l_free: float = _param(-0.4, "log-odds", "update of a cell a beam passes through", lt=0.0)
     l_occ: float = _param(0.85, "log-odds", "update of the cell of a return", gt=0.0)
-    l_min: float = _param(-2.0, "log-odds", "clamp floor; value of a vacated cell")
+    l_min: float = _param(-2.0, "log-odds", "clamp floor; value of a vacated cell", rule="< l_max")
     l_max: float = _param(3.5, "log-odds", "clamp ceiling")
-    l_thr: float = _param(0.5, "log-odds", "a cell is occupied when its value exceeds this")
+    l_thr: float = _param(0.5, "log-odds", "a cell is occupied when its value exceeds this",
+                          rule="in (l_min, l_max)")
     num_beams: int = _param(720, "", "beams over 360 degrees; the nearest return per beam is kept", ge=8, le=65536)
-    z_min: float = _param(0.1, "m", "lowest kept point, world frame (drops the floor)")
+    z_min: float = _param(0.1, "m", "lowest kept point, world frame (drops the floor)", rule="< z_max")
     z_max: float = _param(1.8, "m", "highest kept point, world frame (drops what is above the robot)")
-    min_range: float = _param(0.2, "m", "planar returns nearer than this are the robot itself", ge=0.0)
-    max_range: float = _param(10.0, "m", "returns beyond this only clear space", gt=0.0, le=100.0)
+    min_range: float = _param(0.2, "m", "planar returns nearer than this are the robot itself", ge=0.0,
+                              rule="< max_range")
+    max_range: float = _param(10.0, "m", "returns beyond this only clear space", gt=0.0, le=100.0,
+                              rule="<= 4000 x resolution")
 
     def _check_relations(self) -> None:
         if not self.l_min < self.l_max:
@@ -230,5 +235,7 @@ def describe() -> str:
     for name, kind in _SECTIONS.items():
         for f in dataclasses.fields(kind):
             m = f.metadata
-            rows.append(f"| {name}.{f.name} | {f.default} | {m['unit']} | {_allowed(m)} | {m['doc']} |")
+            allowed = _allowed(m) + (f"; {m['rule']}" if m["rule"] else "")
+            default = "null" if f.default is None else f.default
+            rows.append(f"| {name}.{f.name} | {default} | {m['unit']} | {allowed} | {m['doc']} |")
     return "\n".join(rows)
