@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <iterator>
-#include <sstream>
 #include <stdexcept>
 
+#include "memnav/core/config_error.hpp"
 #include "memnav/mapping/bresenham.hpp"
 
 namespace memnav {
@@ -13,9 +13,7 @@ namespace memnav {
 namespace {
 
 [[noreturn]] void bad_key(const char* key, double value, const char* allowed) {
-  std::ostringstream msg;
-  msg << "grid." << key << " = " << value << " is out of range: allowed " << allowed;
-  throw std::invalid_argument(msg.str());
+  throw_bad_config("grid", key, value, allowed);
 }
 
 int floor_div_tile(int c) { return c >> OccupancyGrid::kTileBits; }  // arithmetic shift floors

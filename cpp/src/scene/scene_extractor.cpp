@@ -4,9 +4,9 @@
 #include <cmath>
 #include <limits>
 #include <map>
-#include <sstream>
 #include <stdexcept>
 
+#include "memnav/core/config_error.hpp"
 #include "memnav/core/random.hpp"
 #include "memnav/scene/grid_dbscan.hpp"
 #include "memnav/scene/resample.hpp"
@@ -16,9 +16,7 @@ namespace memnav {
 namespace {
 
 [[noreturn]] void bad_key(const char* key, double value, const char* allowed) {
-  std::ostringstream msg;
-  msg << "scene." << key << " = " << value << " is out of range: allowed " << allowed;
-  throw std::invalid_argument(msg.str());
+  throw_bad_config("scene", key, value, allowed);
 }
 
 // Contour points of one set, with the length of the segments whose both ends belong to it.
@@ -136,16 +134,17 @@ Scene SceneExtractor::extract(const OccupancyGrid& grid, const Vec2& robot_xy, c
 
     // 5. Drop small sets, resample the rest to n_s with a seed tied to their content, so
     // an unchanged cluster gives the same points cycle after cycle.
-    auto finish = [&](SetBuilder& builder, int track_id, std::vector<ObstacleSet>& out) {
-      PointsXY raw(static_cast<Eigen::Index>(builder.points.size()), 2);
-      for (std::size_t k = 0; k < builder.points.size(); ++k) raw.row(static_cast<Eigen::Index>(k)) = builder.points[k];
-      ObstacleSet set;
-      // No coincident points to remove: marching squares gives one vertex per crossed
-      // cell edge, and the loops of one cluster never share an edge.
-      set.boundary = std::move(raw);
-      if (set.boundary.rows() < config_.n_min) {
+    // No coincident points need removing first: marching squares gives one vertex per
+    // crossed cell edge, and the loops of one cluster never share an edge.
+    auto finish = [&](const SetBuilder& builder, int track_id, std::vector<ObstacleSet>& out) {
+      if (builder.points.size() < static_cast<std::size_t>(config_.n_min)) {
         ++scene.stats.dropped_sets;
         return;
+      }
+      ObstacleSet set;
+      set.boundary.resize(static_cast<Eigen::Index>(builder.points.size()), 2);
+      for (std::size_t k = 0; k < builder.points.size(); ++k) {
+        set.boundary.row(static_cast<Eigen::Index>(k)) = builder.points[k];
       }
       set.cluster = label;
       set.track_id = track_id;

@@ -51,10 +51,8 @@ class RosMap:
         return np.floor(local / self.resolution).astype(np.int64)
 
     def occupied_mask(self) -> np.ndarray:
+        """Pixels at 50 % occupancy or more."""
         return self.occupancy >= 50
-
-    def free_mask(self) -> np.ndarray:
-        return (self.occupancy >= 0) & (self.occupancy < 50)
 
 
 def _read_pnm(path: Path) -> np.ndarray:
