@@ -123,3 +123,26 @@ def test_resample_sizes_and_seeds():
     assert not np.array_equal(down, _core.resample_points(pts, 50, 0.01, 4))
     dup = np.vstack([pts[:10], pts[:10]])
     assert _core.remove_coincident(dup).shape == (10, 2)
+
+
+def drawn(rows):
+    """A mask from text rows, the first row on top (highest y), as in the gtest cases."""
+    return np.array([[c == "#" for c in r] for r in rows[::-1]], dtype=np.uint8)
+
+
+def test_gtest_cases_through_the_bindings():
+    # tests/cpp/test_marching_squares.cpp: a 4 x 4 square, an L, a ring.
+    square = _core.marching_squares(drawn(["......", ".####.", ".####.", ".####.", ".####.", "......"]))
+    assert len(square) == 1 and square[0].shape == (16, 2)
+    x, y = square[0].T
+    assert 0.5 * np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y) == pytest.approx(15.5)
+    assert len(_core.marching_squares(drawn(["#...", "#...", "#...", "####"]))) == 1
+    assert len(_core.marching_squares(drawn(["#####", "#...#", "#...#", "#...#", "#####"]))) == 2
+    # tests/cpp/test_grid_dbscan.cpp: two walls 6 cells apart and a box, eps 5.
+    img = np.zeros((40, 60), np.uint8)
+    img[2:4, 2:21] = 1
+    img[10:31, 2:4] = 1
+    img[20:26, 40:46] = 1
+    labels, core, n = _core.grid_dbscan(img, 5.0, 3)
+    assert n == 3 and labels[2, 10] == 0 and labels[10, 2] == 1 and labels[20, 40] == 2
+    assert labels[0, 0] == -2
