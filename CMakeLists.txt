@@ -13,11 +13,27 @@ endif()
 option(MEMNAV_BUILD_PYTHON "Build the pybind11 module memnav._core" ${SKBUILD})
 option(MEMNAV_BUILD_TESTS "Build the GoogleTest suite" OFF)
 option(MEMNAV_BUILD_APPS "Build the C++ benchmark executables" OFF)
+# memnav is built from source on the machine that runs it (pip install .), so by default
+# it uses that CPU's vector units (AVX2 here, NEON on a Jetson). Turn off for a wheel
+# meant for other machines.
+option(MEMNAV_NATIVE "Compile for the building machine's CPU (-march=native)" ON)
+
+if(MEMNAV_NATIVE)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=native MEMNAV_HAS_MARCH_NATIVE)
+  if(MEMNAV_HAS_MARCH_NATIVE)
+    add_compile_options(-march=native)
+  endif()
+endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/third_party/cmake)
 include(MemnavDependencies)
 
 add_library(memnav_core STATIC
+  cpp/src/core/point_sets.cpp
+  cpp/src/field/circle_field.cpp
+  cpp/src/field/field_set.cpp
+  cpp/src/field/gpdf.cpp
   cpp/src/mapping/beam_scan.cpp
   cpp/src/mapping/occupancy_grid.cpp
   cpp/src/mapping/occupancy_grid_pcl.cpp
@@ -28,8 +44,11 @@ add_library(memnav_core STATIC
 )
 target_include_directories(memnav_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cpp/include)
 target_link_libraries(memnav_core PUBLIC Eigen3::Eigen memnav::pcl)
+# GCC 12 reports false maybe-uninitialized warnings inside its own AVX-512 intrinsics
+# when Eigen is built with -march=native; they say nothing about memnav's code.
 target_compile_options(memnav_core PRIVATE
-  $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic>)
+  $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic>
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
 
 if(MEMNAV_BUILD_PYTHON)
   find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
@@ -38,6 +57,7 @@ if(MEMNAV_BUILD_PYTHON)
     cpp/bindings/module.cpp
     cpp/bindings/bind_mapping.cpp
     cpp/bindings/bind_scene.cpp
+    cpp/bindings/bind_field.cpp
   )
   target_link_libraries(_core PRIVATE memnav_core)
   install(TARGETS _core LIBRARY DESTINATION memnav)

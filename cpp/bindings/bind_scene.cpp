@@ -5,6 +5,7 @@
 
 #include "memnav/scene/grid_dbscan.hpp"
 #include "memnav/scene/marching_squares.hpp"
+#include "memnav/core/point_sets.hpp"
 #include "memnav/scene/resample.hpp"
 #include "memnav/scene/scene_extractor.hpp"
 

@@ -8,10 +8,12 @@ namespace py = pybind11;
 namespace memnav::bindings {
 void bind_mapping(py::module_& m);
 void bind_scene(py::module_& m);
+void bind_field(py::module_& m);
 }  // namespace memnav::bindings
 
 PYBIND11_MODULE(_core, m) {
-  m.doc() = "memnav C++ core (mapping, scene extraction)";
+  m.doc() = "memnav C++ core (mapping, scene extraction, distance fields)";
   memnav::bindings::bind_mapping(m);
   memnav::bindings::bind_scene(m);
+  memnav::bindings::bind_field(m);
 }

@@ -9,6 +9,8 @@ add_executable(memnav_tests
   test_marching_squares.cpp
   test_resample.cpp
   test_scene_extractor.cpp
+  test_gpdf.cpp
+  test_field_set.cpp
 )
 target_link_libraries(memnav_tests PRIVATE memnav_core GTest::gtest_main)
 gtest_discover_tests(memnav_tests DISCOVERY_TIMEOUT 60)

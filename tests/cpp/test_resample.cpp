@@ -2,6 +2,7 @@
 
 #include <set>
 
+#include "memnav/core/point_sets.hpp"
 #include "memnav/scene/resample.hpp"
 
 namespace memnav {

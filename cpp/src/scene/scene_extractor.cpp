@@ -9,6 +9,7 @@
 #include "memnav/core/config_error.hpp"
 #include "memnav/core/random.hpp"
 #include "memnav/scene/grid_dbscan.hpp"
+#include "memnav/core/point_sets.hpp"
 #include "memnav/scene/resample.hpp"
 
 namespace memnav {

@@ -7,10 +7,6 @@
 
 namespace memnav {
 
-/// Drops every point that coincides with an earlier one (closer than `tolerance` [m] on
-/// a grid of that pitch); order of the kept points is preserved.
-PointsXY remove_coincident(const Eigen::Ref<const PointsXY>& points, double tolerance = 1e-9);
-
 /// Exactly `n_s` points from a set without coincident points:
 ///  - more than n_s: n_s of them, drawn uniformly without replacement, in their input order;
 ///  - fewer: all of them, followed by copies of randomly drawn points moved by isotropic
@@ -19,8 +15,5 @@ PointsXY remove_coincident(const Eigen::Ref<const PointsXY>& points, double tole
 /// The same seed and input always give the same output. An empty input stays empty.
 PointsXY resample_points(const Eigen::Ref<const PointsXY>& points, int n_s, double jitter_sigma,
                          std::uint64_t seed);
-
-/// Order-sensitive hash of a point set's coordinates.
-std::uint64_t hash_points(const Eigen::Ref<const PointsXY>& points);
 
 }  // namespace memnav

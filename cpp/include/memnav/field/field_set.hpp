@@ -1,0 +1,64 @@
+#pragma once
+// The distance fields of one perception cycle (paper Sec. III-D, distance field learning).
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "memnav/field/circle_field.hpp"
+#include "memnav/field/gpdf.hpp"
+#include "memnav/scene/scene_extractor.hpp"
+
+namespace memnav {
+
+enum class FieldKind { Environment, Dynamic };
+
+struct FieldSetConfig {
+  GpdfConfig gpdf;
+  /// A dynamic set whose bounding-box diagonal is at least this [m] gets its own GPDF;
+  /// smaller tracked obstacles (people) are circles from their track.
+  double min_gpdf_extent = 1.0;
+  void validate() const;
+};
+
+/// One obstacle's field and what the controller needs to know about it.
+struct FieldEntry {
+  FieldKind kind = FieldKind::Environment;
+  int id = -1;                        ///< environment: scene cluster; dynamic: track id
+  Vec2 velocity = Vec2::Zero();       ///< [m/s]; zero for the environment
+  std::shared_ptr<const DistanceField> field;
+  bool is_circle = false;
+  PointsXY points;                    ///< GPDF training points [m] (empty for circles)
+  Vec2 center = Vec2::Zero();         ///< circles [m]
+  double radius = 0.0;                ///< circles [m]
+  double boundary_length = 0.0;       ///< [m]; 2 pi r for circles
+  std::uint64_t boundary_hash = 0;    ///< scene hash of the set (0 for circles)
+};
+
+struct FieldSetStats {
+  std::size_t fitted = 0;   ///< GPDFs fitted this cycle
+  std::size_t reused = 0;   ///< GPDFs taken unchanged from the previous cycle
+  std::size_t circles = 0;
+};
+
+class FieldSet {
+ public:
+  FieldSet() = default;
+
+  /// One GPDF per environment set, one per dynamic set at least `min_gpdf_extent` across,
+  /// and one circle per remaining track. A set whose boundary hash matches a GPDF of
+  /// `previous` reuses that fit instead of refitting.
+  static FieldSet from_scene(const Scene& scene, const Tracks& tracks, const FieldSetConfig& config,
+                             const FieldSet* previous = nullptr);
+
+  const std::vector<FieldEntry>& entries() const { return entries_; }
+  std::vector<FieldEntry>& entries() { return entries_; }
+  const FieldSetStats& stats() const { return stats_; }
+  std::size_t size() const { return entries_.size(); }
+
+ private:
+  std::vector<FieldEntry> entries_;
+  FieldSetStats stats_;
+};
+
+}  // namespace memnav

@@ -1,0 +1,71 @@
+#pragma once
+// Gaussian process distance field (paper Sec. II-B and III-D; Le Gentil et al.).
+//
+// The latent field o(q) = k(q, P) (K + sigma_o^2 I)^-1 1 with the exponential kernel
+// k(p, q) = exp(-|p - q| / L) is 1 on the boundary points and decays away from them; its
+// log inverse d(q) = -L ln o(q) + offset approximates the Euclidean distance to the set.
+// Everything is float64, and d is evaluated as r_min - L ln sum_i w_i exp(-(r_i - r_min)/L)
+// so it stays finite kilometres away, where o(q) itself underflows.
+
+#include <cstddef>
+
+#include "memnav/field/distance_field.hpp"
+
+namespace memnav {
+
+struct GpdfConfig {
+  double length_scale = 0.2;  ///< kernel length scale L [m]
+  double noise = 1e-6;        ///< sigma_o^2, added to the kernel diagonal (kernel values are <= 1)
+  double offset = 0.0;        ///< added to the distance [m]
+  double min_separation = 1e-9;  ///< points closer than this [m] are one point (coincident)
+  /// Throws std::invalid_argument naming the first bad key, its value and the allowed range.
+  void validate() const;
+};
+
+/// How the fit went.
+struct GpdfFitReport {
+  std::size_t points_in = 0;     ///< points given
+  std::size_t points_used = 0;   ///< after removing coincident points
+  int attempts = 1;              ///< Cholesky factorisations tried
+  double jitter = 0.0;           ///< extra diagonal needed beyond sigma_o^2 (0 when the first try worked)
+};
+
+/// Solves (K + noise I) w = 1 by Cholesky, reading K's lower triangle. If the
+/// factorisation fails or its residual exceeds 1e-8, retries with an extra diagonal of
+/// 1e-10, growing tenfold up to 1e-2 (then throws std::runtime_error); `report` gets the
+/// attempts and the extra diagonal used.
+Eigen::VectorXd solve_with_jitter(const Eigen::MatrixXd& kernel, double noise, GpdfFitReport& report);
+
+class Gpdf final : public DistanceField {
+ public:
+  /// Fits the field to boundary points [m, world]. Throws std::invalid_argument for an
+  /// empty or non-finite set, std::runtime_error if no jitter up to 1e-2 makes K positive
+  /// definite.
+  explicit Gpdf(const Eigen::Ref<const PointsXY>& points, const GpdfConfig& config = GpdfConfig{});
+
+  FieldValue evaluate(const Vec2& q) const override;
+  double distance(const Vec2& q) const override;
+  void distance_gradient(const Eigen::Ref<const PointsXY>& queries, Eigen::VectorXd& distance,
+                         PointsXY& gradient) const override;
+  /// The gradient's direction. At or next to a training point, where the terms that give
+  /// the direction vanish, it falls back to the direction from the nearest other point.
+  Vec2 normal(const Vec2& q) const override;
+
+  const GpdfConfig& config() const { return config_; }
+  const GpdfFitReport& report() const { return report_; }
+  /// The training points after coincident ones were removed [m].
+  PointsXY points() const;
+  const Eigen::VectorXd& weights() const { return weights_; }
+  std::size_t size() const { return static_cast<std::size_t>(weights_.size()); }
+
+ private:
+  struct Terms;  // per-point quantities of one query
+  void compute_terms(const Vec2& q, Terms& t) const;
+
+  GpdfConfig config_;
+  GpdfFitReport report_;
+  Eigen::ArrayXd px_, py_;  ///< training points, one array per coordinate for vectorised loops
+  Eigen::VectorXd weights_;
+};
+
+}  // namespace memnav

@@ -1,0 +1,186 @@
+#include "memnav/field/gpdf.hpp"
+
+#include <Eigen/Cholesky>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "memnav/core/config_error.hpp"
+#include "memnav/core/point_sets.hpp"
+
+namespace memnav {
+
+namespace {
+
+// Below this distance to a training point [m] a term's direction u = (q - p) / r is not
+// resolved; the term then contributes to the distance but not to the direction.
+constexpr double kMinRange = 1e-9;
+// Largest accepted |(K + sigma^2 I) w - 1| entry of a fit.
+constexpr double kMaxResidual = 1e-8;
+
+}  // namespace
+
+Eigen::VectorXd solve_with_jitter(const Eigen::MatrixXd& kernel, double noise, GpdfFitReport& report) {
+  const Eigen::Index n = kernel.rows();
+  const Eigen::VectorXd ones = Eigen::VectorXd::Ones(n);
+  double extra = 0.0;
+  for (report.attempts = 1;; ++report.attempts) {
+    Eigen::MatrixXd k = kernel;
+    k.diagonal().array() += noise + extra;
+    const Eigen::LLT<Eigen::MatrixXd, Eigen::Lower> llt(k);
+    if (llt.info() == Eigen::Success) {
+      Eigen::VectorXd w = llt.solve(ones);
+      // A factorisation that succeeds on a numerically singular K returns huge weights
+      // that no longer solve the system; the residual tells.
+      const double residual = (k.selfadjointView<Eigen::Lower>() * w - ones).lpNorm<Eigen::Infinity>();
+      if (w.allFinite() && residual <= kMaxResidual) {
+        report.jitter = extra;
+        return w;
+      }
+    }
+    // Near-duplicate points make K singular in floating point: add a growing diagonal.
+    extra = extra == 0.0 ? 1e-10 : extra * 10.0;
+    if (extra > 1e-2) throw std::runtime_error("Gpdf: kernel matrix is not positive definite even with jitter 1e-2");
+  }
+}
+
+void GpdfConfig::validate() const {
+  if (!(length_scale > 0.0 && length_scale <= 100.0)) throw_bad_config("gpdf", "length_scale", length_scale, "(0, 100] m");
+  if (!(noise >= 0.0 && noise <= 1.0)) throw_bad_config("gpdf", "noise", noise, "[0, 1]");
+  if (!std::isfinite(offset)) throw_bad_config("gpdf", "offset", offset, "a finite number of metres");
+  if (!(min_separation >= 1e-15 && min_separation <= 0.1)) {
+    throw_bad_config("gpdf", "min_separation", min_separation, "[1e-15, 0.1] m");
+  }
+}
+
+struct Gpdf::Terms {
+  Eigen::ArrayXd dx, dy, r, a, inv_r;
+  double r_min = 0.0;
+  Eigen::Index nearest = 0;
+  double sum = 0.0;  // sum of a: the latent mean over exp(-r_min / L)
+};
+
+Gpdf::Gpdf(const Eigen::Ref<const PointsXY>& points, const GpdfConfig& config) : config_(config) {
+  config_.validate();
+  if (points.rows() == 0) throw std::invalid_argument("Gpdf: no points to fit");
+  if (!points.allFinite()) throw std::invalid_argument("Gpdf: points contain NaN or Inf");
+  const PointsXY unique = remove_coincident(points, config_.min_separation);
+  report_.points_in = static_cast<std::size_t>(points.rows());
+  report_.points_used = static_cast<std::size_t>(unique.rows());
+  px_ = unique.col(0).array();
+  py_ = unique.col(1).array();
+  const Eigen::Index n = unique.rows();
+
+  // Lower triangle of K, a column at a time so Eigen vectorises the sqrt and exp.
+  Eigen::MatrixXd kernel(n, n);
+  const double inv_l = 1.0 / config_.length_scale;
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const Eigen::Index m = n - j;
+    kernel.col(j).tail(m) =
+        (-inv_l * ((px_.tail(m) - px_[j]).square() + (py_.tail(m) - py_[j]).square()).sqrt()).exp().matrix();
+  }
+  weights_ = solve_with_jitter(kernel, config_.noise, report_);
+}
+
+PointsXY Gpdf::points() const {
+  PointsXY out(px_.size(), 2);
+  out.col(0) = px_.matrix();
+  out.col(1) = py_.matrix();
+  return out;
+}
+
+void Gpdf::compute_terms(const Vec2& q, Terms& t) const {
+  const double inv_l = 1.0 / config_.length_scale;
+  t.dx = q.x() - px_;
+  t.dy = q.y() - py_;
+  t.r = (t.dx.square() + t.dy.square()).sqrt();
+  t.r_min = t.r.minCoeff(&t.nearest);
+  t.a = weights_.array() * (inv_l * (t.r_min - t.r)).exp();
+  t.sum = t.a.sum();
+  t.inv_r = (t.r > kMinRange).select(t.r.inverse(), 0.0);
+}
+
+double Gpdf::distance(const Vec2& q) const {
+  Terms t;
+  compute_terms(q, t);
+  // Negative weights can make the latent mean non-positive far from a set that has
+  // interior points; the nearest-point distance is then the only sound answer.
+  if (!(t.sum > 0.0)) return t.r_min + config_.offset;
+  return t.r_min - config_.length_scale * std::log(t.sum) + config_.offset;
+}
+
+FieldValue Gpdf::evaluate(const Vec2& q) const {
+  Terms t;
+  compute_terms(q, t);
+  FieldValue v;
+  if (!(t.sum > 0.0)) {
+    const double inv = t.inv_r[t.nearest];
+    const Vec2 u(t.dx[t.nearest] * inv, t.dy[t.nearest] * inv);
+    v.distance = t.r_min + config_.offset;
+    v.gradient = u;
+    v.hessian = (Eigen::Matrix2d::Identity() - u * u.transpose()) * inv;
+    return v;
+  }
+  const double l = config_.length_scale;
+  const double inv_s = 1.0 / t.sum;
+  const Eigen::ArrayXd ux = t.dx * t.inv_r;
+  const Eigen::ArrayXd uy = t.dy * t.inv_r;
+  v.distance = t.r_min - l * std::log(t.sum) + config_.offset;
+  // grad d = sum a_i u_i / S
+  v.gradient = Vec2((t.a * ux).sum(), (t.a * uy).sum()) * inv_s;
+  // H = M / S + g g^T / L, M = sum a_i [(-1/L - 1/r_i) u_i u_i^T + I / r_i]
+  const Eigen::ArrayXd c = t.a * (-1.0 / l - t.inv_r);
+  const double mxx = (c * ux.square()).sum() + (t.a * t.inv_r).sum();
+  const double myy = (c * uy.square()).sum() + (t.a * t.inv_r).sum();
+  const double mxy = (c * ux * uy).sum();
+  v.hessian << mxx, mxy, mxy, myy;
+  v.hessian = v.hessian * inv_s + v.gradient * v.gradient.transpose() / l;
+  return v;
+}
+
+void Gpdf::distance_gradient(const Eigen::Ref<const PointsXY>& queries, Eigen::VectorXd& distance,
+                             PointsXY& gradient) const {
+  const Eigen::Index m = queries.rows();
+  distance.resize(m);
+  gradient.resize(m, 2);
+  const double l = config_.length_scale;
+  const double inv_l = 1.0 / l;
+  Eigen::ArrayXd dx(px_.size()), dy(px_.size()), r(px_.size()), a(px_.size());
+  for (Eigen::Index k = 0; k < m; ++k) {
+    dx = queries(k, 0) - px_;
+    dy = queries(k, 1) - py_;
+    r = (dx.square() + dy.square()).sqrt();
+    Eigen::Index nearest = 0;
+    const double r_min = r.minCoeff(&nearest);
+    a = weights_.array() * (inv_l * (r_min - r)).exp();
+    const double sum = a.sum();
+    if (!(sum > 0.0)) {
+      distance[k] = r_min + config_.offset;
+      const double inv = r_min > kMinRange ? 1.0 / r_min : 0.0;
+      gradient.row(k) << dx[nearest] * inv, dy[nearest] * inv;
+      continue;
+    }
+    // a_i / r_i, zero for terms at a training point.
+    a = (r > kMinRange).select(a / r, 0.0);
+    distance[k] = r_min - l * std::log(sum) + config_.offset;
+    gradient.row(k) << (a * dx).sum() / sum, (a * dy).sum() / sum;
+  }
+}
+
+Vec2 Gpdf::normal(const Vec2& q) const {
+  const Vec2 g = evaluate(q).gradient;
+  const double norm = g.norm();
+  if (norm > 1e-12) return g / norm;
+  // The query sits on a training point (or where the directions cancel exactly): take the
+  // direction from the nearest point that is not at the query.
+  Terms t;
+  compute_terms(q, t);
+  Eigen::Index best = -1;
+  for (Eigen::Index i = 0; i < t.r.size(); ++i) {
+    if (t.r[i] > kMinRange && (best < 0 || t.r[i] < t.r[best])) best = i;
+  }
+  if (best < 0) return Vec2::UnitX();  // a single training point, queried at the point itself
+  return Vec2(t.dx[best], t.dy[best]) / t.r[best];
+}
+
+}  // namespace memnav

@@ -1,0 +1,178 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "memnav/field/circle_field.hpp"
+#include "memnav/field/gpdf.hpp"
+
+namespace memnav {
+namespace {
+
+PointsXY circle_points(int n, double radius, const Vec2& c = Vec2::Zero()) {
+  PointsXY p(n, 2);
+  for (int i = 0; i < n; ++i) p.row(i) << c.x() + radius * std::cos(2 * M_PI * i / n), c.y() + radius * std::sin(2 * M_PI * i / n);
+  return p;
+}
+
+PointsXY l_shape(int n) {
+  PointsXY p(2 * n, 2);
+  for (int i = 0; i < n; ++i) {
+    p.row(i) << 2.0 * i / n, 0.0;
+    p.row(n + i) << 0.0, 0.05 + 2.0 * i / n;
+  }
+  return p;
+}
+
+// Central differences of the field's own distance and gradient.
+void expect_derivatives_match_finite_differences(const DistanceField& f, const Vec2& q) {
+  const double h = 1e-6;
+  const FieldValue v = f.evaluate(q);
+  for (int axis = 0; axis < 2; ++axis) {
+    Vec2 e = Vec2::Zero();
+    e[axis] = h;
+    const double fd = (f.distance(q + e) - f.distance(q - e)) / (2 * h);
+    EXPECT_NEAR(v.gradient[axis], fd, 1e-6 * std::max(1.0, std::abs(fd))) << "gradient axis " << axis;
+    const Vec2 fd_row = (f.evaluate(q + e).gradient - f.evaluate(q - e).gradient) / (2 * h);
+    for (int k = 0; k < 2; ++k) {
+      EXPECT_NEAR(v.hessian(k, axis), fd_row[k], 1e-4 * std::max(1.0, std::abs(fd_row[k])))
+          << "hessian (" << k << "," << axis << ") at " << q.transpose();
+    }
+  }
+  EXPECT_NEAR(v.distance, f.distance(q), 1e-12);
+  EXPECT_NEAR(v.hessian(0, 1), v.hessian(1, 0), 1e-9);
+}
+
+TEST(Gpdf, GradientAndHessianMatchFiniteDifferences) {
+  const Gpdf circle(circle_points(80, 1.0));
+  const Gpdf corner(l_shape(60));
+  for (const Vec2& q : {Vec2(1.3, 0.2), Vec2(0.3, -0.1), Vec2(-2.0, 1.5), Vec2(4.0, 4.0), Vec2(1.01, 0.0)}) {
+    expect_derivatives_match_finite_differences(circle, q);
+  }
+  for (const Vec2& q : {Vec2(1.0, 0.4), Vec2(0.5, 0.5), Vec2(-0.3, -0.3), Vec2(3.0, -1.0)}) {
+    expect_derivatives_match_finite_differences(corner, q);
+  }
+}
+
+TEST(Gpdf, DistanceIsFiniteAndSensibleFarAway) {
+  const Gpdf wall(l_shape(50));
+  for (const double far : {50.0, 1000.0, 1.0e5}) {
+    const Vec2 q(far, 0.0);
+    const FieldValue v = wall.evaluate(q);
+    EXPECT_TRUE(std::isfinite(v.distance)) << far;
+    EXPECT_TRUE(v.gradient.allFinite() && v.hessian.allFinite());
+    // The log-GP distance is within a few L of the Euclidean distance (about 2 m here).
+    EXPECT_NEAR(v.distance, far - 2.0 + 0.04, 1.0) << far;
+    EXPECT_NEAR(v.gradient.x(), 1.0, 1e-3);
+  }
+}
+
+TEST(Gpdf, NoNanAtOrNearTrainingPoints) {
+  const PointsXY pts = circle_points(40, 1.0);
+  const Gpdf f(pts);
+  for (Eigen::Index i = 0; i < pts.rows(); i += 7) {
+    for (const double offset : {0.0, 1e-15, 1e-10, 1e-6}) {
+      const Vec2 q = pts.row(i).transpose() + Vec2(offset, -offset);
+      const FieldValue v = f.evaluate(q);
+      EXPECT_TRUE(std::isfinite(v.distance));
+      EXPECT_TRUE(v.gradient.allFinite());
+      EXPECT_TRUE(v.hessian.allFinite());
+      const Vec2 n = f.normal(q);
+      EXPECT_TRUE(n.allFinite());
+      EXPECT_NEAR(n.norm(), 1.0, 1e-12);
+      EXPECT_NEAR(v.distance, 0.0, 0.02);  // interpolates the boundary
+    }
+  }
+  const Gpdf single(PointsXY::Zero(1, 2));
+  EXPECT_TRUE(single.normal(Vec2::Zero()).allFinite());
+  EXPECT_TRUE(single.evaluate(Vec2::Zero()).hessian.allFinite());
+}
+
+TEST(Gpdf, DistanceIncreasesAlongRaysLeavingTheShape) {
+  const Gpdf circle(circle_points(100, 1.0));
+  const Gpdf corner(l_shape(80));
+  for (int k = 0; k < 16; ++k) {
+    const double a = 2 * M_PI * k / 16;
+    const Vec2 dir(std::cos(a), std::sin(a));
+    double previous = -1e9;
+    for (double s = 1.02; s < 40.0; s *= 1.1) {
+      const double d = circle.distance(s * dir);
+      EXPECT_GT(d, previous) << "circle, bearing " << a << " at " << s;
+      previous = d;
+    }
+  }
+  // The L's outside, leaving from its corner region away from both arms.
+  const Vec2 dir = Vec2(-1.0, -1.0).normalized();
+  double previous = -1e9;
+  for (double s = 0.02; s < 40.0; s *= 1.1) {
+    const double d = corner.distance(s * dir);
+    EXPECT_GT(d, previous) << s;
+    previous = d;
+  }
+}
+
+TEST(Gpdf, CoincidentPointsRemovedAndNearDuplicatesNeedJitter) {
+  PointsXY pts = circle_points(30, 1.0);
+  PointsXY doubled(60, 2);
+  doubled << pts, pts;
+  const Gpdf f(doubled);
+  EXPECT_EQ(f.report().points_in, 60u);
+  EXPECT_EQ(f.report().points_used, 30u);
+  EXPECT_EQ(f.report().attempts, 1);
+}
+
+TEST(Gpdf, IndefiniteKernelIsRescuedByGrowingJitterOrRejected) {
+  // Eigenvalues 2 + 1e-7 and -1e-7: Cholesky fails until the diagonal grows past 1e-7.
+  Eigen::MatrixXd k(2, 2);
+  k << 1.0, 1.0 + 1e-7, 1.0 + 1e-7, 1.0;
+  GpdfFitReport report;
+  const Eigen::VectorXd w = solve_with_jitter(k, 0.0, report);
+  EXPECT_GT(report.attempts, 1);
+  EXPECT_GE(report.jitter, 1e-7);
+  EXPECT_LE(report.jitter, 1e-5);
+  Eigen::MatrixXd fixed = k;
+  fixed.diagonal().array() += report.jitter;
+  EXPECT_LT((fixed * w - Eigen::Vector2d::Ones()).cwiseAbs().maxCoeff(), 1e-8);
+  // Far from positive definite: no jitter up to 1e-2 helps.
+  Eigen::MatrixXd bad(2, 2);
+  bad << 1.0, 2.0, 2.0, 1.0;
+  EXPECT_THROW(solve_with_jitter(bad, 0.0, report), std::runtime_error);
+}
+
+TEST(Gpdf, BatchQueriesMatchSingleQueries) {
+  const Gpdf f(l_shape(40));
+  PointsXY q(5, 2);
+  q << 1.0, 1.0, -1.0, 0.5, 0.0, 0.0, 3.0, 3.0, 0.5, -0.2;
+  Eigen::VectorXd d;
+  PointsXY g;
+  f.distance_gradient(q, d, g);
+  for (Eigen::Index k = 0; k < q.rows(); ++k) {
+    const FieldValue v = f.evaluate(q.row(k).transpose());
+    EXPECT_NEAR(d[k], v.distance, 1e-14);
+    EXPECT_NEAR((g.row(k).transpose() - v.gradient).norm(), 0.0, 1e-14);
+  }
+}
+
+TEST(Gpdf, RejectsBadInput) {
+  EXPECT_THROW(Gpdf(PointsXY(0, 2)), std::invalid_argument);
+  PointsXY bad = PointsXY::Zero(3, 2);
+  bad(1, 0) = std::nan("");
+  EXPECT_THROW(Gpdf{bad}, std::invalid_argument);
+  GpdfConfig config;
+  config.length_scale = 0.0;
+  EXPECT_THROW(Gpdf(circle_points(5, 1.0), config), std::invalid_argument);
+}
+
+TEST(CircleField, DistanceGradientHessian) {
+  const CircleField c({1.0, 2.0}, 0.3);
+  EXPECT_NEAR(c.distance({2.0, 2.0}), 0.7, 1e-15);
+  EXPECT_NEAR(c.distance({1.0, 2.1}), -0.2, 1e-15);
+  expect_derivatives_match_finite_differences(c, {2.3, 1.1});
+  expect_derivatives_match_finite_differences(c, {0.9, 2.05});
+  const FieldValue centre = c.evaluate({1.0, 2.0});
+  EXPECT_TRUE(centre.hessian.allFinite());
+  EXPECT_EQ(c.normal({1.0, 2.0}), Vec2::UnitX());
+  EXPECT_THROW(CircleField({0, 0}, -1.0), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace memnav
