@@ -1,2 +1,4 @@
 add_executable(memnav_bench_mapping bench_mapping.cpp)
 target_link_libraries(memnav_bench_mapping PRIVATE memnav_core)
+add_executable(memnav_bench_gpdf bench_gpdf.cpp)
+target_link_libraries(memnav_bench_gpdf PRIVATE memnav_core)

@@ -62,6 +62,7 @@ void bind_field(py::module_& m) {
       .def_readwrite("length_scale", &GpdfConfig::length_scale)
       .def_readwrite("noise", &GpdfConfig::noise)
       .def_readwrite("offset", &GpdfConfig::offset)
+      .def_readwrite("min_separation", &GpdfConfig::min_separation)
       .def("validate", &GpdfConfig::validate);
 
   py::class_<GpdfFitReport>(m, "GpdfFitReport")

@@ -7,7 +7,8 @@ Units are SI (m, s, rad); frames follow REP-103 with the world frame at the robo
 from importlib.metadata import PackageNotFoundError, version
 
 from . import _core
-from .config import ConfigError, GridConfig, MemnavConfig, RobotConfig, SceneConfig
+from .config import ConfigError, FieldsConfig, GridConfig, MemnavConfig, RobotConfig, SceneConfig
+from .field import CircleField, FieldKind, FieldSet, Gpdf
 from .geometry import Track, pose_matrix
 from .mapping import GridArray, OccupancyGrid
 from .scene import SceneExtractor
@@ -18,6 +19,7 @@ except PackageNotFoundError:  # running from a source tree without an install
     __version__ = "0.0.0"
 
 __all__ = [
-    "ConfigError", "GridConfig", "MemnavConfig", "RobotConfig", "SceneConfig",
+    "ConfigError", "FieldsConfig", "GridConfig", "MemnavConfig", "RobotConfig", "SceneConfig",
+    "CircleField", "FieldKind", "FieldSet", "Gpdf",
     "Track", "pose_matrix", "GridArray", "OccupancyGrid", "SceneExtractor", "_core",
 ]

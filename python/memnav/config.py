@@ -25,7 +25,7 @@ import yaml
 
 from . import _core
 
-__all__ = ["ConfigError", "RobotConfig", "GridConfig", "SceneConfig", "MemnavConfig", "describe"]
+__all__ = ["ConfigError", "RobotConfig", "GridConfig", "SceneConfig", "FieldsConfig", "MemnavConfig", "describe"]
 
 
 class ConfigError(ValueError):
@@ -179,7 +179,29 @@ class SceneConfig(_Section):
         return self._to_core(_core.SceneConfig, eps=eps)
 
 
-_SECTIONS = {"robot": RobotConfig, "grid": GridConfig, "scene": SceneConfig}
+@dataclass(frozen=True)
+class FieldsConfig(_Section):
+    """Distance fields (paper Sec. II-B, III-D): the GPDF fit and which obstacles get one."""
+
+    _name = "fields"
+    length_scale: float = _param(0.2, "m", "GPDF kernel length scale L", gt=0.0, le=100.0)
+    noise: float = _param(1e-6, "", "GPDF sigma_o^2 on the kernel diagonal (kernel values are <= 1)", ge=0.0, le=1.0)
+    offset: float = _param(0.0, "m", "added to every GPDF distance")
+    min_separation: float = _param(1e-9, "m", "GPDF points closer than this are one point", ge=1e-15, le=0.1)
+    min_gpdf_extent: float = _param(1.0, "m", "a dynamic set at least this wide gets a GPDF; smaller tracks are circles",
+                                    ge=0.0, le=100.0)
+
+    def to_core(self) -> _core.FieldSetConfig:
+        gpdf = _core.GpdfConfig()
+        for key in ("length_scale", "noise", "offset", "min_separation"):
+            setattr(gpdf, key, getattr(self, key))
+        out = _core.FieldSetConfig()
+        out.gpdf = gpdf
+        out.min_gpdf_extent = self.min_gpdf_extent
+        return out
+
+
+_SECTIONS = {"robot": RobotConfig, "grid": GridConfig, "scene": SceneConfig, "fields": FieldsConfig}
 
 
 @dataclass(frozen=True)
@@ -189,6 +211,7 @@ class MemnavConfig:
     robot: RobotConfig = field(default_factory=RobotConfig)
     grid: GridConfig = field(default_factory=GridConfig)
     scene: SceneConfig = field(default_factory=SceneConfig)
+    fields: FieldsConfig = field(default_factory=FieldsConfig)
 
     @classmethod
     def from_dict(cls, values: Mapping[str, Any] | None) -> "MemnavConfig":

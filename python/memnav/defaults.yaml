@@ -24,3 +24,9 @@ scene:
   n_s: 200             # points per resampled set
   jitter_sigma: 0.01   # m
   seed: 0
+fields:
+  length_scale: 0.2    # m, GPDF kernel length scale L
+  noise: 1.0e-06       # GPDF sigma_o^2
+  offset: 0.0          # m, added to GPDF distances
+  min_separation: 1.0e-09  # m, closer GPDF points are one point
+  min_gpdf_extent: 1.0 # m, smaller tracked obstacles are circles

@@ -6,21 +6,29 @@ import pytest
 
 import memnav
 from memnav import _core
-from memnav.config import ConfigError, GridConfig, MemnavConfig, SceneConfig, describe
+from memnav.config import ConfigError, FieldsConfig, GridConfig, MemnavConfig, SceneConfig, describe
 
 
 def test_yaml_defaults_match_the_dataclasses():
     assert MemnavConfig.defaults_yaml() == MemnavConfig().to_dict()
 
 
-@pytest.mark.parametrize("section, core_type", [(GridConfig, _core.GridConfig), (SceneConfig, _core.SceneConfig)])
-def test_cpp_defaults_match_python_defaults(section, core_type):
-    core = core_type()
-    for f in dataclasses.fields(section):
-        if f.default is None:
-            continue
+@pytest.mark.parametrize("section, core", [
+    (GridConfig, _core.GridConfig()),
+    (SceneConfig, _core.SceneConfig()),
+    (FieldsConfig, _core.GpdfConfig()),
+    (FieldsConfig, _core.FieldSetConfig()),
+])
+def test_cpp_defaults_match_python_defaults(section, core):
+    shared = [f for f in dataclasses.fields(section) if hasattr(core, f.name) and f.default is not None]
+    assert shared
+    for f in shared:
         assert getattr(core, f.name) == pytest.approx(f.default), f.name
-    assert core_type().eps == pytest.approx(2 * memnav.RobotConfig().radius) if core_type is _core.SceneConfig else True
+
+
+def test_scene_eps_defaults_to_the_robot_diameter():
+    assert _core.SceneConfig().eps == pytest.approx(2 * memnav.RobotConfig().radius)
+    assert memnav.SceneExtractor().eps == pytest.approx(2 * memnav.RobotConfig().radius)
 
 
 @pytest.mark.parametrize("overrides, message", [
@@ -69,6 +77,6 @@ def test_cpp_side_rejects_bad_values_too():
 
 def test_describe_lists_every_key():
     table = describe()
-    for section in (memnav.RobotConfig, GridConfig, SceneConfig):
+    for section in (memnav.RobotConfig, GridConfig, SceneConfig, FieldsConfig):
         for f in dataclasses.fields(section):
             assert f".{f.name} |" in table

@@ -20,19 +20,36 @@ constexpr double kMaxResidual = 1e-8;
 
 }  // namespace
 
+namespace {
+
+// Work matrices of the fit, kept per thread: allocating ~100 kB per fit and freeing it
+// again makes glibc hand the pages back and fault them in anew, which costs more than the
+// fit itself at n_s = 100.
+struct FitScratch {
+  Eigen::ArrayXd packed;
+  Eigen::MatrixXd kernel;
+  Eigen::MatrixXd factor;
+};
+thread_local FitScratch scratch;
+
+}  // namespace
+
 Eigen::VectorXd solve_with_jitter(const Eigen::MatrixXd& kernel, double noise, GpdfFitReport& report) {
   const Eigen::Index n = kernel.rows();
   const Eigen::VectorXd ones = Eigen::VectorXd::Ones(n);
+  Eigen::MatrixXd& factor = scratch.factor;
   double extra = 0.0;
   for (report.attempts = 1;; ++report.attempts) {
-    Eigen::MatrixXd k = kernel;
-    k.diagonal().array() += noise + extra;
-    const Eigen::LLT<Eigen::MatrixXd, Eigen::Lower> llt(k);
+    factor.resize(n, n);
+    factor.triangularView<Eigen::Lower>() = kernel;
+    factor.diagonal().array() += noise + extra;
+    const Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>, Eigen::Lower> llt(factor);  // in place
     if (llt.info() == Eigen::Success) {
       Eigen::VectorXd w = llt.solve(ones);
       // A factorisation that succeeds on a numerically singular K returns huge weights
       // that no longer solve the system; the residual tells.
-      const double residual = (k.selfadjointView<Eigen::Lower>() * w - ones).lpNorm<Eigen::Infinity>();
+      const double residual =
+          (kernel.selfadjointView<Eigen::Lower>() * w + (noise + extra) * w - ones).lpNorm<Eigen::Infinity>();
       if (w.allFinite() && residual <= kMaxResidual) {
         report.jitter = extra;
         return w;
@@ -60,6 +77,12 @@ struct Gpdf::Terms {
   double sum = 0.0;  // sum of a: the latent mean over exp(-r_min / L)
 };
 
+// One set of per-point arrays per thread, reused by every single-point query.
+Gpdf::Terms& Gpdf::query_scratch() {
+  thread_local Terms terms;
+  return terms;
+}
+
 Gpdf::Gpdf(const Eigen::Ref<const PointsXY>& points, const GpdfConfig& config) : config_(config) {
   config_.validate();
   if (points.rows() == 0) throw std::invalid_argument("Gpdf: no points to fit");
@@ -71,14 +94,19 @@ Gpdf::Gpdf(const Eigen::Ref<const PointsXY>& points, const GpdfConfig& config) :
   py_ = unique.col(1).array();
   const Eigen::Index n = unique.rows();
 
-  // Lower triangle of K, a column at a time so Eigen vectorises the sqrt and exp.
-  Eigen::MatrixXd kernel(n, n);
+  // Lower triangle of K. Distances go into one packed array first so that the exp, the
+  // costly part, runs over a single long vector rather than ever shorter column tails.
   const double inv_l = 1.0 / config_.length_scale;
-  for (Eigen::Index j = 0; j < n; ++j) {
+  Eigen::ArrayXd& packed = scratch.packed;
+  packed.resize(n * (n + 1) / 2);
+  for (Eigen::Index j = 0, at = 0; j < n; at += n - j, ++j) {
     const Eigen::Index m = n - j;
-    kernel.col(j).tail(m) =
-        (-inv_l * ((px_.tail(m) - px_[j]).square() + (py_.tail(m) - py_[j]).square()).sqrt()).exp().matrix();
+    packed.segment(at, m) = ((px_.tail(m) - px_[j]).square() + (py_.tail(m) - py_[j]).square()).sqrt();
   }
+  packed = (-inv_l * packed).exp();
+  Eigen::MatrixXd& kernel = scratch.kernel;
+  kernel.resize(n, n);
+  for (Eigen::Index j = 0, at = 0; j < n; at += n - j, ++j) kernel.col(j).tail(n - j) = packed.segment(at, n - j).matrix();
   weights_ = solve_with_jitter(kernel, config_.noise, report_);
 }
 
@@ -101,7 +129,7 @@ void Gpdf::compute_terms(const Vec2& q, Terms& t) const {
 }
 
 double Gpdf::distance(const Vec2& q) const {
-  Terms t;
+  Terms& t = query_scratch();
   compute_terms(q, t);
   // Negative weights can make the latent mean non-positive far from a set that has
   // interior points; the nearest-point distance is then the only sound answer.
@@ -110,7 +138,7 @@ double Gpdf::distance(const Vec2& q) const {
 }
 
 FieldValue Gpdf::evaluate(const Vec2& q) const {
-  Terms t;
+  Terms& t = query_scratch();
   compute_terms(q, t);
   FieldValue v;
   if (!(t.sum > 0.0)) {
@@ -145,11 +173,13 @@ void Gpdf::distance_gradient(const Eigen::Ref<const PointsXY>& queries, Eigen::V
   gradient.resize(m, 2);
   const double l = config_.length_scale;
   const double inv_l = 1.0 / l;
-  Eigen::ArrayXd dx(px_.size()), dy(px_.size()), r(px_.size()), a(px_.size());
+  Eigen::ArrayXd r(px_.size()), a(px_.size());
   for (Eigen::Index k = 0; k < m; ++k) {
-    dx = queries(k, 0) - px_;
-    dy = queries(k, 1) - py_;
-    r = (dx.square() + dy.square()).sqrt();
+    const double qx = queries(k, 0);
+    const double qy = queries(k, 1);
+    // Few fused passes over the points, each vectorised by Eigen: this loop is the
+    // controller's hot path.
+    r = ((qx - px_).square() + (qy - py_).square()).sqrt();
     Eigen::Index nearest = 0;
     const double r_min = r.minCoeff(&nearest);
     a = weights_.array() * (inv_l * (r_min - r)).exp();
@@ -157,13 +187,14 @@ void Gpdf::distance_gradient(const Eigen::Ref<const PointsXY>& queries, Eigen::V
     if (!(sum > 0.0)) {
       distance[k] = r_min + config_.offset;
       const double inv = r_min > kMinRange ? 1.0 / r_min : 0.0;
-      gradient.row(k) << dx[nearest] * inv, dy[nearest] * inv;
+      gradient.row(k) << (qx - px_[nearest]) * inv, (qy - py_[nearest]) * inv;
       continue;
     }
-    // a_i / r_i, zero for terms at a training point.
-    a = (r > kMinRange).select(a / r, 0.0);
+    // a_i (q - p_i) / r_i; at a training point q - p_i is exactly 0, so clamping r only
+    // avoids 0 / 0.
+    a /= r.max(kMinRange);
     distance[k] = r_min - l * std::log(sum) + config_.offset;
-    gradient.row(k) << (a * dx).sum() / sum, (a * dy).sum() / sum;
+    gradient.row(k) << (a * (qx - px_)).sum() / sum, (a * (qy - py_)).sum() / sum;
   }
 }
 
@@ -173,7 +204,7 @@ Vec2 Gpdf::normal(const Vec2& q) const {
   if (norm > 1e-12) return g / norm;
   // The query sits on a training point (or where the directions cancel exactly): take the
   // direction from the nearest point that is not at the query.
-  Terms t;
+  Terms& t = query_scratch();
   compute_terms(q, t);
   Eigen::Index best = -1;
   for (Eigen::Index i = 0; i < t.r.size(); ++i) {

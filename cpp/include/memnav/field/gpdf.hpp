@@ -30,7 +30,7 @@ struct GpdfFitReport {
   double jitter = 0.0;           ///< extra diagonal needed beyond sigma_o^2 (0 when the first try worked)
 };
 
-/// Solves (K + noise I) w = 1 by Cholesky, reading K's lower triangle. If the
+/// Solves (K + noise I) w = 1 by Cholesky, reading K's lower triangle (K without the noise). If the
 /// factorisation fails or its residual exceeds 1e-8, retries with an extra diagonal of
 /// 1e-10, growing tenfold up to 1e-2 (then throws std::runtime_error); `report` gets the
 /// attempts and the extra diagonal used.
@@ -61,6 +61,7 @@ class Gpdf final : public DistanceField {
  private:
   struct Terms;  // per-point quantities of one query
   void compute_terms(const Vec2& q, Terms& t) const;
+  static Terms& query_scratch();
 
   GpdfConfig config_;
   GpdfFitReport report_;
