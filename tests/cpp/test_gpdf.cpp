@@ -66,6 +66,23 @@ TEST(Gpdf, DistanceIsFiniteAndSensibleFarAway) {
   }
 }
 
+TEST(Gpdf, SetsWiderThanTheShiftBoundStillEvaluateExactly) {
+  // 200 m of wall with L = 0.2 m: wider than 600 L, so queries shift by r_min itself.
+  PointsXY wall(400, 2);
+  for (int i = 0; i < 400; ++i) wall.row(i) << 200.0 * i / 399.0, 0.0;
+  const Gpdf f(wall);
+  PointsXY q(3, 2);
+  q << 100.0, 1.0, -500.0, 3.0, 250.0, -40.0;
+  Eigen::VectorXd d;
+  PointsXY g;
+  f.distance_gradient(q, d, g);
+  for (Eigen::Index k = 0; k < 3; ++k) {
+    EXPECT_TRUE(std::isfinite(d[k]));
+    EXPECT_NEAR(d[k], f.distance(q.row(k).transpose()), 1e-9);
+  }
+  EXPECT_NEAR(d[1], 500.0, 1.0);
+}
+
 TEST(Gpdf, NoNanAtOrNearTrainingPoints) {
   const PointsXY pts = circle_points(40, 1.0);
   const Gpdf f(pts);

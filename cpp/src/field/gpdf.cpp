@@ -1,6 +1,7 @@
 #include "memnav/field/gpdf.hpp"
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -72,10 +73,19 @@ void GpdfConfig::validate() const {
 
 struct Gpdf::Terms {
   Eigen::ArrayXd dx, dy, r, a, inv_r;
-  double r_min = 0.0;
-  Eigen::Index nearest = 0;
-  double sum = 0.0;  // sum of a: the latent mean over exp(-r_min / L)
+  double shift = 0.0;  // log-sum-exp shift, <= r_min
+  double sum = 0.0;    // sum of a: the latent mean over exp(-shift / L)
 };
+
+double Gpdf::log_sum_exp_shift(double qx, double qy, const Eigen::ArrayXd& r) const {
+  // The distance to the points' bounding box is a lower bound on r_min, so no exp
+  // overflows, and it is at most the box diagonal below r_min (checked in the
+  // constructor), so the nearest term cannot underflow. It costs no pass over the points;
+  // for sets too large for that bound, r_min itself.
+  if (!box_shift_) return r.minCoeff();
+  return std::hypot(std::max({box_min_.x() - qx, 0.0, qx - box_max_.x()}),
+                    std::max({box_min_.y() - qy, 0.0, qy - box_max_.y()}));
+}
 
 // One set of per-point arrays per thread, reused by every single-point query.
 Gpdf::Terms& Gpdf::query_scratch() {
@@ -93,6 +103,11 @@ Gpdf::Gpdf(const Eigen::Ref<const PointsXY>& points, const GpdfConfig& config) :
   px_ = unique.col(0).array();
   py_ = unique.col(1).array();
   const Eigen::Index n = unique.rows();
+  box_min_ = Vec2(px_.minCoeff(), py_.minCoeff());
+  box_max_ = Vec2(px_.maxCoeff(), py_.maxCoeff());
+  // Queries shift the log-sum-exp by the distance to this box, which lies at most the box
+  // diagonal below r_min; that is safe while exp(-diagonal / L) stays far from underflow.
+  box_shift_ = (box_max_ - box_min_).norm() <= 600.0 * config_.length_scale;
 
   // Lower triangle of K. Distances go into one packed array first so that the exp, the
   // costly part, runs over a single long vector rather than ever shorter column tails.
@@ -122,8 +137,8 @@ void Gpdf::compute_terms(const Vec2& q, Terms& t) const {
   t.dx = q.x() - px_;
   t.dy = q.y() - py_;
   t.r = (t.dx.square() + t.dy.square()).sqrt();
-  t.r_min = t.r.minCoeff(&t.nearest);
-  t.a = weights_.array() * (inv_l * (t.r_min - t.r)).exp();
+  t.shift = log_sum_exp_shift(q.x(), q.y(), t.r);
+  t.a = weights_.array() * (inv_l * (t.shift - t.r)).exp();
   t.sum = t.a.sum();
   t.inv_r = (t.r > kMinRange).select(t.r.inverse(), 0.0);
 }
@@ -133,8 +148,8 @@ double Gpdf::distance(const Vec2& q) const {
   compute_terms(q, t);
   // Negative weights can make the latent mean non-positive far from a set that has
   // interior points; the nearest-point distance is then the only sound answer.
-  if (!(t.sum > 0.0)) return t.r_min + config_.offset;
-  return t.r_min - config_.length_scale * std::log(t.sum) + config_.offset;
+  if (!(t.sum > 0.0)) return t.r.minCoeff() + config_.offset;
+  return t.shift - config_.length_scale * std::log(t.sum) + config_.offset;
 }
 
 FieldValue Gpdf::evaluate(const Vec2& q) const {
@@ -142,9 +157,11 @@ FieldValue Gpdf::evaluate(const Vec2& q) const {
   compute_terms(q, t);
   FieldValue v;
   if (!(t.sum > 0.0)) {
-    const double inv = t.inv_r[t.nearest];
-    const Vec2 u(t.dx[t.nearest] * inv, t.dy[t.nearest] * inv);
-    v.distance = t.r_min + config_.offset;
+    Eigen::Index nearest = 0;
+    const double r_min = t.r.minCoeff(&nearest);
+    const double inv = t.inv_r[nearest];
+    const Vec2 u(t.dx[nearest] * inv, t.dy[nearest] * inv);
+    v.distance = r_min + config_.offset;
     v.gradient = u;
     v.hessian = (Eigen::Matrix2d::Identity() - u * u.transpose()) * inv;
     return v;
@@ -153,7 +170,7 @@ FieldValue Gpdf::evaluate(const Vec2& q) const {
   const double inv_s = 1.0 / t.sum;
   const Eigen::ArrayXd ux = t.dx * t.inv_r;
   const Eigen::ArrayXd uy = t.dy * t.inv_r;
-  v.distance = t.r_min - l * std::log(t.sum) + config_.offset;
+  v.distance = t.shift - l * std::log(t.sum) + config_.offset;
   // grad d = sum a_i u_i / S
   v.gradient = Vec2((t.a * ux).sum(), (t.a * uy).sum()) * inv_s;
   // H = M / S + g g^T / L, M = sum a_i [(-1/L - 1/r_i) u_i u_i^T + I / r_i]
@@ -177,14 +194,14 @@ void Gpdf::distance_gradient(const Eigen::Ref<const PointsXY>& queries, Eigen::V
   for (Eigen::Index k = 0; k < m; ++k) {
     const double qx = queries(k, 0);
     const double qy = queries(k, 1);
-    // Few fused passes over the points, each vectorised by Eigen: this loop is the
-    // controller's hot path.
+    // The controller's hot path: a few fused passes, each vectorised by Eigen.
     r = ((qx - px_).square() + (qy - py_).square()).sqrt();
-    Eigen::Index nearest = 0;
-    const double r_min = r.minCoeff(&nearest);
-    a = weights_.array() * (inv_l * (r_min - r)).exp();
+    const double shift = log_sum_exp_shift(qx, qy, r);
+    a = weights_.array() * (inv_l * (shift - r)).exp();
     const double sum = a.sum();
     if (!(sum > 0.0)) {
+      Eigen::Index nearest = 0;
+      const double r_min = r.minCoeff(&nearest);
       distance[k] = r_min + config_.offset;
       const double inv = r_min > kMinRange ? 1.0 / r_min : 0.0;
       gradient.row(k) << (qx - px_[nearest]) * inv, (qy - py_[nearest]) * inv;
@@ -193,7 +210,7 @@ void Gpdf::distance_gradient(const Eigen::Ref<const PointsXY>& queries, Eigen::V
     // a_i (q - p_i) / r_i; at a training point q - p_i is exactly 0, so clamping r only
     // avoids 0 / 0.
     a /= r.max(kMinRange);
-    distance[k] = r_min - l * std::log(sum) + config_.offset;
+    distance[k] = shift - l * std::log(sum) + config_.offset;
     gradient.row(k) << (a * (qx - px_)).sum() / sum, (a * (qy - py_)).sum() / sum;
   }
 }

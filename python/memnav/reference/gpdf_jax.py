@@ -19,7 +19,7 @@ import jax.numpy as jnp  # noqa: E402
 from jax.scipy.linalg import cho_factor, cho_solve  # noqa: E402
 from jax.scipy.special import logsumexp  # noqa: E402
 
-__all__ = ["GpdfJax", "fit", "distance", "gradient", "hessian"]
+__all__ = ["GpdfJax", "fit", "distance", "gradient", "distance_and_gradient", "hessian"]
 
 
 @dataclass(frozen=True)
@@ -56,6 +56,7 @@ def _distance(q, points, weights, length_scale, offset):
 _distance_jit = jax.jit(jax.vmap(_distance, in_axes=(0, None, None, None, None)))
 _gradient_jit = jax.jit(jax.vmap(jax.grad(_distance), in_axes=(0, None, None, None, None)))
 _hessian_jit = jax.jit(jax.vmap(jax.hessian(_distance), in_axes=(0, None, None, None, None)))
+_value_and_grad_jit = jax.jit(jax.vmap(jax.value_and_grad(_distance), in_axes=(0, None, None, None, None)))
 
 
 def _batch(fn, field: GpdfJax, queries):
@@ -71,6 +72,11 @@ def distance(field: GpdfJax, queries) -> jnp.ndarray:
 def gradient(field: GpdfJax, queries) -> jnp.ndarray:
     """(m, 2) gradients by autodiff."""
     return _batch(_gradient_jit, field, queries)
+
+
+def distance_and_gradient(field: GpdfJax, queries):
+    """((m,), (m, 2)) distances and gradients in one pass, as a controller would ask."""
+    return _batch(_value_and_grad_jit, field, queries)
 
 
 def hessian(field: GpdfJax, queries) -> jnp.ndarray:

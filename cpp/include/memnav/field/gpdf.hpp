@@ -4,8 +4,8 @@
 // The latent field o(q) = k(q, P) (K + sigma_o^2 I)^-1 1 with the exponential kernel
 // k(p, q) = exp(-|p - q| / L) is 1 on the boundary points and decays away from them; its
 // log inverse d(q) = -L ln o(q) + offset approximates the Euclidean distance to the set.
-// Everything is float64, and d is evaluated as r_min - L ln sum_i w_i exp(-(r_i - r_min)/L)
-// so it stays finite kilometres away, where o(q) itself underflows.
+// Everything is float64, and d is evaluated as s - L ln sum_i w_i exp(-(r_i - s)/L) with a
+// shift s close below r_min, so it stays finite kilometres away, where o(q) underflows.
 
 #include <cstddef>
 
@@ -62,11 +62,14 @@ class Gpdf final : public DistanceField {
   struct Terms;  // per-point quantities of one query
   void compute_terms(const Vec2& q, Terms& t) const;
   static Terms& query_scratch();
+  double log_sum_exp_shift(double qx, double qy, const Eigen::ArrayXd& r) const;
 
   GpdfConfig config_;
   GpdfFitReport report_;
   Eigen::ArrayXd px_, py_;  ///< training points, one array per coordinate for vectorised loops
   Eigen::VectorXd weights_;
+  Vec2 box_min_, box_max_;  ///< bounding box of the points [m]
+  bool box_shift_ = true;   ///< whether the box gives a safe log-sum-exp shift
 };
 
 }  // namespace memnav
