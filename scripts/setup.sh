@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Sets memnav up on a fresh Debian 12 machine: the system packages the C++ core builds
 # against, a virtual environment in .venv, and memnav installed into it with its test
-# extras. Safe to run again; it skips what is already there.
+# and reference (JAX) extras. Safe to run again; it skips what is already there.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -27,5 +27,5 @@ if [ ! -x .venv/bin/python ]; then
 fi
 .venv/bin/python -m pip install --quiet --upgrade pip
 echo "setup: building and installing memnav (C++ core included)"
-.venv/bin/python -m pip install --quiet ".[test]"
+.venv/bin/python -m pip install --quiet ".[test,reference]"
 echo "setup: done. Run .venv/bin/memnav demo"
