@@ -34,6 +34,9 @@ add_library(memnav_core STATIC
   cpp/src/field/circle_field.cpp
   cpp/src/field/field_set.cpp
   cpp/src/field/gpdf.cpp
+  cpp/src/control/barrier.cpp
+  cpp/src/control/unicycle.cpp
+  cpp/src/control/qp_solver.cpp
   cpp/src/mapping/beam_scan.cpp
   cpp/src/mapping/occupancy_grid.cpp
   cpp/src/mapping/occupancy_grid_pcl.cpp
@@ -43,7 +46,7 @@ add_library(memnav_core STATIC
   cpp/src/scene/scene_extractor.cpp
 )
 target_include_directories(memnav_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cpp/include)
-target_link_libraries(memnav_core PUBLIC Eigen3::Eigen memnav::pcl)
+target_link_libraries(memnav_core PUBLIC Eigen3::Eigen memnav::pcl proxsuite::proxsuite)
 # GCC 12 reports false maybe-uninitialized warnings inside its own AVX-512 intrinsics
 # when Eigen is built with -march=native; they say nothing about memnav's code.
 target_compile_options(memnav_core PRIVATE

@@ -7,7 +7,7 @@ cd "$(dirname "$0")/.."
 
 PYTHON=${PYTHON:-python3}
 APT_PACKAGES=(build-essential cmake ninja-build pkg-config python3-dev python3-venv
-              libeigen3-dev libpcl-dev libgtest-dev)
+              libeigen3-dev libpcl-dev libgtest-dev libcereal-dev)
 
 missing=()
 for pkg in "${APT_PACKAGES[@]}"; do

@@ -7,7 +7,8 @@ cd "$(dirname "$0")/.."
 
 generator=()
 command -v ninja >/dev/null && generator=(-G Ninja)
-cmake -S . -B build/cpp "${generator[@]}" -DCMAKE_BUILD_TYPE=Release \
+# The venv's Python knows where the PyPI proxsuite headers are.
+cmake -S . -B build/cpp "${generator[@]}" -DCMAKE_BUILD_TYPE=Release -DPython_EXECUTABLE="$PWD/.venv/bin/python" \
   -DMEMNAV_BUILD_TESTS=ON -DMEMNAV_BUILD_PYTHON=OFF -DMEMNAV_BUILD_APPS=OFF >/dev/null
 cmake --build build/cpp -j"$(nproc)"
 ctest --test-dir build/cpp --output-on-failure --no-tests=error

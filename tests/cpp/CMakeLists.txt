@@ -11,6 +11,7 @@ add_executable(memnav_tests
   test_scene_extractor.cpp
   test_gpdf.cpp
   test_field_set.cpp
+  test_control_basics.cpp
 )
 target_link_libraries(memnav_tests PRIVATE memnav_core GTest::gtest_main)
 gtest_discover_tests(memnav_tests DISCOVERY_TIMEOUT 60)

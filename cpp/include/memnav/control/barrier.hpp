@@ -1,0 +1,60 @@
+#pragma once
+// Control barrier functions of the unicycle against distance fields, and their rows in the
+// QP (paper Eq. 5 and Sec. III-E.1):  dh/dt = a^T u + c >= -alpha (h), i.e. a^T u >= -alpha h - c.
+//
+// Two forms of h, selectable:
+//  - LookAhead: h = d(p_a) - (r + a) - delta at p_a = p + a (cos theta, sin theta). The
+//    point p_a moves with full rank in u, and the margin r + a covers the whole body.
+//  - HeadingAugmented (the paper's f_other): h = d(p) + w <e, n(p)> - r - delta with
+//    e = (cos theta, sin theta) and n the field's unit normal. Its derivative needs the
+//    field's Hessian (through dn/dp).
+// delta is subtracted, so the paper's ordering delta_dyn >= delta_normal >= delta_narrow
+// means more clearance from people and less in narrow passages (REFERENCE.md section 3).
+
+#include <vector>
+
+#include "memnav/control/unicycle.hpp"
+#include "memnav/field/field_set.hpp"
+
+namespace memnav {
+
+enum class BarrierForm { LookAhead, HeadingAugmented };
+
+struct BarrierConfig {
+  BarrierForm form = BarrierForm::LookAhead;
+  double robot_radius = 0.25;   ///< r [m]
+  double lookahead = 0.2;       ///< a [m], LookAhead form
+  double heading_weight = 0.05; ///< w [m], HeadingAugmented form
+  double sensing_range = 3.0;   ///< fields farther than this [m] give no row
+  void validate() const;
+};
+
+/// Class-K function alpha(h) = gain * h and margin delta of one stage.
+struct BarrierParams {
+  double gain = 1.0;    ///< [1/s]
+  double margin = 0.0;  ///< delta [m]
+};
+
+/// The barrier of one field at one state.
+struct BarrierValue {
+  double h = 0.0;              ///< [m]
+  Eigen::RowVector2d lg_h;     ///< dh/du: dh/dt = lg_h u + drift
+  double drift = 0.0;          ///< dh/dt terms not multiplied by u: the obstacle's motion [m/s]
+};
+
+BarrierValue evaluate_barrier(const DistanceField& field, const Vec2& obstacle_velocity, const UnicycleState& s,
+                              const BarrierConfig& config, double margin);
+
+/// One QP row `a u >= b` per field within sensing range; `field_index` ties it to the
+/// FieldSet entry. Environment entries use `environment`, dynamic ones `dynamic`.
+struct CbfRow {
+  Eigen::RowVector2d a;
+  double b = 0.0;
+  int field_index = -1;
+  double h = 0.0;
+};
+
+std::vector<CbfRow> cbf_rows(const FieldSet& fields, const UnicycleState& s, const BarrierConfig& config,
+                             const BarrierParams& environment, const BarrierParams& dynamic);
+
+}  // namespace memnav

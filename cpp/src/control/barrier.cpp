@@ -1,0 +1,61 @@
+#include "memnav/control/barrier.hpp"
+
+#include <cmath>
+
+#include "memnav/core/config_error.hpp"
+
+namespace memnav {
+
+void BarrierConfig::validate() const {
+  if (!(robot_radius >= 0.0 && robot_radius <= 5.0)) throw_bad_config("barrier", "robot_radius", robot_radius, "[0, 5] m");
+  if (!(lookahead > 0.0 && lookahead <= 2.0)) throw_bad_config("barrier", "lookahead", lookahead, "(0, 2] m");
+  if (!(heading_weight >= 0.0 && heading_weight <= 1.0)) {
+    throw_bad_config("barrier", "heading_weight", heading_weight, "[0, 1] m");
+  }
+  if (!(sensing_range > 0.0 && sensing_range <= 50.0)) throw_bad_config("barrier", "sensing_range", sensing_range, "(0, 50] m");
+}
+
+BarrierValue evaluate_barrier(const DistanceField& field, const Vec2& obstacle_velocity, const UnicycleState& s,
+                              const BarrierConfig& config, double margin) {
+  const Vec2 e(std::cos(s.theta), std::sin(s.theta));
+  const Vec2 e_perp(-std::sin(s.theta), std::cos(s.theta));
+  BarrierValue out;
+  if (config.form == BarrierForm::LookAhead) {
+    const double a = config.lookahead;
+    const FieldValue f = field.evaluate(s.position() + a * e);
+    out.h = f.distance - (config.robot_radius + a) - margin;
+    // d p_a / dt = [e, a e_perp] u; the obstacle moving at v_o moves the field with it.
+    out.lg_h << f.gradient.dot(e), a * f.gradient.dot(e_perp);
+    out.drift = -f.gradient.dot(obstacle_velocity);
+    return out;
+  }
+  const FieldValue f = field.evaluate(s.position());
+  const double norm = std::max(f.gradient.norm(), 1e-12);
+  const Vec2 n = f.gradient / norm;
+  // dn/dp = (I - n n^T) H / |grad d|
+  const Eigen::Matrix2d dn_dp = (Eigen::Matrix2d::Identity() - n * n.transpose()) * f.hessian / norm;
+  const double w = config.heading_weight;
+  out.h = f.distance + w * e.dot(n) - config.robot_radius - margin;
+  // p moves along e with v; e turns with omega; the field moves with the obstacle.
+  out.lg_h << f.gradient.dot(e) + w * e.dot(dn_dp * e), w * e_perp.dot(n);
+  out.drift = -(f.gradient.dot(obstacle_velocity) + w * e.dot(dn_dp * obstacle_velocity));
+  return out;
+}
+
+std::vector<CbfRow> cbf_rows(const FieldSet& fields, const UnicycleState& s, const BarrierConfig& config,
+                             const BarrierParams& environment, const BarrierParams& dynamic) {
+  std::vector<CbfRow> rows;
+  const auto& entries = fields.entries();
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    const FieldEntry& e = entries[i];
+    const BarrierParams& p = e.kind == FieldKind::Dynamic ? dynamic : environment;
+    // Range gate on the raw field distance at the robot: cheap, and a field out of range
+    // cannot constrain the next step.
+    if (e.field->distance(s.position()) > config.sensing_range) continue;
+    const BarrierValue b = evaluate_barrier(*e.field, e.velocity, s, config, p.margin);
+    rows.push_back({b.lg_h, -p.gain * b.h - b.drift, static_cast<int>(i), b.h});
+  }
+  return rows;
+}
+
+}  // namespace memnav

@@ -1,0 +1,116 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "memnav/control/barrier.hpp"
+#include "memnav/control/qp_solver.hpp"
+#include "memnav/control/unicycle.hpp"
+
+namespace memnav {
+namespace {
+
+QpProblem two_var_problem(const Eigen::Vector2d& u_nom) {
+  QpProblem p;
+  p.hessian = Eigen::Matrix2d::Identity();
+  p.linear = -u_nom;
+  p.rows = Eigen::MatrixXd(0, 2);
+  p.row_lower = Eigen::VectorXd(0);
+  p.x_lower = Eigen::Vector2d(-10, -10);
+  p.x_upper = Eigen::Vector2d(10, 10);
+  return p;
+}
+
+TEST(QpSolver, ProjectionOntoAHalfPlaneMatchesTheClosedForm) {
+  const Eigen::Vector2d u_nom(1.0, 0.5);
+  const Eigen::RowVector2d a(0.6, -0.8);
+  const double b = 0.7;
+  QpProblem p = two_var_problem(u_nom);
+  p.rows = a;
+  p.row_lower = Eigen::VectorXd::Constant(1, b);
+  const QpSolution s = solve_qp(p);
+  ASSERT_EQ(s.status, QpStatus::Solved);
+  const Eigen::Vector2d expected = u_nom + std::max(0.0, b - a.dot(u_nom)) / a.squaredNorm() * a.transpose();
+  EXPECT_NEAR((s.x - expected).norm(), 0.0, 1e-7);
+  ASSERT_EQ(s.active_rows.size(), 1u);
+  // Inactive row: the nominal command comes back.
+  p.row_lower[0] = -5.0;
+  const QpSolution free = solve_qp(p);
+  EXPECT_NEAR((free.x - u_nom).norm(), 0.0, 1e-7);
+  EXPECT_TRUE(free.active_rows.empty());
+}
+
+TEST(QpSolver, BoxBoundsClipAndConflictsAreInfeasible) {
+  QpProblem p = two_var_problem({3.0, -4.0});
+  p.x_lower << -1.0, -2.0;
+  p.x_upper << 1.0, 2.0;
+  const QpSolution s = solve_qp(p);
+  ASSERT_EQ(s.status, QpStatus::Solved);
+  EXPECT_NEAR(s.x[0], 1.0, 1e-7);
+  EXPECT_NEAR(s.x[1], -2.0, 1e-7);
+  // v >= 1.5 against v <= 1: no solution, and it says so.
+  p.rows = Eigen::RowVector2d(1.0, 0.0);
+  p.row_lower = Eigen::VectorXd::Constant(1, 1.5);
+  const QpSolution bad = solve_qp(p);
+  EXPECT_EQ(bad.status, QpStatus::Infeasible);
+  EXPECT_GT(bad.max_violation, 1e-3);
+  EXPECT_STREQ(to_string(bad.status), "infeasible");
+}
+
+TEST(Unicycle, ExactStepAndAdmissibleBox) {
+  UnicycleState s{0.0, 0.0, 0.0};
+  // A quarter circle of radius 1: v = 1, omega = 1 for pi/2 s.
+  const UnicycleState q = unicycle_step(s, {1.0, 1.0}, M_PI / 2);
+  EXPECT_NEAR(q.x, 1.0, 1e-12);
+  EXPECT_NEAR(q.y, 1.0, 1e-12);
+  EXPECT_NEAR(q.theta, M_PI / 2, 1e-12);
+  const UnicycleState straight = unicycle_step({1.0, 2.0, M_PI}, {0.5, 0.0}, 2.0);
+  EXPECT_NEAR(straight.x, 0.0, 1e-12);
+  UnicycleLimits limits;
+  const CommandBox box = admissible_commands(limits, {0.98, -1.9}, 0.05);
+  EXPECT_NEAR(box.v_lo, 0.93, 1e-12);
+  EXPECT_NEAR(box.v_hi, 1.0, 1e-12);
+  EXPECT_NEAR(box.omega_lo, -2.0, 1e-12);
+  EXPECT_NEAR(box.omega_hi, -1.75, 1e-12);
+  const Command brake = braking_command(limits, {0.98, -1.9}, 0.05);
+  EXPECT_NEAR(brake.v, 0.93, 1e-12);
+  EXPECT_NEAR(brake.omega, -1.75, 1e-12);
+  // Outside the limits (e.g. after they were lowered): the box is the nearest part.
+  const CommandBox outside = admissible_commands(limits, {3.0, 0.0}, 0.05);
+  EXPECT_NEAR(outside.v_lo, 1.0, 1e-12);
+  EXPECT_NEAR(outside.v_hi, 1.0, 1e-12);
+}
+
+// dh/dt from the rows against a finite difference of h along the motion.
+void expect_barrier_derivative(const DistanceField& field, const Vec2& v_obs, BarrierForm form) {
+  BarrierConfig config;
+  config.form = form;
+  config.heading_weight = 0.1;
+  const UnicycleState s{0.4, -1.3, 0.7};
+  for (const Command u : {Command{0.8, 0.0}, Command{0.0, 1.5}, Command{-0.5, -1.0}}) {
+    const BarrierValue b = evaluate_barrier(field, v_obs, s, config, 0.05);
+    const double dt = 1e-6;
+    const UnicycleState next = unicycle_step(s, u, dt);
+    // The obstacle moved by v_obs dt: equivalent to the robot moving by -v_obs dt.
+    UnicycleState shifted = next;
+    shifted.x -= v_obs.x() * dt;
+    shifted.y -= v_obs.y() * dt;
+    const double h1 = evaluate_barrier(field, v_obs, shifted, config, 0.05).h;
+    const double fd = (h1 - b.h) / dt;
+    EXPECT_NEAR(b.lg_h.dot(Eigen::Vector2d(u.v, u.omega)) + b.drift, fd, 1e-4)
+        << "form " << static_cast<int>(form) << " u = (" << u.v << ", " << u.omega << ")";
+  }
+}
+
+TEST(Barrier, RowsMatchFiniteDifferencesOfH) {
+  PointsXY pts(80, 2);
+  for (int i = 0; i < 80; ++i) pts.row(i) << 1.5 + 0.7 * std::cos(2 * M_PI * i / 80), 0.3 + 0.5 * std::sin(2 * M_PI * i / 80);
+  const Gpdf gpdf(pts);
+  const CircleField person({-0.8, 0.2}, 0.3);
+  for (const BarrierForm form : {BarrierForm::LookAhead, BarrierForm::HeadingAugmented}) {
+    expect_barrier_derivative(gpdf, Vec2::Zero(), form);
+    expect_barrier_derivative(person, Vec2(0.6, -0.4), form);
+  }
+}
+
+}  // namespace
+}  // namespace memnav
