@@ -61,6 +61,7 @@ if(MEMNAV_BUILD_PYTHON)
     cpp/bindings/bind_mapping.cpp
     cpp/bindings/bind_scene.cpp
     cpp/bindings/bind_field.cpp
+    cpp/bindings/bind_control.cpp
   )
   target_link_libraries(_core PRIVATE memnav_core)
   install(TARGETS _core LIBRARY DESTINATION memnav)

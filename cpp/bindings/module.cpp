@@ -9,11 +9,13 @@ namespace memnav::bindings {
 void bind_mapping(py::module_& m);
 void bind_scene(py::module_& m);
 void bind_field(py::module_& m);
+void bind_control(py::module_& m);
 }  // namespace memnav::bindings
 
 PYBIND11_MODULE(_core, m) {
-  m.doc() = "memnav C++ core (mapping, scene extraction, distance fields)";
+  m.doc() = "memnav C++ core (mapping, scene extraction, distance fields, control)";
   memnav::bindings::bind_mapping(m);
   memnav::bindings::bind_scene(m);
   memnav::bindings::bind_field(m);
+  memnav::bindings::bind_control(m);
 }
