@@ -35,6 +35,10 @@ add_library(memnav_core STATIC
   cpp/src/field/field_set.cpp
   cpp/src/field/gpdf.cpp
   cpp/src/control/barrier.cpp
+  cpp/src/control/guidance.cpp
+  cpp/src/control/mcbf_controller.cpp
+  cpp/src/control/nominal.cpp
+  cpp/src/control/stage.cpp
   cpp/src/control/unicycle.cpp
   cpp/src/control/qp_solver.cpp
   cpp/src/mapping/beam_scan.cpp

@@ -3,6 +3,7 @@
 #include <pybind11/stl.h>
 
 #include "memnav/control/barrier.hpp"
+#include "memnav/control/mcbf_controller.hpp"
 #include "memnav/control/qp_solver.hpp"
 #include "memnav/control/unicycle.hpp"
 
@@ -83,6 +84,93 @@ void bind_control(py::module_& m) {
 
   m.def("cbf_rows", &cbf_rows, py::arg("fields"), py::arg("state"), py::arg("config"), py::arg("environment"),
         py::arg("dynamic"));
+
+  py::class_<NominalConfig>(m, "NominalConfig")
+      .def(py::init<>())
+      .def_readwrite("k_v", &NominalConfig::k_v)
+      .def_readwrite("k_omega", &NominalConfig::k_omega)
+      .def_readwrite("v_nominal", &NominalConfig::v_nominal);
+
+  py::class_<GuidanceConfig>(m, "GuidanceConfig")
+      .def(py::init<>())
+      .def_readwrite("steps", &GuidanceConfig::steps)
+      .def_readwrite("activation_range", &GuidanceConfig::activation_range)
+      .def_readwrite("clearance", &GuidanceConfig::clearance)
+      .def_readwrite("nu_phi", &GuidanceConfig::nu_phi)
+      .def_readwrite("hysteresis", &GuidanceConfig::hysteresis)
+      .def_readwrite("projection_steps", &GuidanceConfig::projection_steps);
+
+  py::enum_<Stage>(m, "Stage").value("NORMAL", Stage::Normal).value("NARROW", Stage::Narrow).value("DYNAMIC", Stage::Dynamic);
+
+  py::class_<StageConfig>(m, "StageConfig")
+      .def(py::init<>())
+      .def_readwrite("r_close", &StageConfig::r_close)
+      .def_readwrite("v_close", &StageConfig::v_close)
+      .def_readwrite("rect_length", &StageConfig::rect_length)
+      .def_readwrite("rect_width", &StageConfig::rect_width)
+      .def_readwrite("r_narrow", &StageConfig::r_narrow)
+      .def_readwrite("bins", &StageConfig::bins)
+      .def_readwrite("d_confined", &StageConfig::d_confined)
+      .def_readwrite("confined_fraction", &StageConfig::confined_fraction)
+      .def_readwrite("opening_jump", &StageConfig::opening_jump)
+      .def_readwrite("opening_depth", &StageConfig::opening_depth)
+      .def_readwrite("goal_near", &StageConfig::goal_near)
+      .def_readwrite("temporary_reached", &StageConfig::temporary_reached)
+      .def_readwrite("normal", &StageConfig::normal)
+      .def_readwrite("narrow", &StageConfig::narrow)
+      .def_readwrite("dynamic", &StageConfig::dynamic);
+
+  py::class_<ControllerConfig>(m, "ControllerConfig")
+      .def(py::init<>())
+      .def_readwrite("limits", &ControllerConfig::limits)
+      .def_readwrite("barrier", &ControllerConfig::barrier)
+      .def_readwrite("nominal", &ControllerConfig::nominal)
+      .def_readwrite("guidance", &ControllerConfig::guidance)
+      .def_readwrite("stages", &ControllerConfig::stages)
+      .def_readwrite("use_modulation", &ControllerConfig::use_modulation)
+      .def_readwrite("use_stages", &ControllerConfig::use_stages)
+      .def_readwrite("dt", &ControllerConfig::dt)
+      .def_readwrite("weight_v", &ControllerConfig::weight_v)
+      .def_readwrite("weight_omega", &ControllerConfig::weight_omega)
+      .def_readwrite("slack_penalty", &ControllerConfig::slack_penalty);
+
+  py::class_<GuidanceResult>(m, "GuidanceResult")
+      .def_readonly("defined", &GuidanceResult::defined)
+      .def_readonly("phi", &GuidanceResult::phi)
+      .def_readonly("field_index", &GuidanceResult::field_index)
+      .def_readonly("start", &GuidanceResult::start)
+      .def_readonly("beta", &GuidanceResult::beta)
+      .def_readonly("rollout", &GuidanceResult::rollout);
+
+  py::class_<StageDecision>(m, "StageDecision")
+      .def_readonly("stage", &StageDecision::stage)
+      .def_readonly("goal", &StageDecision::goal)
+      .def_readonly("temporary_goal", &StageDecision::temporary_goal)
+      .def_readonly("passage", &StageDecision::passage)
+      .def_readonly("robot_confined", &StageDecision::robot_confined)
+      .def_readonly("goal_confined", &StageDecision::goal_confined)
+      .def_readonly("dynamic_trigger", &StageDecision::dynamic_trigger);
+
+  py::class_<ControlOutput>(m, "ControlOutput")
+      .def_readonly("command", &ControlOutput::command)
+      .def_readonly("nominal", &ControlOutput::nominal)
+      .def_readonly("status", &ControlOutput::status)
+      .def_readonly("stage", &ControlOutput::stage)
+      .def_readonly("guidance_relaxed", &ControlOutput::guidance_relaxed)
+      .def_readonly("guidance", &ControlOutput::guidance)
+      .def_readonly("decision", &ControlOutput::decision)
+      .def_readonly("rows", &ControlOutput::rows)
+      .def_readonly("active_rows", &ControlOutput::active_rows)
+      .def_readonly("conflicting_rows", &ControlOutput::conflicting_rows)
+      .def_readonly("solve_us", &ControlOutput::solve_us)
+      .def_readonly("total_us", &ControlOutput::total_us);
+
+  py::class_<McbfController>(m, "McbfController")
+      .def(py::init<const ControllerConfig&>(), py::arg("config"))
+      .def("step", &McbfController::step, py::arg("state"), py::arg("last"), py::arg("goal"), py::arg("fields"),
+           py::call_guard<py::gil_scoped_release>())
+      .def("reset", &McbfController::reset)
+      .def_property_readonly("config", &McbfController::config);
 }
 
 }  // namespace memnav::bindings

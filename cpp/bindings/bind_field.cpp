@@ -118,6 +118,7 @@ void bind_field(py::module_& m) {
 
   py::class_<FieldSet>(m, "FieldSet")
       .def(py::init<>())
+      .def(py::init<const FieldSet&>(), py::arg("other"), "A copy sharing the fitted fields.")
       .def_static(
           "from_scene",
           [](const Scene& scene, const Tracks& tracks, const FieldSetConfig& config, const FieldSet* previous) {
@@ -125,6 +126,9 @@ void bind_field(py::module_& m) {
             return FieldSet::from_scene(scene, tracks, config, previous);
           },
           py::arg("scene"), py::arg("tracks"), py::arg("config"), py::arg("previous") = nullptr)
+      .def("add_gpdf", &FieldSet::add_gpdf, py::arg("kind"), py::arg("id"), py::arg("points"),
+           py::arg("boundary_length"), py::arg("velocity"), py::arg("config"))
+      .def("add_circle", &FieldSet::add_circle, py::arg("track"))
       .def_property_readonly("entries", py::overload_cast<>(&FieldSet::entries, py::const_))
       .def_property_readonly("stats", &FieldSet::stats)
       .def("__len__", &FieldSet::size);

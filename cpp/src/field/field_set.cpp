@@ -4,6 +4,7 @@
 #include <unordered_map>
 
 #include "memnav/core/config_error.hpp"
+#include "memnav/core/point_sets.hpp"
 
 namespace memnav {
 
@@ -64,19 +65,37 @@ FieldSet FieldSet::from_scene(const Scene& scene, const Tracks& tracks, const Fi
       gpdf_entry(*large->second, FieldKind::Dynamic, track.id, track.velocity);
       continue;
     }
-    FieldEntry e;
-    e.kind = FieldKind::Dynamic;
-    e.id = track.id;
-    e.velocity = track.velocity;
-    e.is_circle = true;
-    e.center = track.position;
-    e.radius = track.radius;
-    e.boundary_length = 2.0 * M_PI * track.radius;
-    e.field = std::make_shared<CircleField>(track.position, track.radius);
-    ++out.stats_.circles;
-    out.entries_.push_back(std::move(e));
+    out.add_circle(track);
   }
   return out;
+}
+
+void FieldSet::add_gpdf(FieldKind kind, int id, const PointsXY& points, double boundary_length, const Vec2& velocity,
+                        const GpdfConfig& config) {
+  FieldEntry e;
+  e.kind = kind;
+  e.id = id;
+  e.velocity = velocity;
+  e.points = points;
+  e.boundary_length = boundary_length;
+  e.boundary_hash = hash_points(points);
+  e.field = std::make_shared<Gpdf>(points, config);
+  ++stats_.fitted;
+  entries_.push_back(std::move(e));
+}
+
+void FieldSet::add_circle(const Track& track) {
+  FieldEntry e;
+  e.kind = FieldKind::Dynamic;
+  e.id = track.id;
+  e.velocity = track.velocity;
+  e.is_circle = true;
+  e.center = track.position;
+  e.radius = track.radius;
+  e.boundary_length = 2.0 * M_PI * track.radius;
+  e.field = std::make_shared<CircleField>(track.position, track.radius);
+  ++stats_.circles;
+  entries_.push_back(std::move(e));
 }
 
 }  // namespace memnav

@@ -28,7 +28,7 @@ const char* to_string(QpStatus status);
 
 struct QpSettings {
   double eps_abs = 1e-9;      ///< ProxQP absolute tolerance
-  int max_iterations = 1000;
+  int max_iterations = 200;  // 2-3 variables converge in tens; infeasible ones should not spin
   double feasibility_tol = 1e-7;  ///< largest violation of a row or bound accepted as solved
   double active_tol = 1e-6;       ///< a row this close to its bound is reported as active
 };

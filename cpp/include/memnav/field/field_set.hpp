@@ -51,6 +51,12 @@ class FieldSet {
   static FieldSet from_scene(const Scene& scene, const Tracks& tracks, const FieldSetConfig& config,
                              const FieldSet* previous = nullptr);
 
+  /// Fits and appends a GPDF of `points` [m]; `boundary_length` [m] sets the guidance step.
+  void add_gpdf(FieldKind kind, int id, const PointsXY& points, double boundary_length, const Vec2& velocity,
+                const GpdfConfig& config);
+  /// Appends the circle of a track (dynamic).
+  void add_circle(const Track& track);
+
   const std::vector<FieldEntry>& entries() const { return entries_; }
   std::vector<FieldEntry>& entries() { return entries_; }
   const FieldSetStats& stats() const { return stats_; }

@@ -1,0 +1,73 @@
+#pragma once
+// The stage-adaptive modulated CBF-QP (paper Eqs. 5-6, Sec. III-E):
+//
+//   min (u - u_nom)^T W (u - u_nom)
+//   s.t. one CBF row per field in range (class-K gain and margin of the stage),
+//        phi^T p_a_dot >= nu_phi (the guidance row, unless use_modulation is off),
+//        u inside the velocity limits and the acceleration box around the last command.
+//
+// The guidance row carries a slack of large penalty, so it gives way only when the safety
+// rows leave no room for it; the safety rows never do. If the QP is still infeasible the controller
+// brakes within the acceleration limits and reports Infeasible with the rows that the
+// brake violates.
+
+#include <optional>
+#include <vector>
+
+#include "memnav/control/barrier.hpp"
+#include "memnav/control/guidance.hpp"
+#include "memnav/control/nominal.hpp"
+#include "memnav/control/qp_solver.hpp"
+#include "memnav/control/stage.hpp"
+
+namespace memnav {
+
+struct ControllerConfig {
+  UnicycleLimits limits;
+  BarrierConfig barrier;
+  NominalConfig nominal;
+  GuidanceConfig guidance;
+  StageConfig stages;
+  bool use_modulation = true;   ///< false: the paper's "Adaptive CBF" ablation (no guidance row)
+  bool use_stages = true;       ///< false: always the normal stage's parameters, no temporary goals
+  double dt = 0.05;             ///< control period [s]
+  double weight_v = 1.0;        ///< W diagonal
+  double weight_omega = 0.05;
+  double slack_penalty = 1e4;   ///< cost per (m/s)^2 of guidance-row slack
+  void validate() const;
+};
+
+struct ControlOutput {
+  Command command;
+  Command nominal;
+  QpStatus status = QpStatus::Solved;
+  Stage stage = Stage::Normal;
+  bool guidance_relaxed = false;
+  GuidanceResult guidance;
+  StageDecision decision;
+  std::vector<CbfRow> rows;            ///< the CBF rows of this step
+  std::vector<int> active_rows;        ///< indices into `rows` tight at the command
+  std::vector<int> conflicting_rows;   ///< Infeasible: rows the braking command violates
+  double solve_us = 0.0;               ///< QP time
+  double total_us = 0.0;               ///< whole step
+};
+
+class McbfController {
+ public:
+  explicit McbfController(const ControllerConfig& config = ControllerConfig{});
+
+  /// One control step at state `s`, with `last` the command applied during the previous
+  /// period and `goal` the real goal [m, world].
+  ControlOutput step(const UnicycleState& s, const Command& last, const Vec2& goal, const FieldSet& fields);
+
+  const ControllerConfig& config() const { return config_; }
+  void reset();
+
+ private:
+  ControllerConfig config_;
+  Guidance guidance_;
+  StageSelector stages_;
+  std::optional<Vec2> last_phi_;  ///< orients the narrow-passage rectangle next cycle
+};
+
+}  // namespace memnav

@@ -1,0 +1,118 @@
+#include "memnav/control/guidance.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "memnav/core/config_error.hpp"
+
+namespace memnav {
+
+void GuidanceConfig::validate() const {
+  if (steps < 1 || steps > 1000) throw_bad_config("guidance", "steps", steps, "[1, 1000]");
+  if (!(activation_range > 0.0 && activation_range <= 50.0)) {
+    throw_bad_config("guidance", "activation_range", activation_range, "(0, 50] m");
+  }
+  if (!(clearance >= 0.0 && clearance <= 5.0)) throw_bad_config("guidance", "clearance", clearance, "[0, 5] m");
+  if (!(nu_phi > 0.0 && nu_phi <= 5.0)) throw_bad_config("guidance", "nu_phi", nu_phi, "(0, 5] m/s");
+  if (!(hysteresis >= 0.0 && hysteresis < 1.0)) throw_bad_config("guidance", "hysteresis", hysteresis, "[0, 1)");
+  if (projection_steps < 0 || projection_steps > 100) {
+    throw_bad_config("guidance", "projection_steps", projection_steps, "[0, 100]");
+  }
+}
+
+Vec2 project_to_isoline(const DistanceField& field, Vec2 x, double level, int steps) {
+  for (int i = 0; i < steps; ++i) {
+    const FieldValue v = field.evaluate(x);
+    const double g2 = v.gradient.squaredNorm();
+    if (g2 < 1e-12) break;
+    const double error = v.distance - level;
+    x -= error * v.gradient / g2;  // along the normal, not diagonally
+    if (std::abs(error) < 1e-6) break;
+  }
+  return x;
+}
+
+Guidance::Guidance(const GuidanceConfig& config, GuidanceCost cost) : config_(config), cost_(std::move(cost)) {
+  config_.validate();
+  if (!cost_) cost_ = [](const Vec2& x, const Vec2& goal) { return (x - goal).norm(); };
+}
+
+int Guidance::obstructing_field(const FieldSet& fields, const Vec2& robot, const Vec2& goal) const {
+  const Vec2 segment = goal - robot;
+  const double length = segment.norm();
+  const int samples = std::max(2, static_cast<int>(std::ceil(length / 0.1)) + 1);
+  int best = -1;
+  double best_distance = std::numeric_limits<double>::infinity();
+  const auto& entries = fields.entries();
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    if (entries[i].kind != FieldKind::Environment) continue;
+    const DistanceField& f = *entries[i].field;
+    const double at_robot = f.distance(robot);
+    if (at_robot > config_.activation_range || at_robot >= best_distance) continue;
+    bool blocks = false;
+    for (int k = 1; k < samples && !blocks; ++k) {
+      blocks = f.distance(robot + segment * (static_cast<double>(k) / (samples - 1))) < config_.clearance;
+    }
+    if (blocks) {
+      best = static_cast<int>(i);
+      best_distance = at_robot;
+    }
+  }
+  return best;
+}
+
+GuidanceResult Guidance::compute(const FieldSet& fields, const Vec2& robot, const Vec2& goal, bool from_zero_isoline) {
+  GuidanceResult out;
+  out.field_index = obstructing_field(fields, robot, goal);
+  if (out.field_index < 0) {
+    has_previous_ = false;
+    return out;
+  }
+  const FieldEntry& entry = fields.entries()[static_cast<std::size_t>(out.field_index)];
+  const DistanceField& f = *entry.field;
+  out.start = from_zero_isoline ? project_to_isoline(f, robot, 0.0, config_.projection_steps) : robot;
+  const double level = f.distance(out.start);
+  // The whole boundary per candidate, so either rollout can round the obstacle and reach
+  // an opening on its far side.
+  out.beta = std::max(0.02, entry.boundary_length / config_.steps);
+
+  Vec2 first[2];
+  std::vector<Vec2> paths[2];
+  for (int c = 0; c < 2; ++c) {
+    Vec2 x = out.start;
+    const Vec2 n0 = f.normal(x);
+    Vec2 e = (c == 0 ? 1.0 : -1.0) * Vec2(-n0.y(), n0.x());
+    first[c] = e;
+    double cost = 0.0;
+    paths[c].push_back(x);
+    for (int i = 0; i < config_.steps; ++i) {
+      const Vec2 n = f.normal(x);
+      const Vec2 t(-n.y(), n.x());
+      Vec2 p = t.dot(e) * t;  // H H^T e: e projected on the tangent line
+      const double norm = p.norm();
+      if (norm < 1e-12) break;
+      e = p / norm;
+      x += out.beta * e;
+      // Back onto the isoline: the first-order step drifts off it on curved boundaries.
+      x = project_to_isoline(f, x, level, 2);
+      cost += out.beta * cost_(x, goal);
+      paths[c].push_back(x);
+    }
+    out.cost[c] = cost;
+  }
+  double effective[2] = {out.cost[0], out.cost[1]};
+  if (has_previous_) {
+    for (int c = 0; c < 2; ++c) {
+      if (first[c].dot(previous_phi_) > 0.0) effective[c] *= 1.0 - config_.hysteresis;
+    }
+  }
+  const int best = effective[0] <= effective[1] ? 0 : 1;
+  out.defined = true;
+  out.phi = first[best];
+  out.rollout = std::move(paths[best]);
+  previous_phi_ = out.phi;
+  has_previous_ = true;
+  return out;
+}
+
+}  // namespace memnav

@@ -1,0 +1,172 @@
+#include "memnav/control/stage.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "memnav/core/config_error.hpp"
+
+namespace memnav {
+
+const char* to_string(Stage stage) {
+  switch (stage) {
+    case Stage::Normal: return "normal";
+    case Stage::Narrow: return "narrow";
+    case Stage::Dynamic: return "dynamic";
+  }
+  return "unknown";
+}
+
+void StageConfig::validate() const {
+  if (!(r_close > 0.0)) throw_bad_config("stages", "r_close", r_close, "> 0 m");
+  if (!(v_close > 0.0)) throw_bad_config("stages", "v_close", v_close, "> 0 m/s");
+  if (!(rect_length > 0.0)) throw_bad_config("stages", "rect_length", rect_length, "> 0 m");
+  if (!(rect_width > 0.0)) throw_bad_config("stages", "rect_width", rect_width, "> 0 m");
+  if (!(r_narrow > 0.0)) throw_bad_config("stages", "r_narrow", r_narrow, "> 0 m");
+  if (bins < 4 || bins > 3600) throw_bad_config("stages", "bins", bins, "[4, 3600]");
+  if (!(d_confined > 0.0)) throw_bad_config("stages", "d_confined", d_confined, "> 0 m");
+  if (!(confined_fraction > 0.0 && confined_fraction <= 1.0)) {
+    throw_bad_config("stages", "confined_fraction", confined_fraction, "(0, 1]");
+  }
+  if (!(opening_jump > 0.0)) throw_bad_config("stages", "opening_jump", opening_jump, "> 0 m");
+  if (!(temporary_reached > 0.0)) throw_bad_config("stages", "temporary_reached", temporary_reached, "> 0 m");
+  if (!(dynamic.gain <= normal.gain && normal.gain <= narrow.gain)) {
+    throw_bad_config("stages", "normal.gain", normal.gain, "dynamic.gain <= normal.gain <= narrow.gain");
+  }
+  if (!(narrow.margin <= normal.margin && normal.margin <= dynamic.margin)) {
+    throw_bad_config("stages", "normal.margin", normal.margin, "narrow.margin <= normal.margin <= dynamic.margin");
+  }
+  if (!(dynamic.gain > 0.0)) throw_bad_config("stages", "dynamic.gain", dynamic.gain, "> 0 1/s");
+}
+
+const BarrierParams& StageConfig::params(Stage stage) const {
+  switch (stage) {
+    case Stage::Narrow: return narrow;
+    case Stage::Dynamic: return dynamic;
+    default: return normal;
+  }
+}
+
+Confinement confinement(const FieldSet& fields, const Vec2& at, const StageConfig& config) {
+  const int n = config.bins;
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<double> d_bin(static_cast<std::size_t>(n), inf);
+  std::vector<Vec2> nearest(static_cast<std::size_t>(n), Vec2::Zero());
+  for (const FieldEntry& e : fields.entries()) {
+    if (e.kind != FieldKind::Environment) continue;
+    for (Eigen::Index i = 0; i < e.points.rows(); ++i) {
+      const Vec2 p = e.points.row(i).transpose();
+      const Vec2 d = p - at;
+      const int bin = std::min(n - 1, static_cast<int>((std::atan2(d.y(), d.x()) + M_PI) / (2.0 * M_PI / n)));
+      const double r = d.norm();
+      if (r < d_bin[static_cast<std::size_t>(bin)]) {
+        d_bin[static_cast<std::size_t>(bin)] = r;
+        nearest[static_cast<std::size_t>(bin)] = p;
+      }
+    }
+  }
+  Confinement out;
+  int blocked = 0;
+  for (const double d : d_bin) blocked += d < config.d_confined;
+  out.blocked_fraction = static_cast<double>(blocked) / n;
+  out.confined = out.blocked_fraction >= config.confined_fraction;
+  if (!out.confined) return out;
+  // Openings: runs of bins that see much farther than the enclosure around them (a
+  // door shows the room beyond), or see nothing at all. A run is delimited by jumps of
+  // more than opening_jump between neighbours; its target lies on its middle bearing,
+  // opening_depth beyond the nearer of its two edges (the door jambs).
+  std::vector<double> sorted(d_bin);
+  std::nth_element(sorted.begin(), sorted.begin() + n / 2, sorted.end());
+  const double typical = sorted[static_cast<std::size_t>(n / 2)];
+  std::vector<bool> far(static_cast<std::size_t>(n));
+  for (int k = 0; k < n; ++k) {
+    const double d = d_bin[static_cast<std::size_t>(k)];
+    far[static_cast<std::size_t>(k)] = !(d < config.d_confined) || d > typical + config.opening_jump;
+  }
+  double farthest = -1.0;
+  for (int k = 0; k < n; ++k) {
+    // Start of a run: far bin whose predecessor is not far.
+    if (!far[static_cast<std::size_t>(k)] || far[static_cast<std::size_t>((k + n - 1) % n)]) continue;
+    int length = 0;
+    while (length < n && far[static_cast<std::size_t>((k + length) % n)]) ++length;
+    const double before = d_bin[static_cast<std::size_t>((k + n - 1) % n)];
+    const double after = d_bin[static_cast<std::size_t>((k + length) % n)];
+    const double jamb = std::min(before, after);
+    if (!std::isfinite(jamb)) continue;
+    const double bearing = -M_PI + (k + 0.5 * length) * 2.0 * M_PI / n;
+    const Vec2 target = at + (jamb + config.opening_depth) * Vec2(std::cos(bearing), std::sin(bearing));
+    const double reach = (target - at).norm();
+    if (reach > farthest) {
+      farthest = reach;
+      out.opening = target;
+    }
+  }
+  return out;
+}
+
+double passage_width(const FieldSet& fields, const Vec2& at, const Vec2& direction, const StageConfig& config) {
+  const Vec2 u = direction.normalized();
+  const Vec2 v(-u.y(), u.x());
+  std::vector<std::pair<int, Vec2>> inside;
+  const auto& entries = fields.entries();
+  for (std::size_t k = 0; k < entries.size(); ++k) {
+    if (entries[k].kind != FieldKind::Environment) continue;
+    for (Eigen::Index i = 0; i < entries[k].points.rows(); ++i) {
+      const Vec2 d = entries[k].points.row(i).transpose() - at;
+      if (std::abs(d.dot(u)) <= 0.5 * config.rect_length && std::abs(d.dot(v)) <= 0.5 * config.rect_width) {
+        inside.emplace_back(static_cast<int>(k), d);
+      }
+    }
+  }
+  double best2 = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < inside.size(); ++i) {
+    for (std::size_t j = i + 1; j < inside.size(); ++j) {
+      if (inside[i].first == inside[j].first) continue;
+      best2 = std::min(best2, (inside[i].second - inside[j].second).squaredNorm());
+    }
+  }
+  return std::sqrt(best2);
+}
+
+StageSelector::StageSelector(const StageConfig& config) : config_(config) { config_.validate(); }
+
+StageDecision StageSelector::select(const FieldSet& fields, const UnicycleState& robot, const Vec2& goal,
+                                    const std::optional<Vec2>& phi) {
+  StageDecision out;
+  out.goal = goal;
+  const Vec2 p = robot.position();
+  const auto& entries = fields.entries();
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    if (entries[i].kind != FieldKind::Dynamic) continue;
+    const FieldValue f = entries[i].field->evaluate(p);
+    // grad_{p_c} d = -grad_p d: the obstacle closes in when grad_p d . v_obs > v_close.
+    if (f.distance < config_.r_close && f.gradient.dot(entries[i].velocity) > config_.v_close) {
+      out.stage = Stage::Dynamic;
+      out.dynamic_trigger = static_cast<int>(i);
+      break;
+    }
+  }
+
+  const Confinement robot_box = confinement(fields, p, config_);
+  out.robot_confined = robot_box.confined;
+  // The temporary target lives until the robot reaches it: near the door, still inside,
+  // the robot is no longer confined (the door's bins open up), and dropping the target
+  // there leaves it facing the wall between it and the real goal.
+  if (temporary_ && (*temporary_ - p).norm() < config_.temporary_reached) temporary_.reset();
+  if (robot_box.confined && !temporary_ && robot_box.opening) temporary_ = robot_box.opening;
+  if (temporary_) {
+    out.goal = *temporary_;
+    out.temporary_goal = true;
+  }
+  out.goal_confined = !robot_box.confined && confinement(fields, goal, config_).confined;
+  const Vec2 along = phi ? *phi : Vec2(std::cos(robot.theta), std::sin(robot.theta));
+  out.passage = passage_width(fields, p, along, config_);
+  if (out.stage == Stage::Dynamic) return out;
+  const bool narrow = out.passage < config_.r_narrow || robot_box.confined ||
+                      (out.goal_confined && (goal - p).norm() < config_.goal_near);
+  out.stage = narrow ? Stage::Narrow : Stage::Normal;
+  return out;
+}
+
+}  // namespace memnav
