@@ -21,7 +21,7 @@ namespace memnav {
 enum class BarrierForm { LookAhead, HeadingAugmented };
 
 struct BarrierConfig {
-  BarrierForm form = BarrierForm::LookAhead;
+  BarrierForm form = BarrierForm::HeadingAugmented;  // chosen by the closed-loop results, docs/control.md
   double robot_radius = 0.25;   ///< r [m]
   double lookahead = 0.2;       ///< a [m], LookAhead form
   double heading_weight = 0.05; ///< w [m], HeadingAugmented form
