@@ -66,8 +66,9 @@ ControlOutput McbfController::step(const UnicycleState& s, const Command& last, 
   out.rows = cbf_rows(fields, s, config_.barrier, params, params);
 
   const CommandBox box = admissible_commands(config_.limits, last, config_.dt);
-  auto build = [&](bool guidance_row, bool slack) {
-    const int n = slack ? 3 : 2;
+  // Variables (v, omega) and, with the guidance row, its slack.
+  auto build = [&](bool guidance_row) {
+    const int n = guidance_row ? 3 : 2;
     const int m = static_cast<int>(out.rows.size()) + (guidance_row ? 1 : 0);
     QpProblem q;
     q.hessian = Eigen::MatrixXd::Zero(n, n);
@@ -94,9 +95,7 @@ ControlOutput McbfController::step(const UnicycleState& s, const Command& last, 
       q.rows(r, 0) = out.guidance.phi.dot(e);
       q.rows(r, 1) = config_.barrier.lookahead * out.guidance.phi.dot(e_perp);
       q.row_lower[r] = config_.guidance.nu_phi;
-      if (slack) q.rows(r, 2) = 1.0;
-    }
-    if (slack) {
+      q.rows(r, 2) = 1.0;
       q.hessian(2, 2) = 2.0 * config_.slack_penalty;
       q.x_upper[2] = 1e3;
     }
@@ -108,7 +107,7 @@ ControlOutput McbfController::step(const UnicycleState& s, const Command& last, 
   // failed hard solve first would cost the QP's whole iteration budget.
   const bool with_guidance = config_.use_modulation && out.guidance.defined;
   const auto ts = std::chrono::steady_clock::now();
-  const QpSolution sol = solve_qp(build(with_guidance, with_guidance));
+  const QpSolution sol = solve_qp(build(with_guidance));
   out.guidance_relaxed = with_guidance && sol.status == QpStatus::Solved && sol.x[2] > kRelaxedSlack;
   out.solve_us = micros_since(ts);
 

@@ -52,7 +52,6 @@ Confinement confinement(const FieldSet& fields, const Vec2& at, const StageConfi
   const int n = config.bins;
   const double inf = std::numeric_limits<double>::infinity();
   std::vector<double> d_bin(static_cast<std::size_t>(n), inf);
-  std::vector<Vec2> nearest(static_cast<std::size_t>(n), Vec2::Zero());
   for (const FieldEntry& e : fields.entries()) {
     if (e.kind != FieldKind::Environment) continue;
     for (Eigen::Index i = 0; i < e.points.rows(); ++i) {
@@ -60,10 +59,7 @@ Confinement confinement(const FieldSet& fields, const Vec2& at, const StageConfi
       const Vec2 d = p - at;
       const int bin = std::min(n - 1, static_cast<int>((std::atan2(d.y(), d.x()) + M_PI) / (2.0 * M_PI / n)));
       const double r = d.norm();
-      if (r < d_bin[static_cast<std::size_t>(bin)]) {
-        d_bin[static_cast<std::size_t>(bin)] = r;
-        nearest[static_cast<std::size_t>(bin)] = p;
-      }
+      d_bin[static_cast<std::size_t>(bin)] = std::min(d_bin[static_cast<std::size_t>(bin)], r);
     }
   }
   Confinement out;
