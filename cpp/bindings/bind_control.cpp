@@ -162,6 +162,7 @@ void bind_control(py::module_& m) {
       .def_readonly("rows", &ControlOutput::rows)
       .def_readonly("active_rows", &ControlOutput::active_rows)
       .def_readonly("conflicting_rows", &ControlOutput::conflicting_rows)
+      .def_readonly("qp", &ControlOutput::qp)
       .def_readonly("solve_us", &ControlOutput::solve_us)
       .def_readonly("total_us", &ControlOutput::total_us);
 

@@ -124,3 +124,21 @@ def test_boxed_in_brakes_and_reports_infeasible():
     # The brake: v and omega move toward 0 by at most the acceleration limits in one period.
     assert out.command.v == pytest.approx(0.8 - 1.0 * 0.05)
     assert out.command.omega == pytest.approx(0.5 - 3.0 * 0.05)
+
+
+def test_recorded_controller_qps_match_osqp():
+    # The QPs of a whole U-trap run, solved again by OSQP from their recorded data.
+    from test_qp_osqp import solve_osqp
+
+    fields = polyline_fields(U_TRAP)
+    ep = run_kinematic(controller(), (0.0, 0.0, 0.0), (8.0, 0.0), lambda t: fields, 60.0, keep_outputs=True)
+    checked = 0
+    for out in ep.outputs[::5]:
+        if out.status != QpStatus.SOLVED:
+            continue
+        q = out.qp
+        ref = solve_osqp(q.hessian, q.linear, q.rows, q.row_lower, q.x_lower, q.x_upper)
+        assert ref.info.status == "solved"
+        np.testing.assert_allclose([out.command.v, out.command.omega], ref.x[:2], atol=1e-4)
+        checked += 1
+    assert checked > 30

@@ -107,7 +107,8 @@ ControlOutput McbfController::step(const UnicycleState& s, const Command& last, 
   // failed hard solve first would cost the QP's whole iteration budget.
   const bool with_guidance = config_.use_modulation && out.guidance.defined;
   const auto ts = std::chrono::steady_clock::now();
-  const QpSolution sol = solve_qp(build(with_guidance));
+  out.qp = build(with_guidance);
+  const QpSolution sol = solve_qp(out.qp);
   out.guidance_relaxed = with_guidance && sol.status == QpStatus::Solved && sol.x[2] > kRelaxedSlack;
   out.solve_us = micros_since(ts);
 
