@@ -82,6 +82,14 @@ void bind_control(py::module_& m) {
       .def_readonly("field_index", &CbfRow::field_index)
       .def_readonly("h", &CbfRow::h);
 
+  py::class_<BarrierValue>(m, "BarrierValue")
+      .def_readonly("h", &BarrierValue::h)
+      .def_readonly("lg_h", &BarrierValue::lg_h)
+      .def_readonly("drift", &BarrierValue::drift);
+
+  m.def("evaluate_barrier", &evaluate_barrier, py::arg("field"), py::arg("obstacle_velocity"), py::arg("state"),
+        py::arg("config"), py::arg("margin"));
+
   m.def("cbf_rows", &cbf_rows, py::arg("fields"), py::arg("state"), py::arg("config"), py::arg("environment"),
         py::arg("dynamic"));
 

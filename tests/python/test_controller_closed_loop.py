@@ -142,3 +142,21 @@ def test_recorded_controller_qps_match_osqp():
         np.testing.assert_allclose([out.command.v, out.command.omega], ref.x[:2], atol=1e-4)
         checked += 1
     assert checked > 30
+
+
+@pytest.mark.parametrize("name", ["u_trap", "door", "confined", "goal_in_room"])
+def test_static_barriers_stay_non_negative_along_trajectories(name):
+    lines, start, goal = {"u_trap": (U_TRAP, (0.0, 0.0, 0.0), (8.0, 0.0)),
+                          "door": (DOOR, (0.0, 0.0, 0.0), (8.0, 1.5)),
+                          "confined": (ROOM, (-0.5, 0.0, np.pi), (-6.0, 0.0)),
+                          "goal_in_room": (ROOM, (5.0, 3.0, np.pi), (-0.5, 0.5))}[name]
+    fields = polyline_fields(lines)
+    ctrl = controller()
+    ep = run_kinematic(ctrl, start, goal, lambda t: fields, 90.0)
+    assert ep.reached
+    cfg = ctrl.config.barrier
+    worst = min(_core.evaluate_barrier(e.field, np.zeros(2), _core.UnicycleState(*s), cfg, 0.0).h
+                for s in ep.states for e in fields.entries)
+    # With margin 0 (the narrow stage's) every static barrier stays non-negative; 5 mm allow
+    # for the 20 Hz sampling between QP solves. Measured worst: +0.02 m (door) to +0.055 m.
+    assert worst >= -0.005, f"worst barrier value {worst:.4f} m"
