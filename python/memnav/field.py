@@ -84,12 +84,6 @@ class Gpdf(_FieldQueries):
         cfg.length_scale, cfg.noise, cfg.offset, cfg.min_separation = length_scale, noise, offset, min_separation
         self.core = _core.Gpdf(np.ascontiguousarray(p), cfg)
 
-    @classmethod
-    def from_core(cls, core: _core.Gpdf) -> "Gpdf":
-        out = cls.__new__(cls)
-        out.core = core
-        return out
-
     @property
     def points(self) -> np.ndarray:
         """Training points after coincident ones were removed [m]."""

@@ -4,11 +4,6 @@
 
 namespace memnav {
 
-double BeamScan::bearing(int i) const {
-  const double width = 2.0 * M_PI / static_cast<double>(beams.size());
-  return -M_PI + (static_cast<double>(i) + 0.5) * width;
-}
-
 template <class Scalar>
 BeamScan project_to_beams(const Scalar* xyz, std::size_t n, std::size_t stride,
                           const Eigen::Isometry3d& sensor_to_world, const BeamScanConfig& config) {

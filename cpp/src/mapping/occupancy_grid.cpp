@@ -40,10 +40,9 @@ void GridConfig::validate() const {
 OccupancyGrid::OccupancyGrid(const GridConfig& config) : config_(config) {
   config_.validate();
   // Unit vectors of the beam centres, for beams without a return.
-  BeamScan layout;
-  layout.beams.resize(static_cast<std::size_t>(config_.num_beams));
   for (int i = 0; i < config_.num_beams; ++i) {
-    beam_directions_.emplace_back(std::cos(layout.bearing(i)), std::sin(layout.bearing(i)));
+    const double bearing = beam_bearing(i, config_.num_beams);
+    beam_directions_.emplace_back(std::cos(bearing), std::sin(bearing));
   }
 }
 

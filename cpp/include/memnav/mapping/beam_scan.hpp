@@ -42,10 +42,12 @@ struct BeamScan {
   Vec2 origin = Vec2::Zero();  ///< sensor position in the world xy plane [m]
   std::vector<Beam> beams;     ///< beam i covers bearings [-pi + i*2pi/N, -pi + (i+1)*2pi/N)
   ScanStats stats;
-
-  /// World bearing of the centre of beam i [rad].
-  double bearing(int i) const;
 };
+
+/// World bearing of the centre of beam i of num_beams [rad].
+inline double beam_bearing(int i, int num_beams) {
+  return -M_PI + (static_cast<double>(i) + 0.5) * (2.0 * M_PI / num_beams);
+}
 
 /// atan2 with an absolute error below 1e-5 rad, several times cheaper than std::atan2;
 /// enough for binning.
