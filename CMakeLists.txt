@@ -35,11 +35,13 @@ add_library(memnav_core STATIC
   cpp/src/field/field_set.cpp
   cpp/src/field/gpdf.cpp
   cpp/src/control/barrier.cpp
+  cpp/src/control/command_polygon.cpp
   cpp/src/control/guidance.cpp
   cpp/src/control/mcbf_controller.cpp
   cpp/src/control/nominal.cpp
   cpp/src/control/stage.cpp
   cpp/src/control/unicycle.cpp
+  cpp/src/control/yield.cpp
   cpp/src/control/qp_solver.cpp
   cpp/src/mapping/beam_scan.cpp
   cpp/src/mapping/occupancy_grid.cpp

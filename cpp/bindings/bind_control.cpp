@@ -31,9 +31,24 @@ void bind_control(py::module_& m) {
       .def_readonly("x", &QpSolution::x)
       .def_readonly("active_rows", &QpSolution::active_rows)
       .def_readonly("max_violation", &QpSolution::max_violation)
-      .def_readonly("iterations", &QpSolution::iterations);
+      .def_readonly("iterations", &QpSolution::iterations)
+      .def_readonly("rows_to_solver", &QpSolution::rows_to_solver)
+      .def_readonly("polished", &QpSolution::polished);
 
-  m.def("solve_qp", [](const QpProblem& p) { return solve_qp(p); }, py::arg("problem"));
+  py::class_<QpSettings>(m, "QpSettings")
+      .def(py::init<>())
+      .def_readwrite("eps_abs", &QpSettings::eps_abs)
+      .def_readwrite("max_iterations", &QpSettings::max_iterations)
+      .def_readwrite("max_inner_iterations", &QpSettings::max_inner_iterations)
+      .def_readwrite("initial_mu_in", &QpSettings::initial_mu_in)
+      .def_readwrite("feasibility_tol", &QpSettings::feasibility_tol)
+      .def_readwrite("active_tol", &QpSettings::active_tol);
+
+  py::class_<QpSolver>(m, "QpSolver")
+      .def(py::init<const QpSettings&>(), py::arg("settings") = QpSettings{})
+      .def("solve", &QpSolver::solve, py::arg("problem"));
+
+  m.def("solve_qp", &solve_qp, py::arg("problem"), py::arg("settings") = QpSettings{});
 
   py::class_<UnicycleLimits>(m, "UnicycleLimits")
       .def(py::init<>())
@@ -128,6 +143,28 @@ void bind_control(py::module_& m) {
       .def_readwrite("narrow", &StageConfig::narrow)
       .def_readwrite("dynamic", &StageConfig::dynamic);
 
+  py::class_<YieldConfig>(m, "YieldConfig")
+      .def(py::init<>())
+      .def_readwrite("enabled", &YieldConfig::enabled)
+      .def_readwrite("horizon", &YieldConfig::horizon)
+      .def_readwrite("min_speed", &YieldConfig::min_speed)
+      .def_readwrite("activation", &YieldConfig::activation)
+      .def_readwrite("gain", &YieldConfig::gain)
+      .def_readwrite("margin", &YieldConfig::margin)
+      .def_readwrite("samples", &YieldConfig::samples)
+      .def("validate", &YieldConfig::validate);
+
+  py::class_<SweptDistance>(m, "SweptDistance")
+      .def_readonly("distance", &SweptDistance::distance)
+      .def_readonly("tau", &SweptDistance::tau)
+      .def_readonly("direction", &SweptDistance::direction)
+      .def_readonly("interior", &SweptDistance::interior);
+
+  m.def("swept_distance", &swept_distance, py::arg("field"), py::arg("sweep"), py::arg("query"), py::arg("right"),
+        py::arg("config"));
+  m.def("yield_rows", &yield_rows, py::arg("fields"), py::arg("state"), py::arg("last"), py::arg("barrier"),
+        py::arg("config"));
+
   py::class_<ControllerConfig>(m, "ControllerConfig")
       .def(py::init<>())
       .def_readwrite("limits", &ControllerConfig::limits)
@@ -135,6 +172,8 @@ void bind_control(py::module_& m) {
       .def_readwrite("nominal", &ControllerConfig::nominal)
       .def_readwrite("guidance", &ControllerConfig::guidance)
       .def_readwrite("stages", &ControllerConfig::stages)
+      .def_readwrite("yield_", &ControllerConfig::yield)
+      .def_readwrite("qp", &ControllerConfig::qp)
       .def_readwrite("use_modulation", &ControllerConfig::use_modulation)
       .def_readwrite("use_stages", &ControllerConfig::use_stages)
       .def_readwrite("dt", &ControllerConfig::dt)
@@ -165,6 +204,8 @@ void bind_control(py::module_& m) {
       .def_readonly("status", &ControlOutput::status)
       .def_readonly("stage", &ControlOutput::stage)
       .def_readonly("guidance_relaxed", &ControlOutput::guidance_relaxed)
+      .def_readonly("yield_relaxed", &ControlOutput::yield_relaxed)
+      .def_readonly("yield_rows", &ControlOutput::yield_rows)
       .def_readonly("guidance", &ControlOutput::guidance)
       .def_readonly("decision", &ControlOutput::decision)
       .def_readonly("rows", &ControlOutput::rows)

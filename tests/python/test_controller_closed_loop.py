@@ -92,8 +92,6 @@ def test_goal_inside_a_room():
 CORRIDOR = [[(-2.0, -1.5), (14.0, -1.5)], [(-2.0, 1.5), (14.0, 1.5)]]
 
 
-@pytest.mark.xfail(strict=True, reason="known gap (issue 4 open): a person walking head-on faster than the robot "
-                   "can reverse is only braked against; the barrier has no lateral component to sidestep with")
 def test_person_head_on_in_a_corridor():
     walls = polyline_fields(CORRIDOR)
     start_person, speed, r_person = np.array([10.0, 0.1]), 1.2, 0.3

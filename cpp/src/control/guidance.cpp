@@ -1,11 +1,20 @@
 #include "memnav/control/guidance.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
 #include "memnav/core/config_error.hpp"
 
 namespace memnav {
+
+namespace {
+
+constexpr double kSampleSpacing = 0.1;  // along the straight segment [m]
+constexpr double kReach = 0.3;          // GPDF distance error allowance near a cluster [m]
+constexpr int kCorrections = 2;         // Newton steps back onto the isoline per rollout step
+
+}  // namespace
 
 void GuidanceConfig::validate() const {
   if (steps < 1 || steps > 1000) throw_bad_config("guidance", "steps", steps, "[1, 1000]");
@@ -39,19 +48,34 @@ Guidance::Guidance(const GuidanceConfig& config, GuidanceCost cost) : config_(co
 
 int Guidance::obstructing_field(const FieldSet& fields, const Vec2& robot, const Vec2& goal) const {
   const Vec2 segment = goal - robot;
-  const double length = segment.norm();
-  const int samples = std::max(2, static_cast<int>(std::ceil(length / 0.1)) + 1);
   int best = -1;
   double best_distance = std::numeric_limits<double>::infinity();
   const auto& entries = fields.entries();
   for (std::size_t i = 0; i < entries.size(); ++i) {
-    if (entries[i].kind != FieldKind::Environment) continue;
+    if (entries[i].kind != FieldKind::Environment || entries[i].points.rows() == 0) continue;
     const DistanceField& f = *entries[i].field;
     const double at_robot = f.distance(robot);
     if (at_robot > config_.activation_range || at_robot >= best_distance) continue;
+    // Only the part of the segment near the cluster can pass within `clearance` of it:
+    // clip it to the points' bounding box grown by clearance plus a field-error allowance.
+    const Vec2 lo = entries[i].points.colwise().minCoeff().transpose().array() - kReach - config_.clearance;
+    const Vec2 hi = entries[i].points.colwise().maxCoeff().transpose().array() + kReach + config_.clearance;
+    // From one sample spacing ahead: the robot's own clearance is the CBF's business.
+    double t0 = std::min(1.0, kSampleSpacing / std::max(segment.norm(), 1e-12)), t1 = 1.0;
+    for (int axis = 0; axis < 2 && t0 <= t1; ++axis) {
+      if (std::abs(segment[axis]) < 1e-12) {
+        if (robot[axis] < lo[axis] || robot[axis] > hi[axis]) t1 = -1.0;
+        continue;
+      }
+      double a = (lo[axis] - robot[axis]) / segment[axis], b = (hi[axis] - robot[axis]) / segment[axis];
+      if (a > b) std::swap(a, b);
+      t0 = std::max(t0, a), t1 = std::min(t1, b);
+    }
+    if (t0 > t1) continue;
+    const int samples = std::max(2, static_cast<int>(std::ceil((t1 - t0) * segment.norm() / kSampleSpacing)) + 1);
     bool blocks = false;
-    for (int k = 1; k < samples && !blocks; ++k) {
-      blocks = f.distance(robot + segment * (static_cast<double>(k) / (samples - 1))) < config_.clearance;
+    for (int k = 0; k < samples && !blocks; ++k) {
+      blocks = f.distance(robot + segment * (t0 + (t1 - t0) * k / (samples - 1))) < config_.clearance;
     }
     if (blocks) {
       best = static_cast<int>(i);
@@ -78,23 +102,33 @@ GuidanceResult Guidance::compute(const FieldSet& fields, const Vec2& robot, cons
 
   Vec2 first[2];
   std::vector<Vec2> paths[2];
+  // Each step goes along the tangent, then Newton corrections go back onto the isoline (the
+  // first-order step drifts off it on curved boundaries); the last correction's gradient
+  // gives the next tangent.
   for (int c = 0; c < 2; ++c) {
     Vec2 x = out.start;
-    const Vec2 n0 = f.normal(x);
-    Vec2 e = (c == 0 ? 1.0 : -1.0) * Vec2(-n0.y(), n0.x());
+    Vec2 n = f.normal(x);
+    Vec2 e = (c == 0 ? 1.0 : -1.0) * Vec2(-n.y(), n.x());
     first[c] = e;
     double cost = 0.0;
     paths[c].push_back(x);
     for (int i = 0; i < config_.steps; ++i) {
-      const Vec2 n = f.normal(x);
       const Vec2 t(-n.y(), n.x());
-      Vec2 p = t.dot(e) * t;  // H H^T e: e projected on the tangent line
+      const Vec2 p = t.dot(e) * t;  // e projected on the tangent line
       const double norm = p.norm();
       if (norm < 1e-12) break;
       e = p / norm;
       x += out.beta * e;
-      // Back onto the isoline: the first-order step drifts off it on curved boundaries.
-      x = project_to_isoline(f, x, level, 2);
+      bool flat = false;
+      for (int k = 0; k < kCorrections && !flat; ++k) {
+        const FieldValue v = f.evaluate(x);
+        const double g2 = v.gradient.squaredNorm();
+        flat = g2 < 1e-12;
+        if (flat) break;
+        x -= (v.distance - level) * v.gradient / g2;
+        n = v.gradient / std::sqrt(g2);
+      }
+      if (flat) break;
       cost += out.beta * cost_(x, goal);
       paths[c].push_back(x);
     }

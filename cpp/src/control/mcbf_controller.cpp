@@ -2,14 +2,17 @@
 
 #include <chrono>
 
+#include "memnav/control/command_polygon.hpp"
 #include "memnav/core/config_error.hpp"
 
 namespace memnav {
 
 namespace {
 
-// Guidance-row slack above this [m/s] counts as a relaxed row.
+// A slack above this [m/s] counts as a relaxed row.
 constexpr double kRelaxedSlack = 1e-3;
+// Slacks are bounded only so that ProxQP sees a finite box.
+constexpr double kSlackBound = 1e3;
 
 double micros_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
@@ -23,6 +26,8 @@ void ControllerConfig::validate() const {
   nominal.validate();
   guidance.validate();
   stages.validate();
+  yield.validate();
+  qp.validate();
   if (!(dt > 0.0 && dt <= 1.0)) throw_bad_config("control", "dt", dt, "(0, 1] s");
   if (!(weight_v > 0.0)) throw_bad_config("control", "weight_v", weight_v, "> 0");
   if (!(weight_omega > 0.0)) throw_bad_config("control", "weight_omega", weight_omega, "> 0");
@@ -30,8 +35,64 @@ void ControllerConfig::validate() const {
 }
 
 McbfController::McbfController(const ControllerConfig& config)
-    : config_(config), guidance_(config.guidance), stages_(config.stages) {
+    : config_(config), guidance_(config.guidance), stages_(config.stages), solver_(config.qp) {
   config_.validate();
+}
+
+QpProblem McbfController::build_qp(const UnicycleState& s, const CommandBox& box, const ControlOutput& out,
+                                   bool with_guidance) const {
+  // Variables (v, omega), then one slack for the guidance row and one shared by the yield rows.
+  const Eigen::Index n_cbf = static_cast<Eigen::Index>(out.rows.size());
+  const Eigen::Index n_yield = static_cast<Eigen::Index>(out.yield_rows.size());
+  const Eigen::Index n = 2 + (with_guidance ? 1 : 0) + (n_yield > 0 ? 1 : 0);
+  const Eigen::Index m = n_cbf + (with_guidance ? 1 : 0) + n_yield;
+  QpProblem q;
+  q.hessian = Eigen::MatrixXd::Zero(n, n);
+  q.hessian(0, 0) = 2.0 * config_.weight_v;
+  q.hessian(1, 1) = 2.0 * config_.weight_omega;
+  q.linear = Eigen::VectorXd::Zero(n);
+  q.linear[0] = -2.0 * config_.weight_v * out.nominal.v;
+  q.linear[1] = -2.0 * config_.weight_omega * out.nominal.omega;
+  q.rows = Eigen::MatrixXd::Zero(m, n);
+  q.row_lower = Eigen::VectorXd::Zero(m);
+  q.x_lower = Eigen::VectorXd::Zero(n);
+  q.x_upper = Eigen::VectorXd::Constant(n, kSlackBound);
+  q.x_lower.head<2>() << box.v_lo, box.omega_lo;
+  q.x_upper.head<2>() << box.v_hi, box.omega_hi;
+  Eigen::Index r = 0;
+  for (const CbfRow& row : out.rows) {
+    q.rows.row(r).head<2>() = row.a;
+    q.row_lower[r++] = row.b;
+  }
+  Eigen::Index slack = 2;
+  if (with_guidance) {
+    // phi^T d/dt p_a with the look-ahead point, so turning counts towards phi too.
+    const Vec2 e(std::cos(s.theta), std::sin(s.theta));
+    const Vec2 e_perp(-e.y(), e.x());
+    q.rows(r, 0) = out.guidance.phi.dot(e);
+    q.rows(r, 1) = config_.barrier.lookahead * out.guidance.phi.dot(e_perp);
+    q.rows(r, slack) = 1.0;
+    q.row_lower[r++] = config_.guidance.nu_phi;
+    q.hessian(slack, slack) = 2.0 * config_.slack_penalty;
+    ++slack;
+  }
+  for (const CbfRow& row : out.yield_rows) {
+    q.rows.row(r).head<2>() = row.a;
+    q.rows(r, slack) = 1.0;
+    q.row_lower[r++] = row.b;
+  }
+  if (n_yield > 0) q.hessian(slack, slack) = 2.0 * config_.slack_penalty;
+  return q;
+}
+
+void McbfController::brake(const Command& last, ControlOutput& out) const {
+  out.status = QpStatus::Infeasible;
+  out.command = braking_command(config_.limits, last, config_.dt);
+  const Eigen::Vector2d u(out.command.v, out.command.omega);
+  out.conflicting_rows.clear();
+  for (std::size_t i = 0; i < out.rows.size(); ++i) {
+    if (out.rows[i].a.dot(u) < out.rows[i].b) out.conflicting_rows.push_back(static_cast<int>(i));
+  }
 }
 
 void McbfController::reset() {
@@ -64,67 +125,35 @@ ControlOutput McbfController::step(const UnicycleState& s, const Command& last, 
   // Every row takes the active stage's class-K gain and margin.
   const BarrierParams& params = config_.stages.params(out.stage);
   out.rows = cbf_rows(fields, s, config_.barrier, params, params);
+  out.yield_rows = yield_rows(fields, s, last, config_.barrier, config_.yield);
 
   const CommandBox box = admissible_commands(config_.limits, last, config_.dt);
-  // Variables (v, omega) and, with the guidance row, its slack.
-  auto build = [&](bool guidance_row) {
-    const int n = guidance_row ? 3 : 2;
-    const int m = static_cast<int>(out.rows.size()) + (guidance_row ? 1 : 0);
-    QpProblem q;
-    q.hessian = Eigen::MatrixXd::Zero(n, n);
-    q.hessian(0, 0) = 2.0 * config_.weight_v;
-    q.hessian(1, 1) = 2.0 * config_.weight_omega;
-    q.linear = Eigen::VectorXd::Zero(n);
-    q.linear[0] = -2.0 * config_.weight_v * out.nominal.v;
-    q.linear[1] = -2.0 * config_.weight_omega * out.nominal.omega;
-    q.rows = Eigen::MatrixXd::Zero(m, n);
-    q.row_lower = Eigen::VectorXd::Zero(m);
-    for (std::size_t i = 0; i < out.rows.size(); ++i) {
-      q.rows.row(static_cast<Eigen::Index>(i)).head<2>() = out.rows[i].a;
-      q.row_lower[static_cast<Eigen::Index>(i)] = out.rows[i].b;
-    }
-    q.x_lower = Eigen::VectorXd::Zero(n);
-    q.x_upper = Eigen::VectorXd::Zero(n);
-    q.x_lower.head<2>() << box.v_lo, box.omega_lo;
-    q.x_upper.head<2>() << box.v_hi, box.omega_hi;
-    if (guidance_row) {
-      // phi^T d/dt p_a with the look-ahead point, so turning counts towards phi too.
-      const Vec2 e(std::cos(s.theta), std::sin(s.theta));
-      const Vec2 e_perp(-std::sin(s.theta), std::cos(s.theta));
-      const Eigen::Index r = m - 1;
-      q.rows(r, 0) = out.guidance.phi.dot(e);
-      q.rows(r, 1) = config_.barrier.lookahead * out.guidance.phi.dot(e_perp);
-      q.row_lower[r] = config_.guidance.nu_phi;
-      q.rows(r, 2) = 1.0;
-      q.hessian(2, 2) = 2.0 * config_.slack_penalty;
-      q.x_upper[2] = 1e3;
-    }
-    return q;
-  };
-
-  // One solve: the guidance row carries a slack of large penalty, so it holds (to about
-  // 1 / penalty) whenever the safety rows allow, and gives way when they do not; a second,
-  // failed hard solve first would cost the QP's whole iteration budget.
   const bool with_guidance = config_.use_modulation && out.guidance.defined;
+  // One QP: the soft rows carry slacks of large penalty, so they hold (to about
+  // 1 / penalty) whenever the safety rows allow and give way when they do not; a failed
+  // hard solve first would cost a whole second solve.
+  out.qp = build_qp(s, box, out, with_guidance);
   const auto ts = std::chrono::steady_clock::now();
-  out.qp = build(with_guidance);
-  const QpSolution sol = solve_qp(out.qp);
-  out.guidance_relaxed = with_guidance && sol.status == QpStatus::Solved && sol.x[2] > kRelaxedSlack;
+  if (feasible_commands(box, out.rows).empty()) {
+    out.solve_us = micros_since(ts);
+    brake(last, out);
+    out.total_us = micros_since(t0);
+    return out;
+  }
+  const QpSolution sol = solver_.solve(out.qp);
   out.solve_us = micros_since(ts);
 
   if (sol.status == QpStatus::Solved || sol.status == QpStatus::MaxIterations) {
     out.status = sol.status;
     out.command = {sol.x[0], sol.x[1]};
+    Eigen::Index slack = 2;
+    if (with_guidance) out.guidance_relaxed = sol.x[slack++] > kRelaxedSlack;
+    if (!out.yield_rows.empty()) out.yield_relaxed = sol.x[slack] > kRelaxedSlack;
     for (const int r : sol.active_rows) {
       if (r < static_cast<int>(out.rows.size())) out.active_rows.push_back(r);
     }
   } else {
-    out.status = QpStatus::Infeasible;
-    out.command = braking_command(config_.limits, last, config_.dt);
-    const Eigen::Vector2d u(out.command.v, out.command.omega);
-    for (std::size_t i = 0; i < out.rows.size(); ++i) {
-      if (out.rows[i].a.dot(u) < out.rows[i].b) out.conflicting_rows.push_back(static_cast<int>(i));
-    }
+    brake(last, out);
   }
   out.total_us = micros_since(t0);
   return out;

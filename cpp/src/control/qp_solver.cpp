@@ -1,9 +1,125 @@
 #include "memnav/control/qp_solver.hpp"
 
 #include <proxsuite/proxqp/dense/dense.hpp>
+
+#include <Eigen/LU>
+#include <algorithm>
+#include <limits>
 #include <stdexcept>
 
+#include "memnav/core/config_error.hpp"
+
 namespace memnav {
+
+namespace {
+
+constexpr double kNoUpperBound = 1e20;  // ProxQP's "infinite" row bound
+constexpr double kActiveDual = 1e-9;    // a multiplier above this marks its constraint active
+constexpr double kActiveSlack = 1e-6;   // a constraint this close to its bound may be active
+
+void check_problem(const QpProblem& p) {
+  const Eigen::Index n = p.hessian.rows();
+  const Eigen::Index m = p.rows.rows();
+  if (n == 0 || p.hessian.cols() != n || p.linear.size() != n || p.rows.cols() != n || p.row_lower.size() != m ||
+      p.x_lower.size() != n || p.x_upper.size() != n) {
+    throw std::invalid_argument("solve_qp: inconsistent dimensions");
+  }
+  if (!p.hessian.allFinite() || !p.linear.allFinite() || !p.rows.allFinite() || !p.row_lower.allFinite() ||
+      !p.x_lower.allFinite() || !p.x_upper.allFinite()) {
+    throw std::invalid_argument("solve_qp: non-finite problem data");
+  }
+}
+
+// Smallest value of C_i x - l_i over the box: each coordinate at whichever bound lowers it.
+double worst_case_over_box(const QpProblem& p, Eigen::Index i) {
+  double worst = -p.row_lower[i];
+  for (Eigen::Index j = 0; j < p.rows.cols(); ++j) {
+    const double c = p.rows(i, j);
+    worst += std::min(c * p.x_lower[j], c * p.x_upper[j]);
+  }
+  return worst;
+}
+
+double max_violation(const QpProblem& p, const Eigen::VectorXd& x) {
+  if (!x.allFinite()) return std::numeric_limits<double>::infinity();
+  double v = std::max((p.x_lower - x).maxCoeff(), (x - p.x_upper).maxCoeff());
+  if (p.rows.rows() > 0) v = std::max(v, (p.row_lower - p.rows * x).maxCoeff());
+  return std::max(0.0, v);
+}
+
+// One constraint a x >= b of the original problem: a row (index >= 0) or a bound (-1 - j,
+// with `upper` for x_j <= x_upper_j).
+struct Constraint {
+  Eigen::Index row = 0;
+  bool upper = false;
+};
+
+// The exact minimiser of the QP with `active` held as equalities, if its multipliers are
+// all >= 0 and it satisfies the rest: then, by the KKT conditions of a convex QP, it is the
+// optimum.
+std::optional<Eigen::VectorXd> solve_on_active_set(const QpProblem& p, const std::vector<Constraint>& active,
+                                                   double feasibility_tol) {
+  const Eigen::Index n = p.hessian.rows();
+  const auto a = static_cast<Eigen::Index>(active.size());
+  if (a > n) return std::nullopt;  // degenerate vertex
+  // [H  -A^T] [x     ]   [-g]
+  // [A   0  ] [lambda] = [ b]
+  Eigen::MatrixXd kkt = Eigen::MatrixXd::Zero(n + a, n + a);
+  Eigen::VectorXd rhs(n + a);
+  kkt.topLeftCorner(n, n) = p.hessian;
+  rhs.head(n) = -p.linear;
+  for (Eigen::Index i = 0; i < a; ++i) {
+    const Constraint& c = active[static_cast<std::size_t>(i)];
+    Eigen::RowVectorXd row = Eigen::RowVectorXd::Zero(n);
+    double b = 0.0;
+    if (c.row >= 0) {
+      row = p.rows.row(c.row);
+      b = p.row_lower[c.row];
+    } else {
+      const Eigen::Index j = -1 - c.row;
+      row[j] = c.upper ? -1.0 : 1.0;
+      b = c.upper ? -p.x_upper[j] : p.x_lower[j];
+    }
+    kkt.block(n + i, 0, 1, n) = row;
+    kkt.block(0, n + i, n, 1) = -row.transpose();
+    rhs[n + i] = b;
+  }
+  const Eigen::FullPivLU<Eigen::MatrixXd> lu(kkt);
+  if (lu.rank() < n + a) return std::nullopt;
+  const Eigen::VectorXd sol = lu.solve(rhs);
+  if (a > 0 && sol.tail(a).minCoeff() < -kActiveDual) return std::nullopt;
+  Eigen::VectorXd x = sol.head(n);
+  if (max_violation(p, x) > feasibility_tol) return std::nullopt;
+  return x;
+}
+
+// Polishing, as OSQP does it: ProxQP's proximal iterates reach an active bound only as fast
+// as its penalty shrinks (x sits about mu times the multiplier inside it). Guess the
+// active set from ProxQP's multipliers, then from the constraints x nearly touches, and
+// solve exactly on the first guess that passes the KKT test.
+std::optional<Eigen::VectorXd> polish(const QpProblem& p, const std::vector<Eigen::Index>& binding,
+                                      const Eigen::VectorXd& x, const Eigen::VectorXd& z, double feasibility_tol) {
+  const Eigen::Index n = p.hessian.rows();
+  const auto k = static_cast<Eigen::Index>(binding.size());
+  std::vector<Constraint> by_dual, by_slack;
+  for (Eigen::Index r = 0; r < k; ++r) {
+    const Eigen::Index i = binding[static_cast<std::size_t>(r)];
+    if (z[r] < -kActiveDual) by_dual.push_back({i, false});
+    if (p.rows.row(i).dot(x) - p.row_lower[i] < kActiveSlack) by_slack.push_back({i, false});
+  }
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const double zj = z[k + j];
+    if (std::abs(zj) > kActiveDual) by_dual.push_back({-1 - j, zj > 0.0});
+    if (x[j] - p.x_lower[j] < kActiveSlack) by_slack.push_back({-1 - j, false});
+    if (p.x_upper[j] - x[j] < kActiveSlack) by_slack.push_back({-1 - j, true});
+  }
+  for (const auto* guess : {&by_dual, &by_slack}) {
+    if (auto polished = solve_on_active_set(p, *guess, feasibility_tol)) return polished;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
 
 const char* to_string(QpStatus status) {
   switch (status) {
@@ -14,58 +130,115 @@ const char* to_string(QpStatus status) {
   return "unknown";
 }
 
-QpSolution solve_qp(const QpProblem& p, const QpSettings& settings) {
+void QpSettings::validate() const {
+  if (!(eps_abs > 0.0)) throw_bad_config("qp", "eps_abs", eps_abs, "> 0");
+  if (max_iterations < 1) throw_bad_config("qp", "max_iterations", max_iterations, ">= 1");
+  if (max_inner_iterations < 1) throw_bad_config("qp", "max_inner_iterations", max_inner_iterations, ">= 1");
+  if (!(initial_mu_in > 0.0)) throw_bad_config("qp", "initial_mu_in", initial_mu_in, "> 0");
+  if (!(feasibility_tol > 0.0)) throw_bad_config("qp", "feasibility_tol", feasibility_tol, "> 0");
+  if (!(active_tol > 0.0)) throw_bad_config("qp", "active_tol", active_tol, "> 0");
+}
+
+struct QpSolver::Workspace {
+  Workspace(Eigen::Index n, Eigen::Index m)
+      : qp(n, 0, m, /*box_constraints=*/true), hessian(n, n), linear(n), rows(m, n), lower(m), x_lower(n), x_upper(n) {
+    upper = Eigen::VectorXd::Constant(m, kNoUpperBound);
+  }
+  proxsuite::proxqp::dense::QP<double> qp;
+  bool initialised = false;
+  // The scaled problem that goes to ProxQP.
+  Eigen::MatrixXd hessian;
+  Eigen::VectorXd linear;
+  Eigen::MatrixXd rows;
+  Eigen::VectorXd lower, upper, x_lower, x_upper;
+};
+
+QpSolver::QpSolver(const QpSettings& settings) : settings_(settings) { settings_.validate(); }
+QpSolver::~QpSolver() = default;
+QpSolver::QpSolver(QpSolver&&) noexcept = default;
+QpSolver& QpSolver::operator=(QpSolver&&) noexcept = default;
+
+QpSolution QpSolver::solve(const QpProblem& p) {
+  check_problem(p);
   const Eigen::Index n = p.hessian.rows();
   const Eigen::Index m = p.rows.rows();
-  if (p.hessian.cols() != n || p.linear.size() != n || p.rows.cols() != n || p.row_lower.size() != m ||
-      p.x_lower.size() != n || p.x_upper.size() != n) {
-    throw std::invalid_argument("solve_qp: inconsistent dimensions");
-  }
-  if (!p.hessian.allFinite() || !p.linear.allFinite() || !p.rows.allFinite() || !p.row_lower.allFinite()) {
-    throw std::invalid_argument("solve_qp: non-finite problem data");
-  }
+  QpSolution out;
   if ((p.x_lower.array() > p.x_upper.array()).any()) {
-    QpSolution out;
     out.status = QpStatus::Infeasible;
     out.x = p.x_lower.cwiseMax(p.x_upper);
     return out;
   }
 
-  proxsuite::proxqp::dense::QP<double> qp(n, 0, m, /*box_constraints=*/true);
-  qp.settings.eps_abs = settings.eps_abs;
-  qp.settings.eps_rel = 0.0;
-  qp.settings.max_iter = settings.max_iterations;
-  qp.settings.initial_guess = proxsuite::proxqp::InitialGuessStatus::NO_INITIAL_GUESS;
-  const Eigen::VectorXd row_upper = Eigen::VectorXd::Constant(m, 1e20);
-  qp.init(p.hessian, p.linear, proxsuite::nullopt, proxsuite::nullopt, p.rows, p.row_lower, row_upper, p.x_lower,
-          p.x_upper);
-  qp.solve();
-
-  QpSolution out;
-  out.x = qp.results.x;
-  out.iterations = static_cast<int>(qp.results.info.iter);
-  double violation = 0.0;
-  if (out.x.allFinite()) {
-    if (m > 0) violation = std::max(violation, (p.row_lower - p.rows * out.x).maxCoeff());
-    violation = std::max(violation, (p.x_lower - out.x).maxCoeff());
-    violation = std::max(violation, (out.x - p.x_upper).maxCoeff());
-  } else {
-    violation = std::numeric_limits<double>::infinity();
+  std::vector<Eigen::Index> binding;
+  binding.reserve(static_cast<std::size_t>(m));
+  for (Eigen::Index i = 0; i < m; ++i) {
+    if (worst_case_over_box(p, i) < 0.0) binding.push_back(i);
   }
-  out.max_violation = std::max(0.0, violation);
+  const auto k = static_cast<Eigen::Index>(binding.size());
+  out.rows_to_solver = static_cast<int>(k);
+
+  std::unique_ptr<Workspace>& slot = workspaces_[{n, k}];
+  if (!slot) slot = std::make_unique<Workspace>(n, k);
+  Workspace& w = *slot;
+  // Jacobi scaling x = D y with D_jj = 1 / sqrt(H_jj), then unit-norm rows: the slack's
+  // penalty (1e4) against the turn rate's weight (0.05) spans five orders, which ProxQP
+  // without equilibration resolves poorly, and its Ruiz equilibration costs more than a
+  // whole solve of 2-4 variables.
+  const Eigen::VectorXd d = p.hessian.diagonal().unaryExpr([](double h) { return h > 0.0 ? 1.0 / std::sqrt(h) : 1.0; });
+  w.hessian = d.asDiagonal() * p.hessian * d.asDiagonal();
+  w.linear = d.cwiseProduct(p.linear);
+  w.x_lower = p.x_lower.cwiseQuotient(d);
+  w.x_upper = p.x_upper.cwiseQuotient(d);
+  for (Eigen::Index r = 0; r < k; ++r) {
+    const Eigen::Index i = binding[static_cast<std::size_t>(r)];
+    w.rows.row(r) = p.rows.row(i).cwiseProduct(d.transpose());
+    const double norm = std::max(w.rows.row(r).norm(), 1e-12);
+    w.rows.row(r) /= norm;
+    w.lower[r] = p.row_lower[i] / norm;
+  }
+  auto& qp = w.qp;
+  if (!w.initialised) {
+    qp.settings.eps_abs = settings_.eps_abs;
+    qp.settings.eps_rel = 0.0;
+    qp.settings.max_iter = settings_.max_iterations;
+    qp.settings.max_iter_in = settings_.max_inner_iterations;
+    qp.settings.default_mu_in = settings_.initial_mu_in;
+    qp.settings.initial_guess = proxsuite::proxqp::InitialGuessStatus::NO_INITIAL_GUESS;
+    qp.init(w.hessian, w.linear, proxsuite::nullopt, proxsuite::nullopt, w.rows, w.lower, w.upper, w.x_lower,
+            w.x_upper, /*compute_preconditioner=*/false);
+    w.initialised = true;
+  } else {
+    qp.update(w.hessian, w.linear, proxsuite::nullopt, proxsuite::nullopt, w.rows, w.lower, w.upper, w.x_lower,
+              w.x_upper, /*update_preconditioner=*/false);
+  }
+  qp.solve();
+  out.iterations = static_cast<int>(qp.results.info.iter);
+  out.x = d.cwiseProduct(qp.results.x);
+
   using proxsuite::proxqp::QPSolverOutput;
   const QPSolverOutput status = qp.results.info.status;
-  if (status == QPSolverOutput::PROXQP_SOLVED && out.max_violation <= settings.feasibility_tol) {
+  if (status == QPSolverOutput::PROXQP_SOLVED || status == QPSolverOutput::PROXQP_MAX_ITER_REACHED) {
+    // Multipliers keep their signs under the positive scaling, which is all polish reads.
+    if (auto polished = polish(p, binding, out.x, qp.results.z, settings_.feasibility_tol)) {
+      out.x = *polished;
+      out.polished = true;
+    }
+  }
+  out.max_violation = max_violation(p, out.x);
+  const bool feasible = out.max_violation <= settings_.feasibility_tol;
+  if (feasible && (status == QPSolverOutput::PROXQP_SOLVED || out.polished)) {
     out.status = QpStatus::Solved;
-  } else if (status == QPSolverOutput::PROXQP_MAX_ITER_REACHED && out.max_violation <= settings.feasibility_tol) {
+  } else if (feasible && status == QPSolverOutput::PROXQP_MAX_ITER_REACHED) {
     out.status = QpStatus::MaxIterations;
   } else {
     out.status = QpStatus::Infeasible;
   }
   for (Eigen::Index i = 0; i < m && out.x.allFinite(); ++i) {
-    if (p.rows.row(i).dot(out.x) - p.row_lower[i] <= settings.active_tol) out.active_rows.push_back(static_cast<int>(i));
+    if (p.rows.row(i).dot(out.x) - p.row_lower[i] <= settings_.active_tol) out.active_rows.push_back(static_cast<int>(i));
   }
   return out;
 }
+
+QpSolution solve_qp(const QpProblem& problem, const QpSettings& settings) { return QpSolver(settings).solve(problem); }
 
 }  // namespace memnav

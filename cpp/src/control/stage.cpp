@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "memnav/core/config_error.hpp"
+#include "memnav/core/fast_atan2.hpp"
 
 namespace memnav {
 
@@ -48,21 +49,36 @@ const BarrierParams& StageConfig::params(Stage stage) const {
   }
 }
 
+namespace {
+
+int bearing_bin(const Vec2& d, int bins) {
+  const double bearing = fast_atan2(static_cast<float>(d.y()), static_cast<float>(d.x()));
+  return std::clamp(static_cast<int>((bearing + M_PI) / (2.0 * M_PI / bins)), 0, bins - 1);
+}
+
+}  // namespace
+
+bool Confinement::hides(const Vec2& at, const Vec2& target) const {
+  if (d_bin.empty()) return false;
+  const Vec2 d = target - at;
+  return d_bin[static_cast<std::size_t>(bearing_bin(d, static_cast<int>(d_bin.size())))] < d.norm();
+}
+
 Confinement confinement(const FieldSet& fields, const Vec2& at, const StageConfig& config) {
   const int n = config.bins;
   const double inf = std::numeric_limits<double>::infinity();
-  std::vector<double> d_bin(static_cast<std::size_t>(n), inf);
+  Confinement out;
+  out.d_bin.assign(static_cast<std::size_t>(n), inf);
+  std::vector<double>& d_bin = out.d_bin;
   for (const FieldEntry& e : fields.entries()) {
     if (e.kind != FieldKind::Environment) continue;
     for (Eigen::Index i = 0; i < e.points.rows(); ++i) {
       const Vec2 p = e.points.row(i).transpose();
       const Vec2 d = p - at;
-      const int bin = std::min(n - 1, static_cast<int>((std::atan2(d.y(), d.x()) + M_PI) / (2.0 * M_PI / n)));
-      const double r = d.norm();
-      d_bin[static_cast<std::size_t>(bin)] = std::min(d_bin[static_cast<std::size_t>(bin)], r);
+      const auto bin = static_cast<std::size_t>(bearing_bin(d, n));
+      d_bin[bin] = std::min(d_bin[bin], d.norm());
     }
   }
-  Confinement out;
   int blocked = 0;
   for (const double d : d_bin) blocked += d < config.d_confined;
   out.blocked_fraction = static_cast<double>(blocked) / n;
@@ -149,8 +165,10 @@ StageDecision StageSelector::select(const FieldSet& fields, const UnicycleState&
   // The temporary target lives until the robot reaches it: near the door, still inside,
   // the robot is no longer confined (the door's bins open up), and dropping the target
   // there leaves it facing the wall between it and the real goal.
-  if (temporary_ && (*temporary_ - p).norm() < config_.temporary_reached) temporary_.reset();
-  if (robot_box.confined && !temporary_ && robot_box.opening) temporary_ = robot_box.opening;
+  // Once the goal is in view the direct way to it is open, and the target has done its job.
+  const bool goal_hidden = robot_box.hides(p, goal);
+  if (temporary_ && ((*temporary_ - p).norm() < config_.temporary_reached || !goal_hidden)) temporary_.reset();
+  if (robot_box.confined && goal_hidden && !temporary_ && robot_box.opening) temporary_ = robot_box.opening;
   if (temporary_) {
     out.goal = *temporary_;
     out.temporary_goal = true;

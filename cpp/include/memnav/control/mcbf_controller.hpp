@@ -6,10 +6,11 @@
 //        phi^T p_a_dot >= nu_phi (the guidance row, unless use_modulation is off),
 //        u inside the velocity limits and the acceleration box around the last command.
 //
-// The guidance row carries a slack of large penalty, so it gives way only when the safety
-// rows leave no room for it; the safety rows never do. If the QP is still infeasible the controller
-// brakes within the acceleration limits and reports Infeasible with the rows that the
-// brake violates.
+// The guidance row and the yield rows (yield.hpp) carry slacks of large penalty, so they
+// give way only when the safety rows leave no room for them; the safety rows never do. If
+// no admissible command satisfies the safety rows (decided exactly on the command polygon,
+// command_polygon.hpp) the controller brakes within the acceleration limits and reports
+// Infeasible with the rows that the brake violates.
 
 #include <optional>
 #include <vector>
@@ -19,6 +20,7 @@
 #include "memnav/control/nominal.hpp"
 #include "memnav/control/qp_solver.hpp"
 #include "memnav/control/stage.hpp"
+#include "memnav/control/yield.hpp"
 
 namespace memnav {
 
@@ -28,12 +30,14 @@ struct ControllerConfig {
   NominalConfig nominal;
   GuidanceConfig guidance;
   StageConfig stages;
+  YieldConfig yield;
+  QpSettings qp;
   bool use_modulation = true;   ///< false: the paper's "Adaptive CBF" ablation (no guidance row)
   bool use_stages = true;       ///< false: always the normal stage's parameters, no temporary goals
   double dt = 0.05;             ///< control period [s]
   double weight_v = 1.0;        ///< W diagonal
   double weight_omega = 0.05;
-  double slack_penalty = 1e4;   ///< cost per (m/s)^2 of guidance-row slack
+  double slack_penalty = 1e4;   ///< cost per (m/s)^2 of guidance- or yield-row slack
   void validate() const;
 };
 
@@ -43,13 +47,15 @@ struct ControlOutput {
   QpStatus status = QpStatus::Solved;
   Stage stage = Stage::Normal;
   bool guidance_relaxed = false;
+  bool yield_relaxed = false;          ///< a yield row gave way to the safety rows
   GuidanceResult guidance;
   StageDecision decision;
   std::vector<CbfRow> rows;            ///< the CBF rows of this step
+  std::vector<CbfRow> yield_rows;      ///< the soft rows of moving obstacles (yield.hpp)
   std::vector<int> active_rows;        ///< indices into `rows` tight at the command
   std::vector<int> conflicting_rows;   ///< Infeasible: rows the braking command violates
   QpProblem qp;                        ///< the QP that was solved, for logs and cross-checks
-  double solve_us = 0.0;               ///< QP time
+  double solve_us = 0.0;               ///< QP time: feasibility test, presolve and ProxQP
   double total_us = 0.0;               ///< whole step
 };
 
@@ -65,9 +71,14 @@ class McbfController {
   void reset();
 
  private:
+  QpProblem build_qp(const UnicycleState& s, const CommandBox& box, const ControlOutput& out, bool with_guidance) const;
+  /// The braking command, status Infeasible and the CBF rows the brake violates.
+  void brake(const Command& last, ControlOutput& out) const;
+
   ControllerConfig config_;
   Guidance guidance_;
   StageSelector stages_;
+  QpSolver solver_;
   std::optional<Vec2> last_phi_;  ///< orients the narrow-passage rectangle next cycle
 };
 

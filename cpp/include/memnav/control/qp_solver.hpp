@@ -5,8 +5,18 @@
 //
 // Every solve returns a status and the tight rows; an infeasible problem is reported as
 // such and never silently replaced by some default answer.
+//
+// QpSolver keeps one ProxQP workspace per problem size and reuses it across calls (the
+// controller solves a problem of the same shape every cycle), and hands ProxQP only the
+// rows that can bind: a row whose smallest value over the box is already >= l_i is
+// satisfied by every admissible x, so dropping it leaves the optimum unchanged. A converged
+// solve is polished: the KKT system on the active set it found is solved exactly.
 
+#include <map>
+#include <optional>
+#include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -27,10 +37,14 @@ enum class QpStatus { Solved, Infeasible, MaxIterations };
 const char* to_string(QpStatus status);
 
 struct QpSettings {
-  double eps_abs = 1e-9;      ///< ProxQP absolute tolerance
-  int max_iterations = 200;  // 2-3 variables converge in tens; infeasible ones should not spin
+  double eps_abs = 1e-8;          ///< ProxQP absolute tolerance
+  int max_iterations = 50;        ///< ProxQP outer iterations; 2-3 variables converge in a few
+  int max_inner_iterations = 30;  ///< per outer iteration; bounds the cost of a hard problem
+  double initial_mu_in = 1e-3;    ///< ProxQP's initial inequality penalty (its default 0.1 is
+                                  ///< tuned for large, badly scaled problems; ours are small)
   double feasibility_tol = 1e-7;  ///< largest violation of a row or bound accepted as solved
   double active_tol = 1e-6;       ///< a row this close to its bound is reported as active
+  void validate() const;
 };
 
 struct QpSolution {
@@ -38,11 +52,31 @@ struct QpSolution {
   Eigen::VectorXd x;
   std::vector<int> active_rows;  ///< rows with C_i x within active_tol of l_i
   double max_violation = 0.0;    ///< of rows and bounds at x
-  int iterations = 0;
+  int iterations = 0;            ///< ProxQP inner iterations (0: settled before the solver)
+  int rows_to_solver = 0;        ///< rows that could bind over the box and went to ProxQP
+  bool polished = false;         ///< x is the exact KKT solution on ProxQP's active set
 };
 
-/// Solves `problem`. Throws std::invalid_argument for inconsistent dimensions or
-/// non-finite data.
+class QpSolver {
+ public:
+  explicit QpSolver(const QpSettings& settings = QpSettings{});
+  ~QpSolver();
+  QpSolver(QpSolver&&) noexcept;
+  QpSolver& operator=(QpSolver&&) noexcept;
+
+  /// Solves `problem`. Throws std::invalid_argument for inconsistent dimensions or
+  /// non-finite data.
+  QpSolution solve(const QpProblem& problem);
+
+  const QpSettings& settings() const { return settings_; }
+
+ private:
+  struct Workspace;
+  QpSettings settings_;
+  std::map<std::pair<Eigen::Index, Eigen::Index>, std::unique_ptr<Workspace>> workspaces_;
+};
+
+/// One-off solve with a fresh solver.
 QpSolution solve_qp(const QpProblem& problem, const QpSettings& settings = QpSettings{});
 
 }  // namespace memnav

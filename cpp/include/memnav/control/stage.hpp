@@ -5,11 +5,13 @@
 //  - Narrow: environment clusters closer than r_narrow to each other inside an L x W
 //    rectangle around the robot along phi (or the heading); or the robot confined by one
 //    cluster (at least 90 % of N_bin bearing bins blocked within d_confined), which also
-//    places a temporary target at the farthest opening, kept until the robot reaches it;
+//    places a temporary target at the farthest opening when the goal lies outside the
+//    enclosure, kept until the robot reaches it or sees the goal;
 //    or the goal confined and the robot near it.
 //  - Normal otherwise.
 
 #include <optional>
+#include <vector>
 
 #include "memnav/control/barrier.hpp"
 
@@ -43,6 +45,11 @@ struct Confinement {
   bool confined = false;
   double blocked_fraction = 0.0;
   std::optional<Vec2> opening;  ///< farthest opening from the query point, if any
+  std::vector<double> d_bin;    ///< nearest environment point per bearing bin [m] (+inf: none)
+
+  /// Whether `target` is hidden behind the enclosure seen from `at`: an environment point
+  /// nearer than it in its bearing bin. A goal in the same room is not.
+  bool hides(const Vec2& at, const Vec2& target) const;
 };
 
 /// Bearing-bin confinement test of `at` against the environment points of `fields`.

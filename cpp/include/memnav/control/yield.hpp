@@ -1,0 +1,54 @@
+#pragma once
+// Yielding to moving obstacles by motion prediction (beyond the paper).
+//
+// A CBF on the distance to a person can only hold the closing rate below alpha h: against
+// someone walking head-on faster than the robot can reverse, it brakes and backs off until
+// the QP is infeasible. Yielding looks ahead instead. If robot and obstacle keep their
+// velocities v_r and v_o, they collide within T exactly when the robot lies in the region
+// the obstacle sweeps relative to it, S = { x + w tau : x in obstacle, tau in [0, T] } with
+// w = v_o - v_r (a velocity obstacle, in positions), whose field is
+// d_S(q) = min over tau of d(q - w tau). A soft barrier h_y = d_S(p_a) - (r + a) - delta at
+// the robot's look-ahead point p_a asks the robot to leave S, whenever the closest approach
+// lies ahead within T. There the gradient is perpendicular to w: the robot steps aside
+// rather than backing up, and S, carried along by the obstacle at v_o, does not close on
+// it from the side. Ties (the robot on the obstacle's path) go to the robot's right. The rows share
+// one slack of large penalty: they shape the motion, the hard CBF rows keep it safe.
+
+#include <vector>
+
+#include "memnav/control/barrier.hpp"
+
+namespace memnav {
+
+struct YieldConfig {
+  bool enabled = true;
+  double horizon = 3.0;       ///< T: prediction horizon [s]
+  double min_speed = 0.2;     ///< obstacles slower than this [m/s] are not predicted
+  double activation = 0.5;    ///< a row is added when h_y is below this [m]
+  double gain = 1.0;          ///< class-K gain of the soft barrier [1/s]
+  double margin = 0.2;        ///< delta of the soft barrier [m]
+  int samples = 8;            ///< tau samples before the golden-section refinement
+  void validate() const;
+};
+
+/// The swept distance of one field at `q`: d_S, the tau that attains it [s], and the
+/// direction of steepest ascent used in the row (unit).
+struct SweptDistance {
+  double distance = 0.0;
+  double tau = 0.0;
+  Vec2 direction = Vec2::Zero();
+  bool interior = false;  ///< tau strictly inside the search window [0, 2 T]
+};
+
+/// d_S of `field` swept along `sweep` = w [m/s] for twice config.horizon, at `q`. `right` is the
+/// robot's right-hand unit vector, the tie-break on the obstacle's path.
+SweptDistance swept_distance(const DistanceField& field, const Vec2& sweep, const Vec2& q, const Vec2& right,
+                             const YieldConfig& config);
+
+/// One soft row `a u >= b` (field_index, h = h_y) per dynamic entry moving faster than
+/// min_speed whose h_y is below `activation`. `last` is the command being applied (the
+/// robot's velocity); `barrier` gives the robot radius and look-ahead distance.
+std::vector<CbfRow> yield_rows(const FieldSet& fields, const UnicycleState& s, const Command& last,
+                               const BarrierConfig& barrier, const YieldConfig& config);
+
+}  // namespace memnav
