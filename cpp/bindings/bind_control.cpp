@@ -172,7 +172,7 @@ void bind_control(py::module_& m) {
       .def_readwrite("nominal", &ControllerConfig::nominal)
       .def_readwrite("guidance", &ControllerConfig::guidance)
       .def_readwrite("stages", &ControllerConfig::stages)
-      .def_readwrite("yield_", &ControllerConfig::yield)
+      .def_readwrite("yielding", &ControllerConfig::yielding)
       .def_readwrite("qp", &ControllerConfig::qp)
       .def_readwrite("use_modulation", &ControllerConfig::use_modulation)
       .def_readwrite("use_stages", &ControllerConfig::use_stages)

@@ -7,7 +7,7 @@ Units are SI (m, s, rad); frames follow REP-103 with the world frame at the robo
 from importlib.metadata import PackageNotFoundError, version
 
 from . import _core
-from .config import ConfigError, FieldsConfig, GridConfig, MemnavConfig, RobotConfig, SceneConfig
+from .config import ConfigError, ControlConfig, FieldsConfig, GridConfig, MemnavConfig, RobotConfig, SceneConfig
 from .field import CircleField, FieldKind, FieldSet, Gpdf
 from .geometry import Track, pose_matrix
 from .mapping import GridArray, OccupancyGrid
@@ -19,7 +19,7 @@ except PackageNotFoundError:  # running from a source tree without an install
     __version__ = "0.0.0"
 
 __all__ = [
-    "ConfigError", "FieldsConfig", "GridConfig", "MemnavConfig", "RobotConfig", "SceneConfig",
+    "ConfigError", "ControlConfig", "FieldsConfig", "GridConfig", "MemnavConfig", "RobotConfig", "SceneConfig",
     "CircleField", "FieldKind", "FieldSet", "Gpdf",
     "Track", "pose_matrix", "GridArray", "OccupancyGrid", "SceneExtractor", "_core",
 ]

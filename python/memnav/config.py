@@ -25,22 +25,27 @@ import yaml
 
 from . import _core
 
-__all__ = ["ConfigError", "RobotConfig", "GridConfig", "SceneConfig", "FieldsConfig", "MemnavConfig", "describe"]
+__all__ = ["ConfigError", "RobotConfig", "GridConfig", "SceneConfig", "FieldsConfig", "ControlConfig",
+           "GuidanceConfig", "StagesConfig", "YieldingConfig", "QpConfig", "MemnavConfig", "describe"]
 
 
 class ConfigError(ValueError):
     """A configuration key has a bad value, a bad type, or does not exist."""
 
 
-def _param(default: Any, unit: str, doc: str, *, ge=None, gt=None, le=None, lt=None, optional=False, rule=""):
-    """A config field: default, unit, meaning and bounds (ge/gt/le/lt), as dataclass
-    metadata. ``rule`` documents a constraint against other keys, checked in
-    ``_check_relations``."""
-    meta = {"unit": unit, "doc": doc, "ge": ge, "gt": gt, "le": le, "lt": lt, "optional": optional, "rule": rule}
+def _param(default: Any, unit: str, doc: str, *, ge=None, gt=None, le=None, lt=None, optional=False, rule="",
+           choices=None):
+    """A config field: default, unit, meaning and bounds (ge/gt/le/lt) or the allowed
+    strings (choices), as dataclass metadata. ``rule`` documents a constraint against other
+    keys, checked in ``_check_relations``."""
+    meta = {"unit": unit, "doc": doc, "ge": ge, "gt": gt, "le": le, "lt": lt, "optional": optional, "rule": rule,
+            "choices": choices}
     return field(default=default, metadata=meta)
 
 
 def _allowed(meta: Mapping[str, Any]) -> str:
+    if meta["choices"]:
+        return " | ".join(meta["choices"])
     lo = f"[{meta['ge']}" if meta["ge"] is not None else (f"({meta['gt']}" if meta["gt"] is not None else "(-inf")
     hi = f"{meta['le']}]" if meta["le"] is not None else (f"{meta['lt']})" if meta["lt"] is not None else "inf)")
     unit = f" {meta['unit']}" if meta["unit"] else ""
@@ -70,8 +75,10 @@ class _Section:
         if want is int and isinstance(value, float) and value.is_integer():
             value = int(value)
             object.__setattr__(self, f.name, value)
-        if isinstance(value, bool) or not isinstance(value, want):
+        if isinstance(value, bool) != (want is bool) or not isinstance(value, want):
             raise ConfigError(f"{key} = {value!r} has type {type(value).__name__}; expected {want.__name__}")
+        if meta["choices"] and value not in meta["choices"]:
+            raise ConfigError(f"{key} = {value!r} is not one of: {_allowed(meta)}")
         if want in (int, float):
             if isinstance(value, float) and not math.isfinite(value):
                 raise ConfigError(f"{key} = {value!r} is not finite; allowed {_allowed(meta)}")
@@ -116,6 +123,17 @@ class RobotConfig(_Section):
 
     _name = "robot"
     radius: float = _param(0.25, "m", "radius of the disc covering the footprint", gt=0.0, le=5.0)
+    v_min: float = _param(-1.0, "m/s", "most negative (reverse) speed", ge=-10.0, le=0.0)
+    v_max: float = _param(1.0, "m/s", "top forward speed", gt=0.0, le=10.0)
+    omega_max: float = _param(2.0, "rad/s", "turn-rate bound", gt=0.0, le=20.0)
+    accel_max: float = _param(1.0, "m/s^2", "bound on dv/dt", gt=0.0, le=50.0)
+    alpha_max: float = _param(3.0, "rad/s^2", "bound on domega/dt", gt=0.0, le=100.0)
+
+    def to_core_limits(self) -> _core.UnicycleLimits:
+        out = _core.UnicycleLimits()
+        for key in ("v_min", "v_max", "omega_max", "accel_max", "alpha_max"):
+            setattr(out, key, getattr(self, key))
+        return out
 
 
 @dataclass(frozen=True)
@@ -201,7 +219,125 @@ class FieldsConfig(_Section):
         return out
 
 
-_SECTIONS = {"robot": RobotConfig, "grid": GridConfig, "scene": SceneConfig, "fields": FieldsConfig}
+_BARRIER_FORMS = {"heading_augmented": _core.BarrierForm.HEADING_AUGMENTED, "look_ahead": _core.BarrierForm.LOOK_AHEAD}
+
+
+@dataclass(frozen=True)
+class ControlConfig(_Section):
+    """The MCBF-QP (paper Eqs. 5-6, Sec. III-E.1): barrier form, QP weights, nominal law."""
+
+    _name = "control"
+    dt: float = _param(0.05, "s", "control period", gt=0.0, le=1.0)
+    use_modulation: bool = _param(True, "", "false: no guidance row (the paper's Adaptive CBF ablation)")
+    use_stages: bool = _param(True, "", "false: always the normal stage, no temporary targets")
+    barrier: str = _param("heading_augmented", "", "barrier form: the paper's h = d + w <e, n> - r - delta, "
+                          "or the look-ahead point's h = d(p + a e) - (r + a) - delta", choices=tuple(_BARRIER_FORMS))
+    lookahead: float = _param(0.2, "m", "a: look-ahead distance (look_ahead form, guidance and yield rows)",
+                              gt=0.0, le=2.0)
+    heading_weight: float = _param(0.05, "m", "w of the heading_augmented form", ge=0.0, le=1.0)
+    sensing_range: float = _param(3.0, "m", "fields farther than this give no CBF row", gt=0.0, le=50.0)
+    weight_v: float = _param(1.0, "1/(m/s)^2", "QP weight on (v - v_nom)^2", gt=0.0)
+    weight_omega: float = _param(0.05, "1/(rad/s)^2", "QP weight on (omega - omega_nom)^2", gt=0.0)
+    slack_penalty: float = _param(1e4, "1/(m/s)^2", "QP cost of guidance- and yield-row slack", gt=0.0)
+    k_v: float = _param(1.0, "1/s", "nominal speed per metre to the goal", gt=0.0, le=100.0)
+    k_omega: float = _param(2.0, "1/s", "nominal turn rate per radian of heading error", gt=0.0, le=100.0)
+    v_nominal: float = _param(1.0, "m/s", "top nominal speed", gt=0.0, le=10.0)
+
+
+@dataclass(frozen=True)
+class GuidanceConfig(_Section):
+    """Geodesic tangential guidance phi (paper Eq. geo_approx)."""
+
+    _name = "guidance"
+    steps: int = _param(40, "", "N: rollout steps per candidate direction", ge=1, le=1000)
+    activation_range: float = _param(3.0, "m", "h^phi is only taken from clusters this close", gt=0.0, le=50.0)
+    clearance: float = _param(0.35, "m", "a cluster obstructs the straight path when it passes this close",
+                              ge=0.0, le=5.0)
+    nu_phi: float = _param(0.3, "m/s", "minimum speed along phi in the guidance row", gt=0.0, le=5.0)
+    hysteresis: float = _param(0.15, "", "relative cost bonus of last cycle's direction", ge=0.0, lt=1.0)
+    projection_steps: int = _param(8, "", "Newton steps onto the zero isoline (narrow stage)", ge=0, le=100)
+
+
+@dataclass(frozen=True)
+class StagesConfig(_Section):
+    """Stage selection and adaptation (paper Sec. III-E.2, III-E.3)."""
+
+    _name = "stages"
+    r_close: float = _param(1.5, "m", "dynamic stage: a person closer than this ...", gt=0.0)
+    v_close: float = _param(0.2, "m/s", "... and approaching faster than this", gt=0.0)
+    rect_length: float = _param(3.0, "m", "L of the inter-cluster rectangle", gt=0.0)
+    rect_width: float = _param(1.6, "m", "W of the inter-cluster rectangle", gt=0.0)
+    r_narrow: float = _param(1.3, "m", "narrow stage: clusters closer than this inside the rectangle", gt=0.0)
+    bins: int = _param(36, "", "N_bin: bearing bins of the confinement test", ge=4, le=3600)
+    d_confined: float = _param(4.0, "m", "a bin is blocked by a point nearer than this", gt=0.0)
+    confined_fraction: float = _param(0.9, "", "confined when this share of the bins is blocked", gt=0.0, le=1.0)
+    opening_jump: float = _param(1.0, "m", "a d_bin change this large between neighbours marks an opening", gt=0.0)
+    opening_depth: float = _param(0.8, "m", "the temporary target lies this far out through the opening", ge=0.0)
+    goal_near: float = _param(2.5, "m", "a confined goal switches to the narrow stage within this", ge=0.0)
+    temporary_reached: float = _param(0.5, "m", "the temporary target is dropped this close to it", gt=0.0)
+    normal_gain: float = _param(1.0, "1/s", "class-K gain, normal stage", gt=0.0,
+                                rule="dynamic_gain <= normal_gain <= narrow_gain")
+    narrow_gain: float = _param(2.0, "1/s", "class-K gain, narrow stage", gt=0.0)
+    dynamic_gain: float = _param(0.6, "1/s", "class-K gain, dynamic stage", gt=0.0)
+    normal_margin: float = _param(0.05, "m", "delta, normal stage", ge=0.0,
+                                  rule="narrow_margin <= normal_margin <= dynamic_margin")
+    narrow_margin: float = _param(0.0, "m", "delta, narrow stage", ge=0.0)
+    dynamic_margin: float = _param(0.2, "m", "delta, dynamic stage", ge=0.0)
+
+    def _check_relations(self) -> None:
+        if not self.dynamic_gain <= self.normal_gain <= self.narrow_gain:
+            self._fail("normal_gain", f"needs stages.dynamic_gain <= stages.normal_gain <= stages.narrow_gain = "
+                                      f"{self.dynamic_gain} <= {self.normal_gain} <= {self.narrow_gain}")
+        if not self.narrow_margin <= self.normal_margin <= self.dynamic_margin:
+            self._fail("normal_margin", f"needs stages.narrow_margin <= stages.normal_margin <= stages.dynamic_margin "
+                                        f"= {self.narrow_margin} <= {self.normal_margin} <= {self.dynamic_margin}")
+
+    def to_core(self) -> _core.StageConfig:
+        out = _core.StageConfig()
+        for f in dataclasses.fields(self):
+            if not f.name.endswith(("_gain", "_margin")):
+                setattr(out, f.name, getattr(self, f.name))
+        for stage in ("normal", "narrow", "dynamic"):
+            setattr(out, stage, _core.BarrierParams(getattr(self, f"{stage}_gain"), getattr(self, f"{stage}_margin")))
+        return out
+
+
+@dataclass(frozen=True)
+class YieldingConfig(_Section):
+    """Yield rows: stepping out of a moving obstacle's predicted sweep (beyond the paper)."""
+
+    _name = "yielding"
+    enabled: bool = _param(True, "", "false: only the paper's CBF rows against people")
+    horizon: float = _param(3.0, "s", "T: closest approaches within this time ahead are yielded to", gt=0.0, le=10.0)
+    min_speed: float = _param(0.2, "m/s", "obstacles slower than this are not predicted", gt=0.0)
+    activation: float = _param(0.5, "m", "a row is added when the soft barrier is below this", ge=0.0)
+    gain: float = _param(1.0, "1/s", "class-K gain of the soft barrier", gt=0.0)
+    margin: float = _param(0.2, "m", "delta of the soft barrier", ge=0.0)
+    samples: int = _param(8, "", "tau samples before the golden-section refinement", ge=2, le=100)
+
+    def to_core(self) -> _core.YieldConfig:
+        return self._to_core(_core.YieldConfig)
+
+
+@dataclass(frozen=True)
+class QpConfig(_Section):
+    """The ProxQP solve of the controller's QP."""
+
+    _name = "qp"
+    eps_abs: float = _param(1e-8, "", "ProxQP absolute tolerance (the polish then makes x exact)", gt=0.0, le=1e-2)
+    max_iterations: int = _param(50, "", "ProxQP outer iterations", ge=1)
+    max_inner_iterations: int = _param(30, "", "ProxQP inner iterations per outer one", ge=1)
+    initial_mu_in: float = _param(1e-3, "", "ProxQP's initial inequality penalty", gt=0.0)
+    feasibility_tol: float = _param(1e-7, "m/s", "largest row or bound violation accepted as solved", gt=0.0)
+    active_tol: float = _param(1e-6, "m/s", "a row this close to its bound is reported active", gt=0.0)
+
+    def to_core(self) -> _core.QpSettings:
+        return self._to_core(_core.QpSettings)
+
+
+_SECTIONS = {"robot": RobotConfig, "grid": GridConfig, "scene": SceneConfig, "fields": FieldsConfig,
+             "control": ControlConfig, "guidance": GuidanceConfig, "stages": StagesConfig,
+             "yielding": YieldingConfig, "qp": QpConfig}
 
 
 @dataclass(frozen=True)
@@ -212,6 +348,35 @@ class MemnavConfig:
     grid: GridConfig = field(default_factory=GridConfig)
     scene: SceneConfig = field(default_factory=SceneConfig)
     fields: FieldsConfig = field(default_factory=FieldsConfig)
+    control: ControlConfig = field(default_factory=ControlConfig)
+    guidance: GuidanceConfig = field(default_factory=GuidanceConfig)
+    stages: StagesConfig = field(default_factory=StagesConfig)
+    yielding: YieldingConfig = field(default_factory=YieldingConfig)
+    qp: QpConfig = field(default_factory=QpConfig)
+
+    def controller_config(self) -> _core.ControllerConfig:
+        """The C++ controller's configuration: robot limits and radius, and the control,
+        guidance, stages, yielding and qp sections."""
+        c = self.control
+        out = _core.ControllerConfig()
+        out.limits = self.robot.to_core_limits()
+        barrier = _core.BarrierConfig()
+        barrier.form = _BARRIER_FORMS[c.barrier]
+        barrier.robot_radius = self.robot.radius
+        for key in ("lookahead", "heading_weight", "sensing_range"):
+            setattr(barrier, key, getattr(c, key))
+        out.barrier = barrier
+        nominal = _core.NominalConfig()
+        for key in ("k_v", "k_omega", "v_nominal"):
+            setattr(nominal, key, getattr(c, key))
+        out.nominal = nominal
+        out.guidance = self.guidance._to_core(_core.GuidanceConfig)
+        out.stages = self.stages.to_core()
+        out.yielding = self.yielding.to_core()
+        out.qp = self.qp.to_core()
+        for key in ("dt", "use_modulation", "use_stages", "weight_v", "weight_omega", "slack_penalty"):
+            setattr(out, key, getattr(c, key))
+        return out
 
     @classmethod
     def from_dict(cls, values: Mapping[str, Any] | None) -> "MemnavConfig":
@@ -259,6 +424,6 @@ def describe() -> str:
         for f in dataclasses.fields(kind):
             m = f.metadata
             allowed = _allowed(m) + (f"; {m['rule']}" if m["rule"] else "")
-            default = "null" if f.default is None else f.default
+            default = "null" if f.default is None else str(f.default).lower() if isinstance(f.default, bool) else f.default
             rows.append(f"| {name}.{f.name} | {default} | {m['unit']} | {allowed} | {m['doc']} |")
     return "\n".join(rows)

@@ -2,6 +2,11 @@
 # `python -c "import memnav.config as c; print(c.describe())"` prints every key with its range.
 robot:
   radius: 0.25         # m, disc covering the footprint
+  v_min: -1.0              # m/s, most negative (reverse) speed
+  v_max: 1.0               # m/s, top forward speed
+  omega_max: 2.0           # rad/s, turn-rate bound
+  accel_max: 1.0           # m/s^2, bound on dv/dt
+  alpha_max: 3.0           # rad/s^2, bound on domega/dt
 grid:
   resolution: 0.05     # m per cell
   l_init: 0.0          # log-odds of a never-observed cell
@@ -30,3 +35,58 @@ fields:
   offset: 0.0          # m, added to GPDF distances
   min_separation: 1.0e-09  # m, closer GPDF points are one point
   min_gpdf_extent: 1.0 # m, smaller tracked obstacles are circles
+control:
+  dt: 0.05                 # s, control period
+  use_modulation: true     # false: no guidance row (the paper's Adaptive CBF ablation)
+  use_stages: true         # false: always the normal stage, no temporary targets
+  barrier: heading_augmented # barrier form
+  lookahead: 0.2           # m, a
+  heading_weight: 0.05     # m, w of the heading_augmented form
+  sensing_range: 3.0       # m, fields farther than this give no CBF row
+  weight_v: 1.0            # 1/(m/s)^2, QP weight on (v - v_nom)^2
+  weight_omega: 0.05       # 1/(rad/s)^2, QP weight on (omega - omega_nom)^2
+  slack_penalty: 10000.0   # 1/(m/s)^2, QP cost of guidance- and yield-row slack
+  k_v: 1.0                 # 1/s, nominal speed per metre to the goal
+  k_omega: 2.0             # 1/s, nominal turn rate per radian of heading error
+  v_nominal: 1.0           # m/s, top nominal speed
+guidance:
+  steps: 40                # N: rollout steps per candidate direction
+  activation_range: 3.0    # m, h^phi is only taken from clusters this close
+  clearance: 0.35          # m, a cluster obstructs the straight path when it passes this close
+  nu_phi: 0.3              # m/s, minimum speed along phi in the guidance row
+  hysteresis: 0.15         # relative cost bonus of last cycle's direction
+  projection_steps: 8      # Newton steps onto the zero isoline (narrow stage)
+stages:
+  r_close: 1.5             # m, dynamic stage: a person closer than this ...
+  v_close: 0.2             # m/s, ... and approaching faster than this
+  rect_length: 3.0         # m, L of the inter-cluster rectangle
+  rect_width: 1.6          # m, W of the inter-cluster rectangle
+  r_narrow: 1.3            # m, narrow stage: clusters closer than this inside the rectangle
+  bins: 36                 # N_bin: bearing bins of the confinement test
+  d_confined: 4.0          # m, a bin is blocked by a point nearer than this
+  confined_fraction: 0.9   # confined when this share of the bins is blocked
+  opening_jump: 1.0        # m, a d_bin change this large between neighbours marks an opening
+  opening_depth: 0.8       # m, the temporary target lies this far out through the opening
+  goal_near: 2.5           # m, a confined goal switches to the narrow stage within this
+  temporary_reached: 0.5   # m, the temporary target is dropped this close to it
+  normal_gain: 1.0         # 1/s, class-K gain, normal stage
+  narrow_gain: 2.0         # 1/s, class-K gain, narrow stage
+  dynamic_gain: 0.6        # 1/s, class-K gain, dynamic stage
+  normal_margin: 0.05      # m, delta, normal stage
+  narrow_margin: 0.0       # m, delta, narrow stage
+  dynamic_margin: 0.2      # m, delta, dynamic stage
+yielding:
+  enabled: true            # false: only the paper's CBF rows against people
+  horizon: 3.0             # s, T: closest approaches within this time ahead are yielded to
+  min_speed: 0.2           # m/s, obstacles slower than this are not predicted
+  activation: 0.5          # m, a row is added when the soft barrier is below this
+  gain: 1.0                # 1/s, class-K gain of the soft barrier
+  margin: 0.2              # m, delta of the soft barrier
+  samples: 8               # tau samples before the golden-section refinement
+qp:
+  eps_abs: 1.0e-08         # ProxQP absolute tolerance (the polish then makes x exact)
+  max_iterations: 50       # ProxQP outer iterations
+  max_inner_iterations: 30 # ProxQP inner iterations per outer one
+  initial_mu_in: 0.001     # ProxQP's initial inequality penalty
+  feasibility_tol: 1.0e-07 # m/s, largest row or bound violation accepted as solved
+  active_tol: 1.0e-06      # m/s, a row this close to its bound is reported active

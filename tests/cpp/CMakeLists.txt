@@ -12,6 +12,9 @@ add_executable(memnav_tests
   test_gpdf.cpp
   test_field_set.cpp
   test_control_basics.cpp
+  test_command_polygon.cpp
+  test_qp_solver.cpp
+  test_yield.cpp
 )
 target_link_libraries(memnav_tests PRIVATE memnav_core GTest::gtest_main)
 gtest_discover_tests(memnav_tests DISCOVERY_TIMEOUT 60)

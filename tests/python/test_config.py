@@ -6,7 +6,8 @@ import pytest
 
 import memnav
 from memnav import _core
-from memnav.config import ConfigError, FieldsConfig, GridConfig, MemnavConfig, SceneConfig, describe
+from memnav.config import (ConfigError, FieldsConfig, GridConfig, GuidanceConfig, MemnavConfig, QpConfig, RobotConfig,
+                           SceneConfig, YieldingConfig, describe)
 
 
 def test_yaml_defaults_match_the_dataclasses():
@@ -18,12 +19,41 @@ def test_yaml_defaults_match_the_dataclasses():
     (SceneConfig, _core.SceneConfig()),
     (FieldsConfig, _core.GpdfConfig()),
     (FieldsConfig, _core.FieldSetConfig()),
+    (RobotConfig, _core.UnicycleLimits()),
+    (GuidanceConfig, _core.GuidanceConfig()),
+    (YieldingConfig, _core.YieldConfig()),
+    (QpConfig, _core.QpSettings()),
 ])
 def test_cpp_defaults_match_python_defaults(section, core):
     shared = [f for f in dataclasses.fields(section) if hasattr(core, f.name) and f.default is not None]
     assert shared
     for f in shared:
         assert getattr(core, f.name) == pytest.approx(f.default), f.name
+
+
+def test_controller_config_carries_every_default_to_cpp():
+    # The Python defaults, converted, equal the C++ defaults field by field.
+    ours, theirs = MemnavConfig().controller_config(), _core.ControllerConfig()
+
+    def same(a, b, path):
+        for name in dir(b):
+            if name.startswith("_") or callable(getattr(b, name)):
+                continue
+            x, y = getattr(a, name), getattr(b, name)
+            if isinstance(y, (bool, int, float)):
+                assert x == pytest.approx(y), f"{path}.{name}"
+            elif isinstance(y, (_core.BarrierForm,)):
+                assert x == y, f"{path}.{name}"
+            else:
+                same(x, y, f"{path}.{name}")
+
+    same(ours, theirs, "controller")
+    cfg = MemnavConfig.from_dict({"control": {"barrier": "look_ahead", "use_modulation": False},
+                                  "stages": {"narrow_gain": 3.0}, "robot": {"radius": 0.3}})
+    core = cfg.controller_config()
+    assert core.barrier.form == _core.BarrierForm.LOOK_AHEAD and not core.use_modulation
+    assert core.stages.narrow.gain == 3.0 and core.barrier.robot_radius == 0.3
+    _core.McbfController(core)  # the C++ side accepts it
 
 
 def test_scene_eps_defaults_to_the_robot_diameter():
@@ -45,6 +75,11 @@ def test_scene_eps_defaults_to_the_robot_diameter():
     ({"scene": {"min_pts": True}}, r"scene.min_pts = True has type bool"),
     ({"grid": {"resolutoin": 0.1}}, r"unknown key 'grid.resolutoin'; did you mean 'grid.resolution'\?"),
     ({"gird": {}}, r"unknown section 'gird'; did you mean 'grid'\?"),
+    ({"control": {"barrier": "lookahead"}}, r"control.barrier = 'lookahead' is not one of: heading_augmented | look_ahead"),
+    ({"control": {"use_stages": 1}}, r"control.use_stages = 1 has type int; expected bool"),
+    ({"stages": {"normal_gain": 5.0}}, r"stages.normal_gain = 5.0 is out of range: needs stages.dynamic_gain <= "),
+    ({"stages": {"dynamic_margin": 0.01}}, r"stages.normal_margin = 0.05 is out of range: needs stages.narrow_margin"),
+    ({"yielding": {"horizon": 0}}, r"yielding.horizon = 0.0 is out of range: allowed \(0.0, 10.0\] s"),
 ])
 def test_bad_values_name_key_value_and_range(overrides, message):
     with pytest.raises(ConfigError, match=message):

@@ -90,26 +90,44 @@ def test_goal_inside_a_room():
 
 
 CORRIDOR = [[(-2.0, -1.5), (14.0, -1.5)], [(-2.0, 1.5), (14.0, 1.5)]]
+R_PERSON = 0.3
 
 
-def test_person_head_on_in_a_corridor():
+def head_on(offset, speed, yield_rows=True):
+    """A person walks head-on down the 3 m corridor toward the robot, not reacting to it."""
     walls = polyline_fields(CORRIDOR)
-    start_person, speed, r_person = np.array([10.0, 0.1]), 1.2, 0.3
-
-    def person_at(t):
-        return start_person + np.array([-speed * t, 0.0])
+    start = np.array([10.0, offset])
+    velocity = np.array([-speed, 0.0])
 
     def fields_at(t):
         f = _core.FieldSet(walls)
-        f.add_circle(_core.Track(1, person_at(t), np.array([-speed, 0.0]), r_person))
+        f.add_circle(_core.Track(1, start + velocity * t, velocity, R_PERSON))
         return f
 
-    ep = run_kinematic(controller(), (0.0, 0.0, 0.0), (12.0, 0.0), fields_at, 40.0)
-    dt = 0.05
-    centre = min(np.hypot(*(ep.states[k, :2] - person_at(k * dt))) for k in range(len(ep.states)))
+    cfg = _core.ControllerConfig()
+    cfg.yielding.enabled = yield_rows
+    ep = run_kinematic(_core.McbfController(cfg), (0.0, 0.0, 0.0), (12.0, 0.0), fields_at, 40.0)
+    times = np.arange(len(ep.states)) * cfg.dt
+    centre = np.hypot(*(ep.states[:, :2] - (start + velocity * times[:, None])).T).min()
+    return ep, centre, fields_at
+
+
+# The issue's case (1.2 m/s, 0.1 m off the robot's line), the exact tie, both sides, a slow
+# and a fast walker.
+@pytest.mark.parametrize("offset,speed", [(0.1, 1.2), (0.0, 1.2), (-0.3, 1.2), (0.1, 0.8), (-0.1, 1.5)])
+def test_person_head_on_in_a_corridor(offset, speed):
+    ep, centre, _ = head_on(offset, speed)
+    assert ep.reached
     assert Stage.DYNAMIC in ep.stages
-    assert centre > 0.25 + r_person, f"closest centre distance {centre:.3f} m"
+    assert centre > 0.25 + R_PERSON, f"closest centre distance {centre:.3f} m"
     assert min_clearance(ep, CORRIDOR) >= -0.02
+
+
+def test_without_yield_rows_the_head_on_person_is_only_braked_against():
+    # The paper's CBF row alone holds the closing rate to alpha h: the robot backs off
+    # slower than the person walks and is caught.
+    _, centre, _ = head_on(0.1, 1.2, yield_rows=False)
+    assert centre < 0.25 + R_PERSON
 
 
 def test_boxed_in_brakes_and_reports_infeasible():
@@ -142,19 +160,23 @@ def test_recorded_controller_qps_match_osqp():
     assert checked > 30
 
 
-@pytest.mark.parametrize("name", ["u_trap", "door", "confined", "goal_in_room"])
+@pytest.mark.parametrize("name", ["u_trap", "door", "confined", "goal_in_room", "head_on"])
 def test_static_barriers_stay_non_negative_along_trajectories(name):
-    lines, start, goal = {"u_trap": (U_TRAP, (0.0, 0.0, 0.0), (8.0, 0.0)),
-                          "door": (DOOR, (0.0, 0.0, 0.0), (8.0, 1.5)),
-                          "confined": (ROOM, (-0.5, 0.0, np.pi), (-6.0, 0.0)),
-                          "goal_in_room": (ROOM, (5.0, 3.0, np.pi), (-0.5, 0.5))}[name]
-    fields = polyline_fields(lines)
     ctrl = controller()
-    ep = run_kinematic(ctrl, start, goal, lambda t: fields, 90.0)
+    if name == "head_on":
+        ep, _, fields_at = head_on(0.1, 1.2)
+        fields = polyline_fields(CORRIDOR)
+    else:
+        lines, start, goal = {"u_trap": (U_TRAP, (0.0, 0.0, 0.0), (8.0, 0.0)),
+                              "door": (DOOR, (0.0, 0.0, 0.0), (8.0, 1.5)),
+                              "confined": (ROOM, (-0.5, 0.0, np.pi), (-6.0, 0.0)),
+                              "goal_in_room": (ROOM, (5.0, 3.0, np.pi), (-0.5, 0.5))}[name]
+        fields = polyline_fields(lines)
+        ep = run_kinematic(ctrl, start, goal, lambda t: fields, 90.0)
     assert ep.reached
     cfg = ctrl.config.barrier
     worst = min(_core.evaluate_barrier(e.field, np.zeros(2), _core.UnicycleState(*s), cfg, 0.0).h
                 for s in ep.states for e in fields.entries)
     # With margin 0 (the narrow stage's) every static barrier stays non-negative; 5 mm allow
-    # for the 20 Hz sampling between QP solves. Measured worst: +0.02 m (door) to +0.055 m.
+    # for the 20 Hz sampling between QP solves.
     assert worst >= -0.005, f"worst barrier value {worst:.4f} m"

@@ -26,7 +26,7 @@ void ControllerConfig::validate() const {
   nominal.validate();
   guidance.validate();
   stages.validate();
-  yield.validate();
+  yielding.validate();
   qp.validate();
   if (!(dt > 0.0 && dt <= 1.0)) throw_bad_config("control", "dt", dt, "(0, 1] s");
   if (!(weight_v > 0.0)) throw_bad_config("control", "weight_v", weight_v, "> 0");
@@ -125,7 +125,7 @@ ControlOutput McbfController::step(const UnicycleState& s, const Command& last, 
   // Every row takes the active stage's class-K gain and margin.
   const BarrierParams& params = config_.stages.params(out.stage);
   out.rows = cbf_rows(fields, s, config_.barrier, params, params);
-  out.yield_rows = yield_rows(fields, s, last, config_.barrier, config_.yield);
+  out.yield_rows = yield_rows(fields, s, last, config_.barrier, config_.yielding);
 
   const CommandBox box = admissible_commands(config_.limits, last, config_.dt);
   const bool with_guidance = config_.use_modulation && out.guidance.defined;

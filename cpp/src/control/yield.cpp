@@ -10,7 +10,7 @@ namespace {
 
 // Below this length the gradient's part across the path gives no side to step to.
 constexpr double kNoLateralDirection = 1e-3;
-constexpr int kGoldenIterations = 12;
+constexpr int kGoldenIterations = 20;  // shrinks the bracket by 1e-4
 constexpr double kSearchFactor = 2.0;
 
 }  // namespace

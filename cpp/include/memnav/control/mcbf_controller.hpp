@@ -30,7 +30,7 @@ struct ControllerConfig {
   NominalConfig nominal;
   GuidanceConfig guidance;
   StageConfig stages;
-  YieldConfig yield;
+  YieldConfig yielding;
   QpSettings qp;
   bool use_modulation = true;   ///< false: the paper's "Adaptive CBF" ablation (no guidance row)
   bool use_stages = true;       ///< false: always the normal stage's parameters, no temporary goals
