@@ -37,6 +37,7 @@ void bind_control(py::module_& m) {
 
   py::class_<QpSettings>(m, "QpSettings")
       .def(py::init<>())
+      .def_readwrite("eps_coarse", &QpSettings::eps_coarse)
       .def_readwrite("eps_abs", &QpSettings::eps_abs)
       .def_readwrite("max_iterations", &QpSettings::max_iterations)
       .def_readwrite("max_inner_iterations", &QpSettings::max_inner_iterations)

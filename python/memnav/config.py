@@ -324,10 +324,17 @@ class QpConfig(_Section):
     """The ProxQP solve of the controller's QP."""
 
     _name = "qp"
-    eps_abs: float = _param(1e-8, "", "ProxQP absolute tolerance (the polish then makes x exact)", gt=0.0, le=1e-2)
+    eps_coarse: float = _param(1e-4, "", "ProxQP tolerance of the first solve; its active set is then solved "
+                               "exactly (polished)", gt=0.0, le=1e-1, rule=">= qp.eps_abs")
+    eps_abs: float = _param(1e-9, "", "ProxQP tolerance of the second solve, when polishing the first fails",
+                            gt=0.0, le=1e-2)
     max_iterations: int = _param(50, "", "ProxQP outer iterations", ge=1)
     max_inner_iterations: int = _param(30, "", "ProxQP inner iterations per outer one", ge=1)
-    initial_mu_in: float = _param(1e-3, "", "ProxQP's initial inequality penalty", gt=0.0)
+    initial_mu_in: float = _param(1e-4, "", "ProxQP's initial inequality penalty", gt=0.0)
+
+    def _check_relations(self) -> None:
+        if not self.eps_coarse >= self.eps_abs:
+            self._fail("eps_coarse", f"must be >= qp.eps_abs = {self.eps_abs}")
     feasibility_tol: float = _param(1e-7, "m/s", "largest row or bound violation accepted as solved", gt=0.0)
     active_tol: float = _param(1e-6, "m/s", "a row this close to its bound is reported active", gt=0.0)
 

@@ -84,9 +84,10 @@ yielding:
   margin: 0.2              # m, delta of the soft barrier
   samples: 8               # tau samples before the golden-section refinement
 qp:
-  eps_abs: 1.0e-08         # ProxQP absolute tolerance (the polish then makes x exact)
+  eps_coarse: 0.0001       # first ProxQP solve; its active set is then solved exactly
+  eps_abs: 1.0e-09         # second ProxQP solve, when polishing the first fails
   max_iterations: 50       # ProxQP outer iterations
   max_inner_iterations: 30 # ProxQP inner iterations per outer one
-  initial_mu_in: 0.001     # ProxQP's initial inequality penalty
+  initial_mu_in: 0.0001    # ProxQP's initial inequality penalty
   feasibility_tol: 1.0e-07 # m/s, largest row or bound violation accepted as solved
   active_tol: 1.0e-06      # m/s, a row this close to its bound is reported active

@@ -132,6 +132,7 @@ const char* to_string(QpStatus status) {
 
 void QpSettings::validate() const {
   if (!(eps_abs > 0.0)) throw_bad_config("qp", "eps_abs", eps_abs, "> 0");
+  if (!(eps_coarse >= eps_abs)) throw_bad_config("qp", "eps_coarse", eps_coarse, ">= eps_abs");
   if (max_iterations < 1) throw_bad_config("qp", "max_iterations", max_iterations, ">= 1");
   if (max_inner_iterations < 1) throw_bad_config("qp", "max_inner_iterations", max_inner_iterations, ">= 1");
   if (!(initial_mu_in > 0.0)) throw_bad_config("qp", "initial_mu_in", initial_mu_in, "> 0");
@@ -198,12 +199,10 @@ QpSolution QpSolver::solve(const QpProblem& p) {
   }
   auto& qp = w.qp;
   if (!w.initialised) {
-    qp.settings.eps_abs = settings_.eps_abs;
     qp.settings.eps_rel = 0.0;
     qp.settings.max_iter = settings_.max_iterations;
     qp.settings.max_iter_in = settings_.max_inner_iterations;
     qp.settings.default_mu_in = settings_.initial_mu_in;
-    qp.settings.initial_guess = proxsuite::proxqp::InitialGuessStatus::NO_INITIAL_GUESS;
     qp.init(w.hessian, w.linear, proxsuite::nullopt, proxsuite::nullopt, w.rows, w.lower, w.upper, w.x_lower,
             w.x_upper, /*compute_preconditioner=*/false);
     w.initialised = true;
@@ -211,19 +210,35 @@ QpSolution QpSolver::solve(const QpProblem& p) {
     qp.update(w.hessian, w.linear, proxsuite::nullopt, proxsuite::nullopt, w.rows, w.lower, w.upper, w.x_lower,
               w.x_upper, /*update_preconditioner=*/false);
   }
-  qp.solve();
-  out.iterations = static_cast<int>(qp.results.info.iter);
-  out.x = d.cwiseProduct(qp.results.x);
-
+  // A coarse solve usually finds the active set, and polishing then makes x exact; only
+  // when it does not is the solve continued to the fine tolerance from where it stopped.
   using proxsuite::proxqp::QPSolverOutput;
-  const QPSolverOutput status = qp.results.info.status;
-  if (status == QPSolverOutput::PROXQP_SOLVED || status == QPSolverOutput::PROXQP_MAX_ITER_REACHED) {
+  auto converged = [&] {
+    const QPSolverOutput status = qp.results.info.status;
+    return status == QPSolverOutput::PROXQP_SOLVED || status == QPSolverOutput::PROXQP_MAX_ITER_REACHED;
+  };
+  auto try_polish = [&] {
+    out.x = d.cwiseProduct(qp.results.x);
     // Multipliers keep their signs under the positive scaling, which is all polish reads.
+    if (!converged()) return false;
     if (auto polished = polish(p, binding, out.x, qp.results.z, settings_.feasibility_tol)) {
       out.x = *polished;
       out.polished = true;
     }
+    return out.polished;
+  };
+  qp.settings.eps_abs = settings_.eps_coarse;
+  qp.settings.initial_guess = proxsuite::proxqp::InitialGuessStatus::NO_INITIAL_GUESS;
+  qp.solve();
+  out.iterations = static_cast<int>(qp.results.info.iter);
+  if (!try_polish()) {
+    qp.settings.eps_abs = settings_.eps_abs;
+    qp.settings.initial_guess = proxsuite::proxqp::InitialGuessStatus::WARM_START_WITH_PREVIOUS_RESULT;
+    qp.solve();
+    out.iterations += static_cast<int>(qp.results.info.iter);
+    try_polish();
   }
+  const QPSolverOutput status = qp.results.info.status;
   out.max_violation = max_violation(p, out.x);
   const bool feasible = out.max_violation <= settings_.feasibility_tol;
   if (feasible && (status == QPSolverOutput::PROXQP_SOLVED || out.polished)) {

@@ -9,8 +9,9 @@
 // QpSolver keeps one ProxQP workspace per problem size and reuses it across calls (the
 // controller solves a problem of the same shape every cycle), and hands ProxQP only the
 // rows that can bind: a row whose smallest value over the box is already >= l_i is
-// satisfied by every admissible x, so dropping it leaves the optimum unchanged. A converged
-// solve is polished: the KKT system on the active set it found is solved exactly.
+// satisfied by every admissible x, so dropping it leaves the optimum unchanged. A solve to
+// a coarse tolerance is polished: the KKT system on the active set it found is solved
+// exactly; if that set fails the KKT test, ProxQP continues to the fine tolerance.
 
 #include <map>
 #include <optional>
@@ -37,10 +38,11 @@ enum class QpStatus { Solved, Infeasible, MaxIterations };
 const char* to_string(QpStatus status);
 
 struct QpSettings {
-  double eps_abs = 1e-8;          ///< ProxQP absolute tolerance
+  double eps_coarse = 1e-4;       ///< ProxQP tolerance of the first solve, whose active set is polished
+  double eps_abs = 1e-9;          ///< ProxQP tolerance when the coarse solve's active set fails
   int max_iterations = 50;        ///< ProxQP outer iterations; 2-3 variables converge in a few
   int max_inner_iterations = 30;  ///< per outer iteration; bounds the cost of a hard problem
-  double initial_mu_in = 1e-3;    ///< ProxQP's initial inequality penalty (its default 0.1 is
+  double initial_mu_in = 1e-4;    ///< ProxQP's initial inequality penalty (its default 0.1 is
                                   ///< tuned for large, badly scaled problems; ours are small)
   double feasibility_tol = 1e-7;  ///< largest violation of a row or bound accepted as solved
   double active_tol = 1e-6;       ///< a row this close to its bound is reported as active
