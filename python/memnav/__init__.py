@@ -8,6 +8,7 @@ from importlib.metadata import PackageNotFoundError, version
 
 from . import _core
 from .config import ConfigError, ControlConfig, FieldsConfig, GridConfig, MemnavConfig, RobotConfig, SceneConfig
+from .control import Controller
 from .field import CircleField, FieldKind, FieldSet, Gpdf
 from .geometry import Track, pose_matrix
 from .mapping import GridArray, OccupancyGrid
@@ -20,6 +21,6 @@ except PackageNotFoundError:  # running from a source tree without an install
 
 __all__ = [
     "ConfigError", "ControlConfig", "FieldsConfig", "GridConfig", "MemnavConfig", "RobotConfig", "SceneConfig",
-    "CircleField", "FieldKind", "FieldSet", "Gpdf",
+    "Controller", "CircleField", "FieldKind", "FieldSet", "Gpdf",
     "Track", "pose_matrix", "GridArray", "OccupancyGrid", "SceneExtractor", "_core",
 ]

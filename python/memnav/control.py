@@ -9,13 +9,47 @@ import numpy as np
 
 from . import _core
 
-__all__ = ["McbfController", "ControllerConfig", "BarrierForm", "Stage", "QpStatus", "Episode", "run_kinematic"]
+__all__ = ["Controller", "McbfController", "ControllerConfig", "BarrierForm", "Stage", "QpStatus", "Episode",
+           "run_kinematic"]
 
 McbfController = _core.McbfController
 ControllerConfig = _core.ControllerConfig
 BarrierForm = _core.BarrierForm
 Stage = _core.Stage
 QpStatus = _core.QpStatus
+
+
+class Controller:
+    """The stage-adaptive MCBF-QP of one robot, configured from a :class:`MemnavConfig`.
+
+    ``step(state, last, goal, fields)`` takes the state (x [m], y [m], theta [rad]), the
+    command applied during the last period (v [m/s], omega [rad/s]), the goal (x, y) [m]
+    and the cycle's FieldSet (``memnav.FieldSet`` or ``_core.FieldSet``), and returns a
+    ``ControlOutput``: ``command``, ``status``, ``stage``, ``guidance.phi``, the rows, the
+    active and conflicting rows, and ``solve_us`` / ``total_us``.
+    """
+
+    def __init__(self, config=None):
+        from .config import MemnavConfig
+
+        cfg = config if config is not None else MemnavConfig()
+        self.core = McbfController(cfg.controller_config() if isinstance(cfg, MemnavConfig) else cfg)
+
+    @property
+    def config(self) -> ControllerConfig:
+        return self.core.config
+
+    def step(self, state, last, goal, fields) -> _core.ControlOutput:
+        if not isinstance(state, _core.UnicycleState):
+            state = _core.UnicycleState(*map(float, state))
+        if not isinstance(last, _core.Command):
+            last = _core.Command(*map(float, last))
+        core_fields = getattr(fields, "core", fields)
+        return self.core.step(state, last, np.asarray(goal, dtype=float), core_fields)
+
+    def reset(self) -> None:
+        """Forgets the temporary target and the guidance hysteresis (a new episode)."""
+        self.core.reset()
 
 
 @dataclass
@@ -37,8 +71,8 @@ class Episode:
         return float(np.sum(np.linalg.norm(np.diff(self.states[:, :2], axis=0), axis=1)))
 
 
-def run_kinematic(controller: McbfController, start, goal, fields_at, duration: float, goal_tolerance: float = 0.2,
-                  keep_outputs: bool = False) -> Episode:
+def run_kinematic(controller: Controller | McbfController, start, goal, fields_at, duration: float,
+                  goal_tolerance: float = 0.2, keep_outputs: bool = False) -> Episode:
     """Drives the unicycle from ``start`` (x, y, theta) to ``goal`` (x, y) for at most
     ``duration`` seconds at the controller's rate. ``fields_at(t)`` returns the FieldSet
     (a ``_core.FieldSet``) at time t [s], so moving people can be rebuilt each step."""
