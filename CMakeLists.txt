@@ -48,6 +48,8 @@ add_library(memnav_core STATIC
   cpp/src/mapping/occupancy_grid_pcl.cpp
   cpp/src/scene/grid_dbscan.cpp
   cpp/src/scene/marching_squares.cpp
+  cpp/src/sim/lidar.cpp
+  cpp/src/sim/polygon_world.cpp
   cpp/src/scene/resample.cpp
   cpp/src/scene/scene_extractor.cpp
 )
@@ -68,6 +70,7 @@ if(MEMNAV_BUILD_PYTHON)
     cpp/bindings/bind_scene.cpp
     cpp/bindings/bind_field.cpp
     cpp/bindings/bind_control.cpp
+    cpp/bindings/bind_sim.cpp
   )
   target_link_libraries(_core PRIVATE memnav_core)
   install(TARGETS _core LIBRARY DESTINATION memnav)

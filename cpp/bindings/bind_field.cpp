@@ -129,6 +129,7 @@ void bind_field(py::module_& m) {
       .def("add_gpdf", &FieldSet::add_gpdf, py::arg("kind"), py::arg("id"), py::arg("points"),
            py::arg("boundary_length"), py::arg("velocity"), py::arg("config"))
       .def("add_circle", &FieldSet::add_circle, py::arg("track"))
+      .def("advanced", &FieldSet::advanced, py::arg("dt"))
       .def_property_readonly("entries", py::overload_cast<>(&FieldSet::entries, py::const_))
       .def_property_readonly("stats", &FieldSet::stats)
       .def("__len__", &FieldSet::size);

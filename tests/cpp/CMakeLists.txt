@@ -15,6 +15,7 @@ add_executable(memnav_tests
   test_command_polygon.cpp
   test_qp_solver.cpp
   test_yield.cpp
+  test_lidar.cpp
 )
 target_link_libraries(memnav_tests PRIVATE memnav_core GTest::gtest_main)
 gtest_discover_tests(memnav_tests DISCOVERY_TIMEOUT 60)

@@ -98,4 +98,21 @@ void FieldSet::add_circle(const Track& track) {
   entries_.push_back(std::move(e));
 }
 
+FieldSet FieldSet::advanced(double dt) const {
+  FieldSet out;
+  out.stats_ = stats_;
+  out.entries_.reserve(entries_.size());
+  for (const FieldEntry& e : entries_) {
+    if (!e.is_circle) {
+      out.entries_.push_back(e);
+      continue;
+    }
+    FieldEntry moved = e;
+    moved.center = e.center + dt * e.velocity;
+    moved.field = std::make_shared<CircleField>(moved.center, e.radius);
+    out.entries_.push_back(std::move(moved));
+  }
+  return out;
+}
+
 }  // namespace memnav

@@ -57,6 +57,11 @@ class FieldSet {
   /// Appends the circle of a track (dynamic).
   void add_circle(const Track& track);
 
+  /// The set `dt` seconds later: circles moved along their velocity (people between a
+  /// scan and the control step). GPDF entries, environment and dynamic, stay: refitting
+  /// a moved dynamic GPDF is left to the next scan.
+  FieldSet advanced(double dt) const;
+
   const std::vector<FieldEntry>& entries() const { return entries_; }
   std::vector<FieldEntry>& entries() { return entries_; }
   const FieldSetStats& stats() const { return stats_; }

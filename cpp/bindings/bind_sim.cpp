@@ -1,0 +1,77 @@
+#include <pybind11/eigen.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include "memnav/sim/lidar.hpp"
+#include "memnav/sim/polygon_world.hpp"
+
+namespace py = pybind11;
+
+namespace memnav::bindings {
+
+void bind_sim(py::module_& m) {
+  py::class_<Prism>(m, "Prism")
+      .def(py::init([](const PointsXY& ring, double z_min, double z_max) {
+             Prism p;
+             for (Eigen::Index i = 0; i < ring.rows(); ++i) p.ring.push_back(ring.row(i).transpose());
+             p.z_min = z_min;
+             p.z_max = z_max;
+             return p;
+           }),
+           py::arg("ring"), py::arg("z_min"), py::arg("z_max"))
+      .def_readonly("z_min", &Prism::z_min)
+      .def_readonly("z_max", &Prism::z_max);
+
+  py::class_<PolygonWorld>(m, "PolygonWorld")
+      .def(py::init<std::vector<Prism>, double>(), py::arg("prisms"), py::arg("cell") = 0.5)
+      .def("clearance", &PolygonWorld::clearance, py::arg("point"), py::arg("z_lo"), py::arg("z_hi"),
+           py::arg("max_distance"))
+      .def_property_readonly("num_prisms", [](const PolygonWorld& w) { return w.prisms().size(); })
+      .def_property_readonly("num_edges", [](const PolygonWorld& w) { return w.edges().size(); });
+
+  py::class_<LidarConfig>(m, "LidarConfig")
+      .def(py::init<>())
+      .def_readwrite("channels", &LidarConfig::channels)
+      .def_readwrite("elevation_min", &LidarConfig::elevation_min)
+      .def_readwrite("elevation_max", &LidarConfig::elevation_max)
+      .def_readwrite("horizontal_rays", &LidarConfig::horizontal_rays)
+      .def_readwrite("max_range", &LidarConfig::max_range)
+      .def_readwrite("min_range", &LidarConfig::min_range)
+      .def_readwrite("range_noise", &LidarConfig::range_noise)
+      .def_readwrite("mount_height", &LidarConfig::mount_height)
+      .def("validate", &LidarConfig::validate);
+
+  py::class_<Cylinder>(m, "Cylinder")
+      .def(py::init([](const Vec2& c, double r, double h, int id) { return Cylinder{c, r, h, id}; }),
+           py::arg("center"), py::arg("radius"), py::arg("height"), py::arg("id"))
+      .def_readwrite("center", &Cylinder::center)
+      .def_readwrite("radius", &Cylinder::radius)
+      .def_readwrite("height", &Cylinder::height)
+      .def_readwrite("id", &Cylinder::id);
+
+  py::enum_<HitKind>(m, "HitKind")
+      .value("FLOOR", HitKind::Floor)
+      .value("STATIC", HitKind::Static)
+      .value("PERSON", HitKind::Person);
+
+  py::class_<LidarScan>(m, "LidarScan")
+      .def_readonly("points", &LidarScan::points)
+      .def_property_readonly("kind",
+                             [](const LidarScan& s) {
+                               std::vector<int> k(s.kind.begin(), s.kind.end());
+                               return Eigen::Map<const Eigen::VectorXi>(k.data(), static_cast<Eigen::Index>(k.size())).eval();
+                             })
+      .def_property_readonly("object", [](const LidarScan& s) {
+        return Eigen::Map<const Eigen::VectorXi>(s.object.data(), static_cast<Eigen::Index>(s.object.size())).eval();
+      });
+
+  py::class_<Rng>(m, "Rng").def(py::init<std::uint64_t>(), py::arg("seed"));
+
+  py::class_<Lidar>(m, "Lidar")
+      .def(py::init<const LidarConfig&>(), py::arg("config") = LidarConfig{})
+      .def_property_readonly("config", &Lidar::config)
+      .def("scan", &Lidar::scan, py::arg("world"), py::arg("people"), py::arg("position"), py::arg("yaw"),
+           py::arg("rng"), py::call_guard<py::gil_scoped_release>());
+}
+
+}  // namespace memnav::bindings
