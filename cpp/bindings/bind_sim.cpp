@@ -58,8 +58,11 @@ void bind_sim(py::module_& m) {
       .def_readonly("points", &LidarScan::points)
       .def_property_readonly("kind",
                              [](const LidarScan& s) {
-                               std::vector<int> k(s.kind.begin(), s.kind.end());
-                               return Eigen::Map<const Eigen::VectorXi>(k.data(), static_cast<Eigen::Index>(k.size())).eval();
+                               Eigen::VectorXi k(static_cast<Eigen::Index>(s.kind.size()));
+                               for (std::size_t i = 0; i < s.kind.size(); ++i) {
+                                 k[static_cast<Eigen::Index>(i)] = static_cast<int>(s.kind[i]);
+                               }
+                               return k;
                              })
       .def_property_readonly("object", [](const LidarScan& s) {
         return Eigen::Map<const Eigen::VectorXi>(s.object.data(), static_cast<Eigen::Index>(s.object.size())).eval();

@@ -25,7 +25,7 @@ PolygonWorld::PolygonWorld(std::vector<Prism> prisms, double cell) : prisms_(std
   for (std::size_t k = 0; k < prisms_.size(); ++k) {
     const Prism& p = prisms_[k];
     if (p.ring.size() < 3) throw std::invalid_argument("PolygonWorld: prism " + std::to_string(k) + " has < 3 points");
-    if (!(p.z_max > p.z_min)) throw std::invalid_argument("PolygonWorld: prism " + std::to_string(k) + " has z_max <= z_min");
+    if (!(p.z_max >= p.z_min)) throw std::invalid_argument("PolygonWorld: prism " + std::to_string(k) + " has z_max < z_min");
     Eigen::AlignedBox2d box;
     for (std::size_t i = 0; i < p.ring.size(); ++i) {
       if (!p.ring[i].allFinite()) throw std::invalid_argument("PolygonWorld: non-finite point in prism " + std::to_string(k));

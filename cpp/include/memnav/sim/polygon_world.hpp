@@ -31,7 +31,7 @@ struct Edge {
 class PolygonWorld {
  public:
   /// `cell` is the edge-grid spacing [m]. Throws std::invalid_argument for a prism with
-  /// fewer than three points, z_max <= z_min or non-finite coordinates.
+  /// fewer than three points, z_max < z_min (equal: a flat top) or non-finite coordinates.
   explicit PolygonWorld(std::vector<Prism> prisms, double cell = 0.5);
 
   const std::vector<Prism>& prisms() const { return prisms_; }
