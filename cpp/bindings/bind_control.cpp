@@ -74,6 +74,13 @@ void bind_control(py::module_& m) {
 
   m.def("unicycle_step", &unicycle_step, py::arg("state"), py::arg("command"), py::arg("dt"));
 
+  py::class_<CommandBox>(m, "CommandBox")
+      .def_readonly("v_lo", &CommandBox::v_lo)
+      .def_readonly("v_hi", &CommandBox::v_hi)
+      .def_readonly("omega_lo", &CommandBox::omega_lo)
+      .def_readonly("omega_hi", &CommandBox::omega_hi);
+  m.def("admissible_commands", &admissible_commands, py::arg("limits"), py::arg("last"), py::arg("dt"));
+
   py::enum_<BarrierForm>(m, "BarrierForm")
       .value("LOOK_AHEAD", BarrierForm::LookAhead)
       .value("HEADING_AUGMENTED", BarrierForm::HeadingAugmented);

@@ -26,7 +26,7 @@ import yaml
 from . import _core
 
 __all__ = ["ConfigError", "RobotConfig", "GridConfig", "SceneConfig", "FieldsConfig", "ControlConfig",
-           "GuidanceConfig", "StagesConfig", "YieldingConfig", "QpConfig", "MemnavConfig", "describe"]
+           "GuidanceConfig", "StagesConfig", "YieldingConfig", "QpConfig", "SimConfig", "MemnavConfig", "describe"]
 
 
 class ConfigError(ValueError):
@@ -342,9 +342,50 @@ class QpConfig(_Section):
         return self._to_core(_core.QpSettings)
 
 
+@dataclass(frozen=True)
+class SimConfig(_Section):
+    """The simulator and the runner (paper Sec. IV-A): sensors, people, noise, timing."""
+
+    _name = "sim"
+    lidar_channels: int = _param(16, "", "LiDAR rings", ge=1, le=512)
+    lidar_elevation_min: float = _param(-0.2618, "rad", "lowest ring", ge=-1.5, le=1.5,
+                                        rule="<= lidar_elevation_max")
+    lidar_elevation_max: float = _param(0.2618, "rad", "highest ring", ge=-1.5, le=1.5)
+    lidar_rays: int = _param(1024, "", "LiDAR bearings per ring over 360 degrees", ge=1, le=16384)
+    lidar_max_range: float = _param(30.0, "m", "farthest LiDAR return", gt=0.0, le=300.0)
+    lidar_range_noise: float = _param(0.01, "m", "standard deviation of the LiDAR range", ge=0.0, le=1.0)
+    lidar_height: float = _param(0.5, "m", "LiDAR mount height above the floor", gt=0.0, le=10.0)
+    sensor_rate: float = _param(10.0, "Hz", "LiDAR (and track) rate; a divisor of the control rate", gt=0.0, le=100.0)
+    timeout: float = _param(120.0, "s", "an episode that has not reached the goal by then fails", gt=0.0)
+    goal_tolerance: float = _param(0.3, "m", "the goal is reached within this distance", gt=0.0)
+    body_height: float = _param(0.5, "m", "robot body height: static geometry starting below it can be hit",
+                                gt=0.0)
+    person_height: float = _param(1.7, "m", "people are cylinders this tall", gt=0.0)
+    encounter_radius: float = _param(3.0, "m", "a person this close (true centres) is an encounter", gt=0.0)
+    localisation_noise_xy: float = _param(0.0, "m", "standard deviation of the position estimate", ge=0.0)
+    localisation_noise_yaw: float = _param(0.0, "rad", "standard deviation of the heading estimate", ge=0.0)
+    track_noise: float = _param(0.0, "m", "standard deviation of ground-truth track positions", ge=0.0)
+    track_delay: float = _param(0.0, "s", "tracks reach the navigator this late", ge=0.0, le=2.0)
+
+    def _check_relations(self) -> None:
+        if not self.lidar_elevation_min <= self.lidar_elevation_max:
+            self._fail("lidar_elevation_min", f"must be <= sim.lidar_elevation_max = {self.lidar_elevation_max}")
+
+    def lidar_config(self) -> _core.LidarConfig:
+        out = _core.LidarConfig()
+        out.channels = self.lidar_channels
+        out.elevation_min = self.lidar_elevation_min
+        out.elevation_max = self.lidar_elevation_max
+        out.horizontal_rays = self.lidar_rays
+        out.max_range = self.lidar_max_range
+        out.range_noise = self.lidar_range_noise
+        out.mount_height = self.lidar_height
+        return out
+
+
 _SECTIONS = {"robot": RobotConfig, "grid": GridConfig, "scene": SceneConfig, "fields": FieldsConfig,
              "control": ControlConfig, "guidance": GuidanceConfig, "stages": StagesConfig,
-             "yielding": YieldingConfig, "qp": QpConfig}
+             "yielding": YieldingConfig, "qp": QpConfig, "sim": SimConfig}
 
 
 @dataclass(frozen=True)
@@ -360,6 +401,7 @@ class MemnavConfig:
     stages: StagesConfig = field(default_factory=StagesConfig)
     yielding: YieldingConfig = field(default_factory=YieldingConfig)
     qp: QpConfig = field(default_factory=QpConfig)
+    sim: SimConfig = field(default_factory=SimConfig)
 
     def controller_config(self) -> _core.ControllerConfig:
         """The C++ controller's configuration: robot limits and radius, and the control,

@@ -91,3 +91,21 @@ qp:
   initial_mu_in: 0.0001    # ProxQP's initial inequality penalty
   feasibility_tol: 1.0e-07 # m/s, largest row or bound violation accepted as solved
   active_tol: 1.0e-06      # m/s, a row this close to its bound is reported active
+sim:
+  lidar_channels: 16       # LiDAR rings
+  lidar_elevation_min: -0.2618 # rad, lowest ring
+  lidar_elevation_max: 0.2618 # rad, highest ring
+  lidar_rays: 1024         # LiDAR bearings per ring over 360 degrees
+  lidar_max_range: 30.0    # m, farthest LiDAR return
+  lidar_range_noise: 0.01  # m, standard deviation of the LiDAR range
+  lidar_height: 0.5        # m, LiDAR mount height above the floor
+  sensor_rate: 10.0        # Hz, LiDAR (and track) rate; a divisor of the control rate
+  timeout: 120.0           # s, an episode that has not reached the goal by then fails
+  goal_tolerance: 0.3      # m, the goal is reached within this distance
+  body_height: 0.5         # m, robot body height: static geometry starting below it can be hit
+  person_height: 1.7       # m, people are cylinders this tall
+  encounter_radius: 3.0    # m, a person this close (true centres) is an encounter
+  localisation_noise_xy: 0.0 # m, standard deviation of the position estimate
+  localisation_noise_yaw: 0.0 # rad, standard deviation of the heading estimate
+  track_noise: 0.0         # m, standard deviation of ground-truth track positions
+  track_delay: 0.0         # s, tracks reach the navigator this late

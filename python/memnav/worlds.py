@@ -14,19 +14,30 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-__all__ = ["World", "Scenario", "list_worlds", "load_world"]
+__all__ = ["World", "Scenario", "Human", "list_worlds", "load_world", "parse_scenarios"]
+
+
+@dataclass(frozen=True)
+class Human:
+    """A person walking a closed loop of waypoints [m] at ``speed`` [m/s]; a two-point
+    loop walks back and forth."""
+
+    waypoints: np.ndarray  # (K, 2)
+    speed: float
+    radius: float
 
 
 @dataclass(frozen=True)
 class Scenario:
-    """A start pose, a goal and a reference path, in the world frame [m, rad]."""
+    """A start pose, a goal, a reference path and the people, in the world frame [m, rad]."""
 
     id: str
     start: tuple[float, float, float]
     goal: tuple[float, float]
     description: str
     reference_path: np.ndarray  # (K, 2) A* waypoints [m]
-    raw: dict  # the scenario's full YAML entry (humans, checks, ...)
+    humans: tuple  # of Human
+    raw: dict  # the scenario's full YAML entry (checks, ...)
 
 
 @dataclass(frozen=True)
@@ -59,17 +70,30 @@ def load_world(name: str) -> World:
     folder = _worlds_root() / name
     if not (folder / "map.yaml").is_file():
         raise KeyError(f"unknown world '{name}' (known: {', '.join(list_worlds())})")
-    data = yaml.safe_load((folder / "scenarios.yaml").read_text())
+    return World(name, folder, parse_scenarios(yaml.safe_load((folder / "scenarios.yaml").read_text())))
+
+
+def parse_scenarios(data) -> dict[str, Scenario]:
+    """Scenarios from the parsed YAML (schema of data/worlds/README.md); a missing field
+    raises ValueError naming the scenario."""
+    if not isinstance(data, dict) or not isinstance(data.get("scenarios"), list):
+        raise ValueError("scenarios file: expected a top-level 'scenarios' list")
     scenarios = {}
-    for entry in data.get("scenarios", []):
-        s = entry["start"]
-        g = entry["goal"]
-        scenarios[entry["id"]] = Scenario(
-            id=entry["id"],
-            start=(float(s["x"]), float(s["y"]), float(s.get("yaw", 0.0))),
-            goal=(float(g["x"]), float(g["y"])),
-            description=entry.get("description", ""),
-            reference_path=np.asarray(entry.get("astar_waypoints", []), dtype=np.float64).reshape(-1, 2),
-            raw=entry,
-        )
-    return World(name, folder, scenarios)
+    for k, entry in enumerate(data["scenarios"]):
+        sid = entry.get("id", f"#{k}")
+        try:
+            s, g = entry["start"], entry["goal"]
+            humans = tuple(Human(np.asarray(h["waypoints"], dtype=np.float64).reshape(-1, 2), float(h["speed"]),
+                                 float(h.get("radius", 0.3))) for h in entry.get("humans", []))
+            scenarios[sid] = Scenario(
+                id=sid,
+                start=(float(s["x"]), float(s["y"]), float(s.get("yaw", 0.0))),
+                goal=(float(g["x"]), float(g["y"])),
+                description=entry.get("description", ""),
+                reference_path=np.asarray(entry.get("astar_waypoints", []), dtype=np.float64).reshape(-1, 2),
+                humans=humans,
+                raw=entry,
+            )
+        except (KeyError, TypeError, ValueError) as e:
+            raise ValueError(f"scenario '{sid}': missing or bad field {e}") from None
+    return scenarios

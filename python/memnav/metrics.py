@@ -1,0 +1,61 @@
+"""The paper's navigation metrics (Sec. IV-A), defined exactly, plus a few more.
+
+- success: the robot came within ``goal_tolerance`` of the goal before the timeout.
+- encounters: people whose true centre came within ``encounter_radius`` (3 m) of the
+  robot's true centre at some step; each person counts once per episode.
+- collisions: people whose disc overlapped the robot's disc at some step (centre distance
+  below the sum of the radii); each person counts once per episode.
+- human collision rate: collisions / encounters (0 when there was no encounter).
+- tortuosity: path length over the straight-line distance from the initial to the final
+  position (so a failed run that stopped early is measured on what it drove).
+- static_collisions: steps at which the robot's disc entered static geometry that reaches
+  below its body height, counted once per entry.
+- min_clearance: smallest signed distance from the robot's disc to that geometry [m].
+- time_to_goal [s] (None on failure), path_length [m], control_step_ms (median, p99 of the
+  navigator's control call), infeasible_steps (steps that braked with status Infeasible).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["episode_metrics", "count_people_events"]
+
+
+def count_people_events(robot_xy: np.ndarray, people_xy: np.ndarray, robot_radius: float, people_radius: np.ndarray,
+                        encounter_radius: float) -> tuple[int, int]:
+    """(encounters, collisions) over an episode: ``robot_xy`` (K, 2), ``people_xy``
+    (K, P, 2) true positions per step, ``people_radius`` (P,). Each person counts at most
+    once for each."""
+    if people_xy.size == 0:
+        return 0, 0
+    d = np.linalg.norm(people_xy - robot_xy[:, None, :], axis=2)  # (K, P)
+    encountered = (d < encounter_radius).any(axis=0)
+    collided = (d < robot_radius + people_radius[None, :]).any(axis=0)
+    return int(encountered.sum()), int(collided.sum())
+
+
+def episode_metrics(*, reached: bool, dt: float, steps: int, robot_xy: np.ndarray, people_xy: np.ndarray,
+                    people_radius: np.ndarray, robot_radius: float, clearance: np.ndarray, step_ms: np.ndarray,
+                    infeasible_steps: int, encounter_radius: float) -> dict:
+    """The metrics of one episode from its records (true positions)."""
+    encounters, collisions = count_people_events(robot_xy, people_xy, robot_radius, people_radius, encounter_radius)
+    path = float(np.sum(np.linalg.norm(np.diff(robot_xy, axis=0), axis=1))) if len(robot_xy) > 1 else 0.0
+    straight = float(np.linalg.norm(robot_xy[-1] - robot_xy[0])) if len(robot_xy) else 0.0
+    inside = clearance < 0.0
+    entries = int(inside[0]) + int(np.sum(inside[1:] & ~inside[:-1])) if len(inside) else 0
+    return {
+        "success": bool(reached),
+        "encounters": encounters,
+        "collisions": collisions,
+        "collision_rate": collisions / encounters if encounters else 0.0,
+        "static_collisions": entries,
+        "tortuosity": path / straight if straight > 1e-9 else float("inf"),
+        "path_length": path,
+        "time_to_goal": steps * dt if reached else None,
+        "min_clearance": float(clearance.min()) if len(clearance) else None,
+        "control_step_ms": {"median": float(np.median(step_ms)) if len(step_ms) else None,
+                            "p99": float(np.percentile(step_ms, 99)) if len(step_ms) else None},
+        "infeasible_steps": int(infeasible_steps),
+        "steps": int(steps),
+    }
