@@ -77,9 +77,32 @@ def test_boxed_in_brakes_and_reports_infeasible():
     out = ctrl.step(_core.UnicycleState(0.0, 0.0, 0.0), _core.Command(0.8, 0.5), np.array([5.0, 0.0]), fields)
     assert out.status == QpStatus.INFEASIBLE
     assert out.conflicting_rows
-    # The brake: v and omega move toward 0 by at most the acceleration limits in one period.
+    # The brake: v moves toward 0 by the deceleration limit in one period; omega stays in
+    # its acceleration box and violates the rows no more than braking it would.
     assert out.command.v == pytest.approx(0.8 - 1.0 * 0.05)
-    assert out.command.omega == pytest.approx(0.5 - 3.0 * 0.05)
+    assert 0.5 - 3.0 * 0.05 - 1e-9 <= out.command.omega <= 0.5 + 3.0 * 0.05 + 1e-9
+
+    def violation(omega):
+        return sum(max(0.0, r.b - r.a @ np.array([out.command.v, omega])) ** 2 for r in out.rows)
+
+    assert violation(out.command.omega) <= violation(0.5 - 3.0 * 0.05) + 1e-12
+
+
+def test_a_violated_heading_barrier_is_left_by_turning_not_held_by_braking():
+    # Parallel to a wall, slightly inside the margin (as after a refit of the wall's field):
+    # only turning away raises the heading-augmented barrier. From rest the first steps are
+    # infeasible within the acceleration box; the brake must turn, and the QP recover.
+    fields = polyline_fields([[(-5.0, 0.0), (5.0, 0.0)]])
+    ctrl = _core.McbfController(config())
+    state, last = _core.UnicycleState(0.0, 0.31, 0.0), _core.Command(0.0, 0.0)
+    statuses = []
+    for _ in range(40):
+        out = ctrl.step(state, last, np.array([4.0, 0.31]), fields)
+        statuses.append(out.status)
+        last = out.command
+        state = _core.unicycle_step(state, last, 0.05)
+    assert QpStatus.INFEASIBLE in statuses[:5]
+    assert all(s == QpStatus.SOLVED for s in statuses[-10:])
 
 
 def test_recorded_controller_qps_match_osqp():

@@ -11,6 +11,7 @@ namespace {
 
 // A slack above this [m/s] counts as a relaxed row.
 constexpr double kRelaxedSlack = 1e-3;
+constexpr int kTurnSearchIterations = 40;  // ternary search of the braking turn rate
 // Slacks are bounded only so that ProxQP sees a finite box.
 constexpr double kSlackBound = 1e3;
 
@@ -85,9 +86,35 @@ QpProblem McbfController::build_qp(const UnicycleState& s, const CommandBox& box
   return q;
 }
 
-void McbfController::brake(const Command& last, ControlOutput& out) const {
+void McbfController::brake(const CommandBox& box, const Command& last, ControlOutput& out) const {
   out.status = QpStatus::Infeasible;
-  out.command = braking_command(config_.limits, last, config_.dt);
+  const Command stop = braking_command(config_.limits, last, config_.dt);
+  // v brakes at the deceleration limit. The turn rate is chosen within its box to shrink
+  // the rows' violation (sum of squares, convex in omega): the disc-shaped body sweeps no
+  // new space by turning, and a barrier that depends on the heading (a violated one, after
+  // a refit of its field) is left only by turning. Braking omega to zero instead can hold
+  // the robot in that state for ever.
+  auto violation = [&](double omega) {
+    double sum = 0.0;
+    for (const CbfRow& r : out.rows) {
+      const double gap = r.b - (r.a[0] * stop.v + r.a[1] * omega);
+      if (gap > 0.0) sum += gap * gap;
+    }
+    return sum;
+  };
+  double lo = box.omega_lo, hi = box.omega_hi;
+  for (int it = 0; it < kTurnSearchIterations; ++it) {
+    const double a = lo + (hi - lo) / 3.0, b = hi - (hi - lo) / 3.0;
+    if (violation(a) <= violation(b)) {
+      hi = b;
+    } else {
+      lo = a;
+    }
+  }
+  double omega = 0.5 * (lo + hi);
+  // Keep the plain brake's turn rate unless turning does strictly better.
+  if (!(violation(omega) < violation(stop.omega) - 1e-12)) omega = stop.omega;
+  out.command = {stop.v, omega};
   const Eigen::Vector2d u(out.command.v, out.command.omega);
   out.conflicting_rows.clear();
   for (std::size_t i = 0; i < out.rows.size(); ++i) {
@@ -136,7 +163,7 @@ ControlOutput McbfController::step(const UnicycleState& s, const Command& last, 
   const auto ts = std::chrono::steady_clock::now();
   if (feasible_commands(box, out.rows).empty()) {
     out.solve_us = micros_since(ts);
-    brake(last, out);
+    brake(box, last, out);
     out.total_us = micros_since(t0);
     return out;
   }
@@ -153,7 +180,7 @@ ControlOutput McbfController::step(const UnicycleState& s, const Command& last, 
       if (r < static_cast<int>(out.rows.size())) out.active_rows.push_back(r);
     }
   } else {
-    brake(last, out);
+    brake(box, last, out);
   }
   out.total_us = micros_since(t0);
   return out;
