@@ -8,18 +8,51 @@ import sys
 from . import __version__
 
 
-def _demo(args: argparse.Namespace) -> int:
-    from .config import MemnavConfig
-    from .mapping_demo import run_mapping_demo
+def _load_world(args: argparse.Namespace):
+    from .sim.world import SimWorld
 
-    config = MemnavConfig.from_yaml(args.config) if args.config else MemnavConfig()
-    summary = run_mapping_demo(args.out, world=args.world, scenario=args.scenario, config=config,
-                               max_scans=args.max_scans, progress=not args.no_progress)
-    print(f"{summary['scans']} scans of {summary['points_per_scan']} points: integrate "
-          f"{summary['integrate_ms_median']:.2f} ms median, scene {summary['scene_ms_median']:.2f} ms median; "
-          f"{summary['tiles']} tiles ({summary['memory_mb']:.1f} MB)")
-    print(f"wrote {', '.join(summary['outputs'])} to {args.out}")
+    if args.map:
+        if not args.scenarios:
+            raise ValueError("--map needs --scenarios (a scenarios YAML in the built-in schema)")
+        return SimWorld.from_files(args.map, args.obstacles, args.scenarios)
+    return SimWorld.builtin(args.world)
+
+
+def _run_and_write(args: argparse.Namespace, world, scenario: str, config) -> int:
+    from .episode_outputs import write_episode
+    from .sim.runner import run_episode
+
+    episode = run_episode(world, scenario, method=args.method, seed=args.seed, config=config,
+                          people=not args.no_people, progress=not args.no_progress,
+                          frame_every=None if args.no_animation else 0.5)
+    written = write_episode(episode, world, args.out, animation=not args.no_animation)
+    m = episode.metrics
+    time_text = f"{m['time_to_goal']:.1f} s" if m["success"] else "timeout"
+    print(f"{world.name} {scenario} {args.method} seed {args.seed}: {'reached' if m['success'] else 'NOT reached'} "
+          f"({time_text}), collisions {m['collisions']}/{m['encounters']} encounters, static collisions "
+          f"{m['static_collisions']}, tortuosity {m['tortuosity']:.2f}, min clearance {m['min_clearance']:.2f} m, "
+          f"control {m['control_step_ms']['median']:.2f} ms median")
+    print(f"wrote {', '.join(written)} to {args.out}")
     return 0
+
+
+def _config_from(args: argparse.Namespace):
+    from .config import MemnavConfig
+
+    cfg = MemnavConfig.from_yaml(args.config) if args.config else MemnavConfig()
+    if getattr(args, "timeout", None):
+        cfg = MemnavConfig.from_dict({**cfg.to_dict(), "sim": {**cfg.sim.to_dict(), "timeout": args.timeout}})
+    return cfg
+
+
+def _demo(args: argparse.Namespace) -> int:
+    from .sim.world import SimWorld
+
+    return _run_and_write(args, SimWorld.builtin("hospital"), args.scenario, _config_from(args))
+
+
+def _run(args: argparse.Namespace) -> int:
+    return _run_and_write(args, _load_world(args), args.scenario, _config_from(args))
 
 
 def _config(args: argparse.Namespace) -> int:
@@ -45,14 +78,30 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--version", action="version", version=f"memnav {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
 
-    demo = sub.add_parser("demo", help="map a built-in world from simulated LiDAR scans and write pictures")
-    demo.add_argument("--out", default="memnav_demo", help="output folder (default: %(default)s)")
-    demo.add_argument("--world", default="hospital", help="built-in world (default: %(default)s)")
-    demo.add_argument("--scenario", default="H1", help="scenario id in the world (default: %(default)s)")
-    demo.add_argument("--config", help="YAML file of settings over the defaults")
-    demo.add_argument("--max-scans", type=int, default=None, help="stop after this many scans")
-    demo.add_argument("--no-progress", action="store_true", help="no progress bar")
+    def episode_options(p, out_default):
+        p.add_argument("--out", default=out_default, help="output folder (default: %(default)s)")
+        p.add_argument("--method", default="mcbf", choices=["mcbf", "cbf"],
+                       help="mcbf, or cbf: the same pipeline without the guidance row (default: %(default)s)")
+        p.add_argument("--seed", type=int, default=0, help="people's start points and sensor noise (default: 0)")
+        p.add_argument("--config", help="YAML file of settings over the defaults")
+        p.add_argument("--timeout", type=float, help="seconds before the episode fails (default: sim.timeout)")
+        p.add_argument("--no-people", action="store_true", help="remove the people (static sanity check)")
+        p.add_argument("--no-animation", action="store_true", help="skip animation.gif")
+        p.add_argument("--no-progress", action="store_true", help="no progress bar")
+
+    demo = sub.add_parser("demo", help="drive a built-in hospital scenario among people and write pictures")
+    demo.add_argument("--scenario", default="H6", help="hospital scenario id (default: %(default)s)")
+    episode_options(demo, "memnav_demo")
     demo.set_defaults(run=_demo)
+
+    run = sub.add_parser("run", help="run one scenario and write metrics.json and pictures")
+    run.add_argument("--world", default="hospital", help="built-in world (default: %(default)s); see `memnav worlds`")
+    run.add_argument("--scenario", required=True, help="scenario id, e.g. H3 or W1")
+    run.add_argument("--map", help="a ROS map YAML of your own building, instead of --world")
+    run.add_argument("--scenarios", help="scenarios YAML for --map (schema of the built-in worlds)")
+    run.add_argument("--obstacles", help="optional polygons with heights for --map (obstacles.json schema)")
+    episode_options(run, "memnav_run")
+    run.set_defaults(run=_run)
 
     sub.add_parser("config", help="print every setting with its default, unit and range").set_defaults(run=_config)
     sub.add_parser("worlds", help="list the built-in worlds and their scenarios").set_defaults(run=_worlds)
@@ -60,7 +109,7 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     try:
         return args.run(args)
-    except (KeyError, ValueError, FileNotFoundError) as e:
+    except (KeyError, ValueError, FileNotFoundError, RuntimeError) as e:
         message = e.args[0] if isinstance(e, KeyError) and e.args else e
         print(f"memnav: error: {message}", file=sys.stderr)
         return 2

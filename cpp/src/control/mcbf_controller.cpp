@@ -11,7 +11,7 @@ namespace {
 
 // A slack above this [m/s] counts as a relaxed row.
 constexpr double kRelaxedSlack = 1e-3;
-constexpr int kTurnSearchIterations = 40;  // ternary search of the braking turn rate
+constexpr double kBrakeTieBreak = 1e-4;  // weight of |u - u_brake|^2 against the squared shortfalls
 // Slacks are bounded only so that ProxQP sees a finite box.
 constexpr double kSlackBound = 1e3;
 
@@ -86,35 +86,35 @@ QpProblem McbfController::build_qp(const UnicycleState& s, const CommandBox& box
   return q;
 }
 
-void McbfController::brake(const CommandBox& box, const Command& last, ControlOutput& out) const {
+void McbfController::brake(const CommandBox& box, const Command& last, ControlOutput& out) {
   out.status = QpStatus::Infeasible;
   const Command stop = braking_command(config_.limits, last, config_.dt);
-  // v brakes at the deceleration limit. The turn rate is chosen within its box to shrink
-  // the rows' violation (sum of squares, convex in omega): the disc-shaped body sweeps no
-  // new space by turning, and a barrier that depends on the heading (a violated one, after
-  // a refit of its field) is left only by turning. Braking omega to zero instead can hold
-  // the robot in that state for ever.
-  auto violation = [&](double omega) {
-    double sum = 0.0;
-    for (const CbfRow& r : out.rows) {
-      const double gap = r.b - (r.a[0] * stop.v + r.a[1] * omega);
-      if (gap > 0.0) sum += gap * gap;
-    }
-    return sum;
-  };
-  double lo = box.omega_lo, hi = box.omega_hi;
-  for (int it = 0; it < kTurnSearchIterations; ++it) {
-    const double a = lo + (hi - lo) / 3.0, b = hi - (hi - lo) / 3.0;
-    if (violation(a) <= violation(b)) {
-      hi = b;
-    } else {
-      lo = a;
-    }
+  // No admissible command satisfies every safety row. Take the admissible command that
+  // violates them least (sum of squared shortfalls), nearest the brake among equals: it
+  // decelerates at the limit when that is what the rows ask (approaching a wall), backs
+  // or turns away when a person closes in (braking there only waits for the impact), and
+  // turns when a violated heading barrier can only be left by turning.
+  //   min  sum s_i^2 + eps |u - u_brake|^2   s.t.  a_i u + s_i >= b_i,  s_i >= 0,  u in box.
+  const auto m = static_cast<Eigen::Index>(out.rows.size());
+  QpProblem q;
+  q.hessian = Eigen::MatrixXd::Identity(2 + m, 2 + m) * 2.0;
+  q.hessian(0, 0) = q.hessian(1, 1) = 2.0 * kBrakeTieBreak;
+  q.linear = Eigen::VectorXd::Zero(2 + m);
+  q.linear[0] = -2.0 * kBrakeTieBreak * stop.v;
+  q.linear[1] = -2.0 * kBrakeTieBreak * stop.omega;
+  q.rows = Eigen::MatrixXd::Zero(m, 2 + m);
+  q.row_lower = Eigen::VectorXd(m);
+  for (Eigen::Index i = 0; i < m; ++i) {
+    q.rows.row(i).head<2>() = out.rows[static_cast<std::size_t>(i)].a;
+    q.rows(i, 2 + i) = 1.0;
+    q.row_lower[i] = out.rows[static_cast<std::size_t>(i)].b;
   }
-  double omega = 0.5 * (lo + hi);
-  // Keep the plain brake's turn rate unless turning does strictly better.
-  if (!(violation(omega) < violation(stop.omega) - 1e-12)) omega = stop.omega;
-  out.command = {stop.v, omega};
+  q.x_lower = Eigen::VectorXd::Zero(2 + m);
+  q.x_upper = Eigen::VectorXd::Constant(2 + m, kSlackBound);
+  q.x_lower.head<2>() << box.v_lo, box.omega_lo;
+  q.x_upper.head<2>() << box.v_hi, box.omega_hi;
+  const QpSolution least = solver_.solve(q);
+  out.command = least.status == QpStatus::Infeasible ? stop : Command{least.x[0], least.x[1]};
   const Eigen::Vector2d u(out.command.v, out.command.omega);
   out.conflicting_rows.clear();
   for (std::size_t i = 0; i < out.rows.size(); ++i) {

@@ -9,9 +9,9 @@
 // The guidance row and the yield rows (yield.hpp) carry slacks of large penalty, so they
 // give way only when the safety rows leave no room for them; the safety rows never do. If
 // no admissible command satisfies the safety rows (decided exactly on the command polygon,
-// command_polygon.hpp) the controller brakes within the acceleration limits (turning, if
-// that reduces the violation, since a disc sweeps no new space by turning) and reports
-// Infeasible with the rows that the brake violates.
+// command_polygon.hpp) the controller takes the admissible command that violates them
+// least (decelerating at the limit toward a wall, moving away from a person closing in)
+// and reports Infeasible with the rows it still violates.
 
 #include <optional>
 #include <vector>
@@ -73,9 +73,9 @@ class McbfController {
 
  private:
   QpProblem build_qp(const UnicycleState& s, const CommandBox& box, const ControlOutput& out, bool with_guidance) const;
-  /// The braking command (v toward 0 at the deceleration limit, omega within its box
-  /// reducing the rows' violation), status Infeasible and the CBF rows it violates.
-  void brake(const CommandBox& box, const Command& last, ControlOutput& out) const;
+  /// The fallback when no admissible command is safe: the admissible command of least
+  /// violation (nearest the brake among equals), status Infeasible and the rows it violates.
+  void brake(const CommandBox& box, const Command& last, ControlOutput& out);
 
   ControllerConfig config_;
   Guidance guidance_;

@@ -1,0 +1,150 @@
+"""Pictures of one closed-loop episode: the trajectory over the map, a stage timeline,
+and an animation of robot, people, LiDAR hits and the zero isolines of the fields."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.animation import FuncAnimation, PillowWriter  # noqa: E402
+from matplotlib.collections import LineCollection  # noqa: E402
+
+from .. import _core  # noqa: E402
+from .grid_plot import _shade_image  # noqa: E402
+
+__all__ = ["plot_trajectory", "plot_timeline", "animate_episode", "STAGE_COLOURS"]
+
+STAGE_COLOURS = {_core.Stage.NORMAL: "tab:green", _core.Stage.NARROW: "tab:orange", _core.Stage.DYNAMIC: "tab:red"}
+
+
+def _truth_image(ax, truth):
+    h, w = truth.shape
+    x0, y0, _ = truth.origin
+    img = np.where(truth.occupancy < 0, 0.85, 1.0 - 0.6 * truth.occupancy / 100.0)
+    ax.imshow(img, cmap="gray", vmin=0, vmax=1, origin="lower", interpolation="nearest",
+              extent=(x0, x0 + w * truth.resolution, y0, y0 + h * truth.resolution))
+
+
+def _window(ax, xy, pad=3.0):
+    ax.set_xlim(xy[:, 0].min() - pad, xy[:, 0].max() + pad)
+    ax.set_ylim(xy[:, 1].min() - pad, xy[:, 1].max() + pad)
+
+
+def plot_trajectory(episode, world, path: str | Path) -> Path:
+    """The true map in grey, the remembered occupied cells in black on top, the path
+    coloured by stage, the people's paths, start and goal."""
+    path = Path(path)
+    fig, ax = plt.subplots(figsize=(8, 8))
+    _truth_image(ax, world.truth)
+    rgb, extent = _shade_image(episode.navigator.grid)
+    occupied = (rgb.sum(axis=2) == 0.0)
+    overlay = np.zeros(occupied.shape + (4,))
+    overlay[occupied] = (0.0, 0.0, 0.0, 0.9)
+    ax.imshow(overlay, origin="lower", extent=extent, interpolation="nearest")
+    for p in range(episode.people_xy.shape[1]):
+        ax.plot(episode.people_xy[:, p, 0], episode.people_xy[:, p, 1], "-", color="tab:purple", lw=0.6, alpha=0.5,
+                label="people" if p == 0 else None)
+    xy = episode.states[:, :2]
+    if len(xy) > 1:
+        segments = np.stack([xy[:-1], xy[1:]], axis=1)[: len(episode.stages)]
+        colours = [STAGE_COLOURS[s] for s in episode.stages[: len(segments)]]
+        ax.add_collection(LineCollection(segments, colors=colours, linewidths=2.0))
+    for stage, colour in STAGE_COLOURS.items():
+        ax.plot([], [], "-", color=colour, lw=2, label=f"robot, {str(stage).split('.')[-1].lower()} stage")
+    ax.plot(*xy[0], "o", color="tab:blue", ms=9, label="start")
+    ax.plot(*episode.goal, "*", color="tab:red", ms=15, label="goal")
+    m = episode.metrics
+    ax.set_title(f"{episode.world} {episode.scenario} {episode.method} seed {episode.seed}: "
+                 f"{'reached' if m['success'] else 'not reached'}, {m['collisions']}/{m['encounters']} "
+                 f"collisions/encounters, tortuosity {m['tortuosity']:.2f}")
+    _window(ax, np.vstack([xy, episode.goal[None]]))
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.legend(loc="upper right", fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def plot_timeline(episode, path: str | Path) -> Path:
+    """Stage, speed, QP status and control time over the episode."""
+    path = Path(path)
+    t = np.arange(len(episode.stages)) * episode.dt
+    fig, axes = plt.subplots(3, 1, figsize=(10, 5.5), sharex=True)
+    order = [_core.Stage.NORMAL, _core.Stage.NARROW, _core.Stage.DYNAMIC]
+    level = np.array([order.index(s) for s in episode.stages])
+    axes[0].scatter(t, level, c=[STAGE_COLOURS[s] for s in episode.stages], s=4)
+    axes[0].set_yticks(range(3), ["normal", "narrow", "dynamic"])
+    temp = episode.temporary_goal[: len(t)]
+    if temp.any():
+        axes[0].fill_between(t, -0.4, 2.4, where=temp, color="tab:orange", alpha=0.15, label="temporary target")
+        axes[0].legend(loc="upper right", fontsize=8)
+    axes[0].set_title("stage")
+    axes[1].plot(t, episode.commands[:, 0], lw=1, label="v [m/s]")
+    axes[1].plot(t, episode.commands[:, 1], lw=1, label="omega [rad/s]")
+    bad = np.array([s == _core.QpStatus.INFEASIBLE for s in episode.statuses])
+    if bad.any():
+        axes[1].plot(t[bad], episode.commands[bad, 0], "k.", ms=3, label="infeasible: braking")
+    axes[1].legend(loc="upper right", fontsize=8)
+    axes[2].plot(t, episode.step_ms, lw=0.8)
+    axes[2].set_ylabel("control [ms]")
+    axes[2].set_xlabel("t [s]")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def _zero_isolines(ax, fields, centre, half=4.0, n=50):
+    if fields is None or len(fields.core) == 0:
+        return
+    xs = np.linspace(centre[0] - half, centre[0] + half, n)
+    ys = np.linspace(centre[1] - half, centre[1] + half, n)
+    q = np.stack(np.meshgrid(xs, ys), axis=-1).reshape(-1, 2)
+    d = np.full(len(q), np.inf)
+    for e in fields.core.entries:
+        dist, _ = e.field.distance_gradient_batch(q)
+        d = np.minimum(d, dist)
+    ax.contour(xs, ys, d.reshape(n, n), levels=[0.0, 0.25], colors=["tab:blue", "tab:cyan"], linewidths=[1.2, 0.6])
+
+
+def animate_episode(episode, world, path: str | Path, fps: int = 8) -> Path:
+    """A GIF of the kept frames: robot (disc and heading), people, the LiDAR hits of the
+    last scan, the fields' zero isoline (blue) and robot-radius isoline (cyan)."""
+    path = Path(path)
+    frames = episode.frames
+    if not frames:
+        raise ValueError("the episode kept no frames: run it with frame_every set")
+    fig, ax = plt.subplots(figsize=(6, 6))
+    radius = episode.navigator.config.robot.radius
+
+    def draw(i):
+        ax.clear()
+        f = frames[i]
+        x, y, yaw = f["state"]
+        _truth_image(ax, world.truth)
+        if len(f["hits"]):
+            ax.plot(f["hits"][:, 0], f["hits"][:, 1], ".", ms=1, color="tab:gray")
+        _zero_isolines(ax, f["fields"], (x, y))
+        for p in f["people"]:
+            ax.add_patch(plt.Circle(p, 0.3, color="tab:purple", alpha=0.7))
+        ax.add_patch(plt.Circle((x, y), radius, color=STAGE_COLOURS[f["stage"]]))
+        ax.plot([x, x + 0.5 * np.cos(yaw)], [y, y + 0.5 * np.sin(yaw)], "k-", lw=1.5)
+        if f["temporary"] is not None:
+            ax.plot(*f["temporary"], "D", color="tab:orange", ms=7)
+        ax.plot(*episode.goal, "*", color="tab:red", ms=14)
+        ax.set_xlim(x - 6, x + 6)
+        ax.set_ylim(y - 6, y + 6)
+        ax.set_aspect("equal")
+        ax.set_title(f"t = {f['t']:.1f} s, {str(f['stage']).split('.')[-1].lower()} stage")
+
+    anim = FuncAnimation(fig, draw, frames=len(frames))
+    anim.save(path, writer=PillowWriter(fps=fps))
+    plt.close(fig)
+    return path
