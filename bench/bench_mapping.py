@@ -49,7 +49,7 @@ def hospital_scans(n_scans: int, channels: int = 32, rays: int = 1024):
     truth = read_ros_map(world.map_yaml)
     lidar = RasterLidar(truth, channels=channels, horizontal_rays=rays, range_noise=0.004, seed=3,
                         vertical_fov=(np.radians(-22.5), np.radians(22.5)))
-    from memnav.mapping_demo import sample_path
+    from memnav.geometry import sample_path
 
     poses = sample_path(world.scenario("H1").reference_path, 0.1)
     poses = poses[np.linspace(0, len(poses) - 1, n_scans).astype(int)]

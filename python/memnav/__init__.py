@@ -12,6 +12,7 @@ from .control import Controller
 from .field import CircleField, FieldKind, FieldSet, Gpdf
 from .geometry import Track, pose_matrix
 from .mapping import GridArray, OccupancyGrid
+from .navigator import NavCommand, Navigator
 from .scene import SceneExtractor
 
 try:
@@ -22,5 +23,5 @@ except PackageNotFoundError:  # running from a source tree without an install
 __all__ = [
     "ConfigError", "ControlConfig", "FieldsConfig", "GridConfig", "MemnavConfig", "RobotConfig", "SceneConfig",
     "Controller", "CircleField", "FieldKind", "FieldSet", "Gpdf",
-    "Track", "pose_matrix", "GridArray", "OccupancyGrid", "SceneExtractor", "_core",
+    "Track", "pose_matrix", "GridArray", "OccupancyGrid", "Navigator", "NavCommand", "SceneExtractor", "_core",
 ]

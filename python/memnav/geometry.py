@@ -12,7 +12,7 @@ from . import _core
 
 Track = _core.Track
 
-__all__ = ["Track", "pose_matrix", "as_pose_matrix", "as_tracks", "as_points_xyz"]
+__all__ = ["Track", "pose_matrix", "as_pose_matrix", "as_tracks", "as_points_xyz", "sample_path"]
 
 
 _EYE3 = np.eye(3)
@@ -89,3 +89,20 @@ def as_tracks(tracks) -> list:
         raise ValueError("track radii must be >= 0")
     vel = a[:, 2:4] if a.shape[1] == 5 else np.zeros((len(a), 2))
     return [Track(i, a[i, :2], vel[i], float(a[i, -1])) for i in range(len(a))]
+
+
+def sample_path(waypoints: np.ndarray, step: float) -> np.ndarray:
+    """Poses (x, y, yaw) every ``step`` metres along a polyline; yaw follows the segment."""
+    poses = []
+    for a, b in zip(waypoints[:-1], waypoints[1:]):
+        d = b - a
+        length = float(np.hypot(*d))
+        if length == 0:
+            continue
+        yaw = float(np.arctan2(d[1], d[0]))
+        for s in np.arange(0.0, length, step):
+            p = a + d * (s / length)
+            poses.append((p[0], p[1], yaw))
+    last = waypoints[-1]
+    poses.append((last[0], last[1], poses[-1][2] if poses else 0.0))
+    return np.asarray(poses)

@@ -1,0 +1,106 @@
+"""Simulator and closed-loop benchmarks (issue 5), one core.
+
+    .venv/bin/python bench/bench_sim.py            # LiDAR and closed-loop step timing
+    .venv/bin/python bench/bench_sim.py --table    # also every scenario, 5 seeds, with and without people
+
+LiDAR: one 16 x 1024 scan in the hospital with the scenario's 20 people, at 200 poses along
+H1's reference path; the reference is the same scan from the pure-numpy 2.5-D caster
+(memnav.sim.RasterLidar, walls only, no people or heights) measured in the same run.
+Closed loop: every 20 Hz step of scenario H6 with people (control, plus LiDAR, grid, scene
+and fields every second step), as wall time per simulated second.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import time
+
+import numpy as np
+from tqdm import tqdm
+
+from memnav import _core
+from memnav.io.ros_map import read_ros_map
+from memnav.geometry import sample_path
+from memnav.sim.people import walkers_for
+from memnav.sim.raster_lidar import RasterLidar
+from memnav.sim.runner import run_episode
+from memnav.sim.world import SimWorld
+from memnav.worlds import load_world
+
+
+def timed(fn, items):
+    out = []
+    for it in items:
+        t0 = time.perf_counter()
+        fn(it)
+        out.append((time.perf_counter() - t0) * 1e3)
+    return np.asarray(out)
+
+
+def lidar_table():
+    world = SimWorld.builtin("hospital")
+    sc = world.scenario("H1")
+    poses = sample_path(sc.reference_path, 0.1)[::max(1, len(sample_path(sc.reference_path, 0.1)) // 200)][:200]
+    walkers = walkers_for(sc.humans, 0)
+    people = [_core.Cylinder(w.state(0.0)[0], w.radius, 1.7, w.id) for w in walkers]
+    lidar = _core.Lidar(_core.LidarConfig())
+    rng = _core.Rng(0)
+    ours = timed(lambda p: lidar.scan(world.geometry, people, np.array(p[:2]), p[2], rng), poses)
+    raster = RasterLidar(read_ros_map(load_world("hospital").map_yaml))
+    ref = timed(lambda p: raster.scan(*p), poses[:50])
+    print("| 16 x 1024 scan, hospital | median [ms] | p99 [ms] | median / ours | target |")
+    print("|---|---|---|---|---|")
+    print(f"| memnav C++ caster (prisms with heights, 20 people) | {np.median(ours):.2f} | "
+          f"{np.percentile(ours, 99):.2f} | 1.0x | <= 5 ms |")
+    print(f"| numpy 2.5-D raster caster (walls only) | {np.median(ref):.2f} | {np.percentile(ref, 99):.2f} | "
+          f"{np.median(ref) / np.median(ours):.1f}x | |")
+
+
+def loop_table():
+    world = SimWorld.builtin("hospital")
+    t0 = time.perf_counter()
+    ep = run_episode(world, "H6", seed=0)
+    wall = time.perf_counter() - t0
+    sim_time = ep.metrics["steps"] * ep.dt
+    per_step = wall / max(1, ep.metrics["steps"]) * 1e3
+    print("\n| closed loop, hospital H6 with 20 people | value |")
+    print("|---|---|")
+    print(f"| whole step (control; LiDAR + grid + scene + fields every 2nd step), mean | {per_step:.2f} ms (target <= 5) |")
+    print(f"| control call, median / p99 | {ep.metrics['control_step_ms']['median']:.3f} / "
+          f"{ep.metrics['control_step_ms']['p99']:.3f} ms |")
+    print(f"| perception update (grid, scene, fields), median / p99 | {ep.metrics['scan_ms']['median']:.2f} / "
+          f"{ep.metrics['scan_ms']['p99']:.2f} ms |")
+    print(f"| simulated / wall time | {sim_time:.1f} s / {wall:.1f} s = {sim_time / wall:.1f}x real time (target >= 5x) |")
+
+
+def scenario_table(seeds=5):
+    rows = []
+    cases = [(w, s) for w in ("hospital", "warehouse") for s in SimWorld.builtin(w).scenarios]
+    worlds = {w: SimWorld.builtin(w) for w in ("hospital", "warehouse")}
+    print("\n| scenario | no people: reached, time | with people: success | collisions / encounters | "
+          "tortuosity (mean of successes) | infeasible steps (mean) |")
+    print("|---|---|---|---|---|---|")
+    for w, s in tqdm(cases, desc="scenarios", leave=False):
+        static = run_episode(worlds[w], s, seed=0, people=False).metrics
+        eps = [run_episode(worlds[w], s, seed=k).metrics for k in range(seeds)]
+        ok = [m for m in eps if m["success"]]
+        coll = sum(m["collisions"] for m in eps)
+        enc = sum(m["encounters"] for m in eps)
+        tort = f"{np.mean([m['tortuosity'] for m in ok]):.2f}" if ok else "-"
+        static_text = f"yes, {static['time_to_goal']:.1f} s" if static["success"] else "no"
+        print(f"| {s} | {static_text} | {len(ok)}/{seeds} | {coll}/{enc} | {tort} | "
+              f"{np.mean([m['infeasible_steps'] for m in eps]):.0f} |")
+    return rows
+
+
+if __name__ == "__main__":
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--table", action="store_true")
+    args = parser.parse_args()
+    if hasattr(os, "sched_setaffinity"):
+        os.sched_setaffinity(0, {sorted(os.sched_getaffinity(0))[0]})
+    lidar_table()
+    loop_table()
+    if args.table:
+        scenario_table()

@@ -1,0 +1,153 @@
+"""The simulator, the runner, the metrics and the navigator (issue 5)."""
+
+import json
+
+import numpy as np
+import pytest
+import yaml
+
+import memnav
+from memnav import _core
+from memnav.config import MemnavConfig
+from memnav.io.ros_map import RosMap, write_ros_map
+from memnav.metrics import count_people_events
+from memnav.sim.people import Walker
+from memnav.sim.runner import run_episode
+from memnav.sim.world import SimWorld
+from memnav.worlds import Human
+
+
+@pytest.fixture(scope="module")
+def hospital():
+    return SimWorld.builtin("hospital")
+
+
+def short(timeout, **sim):
+    return MemnavConfig.from_dict({"sim": {"timeout": timeout, **sim}})
+
+
+def test_builtin_worlds_load_from_the_package(hospital):
+    assert hospital.geometry.num_prisms > 400
+    assert set(hospital.scenarios) == {"H1", "H2", "H3", "H4", "H5", "H6"}
+    assert all(len(s.humans) == 20 for s in hospital.scenarios.values())
+    # Package data, never ../shared.
+    from pathlib import Path
+    assert Path(memnav.__file__).parent in memnav.worlds.load_world("hospital").folder.parents
+
+
+def test_lidar_in_the_hospital_sees_floor_walls_and_people(hospital):
+    sc = hospital.scenario("H6")
+    lidar = _core.Lidar(MemnavConfig().sim.lidar_config())
+    person = _core.Cylinder(np.array([sc.start[0], sc.start[1] + 2.0]), 0.3, 1.7, 5)
+    scan = lidar.scan(hospital.geometry, [person], np.array(sc.start[:2]), sc.start[2], _core.Rng(0))
+    kinds = np.bincount(np.asarray(scan.kind), minlength=3)
+    assert kinds[int(_core.HitKind.FLOOR)] > 0 and kinds[int(_core.HitKind.STATIC)] > 1000
+    ahead = np.asarray(scan.kind) == int(_core.HitKind.PERSON)
+    assert ahead.sum() > 10
+    # The person stands 2 m straight ahead (the robot faces +y): its hits are 1.7 m out.
+    assert np.allclose(np.linalg.norm(scan.points[ahead, :2], axis=1).min(), 1.7, atol=0.05)
+
+
+def test_walker_follows_its_loop_at_its_speed():
+    w = Walker(Human(np.array([[0.0, 0.0], [4.0, 0.0]]), 1.0, 0.3), 0, 0.0)
+    p0, v0 = w.state(0.0)
+    p1, _ = w.state(1.0)
+    assert np.allclose(p0, [0, 0]) and np.allclose(v0, [1, 0]) and np.allclose(p1, [1, 0])
+    p5, v5 = w.state(5.0)  # back and forth: 4 m out, 1 m back
+    assert np.allclose(p5, [3, 0]) and np.allclose(v5, [-1, 0])
+    assert np.allclose(w.state(8.0)[0], [0, 0])
+
+
+def test_a_crossing_person_is_one_encounter_and_an_overlap_one_collision():
+    k = np.arange(200)
+    robot = np.stack([0.02 * k, np.zeros(200)], 1)  # along the x axis to x = 4
+    crossing = np.stack([np.full(200, 4.0), -5.0 + 0.05 * k], 1)  # crosses x = 4 when the robot is 2 m short
+    through = np.stack([0.02 * k, np.full(200, 0.3)], 1)  # walks beside the robot, overlapping for 200 steps
+    people = np.stack([crossing, through], 1)
+    enc, coll = count_people_events(robot, people, 0.25, np.array([0.3, 0.3]), 3.0)
+    assert enc == 2 and coll == 1
+
+
+def test_same_seed_same_trajectory(hospital):
+    a = run_episode(hospital, "H6", seed=3, config=short(6.0))
+    b = run_episode(hospital, "H6", seed=3, config=short(6.0))
+    c = run_episode(hospital, "H6", seed=4, config=short(6.0))
+    assert np.array_equal(a.states, b.states) and np.array_equal(a.people_xy, b.people_xy)
+    assert not np.array_equal(a.people_xy, c.people_xy)
+
+
+def test_static_corridor_scenario_reaches_the_goal(hospital):
+    ep = run_episode(hospital, "H6", people=False, config=short(60.0))
+    m = ep.metrics
+    assert m["success"] and m["static_collisions"] == 0 and m["min_clearance"] > 0.0
+    assert 1.0 <= m["tortuosity"] < 1.2
+    # The map came from the LiDAR alone: the grid holds what the robot saw, not the building.
+    assert ep.navigator.grid.num_tiles < 200
+
+
+def test_metrics_have_every_field(hospital):
+    m = run_episode(hospital, "H6", seed=0, config=short(3.0)).metrics
+    for key in ("success", "collisions", "encounters", "static_collisions", "tortuosity", "path_length",
+                "time_to_goal", "min_clearance", "control_step_ms", "infeasible_steps"):
+        assert key in m
+    assert set(m["control_step_ms"]) == {"median", "p99"}
+    json.dumps(m)
+
+
+def test_bad_scenarios_are_clear_errors(hospital, tmp_path):
+    with pytest.raises(KeyError, match="no scenario 'H9'"):
+        run_episode(hospital, "H9")
+    with pytest.raises(ValueError, match="method"):
+        run_episode(hospital, "H6", method="dwa")
+    # A user's own map: a 10 x 6 m room, the goal inside a wall.
+    occ = np.zeros((120, 200), dtype=np.int16)
+    occ[:3] = occ[-3:] = 100
+    occ[:, :3] = occ[:, -3:] = 100
+    occ[:, 100:103] = 100
+    write_ros_map(RosMap(occ, 0.05), tmp_path / "room.yaml")
+    scen = {"scenarios": [{"id": "A", "start": {"x": 2.0, "y": 3.0, "yaw": 0.0}, "goal": {"x": 5.05, "y": 3.0}}]}
+    (tmp_path / "s.yaml").write_text(yaml.safe_dump(scen))
+    world = SimWorld.from_files(tmp_path / "room.yaml", scenarios_yaml=tmp_path / "s.yaml")
+    with pytest.raises(ValueError, match="goal .* from an obstacle"):
+        run_episode(world, "A")
+    with pytest.raises(FileNotFoundError):
+        SimWorld.from_files(tmp_path / "room.yaml", scenarios_yaml=tmp_path / "missing.yaml")
+
+
+def test_own_map_without_polygons_runs(tmp_path):
+    occ = np.zeros((120, 200), dtype=np.int16)
+    occ[:3] = occ[-3:] = 100
+    occ[:, :3] = occ[:, -3:] = 100
+    write_ros_map(RosMap(occ, 0.05, (-1.0, -1.0, 0.0)), tmp_path / "room.yaml")
+    scen = {"scenarios": [{"id": "A", "start": {"x": 1.0, "y": 2.0, "yaw": 0.0}, "goal": {"x": 6.0, "y": 3.0},
+                           "humans": [{"waypoints": [[6.0, 1.0], [6.0, 4.0]], "speed": 0.8}]}]}
+    (tmp_path / "s.yaml").write_text(yaml.safe_dump(scen))
+    world = SimWorld.from_files(tmp_path / "room.yaml", scenarios_yaml=tmp_path / "s.yaml")
+    ep = run_episode(world, "A", config=short(30.0))
+    assert ep.metrics["success"] and ep.metrics["static_collisions"] == 0
+
+
+def test_navigator_needs_a_scan_and_moves_people_to_the_control_time():
+    nav = memnav.Navigator()
+    with pytest.raises(RuntimeError, match="before the first update_scan"):
+        nav.control((0, 0, 0), (0, 0), (5, 0), 0.0)
+    nav.update_tracks([memnav.Track(1, (3.0, 0.0), (-1.0, 0.0), 0.3)], 0.0)
+    nav.update_scan(np.zeros((0, 3)), memnav.pose_matrix(0, 0, 0.5, 0), 0.0)
+    cmd = nav.control((0.0, 0.0, 0.0), (0.0, 0.0), (5.0, 0.0), 1.0)
+    circles = [r for r in cmd.diagnostics.rows]
+    assert circles and abs(circles[0].h - (2.0 - 0.3 - 0.25 - 0.05)) < 0.1  # the person is 2 m away at t = 1
+    assert cmd.step_ms > 0
+
+
+def test_memnav_run_and_demo_write_their_files(tmp_path):
+    from memnav.cli import main
+
+    assert main(["demo", "--out", str(tmp_path / "d"), "--timeout", "4", "--no-progress"]) == 0
+    for name in ("metrics.json", "trajectory.png", "timeline.png", "memory.png", "animation.gif"):
+        assert (tmp_path / "d" / name).stat().st_size > 0, name
+    assert main(["run", "--world", "warehouse", "--scenario", "W1", "--seed", "2", "--timeout", "3",
+                 "--no-animation", "--no-progress", "--out", str(tmp_path / "r")]) == 0
+    m = json.loads((tmp_path / "r" / "metrics.json").read_text())
+    assert m["scenario"] == "W1" and m["seed"] == 2
+    assert main(["run", "--world", "hospital", "--scenario", "H9", "--out", str(tmp_path / "x")]) == 2
+    assert main(["run", "--map", str(tmp_path / "nope.yaml"), "--scenarios", "s.yaml", "--scenario", "A"]) == 2
