@@ -67,7 +67,7 @@ def test_person_head_on_in_a_corridor(offset, speed):
 def test_without_yield_rows_the_head_on_person_is_only_braked_against():
     # The paper's CBF row alone holds the closing rate to alpha h: the robot backs off
     # slower than the person walks and is caught.
-    _, centre, _ = run_head_on(0.1, 1.2, config(yielding=False))
+    _, centre, _ = run_head_on(0.0, 1.2, config(yielding=False))
     assert centre < 0.25 + PERSON_RADIUS
 
 
