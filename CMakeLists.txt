@@ -50,6 +50,8 @@ add_library(memnav_core STATIC
   cpp/src/scene/marching_squares.cpp
   cpp/src/sim/lidar.cpp
   cpp/src/sim/polygon_world.cpp
+  cpp/src/sim/ray_fan.cpp
+  cpp/src/sim/camera.cpp
   cpp/src/scene/resample.cpp
   cpp/src/scene/scene_extractor.cpp
 )

@@ -2,6 +2,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include "memnav/sim/camera.hpp"
 #include "memnav/sim/lidar.hpp"
 #include "memnav/sim/polygon_world.hpp"
 
@@ -52,7 +53,8 @@ void bind_sim(py::module_& m) {
   py::enum_<HitKind>(m, "HitKind")
       .value("FLOOR", HitKind::Floor)
       .value("STATIC", HitKind::Static)
-      .value("PERSON", HitKind::Person);
+      .value("PERSON", HitKind::Person)
+      .value("NOTHING", HitKind::Nothing);
 
   py::class_<LidarScan>(m, "LidarScan")
       .def_readonly("points", &LidarScan::points)
@@ -67,6 +69,28 @@ void bind_sim(py::module_& m) {
       .def_property_readonly("object", [](const LidarScan& s) {
         return Eigen::Map<const Eigen::VectorXi>(s.object.data(), static_cast<Eigen::Index>(s.object.size())).eval();
       });
+
+  py::class_<CameraConfig>(m, "CameraConfig")
+      .def(py::init<>())
+      .def_readwrite("width", &CameraConfig::width)
+      .def_readwrite("height", &CameraConfig::height)
+      .def_readwrite("hfov", &CameraConfig::hfov)
+      .def_readwrite("mount_height", &CameraConfig::mount_height)
+      .def_readwrite("yaw_offset", &CameraConfig::yaw_offset)
+      .def_readwrite("max_range", &CameraConfig::max_range)
+      .def_property_readonly("focal", &CameraConfig::focal)
+      .def("validate", &CameraConfig::validate);
+
+  py::class_<CameraImage>(m, "CameraImage")
+      .def_readonly("kind", &CameraImage::kind)
+      .def_readonly("object", &CameraImage::object)
+      .def_readonly("depth", &CameraImage::depth);
+
+  py::class_<Camera>(m, "Camera")
+      .def(py::init<const CameraConfig&>(), py::arg("config") = CameraConfig{})
+      .def_property_readonly("config", &Camera::config)
+      .def("render", &Camera::render, py::arg("world"), py::arg("people"), py::arg("position"), py::arg("robot_yaw"),
+           py::call_guard<py::gil_scoped_release>());
 
   py::class_<Rng>(m, "Rng").def(py::init<std::uint64_t>(), py::arg("seed"));
 

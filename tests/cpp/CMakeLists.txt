@@ -16,6 +16,7 @@ add_executable(memnav_tests
   test_qp_solver.cpp
   test_yield.cpp
   test_lidar.cpp
+  test_camera.cpp
 )
 target_link_libraries(memnav_tests PRIVATE memnav_core GTest::gtest_main)
 gtest_discover_tests(memnav_tests DISCOVERY_TIMEOUT 60)

@@ -20,17 +20,6 @@ void LidarConfig::validate() const {
   if (!(mount_height > 0.0 && mount_height <= 10.0)) throw_bad_config("lidar", "mount_height", mount_height, "(0, 10] m");
 }
 
-double first_in_band(double a, double b, double h, double tan_e, double z_lo, double z_hi) {
-  const double za = h + a * tan_e;
-  if (za >= z_lo && za <= z_hi) return a;
-  if (tan_e == 0.0) return -1.0;
-  // z is monotonic in r: the band is entered through the bound it approaches.
-  const double target = za < z_lo ? z_lo : z_hi;
-  if ((za < z_lo) != (tan_e > 0.0)) return -1.0;  // moving away from the band
-  const double r = (target - h) / tan_e;
-  return r <= b ? r : -1.0;
-}
-
 Lidar::Lidar(const LidarConfig& config) : config_(config) {
   config_.validate();
   for (int c = 0; c < config_.channels; ++c) {
@@ -51,93 +40,26 @@ Lidar::Lidar(const LidarConfig& config) : config_(config) {
 
 LidarScan Lidar::scan(const PolygonWorld& world, const std::vector<Cylinder>& people, const Vec2& position, double yaw,
                       Rng& rng) const {
-  const int nc = config_.channels;
-  const double h = config_.mount_height;
-  const std::vector<Prism>& prisms = world.prisms();
-  const std::vector<Edge>& edges = world.edges();
-  // Per channel: the nearest horizontal distance found so far and what it hit.
-  std::vector<double> best(static_cast<std::size_t>(nc));
-  std::vector<HitKind> best_kind(static_cast<std::size_t>(nc));
-  std::vector<int> best_object(static_cast<std::size_t>(nc));
-  std::vector<std::pair<int, double>> open;  // prisms the ray is inside, and where it entered
-  LidarScan out;
+  const std::size_t nc = tan_elevation_.size();
+  std::vector<double> horizontal_max(nc);
+  for (std::size_t c = 0; c < nc; ++c) horizontal_max[c] = config_.max_range * cos_elevation_[c];
+  std::vector<FanHit> hits;
   std::vector<Vec3> points;
-  points.reserve(static_cast<std::size_t>(nc) * bearings_.size());
-
-  auto offer = [&](double a, double b, double z_lo, double z_hi, HitKind kind, int object) {
-    for (int c = 0; c < nc; ++c) {
-      const double r = first_in_band(a, b, h, tan_elevation_[static_cast<std::size_t>(c)], z_lo, z_hi);
-      if (r >= 0.0 && r < best[static_cast<std::size_t>(c)]) {
-        best[static_cast<std::size_t>(c)] = r;
-        best_kind[static_cast<std::size_t>(c)] = kind;
-        best_object[static_cast<std::size_t>(c)] = object;
-      }
-    }
-  };
-
+  points.reserve(nc * bearings_.size());
+  LidarScan out;
+  const double ca = std::cos(yaw), sa = std::sin(yaw);
   for (std::size_t j = 0; j < bearings_.size(); ++j) {
-    const double ca = std::cos(yaw), sa = std::sin(yaw);
     const Vec2 dir(ca * bearing_cos_[j] - sa * bearing_sin_[j], sa * bearing_cos_[j] + ca * bearing_sin_[j]);
-    double farthest = 0.0;
-    for (int c = 0; c < nc; ++c) {
-      const double horizontal_max = config_.max_range * cos_elevation_[static_cast<std::size_t>(c)];
-      const double t = tan_elevation_[static_cast<std::size_t>(c)];
-      const double floor_r = t < 0.0 ? h / -t : std::numeric_limits<double>::infinity();
-      const bool floor = floor_r <= horizontal_max;
-      best[static_cast<std::size_t>(c)] = floor ? floor_r : horizontal_max;
-      best_kind[static_cast<std::size_t>(c)] = HitKind::Floor;
-      best_object[static_cast<std::size_t>(c)] = floor ? -1 : -2;  // -2: no return
-      farthest = std::max(farthest, best[static_cast<std::size_t>(c)]);
-    }
-    for (const Cylinder& p : people) {
-      // |position + r dir - center| = radius
-      const Vec2 d = position - p.center;
-      const double bq = d.dot(dir);
-      const double disc = bq * bq - (d.squaredNorm() - p.radius * p.radius);
-      if (disc < 0.0) continue;
-      const double root = std::sqrt(disc);
-      const double r_in = std::max(0.0, -bq - root), r_out = -bq + root;
-      if (r_out <= 0.0) continue;
-      offer(r_in, r_out, 0.0, p.height, HitKind::Person, p.id);
-    }
-    // Static prisms: intervals between entering and leaving each footprint along the ray.
-    open.clear();
-    double reached = farthest;
-    world.trace(position, dir, farthest, [&](int edge, double t) {
-      const int k = edges[static_cast<std::size_t>(edge)].prism;
-      auto it = std::find_if(open.begin(), open.end(), [k](const auto& o) { return o.first == k; });
-      if (it == open.end()) {
-        // Past the farthest pending return nothing new can come first.
-        double worst = 0.0;
-        for (double b : best) worst = std::max(worst, b);
-        if (t > worst) {
-          reached = t;
-          return false;
-        }
-        open.emplace_back(k, t);
-      } else {
-        const Prism& q = prisms[static_cast<std::size_t>(k)];
-        offer(it->second, t, q.z_min, q.z_max, HitKind::Static, k);
-        open.erase(it);
-      }
-      return true;
-    });
-    for (const auto& [k, r_in] : open) {  // still inside when the walk stopped
-      const Prism& q = prisms[static_cast<std::size_t>(k)];
-      offer(r_in, reached, q.z_min, q.z_max, HitKind::Static, k);
-    }
-    for (int c = 0; c < nc; ++c) {
-      if (best_object[static_cast<std::size_t>(c)] == -2 && best_kind[static_cast<std::size_t>(c)] == HitKind::Floor) {
-        continue;  // nothing within range
-      }
-      double range = best[static_cast<std::size_t>(c)] / cos_elevation_[static_cast<std::size_t>(c)];
+    cast_fan(world, people, position, config_.mount_height, dir, tan_elevation_, horizontal_max, hits);
+    for (std::size_t c = 0; c < nc; ++c) {
+      if (hits[c].kind == HitKind::Nothing) continue;
+      double range = hits[c].horizontal / cos_elevation_[c];
       if (config_.range_noise > 0.0) range += config_.range_noise * rng.normal();
       if (range < config_.min_range || range > config_.max_range) continue;
-      const double horizontal = range * cos_elevation_[static_cast<std::size_t>(c)];
-      points.emplace_back(horizontal * bearing_cos_[j], horizontal * bearing_sin_[j],
-                          range * sin_elevation_[static_cast<std::size_t>(c)]);
-      out.kind.push_back(best_kind[static_cast<std::size_t>(c)]);
-      out.object.push_back(best_object[static_cast<std::size_t>(c)]);
+      const double horizontal = range * cos_elevation_[c];
+      points.emplace_back(horizontal * bearing_cos_[j], horizontal * bearing_sin_[j], range * sin_elevation_[c]);
+      out.kind.push_back(hits[c].kind);
+      out.object.push_back(hits[c].object);
     }
   }
   out.points.resize(static_cast<Eigen::Index>(points.size()), 3);

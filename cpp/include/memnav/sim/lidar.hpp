@@ -1,14 +1,13 @@
 #pragma once
 // A simulated spinning 3-D LiDAR: `channels` rings at fixed elevations, `horizontal_rays`
-// bearings each. Rays hit the floor (z = 0), the prisms of a PolygonWorld by their
-// heights (a ray may pass over a low table or under a raised shelf body) and people as
-// upright cylinders. This is the simulator's hot loop.
+// bearings each, one ray fan (ray_fan.hpp) per bearing. This is the simulator's hot loop.
 
 #include <cstdint>
 #include <vector>
 
 #include "memnav/core/random.hpp"
 #include "memnav/sim/polygon_world.hpp"
+#include "memnav/sim/ray_fan.hpp"
 
 namespace memnav {
 
@@ -24,19 +23,9 @@ struct LidarConfig {
   void validate() const;
 };
 
-/// A person seen by the sensors: an upright cylinder from the floor.
-struct Cylinder {
-  Vec2 center = Vec2::Zero();  ///< [m, world]
-  double radius = 0.3;         ///< [m]
-  double height = 1.7;         ///< [m]
-  int id = -1;
-};
-
-enum class HitKind : std::uint8_t { Floor = 0, Static = 1, Person = 2 };
-
 struct LidarScan {
   PointsXYZ points;              ///< sensor frame (x forward, y left, z up) [m]
-  std::vector<HitKind> kind;     ///< per point
+  std::vector<HitKind> kind;     ///< per point (never Nothing)
   std::vector<int> object;       ///< prism index (Static), person id (Person), -1 (Floor)
 };
 
@@ -55,8 +44,5 @@ class Lidar {
   std::vector<double> tan_elevation_, cos_elevation_, sin_elevation_;
   std::vector<double> bearing_cos_, bearing_sin_, bearings_;
 };
-
-/// Smallest r in [a, b] where h + r tan_e lies in [z_lo, z_hi], or a negative value.
-double first_in_band(double a, double b, double h, double tan_e, double z_lo, double z_hi);
 
 }  // namespace memnav

@@ -1,0 +1,48 @@
+#pragma once
+// A simulated pinhole camera: per pixel, what its ray hits first (floor, a static prism, a
+// person) and the depth along the optical axis. Instance masks of people, with occlusion
+// by anything nearer, follow directly. One ray fan (ray_fan.hpp) per image column.
+//
+// Frames: the camera sits `mount_height` above the floor at the robot's position, looking
+// horizontally along robot yaw + `yaw_offset`. Image axes: u right, v down; optical frame
+// x right, y down, z forward. Intrinsics: fx = fy = (width / 2) / tan(hfov / 2), principal
+// point at the image centre.
+
+#include <cstdint>
+
+#include "memnav/sim/ray_fan.hpp"
+
+namespace memnav {
+
+struct CameraConfig {
+  int width = 320;              ///< [px]
+  int height = 240;             ///< [px]
+  double hfov = 1.5707963267948966;  ///< horizontal field of view [rad] (90 deg)
+  double mount_height = 1.0;    ///< [m] above the floor
+  double yaw_offset = 0.0;      ///< optical axis relative to the robot heading [rad]
+  double max_range = 20.0;      ///< farther hits count as nothing [m]
+  void validate() const;
+  double focal() const;         ///< fx = fy [px]
+};
+
+struct CameraImage {
+  using IntImage = Eigen::Matrix<int, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  IntImage kind;        ///< HitKind per pixel
+  IntImage object;      ///< person id, prism index, or -1
+  Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> depth;  ///< along z [m]; inf: nothing
+};
+
+class Camera {
+ public:
+  explicit Camera(const CameraConfig& config = CameraConfig{});
+  const CameraConfig& config() const { return config_; }
+  CameraImage render(const PolygonWorld& world, const std::vector<Cylinder>& people, const Vec2& position,
+                     double robot_yaw) const;
+
+ private:
+  CameraConfig config_;
+  std::vector<double> column_x_;  // (u + 0.5 - cx) / fx
+  std::vector<double> row_y_;     // (v + 0.5 - cy) / fy
+};
+
+}  // namespace memnav

@@ -1,0 +1,40 @@
+#pragma once
+// A vertical fan of rays: one origin, one horizontal direction, several elevations. The
+// LiDAR casts one fan per bearing, a camera one per image column. Each ray's first hit
+// among the floor (z = 0), the prisms of a PolygonWorld (within their height bands: a ray
+// can pass over a low table or hit its top from above) and people (upright cylinders).
+
+#include <cstdint>
+#include <vector>
+
+#include "memnav/sim/polygon_world.hpp"
+
+namespace memnav {
+
+/// A person seen by the sensors: an upright cylinder from the floor.
+struct Cylinder {
+  Vec2 center = Vec2::Zero();  ///< [m, world]
+  double radius = 0.3;         ///< [m]
+  double height = 1.7;         ///< [m]
+  int id = -1;
+};
+
+enum class HitKind : std::uint8_t { Floor = 0, Static = 1, Person = 2, Nothing = 3 };
+
+struct FanHit {
+  double horizontal = 0.0;  ///< horizontal distance to the hit [m]
+  HitKind kind = HitKind::Nothing;
+  int object = -1;          ///< prism index (Static), person id (Person), else -1
+};
+
+/// Casts the fan from `origin` at `height` [m] above the floor along the unit horizontal
+/// direction `dir`; ray i rises by tan_elevation[i] per metre and ends at horizontal
+/// distance horizontal_max[i]. Writes one FanHit per ray into `hits`.
+void cast_fan(const PolygonWorld& world, const std::vector<Cylinder>& people, const Vec2& origin, double height,
+              const Vec2& dir, const std::vector<double>& tan_elevation, const std::vector<double>& horizontal_max,
+              std::vector<FanHit>& hits);
+
+/// Smallest r in [a, b] where h + r tan_e lies in [z_lo, z_hi], or a negative value.
+double first_in_band(double a, double b, double h, double tan_e, double z_lo, double z_hi);
+
+}  // namespace memnav

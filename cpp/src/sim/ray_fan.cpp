@@ -1,0 +1,83 @@
+#include "memnav/sim/ray_fan.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace memnav {
+
+double first_in_band(double a, double b, double h, double tan_e, double z_lo, double z_hi) {
+  const double za = h + a * tan_e;
+  if (za >= z_lo && za <= z_hi) return a;
+  if (tan_e == 0.0) return -1.0;
+  // z is monotonic in r: the band is entered through the bound it approaches.
+  const double target = za < z_lo ? z_lo : z_hi;
+  if ((za < z_lo) != (tan_e > 0.0)) return -1.0;  // moving away from the band
+  const double r = (target - h) / tan_e;
+  return r <= b ? r : -1.0;
+}
+
+void cast_fan(const PolygonWorld& world, const std::vector<Cylinder>& people, const Vec2& origin, double height,
+              const Vec2& dir, const std::vector<double>& tan_elevation, const std::vector<double>& horizontal_max,
+              std::vector<FanHit>& hits) {
+  const std::size_t n = tan_elevation.size();
+  hits.assign(n, FanHit{});
+  double farthest = 0.0;
+  for (std::size_t c = 0; c < n; ++c) {
+    const double t = tan_elevation[c];
+    const double floor_r = t < 0.0 ? height / -t : std::numeric_limits<double>::infinity();
+    if (floor_r <= horizontal_max[c]) {
+      hits[c] = {floor_r, HitKind::Floor, -1};
+    } else {
+      hits[c] = {horizontal_max[c], HitKind::Nothing, -1};
+    }
+    farthest = std::max(farthest, hits[c].horizontal);
+  }
+  auto offer = [&](double a, double b, double z_lo, double z_hi, HitKind kind, int object) {
+    for (std::size_t c = 0; c < n; ++c) {
+      const double r = first_in_band(a, b, height, tan_elevation[c], z_lo, z_hi);
+      if (r >= 0.0 && r < hits[c].horizontal) hits[c] = {r, kind, object};
+    }
+  };
+  for (const Cylinder& p : people) {
+    // |origin + r dir - center| = radius
+    const Vec2 d = origin - p.center;
+    const double bq = d.dot(dir);
+    const double disc = bq * bq - (d.squaredNorm() - p.radius * p.radius);
+    if (disc < 0.0) continue;
+    const double root = std::sqrt(disc);
+    const double r_in = std::max(0.0, -bq - root), r_out = -bq + root;
+    if (r_out <= 0.0) continue;
+    offer(r_in, r_out, 0.0, p.height, HitKind::Person, p.id);
+  }
+  // Static prisms: intervals between entering and leaving each footprint along the ray.
+  thread_local std::vector<std::pair<int, double>> open;  // prisms the fan is inside, and where it entered
+  open.clear();
+  const std::vector<Prism>& prisms = world.prisms();
+  const std::vector<Edge>& edges = world.edges();
+  double reached = farthest;
+  world.trace(origin, dir, farthest, [&](int edge, double t) {
+    const int k = edges[static_cast<std::size_t>(edge)].prism;
+    auto it = std::find_if(open.begin(), open.end(), [k](const auto& o) { return o.first == k; });
+    if (it == open.end()) {
+      // Past the farthest pending hit nothing new can come first.
+      double worst = 0.0;
+      for (const FanHit& h : hits) worst = std::max(worst, h.horizontal);
+      if (t > worst) {
+        reached = t;
+        return false;
+      }
+      open.emplace_back(k, t);
+    } else {
+      const Prism& q = prisms[static_cast<std::size_t>(k)];
+      offer(it->second, t, q.z_min, q.z_max, HitKind::Static, k);
+      open.erase(it);
+    }
+    return true;
+  });
+  for (const auto& [k, r_in] : open) {  // still inside when the walk stopped
+    const Prism& q = prisms[static_cast<std::size_t>(k)];
+    offer(r_in, reached, q.z_min, q.z_max, HitKind::Static, k);
+  }
+}
+
+}  // namespace memnav

@@ -1,0 +1,68 @@
+// The simulated camera: a person's mask at the pixels a pinhole projection predicts, and
+// hidden behind a wall.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "memnav/sim/camera.hpp"
+
+namespace memnav {
+namespace {
+
+int person_pixels(const CameraImage& img, int id, int* u_min, int* u_max, int* v_min, int* v_max) {
+  int n = 0;
+  *u_min = *v_min = 1 << 30;
+  *u_max = *v_max = -1;
+  for (int v = 0; v < img.kind.rows(); ++v) {
+    for (int u = 0; u < img.kind.cols(); ++u) {
+      if (img.kind(v, u) != static_cast<int>(HitKind::Person) || img.object(v, u) != id) continue;
+      ++n;
+      *u_min = std::min(*u_min, u), *u_max = std::max(*u_max, u);
+      *v_min = std::min(*v_min, v), *v_max = std::max(*v_max, v);
+    }
+  }
+  return n;
+}
+
+TEST(Camera, PersonProjectsWherePinholeGeometrySays) {
+  CameraConfig cfg;  // 320 x 240, 90 deg, 1 m up, f = 160 px
+  const Camera cam(cfg);
+  const double f = cfg.focal();
+  ASSERT_NEAR(f, 160.0, 1e-9);
+  // Person (r = 0.3, 1.7 m tall) 4 m ahead and 1 m to the left of the optical axis.
+  const std::vector<Cylinder> people = {Cylinder{Vec2(4.0, 1.0), 0.3, 1.7, 3}};
+  const CameraImage img = cam.render(PolygonWorld({}), people, Vec2::Zero(), 0.0);
+  int u0, u1, v0, v1;
+  ASSERT_GT(person_pixels(img, 3, &u0, &u1, &v0, &v1), 100);
+  // Left of centre: u = cx - f * y / x for the cylinder's silhouette.
+  const double u_centre = 160.0 - f * 1.0 / 4.0;
+  EXPECT_NEAR(0.5 * (u0 + u1 + 1), u_centre, 2.0);
+  EXPECT_NEAR(u1 - u0 + 1, 2.0 * f * 0.3 / std::sqrt(4.0 * 4.0 + 1.0) * std::sqrt(1.0 + 1.0 / 16.0), 3.0);
+  // Top at 1.7 m and bottom at the floor, seen from 1 m up at the front surface (depth ~3.7 m).
+  EXPECT_NEAR(v0, 120.0 - f * 0.7 / 3.7, 3.0);
+  EXPECT_NEAR(v1 + 1, 120.0 + f * 1.0 / 3.7, 3.0);
+  // Depth along the optical axis at the silhouette centre: about 4 - 0.3 m.
+  EXPECT_NEAR(img.depth(120, static_cast<int>(u_centre)), 3.7, 0.05);
+  // The floor below, nothing above the horizon with no walls.
+  EXPECT_EQ(img.kind(239, 0), static_cast<int>(HitKind::Floor));
+  EXPECT_EQ(img.kind(0, 0), static_cast<int>(HitKind::Nothing));
+}
+
+TEST(Camera, PersonBehindAWallIsHiddenAndBesideItIsSeen) {
+  const PolygonWorld world({Prism{{{2.0, -0.5}, {2.2, -0.5}, {2.2, 0.5}, {2.0, 0.5}}, 0.0, 2.5}});
+  CameraConfig cfg;
+  const Camera cam(cfg);
+  int u0, u1, v0, v1;
+  const CameraImage hidden = cam.render(world, {Cylinder{Vec2(5.0, 0.0), 0.3, 1.7, 1}}, Vec2::Zero(), 0.0);
+  EXPECT_EQ(person_pixels(hidden, 1, &u0, &u1, &v0, &v1), 0);
+  EXPECT_EQ(hidden.kind(120, 160), static_cast<int>(HitKind::Static));
+  const CameraImage seen = cam.render(world, {Cylinder{Vec2(5.0, 3.0), 0.3, 1.7, 1}}, Vec2::Zero(), 0.0);
+  EXPECT_GT(person_pixels(seen, 1, &u0, &u1, &v0, &v1), 50);
+  // The rear camera (yaw offset pi) does not see a person ahead.
+  cfg.yaw_offset = M_PI;
+  const CameraImage rear = Camera(cfg).render(world, {Cylinder{Vec2(5.0, 3.0), 0.3, 1.7, 1}}, Vec2::Zero(), 0.0);
+  EXPECT_EQ(person_pixels(rear, 1, &u0, &u1, &v0, &v1), 0);
+}
+
+}  // namespace
+}  // namespace memnav
