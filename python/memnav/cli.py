@@ -22,9 +22,12 @@ def _run_and_write(args: argparse.Namespace, world, scenario: str, config) -> in
     from .episode_outputs import write_episode
     from .sim.runner import run_episode
 
+    from .sim.cameras import CameraRig
+
     episode = run_episode(world, scenario, method=args.method, seed=args.seed, config=config,
                           people=not args.no_people, progress=not args.no_progress,
-                          frame_every=None if args.no_animation else 0.5)
+                          frame_every=None if args.no_animation else 0.5,
+                          cameras=None if args.no_cameras else CameraRig())
     written = write_episode(episode, world, args.out, animation=not args.no_animation)
     m = episode.metrics
     time_text = f"{m['time_to_goal']:.1f} s" if m["success"] else "timeout"
@@ -87,6 +90,7 @@ def main(argv: list[str] | None = None) -> int:
         p.add_argument("--timeout", type=float, help="seconds before the episode fails (default: sim.timeout)")
         p.add_argument("--no-people", action="store_true", help="remove the people (static sanity check)")
         p.add_argument("--no-animation", action="store_true", help="skip animation.gif")
+        p.add_argument("--no-cameras", action="store_true", help="do not render the four cameras (faster)")
         p.add_argument("--no-progress", action="store_true", help="no progress bar")
 
     demo = sub.add_parser("demo", help="drive a built-in hospital scenario among people and write pictures")

@@ -143,7 +143,7 @@ def test_memnav_run_and_demo_write_their_files(tmp_path):
     from memnav.cli import main
 
     assert main(["demo", "--out", str(tmp_path / "d"), "--timeout", "4", "--no-progress"]) == 0
-    for name in ("metrics.json", "trajectory.png", "timeline.png", "memory.png", "animation.gif"):
+    for name in ("metrics.json", "trajectory.png", "timeline.png", "memory.png", "cameras.png", "animation.gif"):
         assert (tmp_path / "d" / name).stat().st_size > 0, name
     assert main(["run", "--world", "warehouse", "--scenario", "W1", "--seed", "2", "--timeout", "3",
                  "--no-animation", "--no-progress", "--out", str(tmp_path / "r")]) == 0

@@ -20,6 +20,7 @@ from ..config import MemnavConfig
 from ..geometry import pose_matrix
 from ..metrics import episode_metrics
 from ..navigator import Navigator
+from .cameras import CameraRig
 from .people import walkers_for
 from .world import SimWorld
 
@@ -51,6 +52,7 @@ class Episode:
     metrics: dict
     navigator: Navigator = field(repr=False)
     frames: list = field(default_factory=list, repr=False)  # snapshots for the animation
+    camera_snapshot: list | None = field(default=None, repr=False)  # CameraFrames when the most people were seen
 
 
 def _config_for(method: str, config: MemnavConfig) -> MemnavConfig:
@@ -64,12 +66,15 @@ def _config_for(method: str, config: MemnavConfig) -> MemnavConfig:
 
 def run_episode(world: SimWorld, scenario_id: str, method: str = "mcbf", seed: int = 0,
                 config: MemnavConfig | None = None, people: bool = True, progress: bool = False,
-                frame_every: float | None = None) -> Episode:
+                frame_every: float | None = None, cameras: CameraRig | None = None) -> Episode:
     """Runs one scenario to the goal or the timeout (``config.sim.timeout``).
 
     ``people=False`` removes the humans (the static sanity check); ``frame_every`` [s]
     keeps snapshots (robot, people, LiDAR hits in the world, local fields) for
-    the animation. Raises ValueError for a start or goal inside an obstacle.
+    the animation. With a ``cameras`` rig the cameras render at the sensor rate, and the
+    frame set that saw the most people is kept (the perception of the next issue reads
+    the masks; here they are not used to steer). Raises ValueError for a start or goal
+    inside an obstacle.
     """
     cfg = _config_for(method, config if config is not None else MemnavConfig())
     sim = cfg.sim
@@ -99,6 +104,7 @@ def run_episode(world: SimWorld, scenario_id: str, method: str = "mcbf", seed: i
     scan_ms, frames = [], []
     frame_steps = max(1, int(round(frame_every / dt))) if frame_every else 0
     last_hits = np.zeros((0, 2))
+    camera_snapshot, camera_seen = None, -1
     reached = False
     bar = tqdm(total=steps, desc=f"{world.name} {sc.id} {method}", unit="step", disable=not progress, leave=False)
     for k in range(steps):
@@ -125,6 +131,11 @@ def run_episode(world: SimWorld, scenario_id: str, method: str = "mcbf", seed: i
             scan = lidar.scan(world.geometry, cylinders, pos, state.theta, lidar_rng)
             update = nav.update_scan(scan.points, pose_matrix(est[0], est[1], sim.lidar_height, est[2]), t)
             scan_ms.append(update.ms)
+            if cameras is not None:
+                shot = cameras.render(world, cylinders, state.x, state.y, state.theta, rng)
+                seen = sum(len(f.truth_ids) for f in shot)
+                if camera_snapshot is None or seen > camera_seen:
+                    camera_snapshot, camera_seen = shot, seen
             c, s = math.cos(state.theta), math.sin(state.theta)
             p = scan.points
             last_hits = np.stack([pos[0] + c * p[:, 0] - s * p[:, 1], pos[1] + s * p[:, 0] + c * p[:, 1]], 1)[
@@ -162,4 +173,5 @@ def run_episode(world: SimWorld, scenario_id: str, method: str = "mcbf", seed: i
                                                         "p99": float(np.percentile(scan_ms, 99))}})
     return Episode(world.name, sc.id, method, int(seed), dt, goal, states, np.asarray(rec["commands"]).reshape(-1, 2),
                    rec["stages"], rec["statuses"], np.asarray(rec["temporary"], dtype=bool), step_ms,
-                   np.asarray(scan_ms), people_xy, people_radius, np.asarray(rec["clear"]), metrics, nav, frames)
+                   np.asarray(scan_ms), people_xy, people_radius, np.asarray(rec["clear"]), metrics, nav, frames,
+                   camera_snapshot)

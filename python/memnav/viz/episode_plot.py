@@ -16,7 +16,7 @@ from matplotlib.collections import LineCollection  # noqa: E402
 from .. import _core  # noqa: E402
 from .grid_plot import _shade_image  # noqa: E402
 
-__all__ = ["plot_trajectory", "plot_timeline", "animate_episode", "STAGE_COLOURS"]
+__all__ = ["plot_trajectory", "plot_timeline", "plot_cameras", "animate_episode", "STAGE_COLOURS"]
 
 STAGE_COLOURS = {_core.Stage.NORMAL: "tab:green", _core.Stage.NARROW: "tab:orange", _core.Stage.DYNAMIC: "tab:red"}
 
@@ -146,5 +146,28 @@ def animate_episode(episode, world, path: str | Path, fps: int = 8) -> Path:
 
     anim = FuncAnimation(fig, draw, frames=len(frames))
     anim.save(path, writer=PillowWriter(fps=fps))
+    plt.close(fig)
+    return path
+
+
+def plot_cameras(frames, path: str | Path) -> Path:
+    """The cameras' flat-shaded pictures (top row) and their instance masks after the
+    noise model (bottom row; one colour per detection, grey for false positives)."""
+    path = Path(path)
+    fig, axes = plt.subplots(2, len(frames), figsize=(4 * len(frames), 6), squeeze=False)
+    palette = plt.get_cmap("tab10")
+    for k, f in enumerate(frames):
+        axes[0, k].imshow(f.rgb)
+        axes[0, k].set_title(f"camera {k}: people {f.truth_ids}")
+        overlay = np.full(f.depth.shape + (3,), 0.1)
+        for i, (m, pid) in enumerate(zip(f.masks, f.ids)):
+            overlay[m] = (0.6, 0.6, 0.6) if pid < 0 else palette(i % 10)[:3]
+        axes[1, k].imshow(overlay)
+        axes[1, k].set_title(f"masks: ids {f.ids}")
+        for ax in axes[:, k]:
+            ax.set_xticks([])
+            ax.set_yticks([])
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
     plt.close(fig)
     return path

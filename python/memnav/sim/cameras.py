@@ -1,0 +1,150 @@
+"""Four RGB cameras around the robot (90 degrees each, 360 degrees in all) that render
+instance masks of the visible people, with occlusion, through a noise model, and a
+flat-shaded RGB picture. Their output is what a YOLO segmenter would give the perception.
+
+Per camera: intrinsics K (3 x 3, pixels), extrinsics ``camera_to_world`` (4 x 4; optical
+frame x right, y down, z forward), the masks (one boolean image per detected person) and
+the RGB image (uint8, H x W x 3).
+
+Noise model (seeded, per frame):
+- a visible person is missed with probability ``p_miss``;
+- with probability ``p_false`` a false mask appears on a visible static object (a patch of
+  its pixels the size of a person at that depth), labelled id -1;
+- a mask bleeds onto neighbouring pixels (static objects or floor) by ``bleed_px`` pixels
+  with probability ``p_bleed``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .. import _core
+
+__all__ = ["CameraNoise", "CameraFrame", "CameraRig"]
+
+_KIND_COLOURS = {int(_core.HitKind.FLOOR): (170, 160, 140), int(_core.HitKind.STATIC): (120, 130, 150),
+                 int(_core.HitKind.NOTHING): (215, 225, 235)}
+
+
+@dataclass(frozen=True)
+class CameraNoise:
+    p_miss: float = 0.05
+    p_false: float = 0.02
+    p_bleed: float = 0.2
+    bleed_px: int = 3
+
+
+@dataclass
+class CameraFrame:
+    """One camera's picture at one instant."""
+
+    K: np.ndarray                 # (3, 3) intrinsics [px]
+    camera_to_world: np.ndarray   # (4, 4)
+    masks: list                   # boolean (H, W) per detection
+    ids: list                     # person id per mask (-1: a false positive)
+    rgb: np.ndarray               # (H, W, 3) uint8
+    depth: np.ndarray             # (H, W) along the optical axis [m], inf where nothing
+    truth_ids: list = field(default_factory=list)  # people visible before the noise
+
+
+def _dilate(mask: np.ndarray, px: int) -> np.ndarray:
+    out = mask.copy()
+    for _ in range(px):
+        grown = out.copy()
+        grown[1:] |= out[:-1]
+        grown[:-1] |= out[1:]
+        grown[:, 1:] |= out[:, :-1]
+        grown[:, :-1] |= out[:, 1:]
+        out = grown
+    return out
+
+
+class CameraRig:
+    """``count`` cameras evenly spaced in yaw, each ``width`` x ``height`` with ``hfov``."""
+
+    def __init__(self, count: int = 4, width: int = 320, height: int = 240, hfov: float = np.pi / 2,
+                 mount_height: float = 1.0, max_range: float = 20.0, noise: CameraNoise | None = None):
+        if count < 1:
+            raise ValueError("a rig needs at least one camera")
+        self.cameras = []
+        for k in range(count):
+            cfg = _core.CameraConfig()
+            cfg.width, cfg.height, cfg.hfov = width, height, hfov
+            cfg.mount_height, cfg.max_range = mount_height, max_range
+            cfg.yaw_offset = 2 * np.pi * k / count
+            self.cameras.append(_core.Camera(cfg))
+        self.noise = noise if noise is not None else CameraNoise()
+
+    @staticmethod
+    def intrinsics(cfg) -> np.ndarray:
+        f = cfg.focal
+        return np.array([[f, 0.0, cfg.width / 2], [0.0, f, cfg.height / 2], [0.0, 0.0, 1.0]])
+
+    @staticmethod
+    def extrinsics(cfg, x: float, y: float, yaw: float) -> np.ndarray:
+        """Camera (optical frame) to world: z forward along yaw + offset, x to the right."""
+        a = yaw + cfg.yaw_offset
+        forward = np.array([np.cos(a), np.sin(a), 0.0])
+        right = np.array([np.sin(a), -np.cos(a), 0.0])
+        down = np.array([0.0, 0.0, -1.0])
+        T = np.eye(4)
+        T[:3, :3] = np.stack([right, down, forward], axis=1)
+        T[:3, 3] = (x, y, cfg.mount_height)
+        return T
+
+    def render(self, world, people, x: float, y: float, yaw: float, rng: np.random.Generator) -> list[CameraFrame]:
+        """One frame per camera for the robot at (x, y, yaw); ``people`` are _core.Cylinder."""
+        frames = []
+        for cam in self.cameras:
+            cfg = cam.config
+            img = cam.render(world.geometry, people, np.array([x, y]), yaw)
+            kind, obj = np.asarray(img.kind), np.asarray(img.object)
+            person = kind == int(_core.HitKind.PERSON)
+            truth = sorted(int(i) for i in np.unique(obj[person]))
+            masks, ids = [], []
+            n = self.noise
+            for pid in truth:
+                if rng.uniform() < n.p_miss:
+                    continue
+                m = person & (obj == pid)
+                if rng.uniform() < n.p_bleed:
+                    m = _dilate(m, n.bleed_px) & ~(person & (obj != pid))
+                masks.append(m)
+                ids.append(pid)
+            static = kind == int(_core.HitKind.STATIC)
+            if rng.uniform() < n.p_false and static.any():
+                masks.append(self._false_mask(static, obj, np.asarray(img.depth), cfg, rng))
+                ids.append(-1)
+            frames.append(CameraFrame(self.intrinsics(cfg), self.extrinsics(cfg, x, y, yaw), masks, ids,
+                                      self._shade(kind, obj, np.asarray(img.depth)), np.asarray(img.depth), truth))
+        return frames
+
+    @staticmethod
+    def _false_mask(static, obj, depth, cfg, rng):
+        """A person-sized patch (0.6 x 1.7 m at its depth) of one visible static object."""
+        vs, us = np.nonzero(static)
+        k = int(rng.integers(len(vs)))
+        v, u = vs[k], us[k]
+        f = cfg.focal
+        half_w = max(1, int(0.3 * f / max(depth[v, u], 0.5)))
+        half_h = max(1, int(0.85 * f / max(depth[v, u], 0.5)))
+        patch = np.zeros_like(static)
+        patch[max(0, v - half_h):v + half_h, max(0, u - half_w):u + half_w] = True
+        return patch & static & (obj == obj[v, u])
+
+    @staticmethod
+    def _shade(kind, obj, depth):
+        """Flat colours by what each pixel sees (people by id), darker with depth."""
+        rgb = np.zeros(kind.shape + (3,), dtype=np.float64)
+        for k, colour in _KIND_COLOURS.items():
+            rgb[kind == k] = colour
+        person = kind == int(_core.HitKind.PERSON)
+        if person.any():
+            hue = (obj[person] * 0.61803) % 1.0
+            rgb[person] = np.stack([200 * hue + 40, 80 + 100 * (1 - hue), 60 + 150 * hue], axis=1)
+        finite = np.isfinite(depth)
+        shade = np.ones_like(depth)
+        shade[finite] = 1.0 / (1.0 + 0.06 * depth[finite])
+        return np.clip(rgb * shade[..., None], 0, 255).astype(np.uint8)
