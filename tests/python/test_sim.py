@@ -22,6 +22,17 @@ def hospital():
     return SimWorld.builtin("hospital")
 
 
+def walled_room(path, origin=(0.0, 0.0, 0.0), middle_wall=False):
+    """A 10 x 6 m room as a ROS map (5 cm cells), optionally split by a wall at x = 5 m."""
+    occ = np.zeros((120, 200), dtype=np.int16)
+    occ[:3] = occ[-3:] = 100
+    occ[:, :3] = occ[:, -3:] = 100
+    if middle_wall:
+        occ[:, 100:103] = 100
+    write_ros_map(RosMap(occ, 0.05, origin), path)
+    return path
+
+
 def short(timeout, **sim):
     return MemnavConfig.from_dict({"sim": {"timeout": timeout, **sim}})
 
@@ -99,12 +110,8 @@ def test_bad_scenarios_are_clear_errors(hospital, tmp_path):
         run_episode(hospital, "H9")
     with pytest.raises(ValueError, match="method"):
         run_episode(hospital, "H6", method="dwa")
-    # A user's own map: a 10 x 6 m room, the goal inside a wall.
-    occ = np.zeros((120, 200), dtype=np.int16)
-    occ[:3] = occ[-3:] = 100
-    occ[:, :3] = occ[:, -3:] = 100
-    occ[:, 100:103] = 100
-    write_ros_map(RosMap(occ, 0.05), tmp_path / "room.yaml")
+    # A user's own map, the goal inside a wall.
+    walled_room(tmp_path / "room.yaml", middle_wall=True)
     scen = {"scenarios": [{"id": "A", "start": {"x": 2.0, "y": 3.0, "yaw": 0.0}, "goal": {"x": 5.05, "y": 3.0}}]}
     (tmp_path / "s.yaml").write_text(yaml.safe_dump(scen))
     world = SimWorld.from_files(tmp_path / "room.yaml", scenarios_yaml=tmp_path / "s.yaml")
@@ -115,10 +122,7 @@ def test_bad_scenarios_are_clear_errors(hospital, tmp_path):
 
 
 def test_own_map_without_polygons_runs(tmp_path):
-    occ = np.zeros((120, 200), dtype=np.int16)
-    occ[:3] = occ[-3:] = 100
-    occ[:, :3] = occ[:, -3:] = 100
-    write_ros_map(RosMap(occ, 0.05, (-1.0, -1.0, 0.0)), tmp_path / "room.yaml")
+    walled_room(tmp_path / "room.yaml", origin=(-1.0, -1.0, 0.0))
     scen = {"scenarios": [{"id": "A", "start": {"x": 1.0, "y": 2.0, "yaw": 0.0}, "goal": {"x": 6.0, "y": 3.0},
                            "humans": [{"waypoints": [[6.0, 1.0], [6.0, 4.0]], "speed": 0.8}]}]}
     (tmp_path / "s.yaml").write_text(yaml.safe_dump(scen))

@@ -54,7 +54,7 @@ struct ControlOutput {
   std::vector<CbfRow> rows;            ///< the CBF rows of this step
   std::vector<CbfRow> yield_rows;      ///< the soft rows of moving obstacles (yield.hpp)
   std::vector<int> active_rows;        ///< indices into `rows` tight at the command
-  std::vector<int> conflicting_rows;   ///< Infeasible: rows the braking command violates
+  std::vector<int> conflicting_rows;   ///< Infeasible: rows the fallback command still violates
   QpProblem qp;                        ///< the QP that was solved, for logs and cross-checks
   double solve_us = 0.0;               ///< QP time: feasibility test, presolve and ProxQP
   double total_us = 0.0;               ///< whole step
