@@ -147,6 +147,7 @@ void bind_control(py::module_& m) {
       .def_readwrite("opening_depth", &StageConfig::opening_depth)
       .def_readwrite("goal_near", &StageConfig::goal_near)
       .def_readwrite("temporary_reached", &StageConfig::temporary_reached)
+      .def_readwrite("opening_clearance", &StageConfig::opening_clearance)
       .def_readwrite("normal", &StageConfig::normal)
       .def_readwrite("narrow", &StageConfig::narrow)
       .def_readwrite("dynamic", &StageConfig::dynamic);

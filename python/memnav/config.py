@@ -275,6 +275,8 @@ class StagesConfig(_Section):
     opening_depth: float = _param(0.8, "m", "the temporary target lies this far out through the opening", ge=0.0)
     goal_near: float = _param(2.5, "m", "a confined goal switches to the narrow stage within this", ge=0.0)
     temporary_reached: float = _param(0.5, "m", "the temporary target is dropped this close to it", gt=0.0)
+    opening_clearance: float = _param(0.25, "m", "the straight way to a temporary target keeps this far from the "
+                                      "environment, else it is dropped", ge=0.0)
     normal_gain: float = _param(1.0, "1/s", "class-K gain, normal stage", gt=0.0,
                                 rule="dynamic_gain <= normal_gain <= narrow_gain")
     narrow_gain: float = _param(2.0, "1/s", "class-K gain, narrow stage", gt=0.0)

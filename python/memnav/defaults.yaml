@@ -69,6 +69,7 @@ stages:
   opening_depth: 0.8       # m, the temporary target lies this far out through the opening
   goal_near: 2.5           # m, a confined goal switches to the narrow stage within this
   temporary_reached: 0.5   # m, the temporary target is dropped this close to it
+  opening_clearance: 0.25   # m, the straight way to a temporary target keeps this far from the environment
   normal_gain: 1.0         # 1/s, class-K gain, normal stage
   narrow_gain: 2.0         # 1/s, class-K gain, narrow stage
   dynamic_gain: 0.6        # 1/s, class-K gain, dynamic stage

@@ -32,6 +32,7 @@ void StageConfig::validate() const {
   }
   if (!(opening_jump > 0.0)) throw_bad_config("stages", "opening_jump", opening_jump, "> 0 m");
   if (!(temporary_reached > 0.0)) throw_bad_config("stages", "temporary_reached", temporary_reached, "> 0 m");
+  if (!(opening_clearance >= 0.0)) throw_bad_config("stages", "opening_clearance", opening_clearance, ">= 0 m");
   if (!(dynamic.gain <= normal.gain && normal.gain <= narrow.gain)) {
     throw_bad_config("stages", "normal.gain", normal.gain, "dynamic.gain <= normal.gain <= narrow.gain");
   }
@@ -117,6 +118,21 @@ Confinement confinement(const FieldSet& fields, const Vec2& at, const StageConfi
   return out;
 }
 
+bool way_blocked(const FieldSet& fields, const Vec2& from, const Vec2& to, double clearance) {
+  const Vec2 d = to - from;
+  const double len2 = std::max(d.squaredNorm(), 1e-12);
+  const double c2 = clearance * clearance;
+  for (const FieldEntry& e : fields.entries()) {
+    if (e.kind != FieldKind::Environment) continue;
+    for (Eigen::Index i = 0; i < e.points.rows(); ++i) {
+      const Vec2 q = e.points.row(i).transpose();
+      const double t = std::clamp((q - from).dot(d) / len2, 0.0, 1.0);
+      if ((q - (from + t * d)).squaredNorm() < c2) return true;
+    }
+  }
+  return false;
+}
+
 double passage_width(const FieldSet& fields, const Vec2& at, const Vec2& direction, const StageConfig& config) {
   const Vec2 u = direction.normalized();
   const Vec2 v(-u.y(), u.x());
@@ -167,8 +183,14 @@ StageDecision StageSelector::select(const FieldSet& fields, const UnicycleState&
   // there leaves it facing the wall between it and the real goal.
   // Once the goal is in view the direct way to it is open, and the target has done its job.
   const bool goal_hidden = robot_box.hides(p, goal);
-  if (temporary_ && ((*temporary_ - p).norm() < config_.temporary_reached || !goal_hidden)) temporary_.reset();
-  if (robot_box.confined && goal_hidden && !temporary_ && robot_box.opening) temporary_ = robot_box.opening;
+  if (temporary_ && ((*temporary_ - p).norm() < config_.temporary_reached || !goal_hidden ||
+                     way_blocked(fields, p, *temporary_, config_.opening_clearance))) {
+    temporary_.reset();
+  }
+  if (robot_box.confined && goal_hidden && !temporary_ && robot_box.opening &&
+      !way_blocked(fields, p, *robot_box.opening, config_.opening_clearance)) {
+    temporary_ = robot_box.opening;
+  }
   if (temporary_) {
     out.goal = *temporary_;
     out.temporary_goal = true;

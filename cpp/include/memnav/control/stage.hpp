@@ -6,7 +6,8 @@
 //    rectangle around the robot along phi (or the heading); or the robot confined by one
 //    cluster (at least 90 % of N_bin bearing bins blocked within d_confined), which also
 //    places a temporary target at the farthest opening when the goal lies outside the
-//    enclosure, kept until the robot reaches it or sees the goal;
+//    enclosure, kept until the robot reaches it, sees the goal, or finds the way to it
+//    blocked;
 //    or the goal confined and the robot near it.
 //  - Normal otherwise.
 
@@ -33,6 +34,7 @@ struct StageConfig {
   double opening_depth = 0.8;    ///< the temporary target lies this far out through the opening [m]
   double goal_near = 2.5;        ///< a confined goal switches to narrow within this [m]
   double temporary_reached = 0.5;  ///< the temporary target is dropped this close to it [m]
+  double opening_clearance = 0.25; ///< the way to a temporary target keeps this far from the environment [m]
   BarrierParams normal{1.0, 0.05};
   BarrierParams narrow{2.0, 0.0};
   BarrierParams dynamic{0.6, 0.2};
@@ -54,6 +56,11 @@ struct Confinement {
 
 /// Bearing-bin confinement test of `at` against the environment points of `fields`.
 Confinement confinement(const FieldSet& fields, const Vec2& at, const StageConfig& config);
+
+/// Whether the straight way from `from` to `to` passes within `clearance` of an
+/// environment point: an "opening" seen through a part of a wall not yet observed closes
+/// once the robot sees that part.
+bool way_blocked(const FieldSet& fields, const Vec2& from, const Vec2& to, double clearance);
 
 /// Smallest distance between points of distinct environment entries inside the L x W
 /// rectangle centred at `at` and oriented along `direction`; +inf when fewer than two
