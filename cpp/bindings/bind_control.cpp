@@ -174,6 +174,8 @@ void bind_control(py::module_& m) {
   m.def("yield_rows", &yield_rows, py::arg("fields"), py::arg("state"), py::arg("last"), py::arg("barrier"),
         py::arg("config"));
 
+  m.def("way_blocked", &way_blocked, py::arg("fields"), py::arg("from"), py::arg("to"), py::arg("clearance"));
+
   py::class_<ControllerConfig>(m, "ControllerConfig")
       .def(py::init<>())
       .def_readwrite("limits", &ControllerConfig::limits)

@@ -45,6 +45,16 @@ def test_confinement_temporary_target_exit_and_goal():
     assert min_clearance(ep, STATIC_SCENARIOS["confined"].polylines) >= -0.02
 
 
+def test_the_way_to_a_temporary_target_is_blocked_by_a_wall_but_not_through_the_door():
+    # A temporary target is kept only while this way is clear: an "opening" seen through a
+    # part of a wall not yet observed closes as soon as that part is seen.
+    fields = polyline_fields(STATIC_SCENARIOS["confined"].polylines)  # door on the east side, y in [-0.5, 0.5]
+    inside = np.array([-0.5, 0.0])
+    assert not _core.way_blocked(fields, inside, np.array([2.8, 0.0]), 0.25)   # out through the door
+    assert _core.way_blocked(fields, inside, np.array([-2.8, 0.0]), 0.25)      # through the west wall
+    assert _core.way_blocked(fields, inside, np.array([2.8, 0.9]), 0.25)       # grazing the door jamb
+
+
 def test_goal_inside_a_room():
     ep, _ = run_static("goal_in_room", config())
     assert ep.reached, f"stopped at {ep.states[-1].round(2)}"
