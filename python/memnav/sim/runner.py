@@ -118,14 +118,15 @@ def run_episode(world: SimWorld, scenario_id: str, method: str = "mcbf", seed: i
             reached = True
             break
         # Localisation: truth, or truth plus Gaussian noise.
-        est = (state.x + rng.normal(0.0, sim.localisation_noise_xy) if sim.localisation_noise_xy else state.x,
-               state.y + rng.normal(0.0, sim.localisation_noise_xy) if sim.localisation_noise_xy else state.y,
-               state.theta + rng.normal(0.0, sim.localisation_noise_yaw) if sim.localisation_noise_yaw else state.theta)
+        dx, dy = rng.normal(0.0, sim.localisation_noise_xy, 2) if sim.localisation_noise_xy else (0.0, 0.0)
+        dyaw = rng.normal(0.0, sim.localisation_noise_yaw) if sim.localisation_noise_yaw else 0.0
+        est = (state.x + dx, state.y + dy, state.theta + dyaw)
         if k % scan_every == 0:
             tracks = [_core.Track(w.id, p + (rng.normal(0.0, sim.track_noise, 2) if sim.track_noise else 0.0), v,
                                   w.radius) for w, (p, v) in zip(walkers, people_now)]
             track_history.append((t, tracks))
-            stamp, delayed = track_history[max(0, len(track_history) - 1 - delay_steps // scan_every)]
+            del track_history[:-(delay_steps // scan_every + 1)]  # only as far back as the delay reaches
+            stamp, delayed = track_history[0]
             nav.update_tracks(delayed, stamp)
             cylinders = [_core.Cylinder(p, w.radius, sim.person_height, w.id) for w, (p, _) in zip(walkers, people_now)]
             scan = lidar.scan(world.geometry, cylinders, pos, state.theta, lidar_rng)
