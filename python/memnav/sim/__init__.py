@@ -1,5 +1,12 @@
-"""Simulation helpers."""
+"""The simulator: worlds (prisms with heights), the C++ LiDAR and cameras, walking people,
+and the closed-loop runner. ``RasterLidar`` is the small numpy caster over a 2-D map, kept
+as a reference for tests and benchmarks."""
 
+from .cameras import CameraFrame, CameraNoise, CameraRig
+from .people import Walker, walkers_for
 from .raster_lidar import RasterLidar
+from .runner import METHODS, Episode, run_episode
+from .world import SimWorld
 
-__all__ = ["RasterLidar"]
+__all__ = ["SimWorld", "run_episode", "Episode", "METHODS", "CameraRig", "CameraNoise", "CameraFrame", "Walker",
+           "walkers_for", "RasterLidar"]
