@@ -73,7 +73,8 @@ def plot_trajectory(episode, world, path: str | Path) -> Path:
 
 
 def plot_timeline(episode, path: str | Path) -> Path:
-    """Stage, speed, QP status and control time over the episode."""
+    """Stage (with the temporary target), v and omega (with the infeasible steps) and the
+    control time over the episode."""
     path = Path(path)
     t = np.arange(len(episode.stages)) * episode.dt
     fig, axes = plt.subplots(3, 1, figsize=(10, 5.5), sharex=True)
@@ -90,7 +91,7 @@ def plot_timeline(episode, path: str | Path) -> Path:
     axes[1].plot(t, episode.commands[:, 1], lw=1, label="omega [rad/s]")
     bad = np.array([s == _core.QpStatus.INFEASIBLE for s in episode.statuses])
     if bad.any():
-        axes[1].plot(t[bad], episode.commands[bad, 0], "k.", ms=3, label="infeasible: braking")
+        axes[1].plot(t[bad], episode.commands[bad, 0], "k.", ms=3, label="infeasible: least-violation command")
     axes[1].legend(loc="upper right", fontsize=8)
     axes[2].plot(t, episode.step_ms, lw=0.8)
     axes[2].set_ylabel("control [ms]")
