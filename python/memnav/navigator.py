@@ -76,6 +76,11 @@ class Navigator:
         self._tracks = as_tracks(tracks)
         self._tracks_stamp = float(stamp)
 
+    @property
+    def tracks_stamp(self) -> float:
+        """When the tracks in use were estimated [s]."""
+        return self._tracks_stamp
+
     def _tracks_at(self, stamp: float) -> list:
         dt = stamp - self._tracks_stamp
         return [_core.Track(t.id, t.position + dt * t.velocity, t.velocity, t.radius) for t in self._tracks]
