@@ -41,7 +41,8 @@ def timed(fn, items):
 def lidar_table():
     world = SimWorld.builtin("hospital")
     sc = world.scenario("H1")
-    poses = sample_path(sc.reference_path, 0.1)[::max(1, len(sample_path(sc.reference_path, 0.1)) // 200)][:200]
+    path = sample_path(sc.reference_path, 0.1)
+    poses = path[::max(1, len(path) // 200)][:200]
     walkers = walkers_for(sc.humans, 0)
     people = [_core.Cylinder(w.state(0.0)[0], w.radius, 1.7, w.id) for w in walkers]
     lidar = _core.Lidar(_core.LidarConfig())

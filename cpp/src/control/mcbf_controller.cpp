@@ -15,6 +15,14 @@ constexpr double kBrakeTieBreak = 1e-4;  // weight of |u - u_brake|^2 against th
 // Slacks are bounded only so that ProxQP sees a finite box.
 constexpr double kSlackBound = 1e3;
 
+// Bounds of a QP over (v, omega, slacks...): the admissible command box, slacks in [0, kSlackBound].
+void set_command_bounds(QpProblem& q, Eigen::Index n, const CommandBox& box) {
+  q.x_lower = Eigen::VectorXd::Zero(n);
+  q.x_upper = Eigen::VectorXd::Constant(n, kSlackBound);
+  q.x_lower.head<2>() << box.v_lo, box.omega_lo;
+  q.x_upper.head<2>() << box.v_hi, box.omega_hi;
+}
+
 double micros_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -56,10 +64,7 @@ QpProblem McbfController::build_qp(const UnicycleState& s, const CommandBox& box
   q.linear[1] = -2.0 * config_.weight_omega * out.nominal.omega;
   q.rows = Eigen::MatrixXd::Zero(m, n);
   q.row_lower = Eigen::VectorXd::Zero(m);
-  q.x_lower = Eigen::VectorXd::Zero(n);
-  q.x_upper = Eigen::VectorXd::Constant(n, kSlackBound);
-  q.x_lower.head<2>() << box.v_lo, box.omega_lo;
-  q.x_upper.head<2>() << box.v_hi, box.omega_hi;
+  set_command_bounds(q, n, box);
   Eigen::Index r = 0;
   for (const CbfRow& row : out.rows) {
     q.rows.row(r).head<2>() = row.a;
@@ -86,7 +91,7 @@ QpProblem McbfController::build_qp(const UnicycleState& s, const CommandBox& box
   return q;
 }
 
-void McbfController::brake(const CommandBox& box, const Command& last, ControlOutput& out) {
+void McbfController::least_violation(const CommandBox& box, const Command& last, ControlOutput& out) {
   out.status = QpStatus::Infeasible;
   const Command stop = braking_command(config_.limits, last, config_.dt);
   // No admissible command satisfies every safety row. Take the admissible command that
@@ -109,10 +114,7 @@ void McbfController::brake(const CommandBox& box, const Command& last, ControlOu
     q.rows(i, 2 + i) = 1.0;
     q.row_lower[i] = out.rows[static_cast<std::size_t>(i)].b;
   }
-  q.x_lower = Eigen::VectorXd::Zero(2 + m);
-  q.x_upper = Eigen::VectorXd::Constant(2 + m, kSlackBound);
-  q.x_lower.head<2>() << box.v_lo, box.omega_lo;
-  q.x_upper.head<2>() << box.v_hi, box.omega_hi;
+  set_command_bounds(q, 2 + m, box);
   const QpSolution least = solver_.solve(q);
   out.command = least.status == QpStatus::Infeasible ? stop : Command{least.x[0], least.x[1]};
   const Eigen::Vector2d u(out.command.v, out.command.omega);
@@ -163,7 +165,7 @@ ControlOutput McbfController::step(const UnicycleState& s, const Command& last, 
   const auto ts = std::chrono::steady_clock::now();
   if (feasible_commands(box, out.rows).empty()) {
     out.solve_us = micros_since(ts);
-    brake(box, last, out);
+    least_violation(box, last, out);
     out.total_us = micros_since(t0);
     return out;
   }
@@ -180,7 +182,7 @@ ControlOutput McbfController::step(const UnicycleState& s, const Command& last, 
       if (r < static_cast<int>(out.rows.size())) out.active_rows.push_back(r);
     }
   } else {
-    brake(box, last, out);
+    least_violation(box, last, out);
   }
   out.total_us = micros_since(t0);
   return out;

@@ -32,7 +32,6 @@ Lidar::Lidar(const LidarConfig& config) : config_(config) {
   }
   for (int j = 0; j < config_.horizontal_rays; ++j) {
     const double b = -M_PI + (j + 0.5) * 2.0 * M_PI / config_.horizontal_rays;
-    bearings_.push_back(b);
     bearing_cos_.push_back(std::cos(b));
     bearing_sin_.push_back(std::sin(b));
   }
@@ -45,10 +44,10 @@ LidarScan Lidar::scan(const PolygonWorld& world, const std::vector<Cylinder>& pe
   for (std::size_t c = 0; c < nc; ++c) horizontal_max[c] = config_.max_range * cos_elevation_[c];
   std::vector<FanHit> hits;
   std::vector<Vec3> points;
-  points.reserve(nc * bearings_.size());
+  points.reserve(nc * bearing_cos_.size());
   LidarScan out;
   const double ca = std::cos(yaw), sa = std::sin(yaw);
-  for (std::size_t j = 0; j < bearings_.size(); ++j) {
+  for (std::size_t j = 0; j < bearing_cos_.size(); ++j) {
     const Vec2 dir(ca * bearing_cos_[j] - sa * bearing_sin_[j], sa * bearing_cos_[j] + ca * bearing_sin_[j]);
     cast_fan(world, people, position, config_.mount_height, dir, tan_elevation_, horizontal_max, hits);
     for (std::size_t c = 0; c < nc; ++c) {

@@ -5,6 +5,9 @@
 
 namespace memnav {
 
+namespace {
+
+// Smallest r in [a, b] where h + r tan_e lies in [z_lo, z_hi], or a negative value.
 double first_in_band(double a, double b, double h, double tan_e, double z_lo, double z_hi) {
   const double za = h + a * tan_e;
   if (za >= z_lo && za <= z_hi) return a;
@@ -15,6 +18,8 @@ double first_in_band(double a, double b, double h, double tan_e, double z_lo, do
   const double r = (target - h) / tan_e;
   return r <= b ? r : -1.0;
 }
+
+}  // namespace
 
 void cast_fan(const PolygonWorld& world, const std::vector<Cylinder>& people, const Vec2& origin, double height,
               const Vec2& dir, const std::vector<double>& tan_elevation, const std::vector<double>& horizontal_max,

@@ -14,7 +14,7 @@ from matplotlib.animation import FuncAnimation, PillowWriter  # noqa: E402
 from matplotlib.collections import LineCollection  # noqa: E402
 
 from .. import _core  # noqa: E402
-from .grid_plot import _shade_image  # noqa: E402
+from .grid_plot import draw_truth, widened  # noqa: E402
 
 __all__ = ["plot_trajectory", "plot_timeline", "plot_cameras", "animate_episode", "STAGE_COLOURS"]
 
@@ -22,11 +22,8 @@ STAGE_COLOURS = {_core.Stage.NORMAL: "tab:green", _core.Stage.NARROW: "tab:orang
 
 
 def _truth_image(ax, truth):
-    h, w = truth.shape
-    x0, y0, _ = truth.origin
-    img = np.where(truth.occupancy < 0, 0.85, 1.0 - 0.6 * truth.occupancy / 100.0)
-    ax.imshow(img, cmap="gray", vmin=0, vmax=1, origin="lower", interpolation="nearest",
-              extent=(x0, x0 + w * truth.resolution, y0, y0 + h * truth.resolution))
+    # Light grey walls, so that the remembered occupancy drawn on top stands out.
+    draw_truth(ax, truth, unknown=0.85, occupied=0.4)
 
 
 def _window(ax, xy, pad=3.0):
@@ -40,8 +37,10 @@ def plot_trajectory(episode, world, path: str | Path) -> Path:
     path = Path(path)
     fig, ax = plt.subplots(figsize=(8, 8))
     _truth_image(ax, world.truth)
-    rgb, extent = _shade_image(episode.navigator.grid)
-    occupied = (rgb.sum(axis=2) == 0.0)
+    grid = episode.navigator.grid
+    dense = grid.to_array()
+    occupied = widened(dense.logodds > grid.config.l_thr)
+    extent = dense.extent
     overlay = np.zeros(occupied.shape + (4,))
     overlay[occupied] = (0.0, 0.0, 0.0, 0.9)
     ax.imshow(overlay, origin="lower", extent=extent, interpolation="nearest")

@@ -13,7 +13,26 @@ import numpy as np  # noqa: E402
 from ..io.ros_map import RosMap  # noqa: E402
 from ..mapping import OccupancyGrid  # noqa: E402
 
-__all__ = ["plot_grid"]
+__all__ = ["plot_grid", "draw_truth", "widened"]
+
+
+def draw_truth(ax, truth: RosMap, unknown: float = 0.8, occupied: float = 0.0) -> None:
+    """The true map in grey levels: free white, occupied at ``occupied``, unknown at ``unknown``."""
+    h, w = truth.shape
+    x0, y0, _ = truth.origin
+    img = np.where(truth.occupancy < 0, unknown, 1.0 - (1.0 - occupied) * truth.occupancy / 100.0)
+    ax.imshow(img, cmap="gray", vmin=0, vmax=1, origin="lower", interpolation="nearest",
+              extent=(x0, x0 + w * truth.resolution, y0, y0 + h * truth.resolution))
+
+
+def widened(occupied: np.ndarray) -> np.ndarray:
+    """Walls are one cell thin; drawn three cells wide so they survive the figure's scale."""
+    wide = occupied.copy()
+    wide[1:] |= occupied[:-1]
+    wide[:-1] |= occupied[1:]
+    wide[:, 1:] |= occupied[:, :-1]
+    wide[:, :-1] |= occupied[:, 1:]
+    return wide
 
 
 def _shade_image(grid: OccupancyGrid):
@@ -25,14 +44,7 @@ def _shade_image(grid: OccupancyGrid):
     shade = np.where(l < 0, 0.5 + 0.5 * np.clip(l / cfg.l_min, 0, 1), 0.5 - 0.5 * np.clip(l / cfg.l_max, 0, 1))
     rgb = np.repeat(shade[..., None], 3, axis=2)
     rgb[~dense.known | (dense.logodds == cfg.l_init)] = (0.78, 0.83, 0.92)
-    # Walls are one cell thin; drawn three cells wide so they survive the figure's scale.
-    occupied = l > cfg.l_thr
-    wide = occupied.copy()
-    wide[1:] |= occupied[:-1]
-    wide[:-1] |= occupied[1:]
-    wide[:, 1:] |= occupied[:, :-1]
-    wide[:, :-1] |= occupied[:, 1:]
-    rgb[wide] = 0.0
+    rgb[widened(l > cfg.l_thr)] = 0.0
     return rgb, dense.extent
 
 
@@ -52,13 +64,8 @@ def plot_grid(grid: OccupancyGrid, path: str | Path, *, truth: RosMap | None = N
     ax_grid.imshow(rgb, origin="lower", extent=extent, interpolation="nearest")
     ax_grid.set_title(title or f"remembered grid ({grid.num_tiles} tiles, {grid.memory_bytes / 1e6:.1f} MB)")
     if truth is not None:
-        ax = axes[0, 0]
-        h, w = truth.shape
-        x0, y0, _ = truth.origin
-        img = np.where(truth.occupancy < 0, 0.8, 1.0 - truth.occupancy / 100.0)
-        ax.imshow(img, cmap="gray", vmin=0, vmax=1, origin="lower", interpolation="nearest",
-                  extent=(x0, x0 + w * truth.resolution, y0, y0 + h * truth.resolution))
-        ax.set_title("true map")
+        draw_truth(axes[0, 0], truth)
+        axes[0, 0].set_title("true map")
     for ax in axes[0]:
         if trajectory is not None and len(trajectory):
             t = np.asarray(trajectory)

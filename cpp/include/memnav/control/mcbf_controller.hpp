@@ -75,7 +75,7 @@ class McbfController {
   QpProblem build_qp(const UnicycleState& s, const CommandBox& box, const ControlOutput& out, bool with_guidance) const;
   /// The fallback when no admissible command is safe: the admissible command of least
   /// violation (nearest the brake among equals), status Infeasible and the rows it violates.
-  void brake(const CommandBox& box, const Command& last, ControlOutput& out);
+  void least_violation(const CommandBox& box, const Command& last, ControlOutput& out);
 
   ControllerConfig config_;
   Guidance guidance_;

@@ -42,7 +42,7 @@ class Lidar {
  private:
   LidarConfig config_;
   std::vector<double> tan_elevation_, cos_elevation_, sin_elevation_;
-  std::vector<double> bearing_cos_, bearing_sin_, bearings_;
+  std::vector<double> bearing_cos_, bearing_sin_;
 };
 
 }  // namespace memnav

@@ -34,7 +34,4 @@ void cast_fan(const PolygonWorld& world, const std::vector<Cylinder>& people, co
               const Vec2& dir, const std::vector<double>& tan_elevation, const std::vector<double>& horizontal_max,
               std::vector<FanHit>& hits);
 
-/// Smallest r in [a, b] where h + r tan_e lies in [z_lo, z_hi], or a negative value.
-double first_in_band(double a, double b, double h, double tan_e, double z_lo, double z_hi);
-
 }  // namespace memnav
