@@ -46,6 +46,8 @@ add_library(memnav_core STATIC
   cpp/src/mapping/beam_scan.cpp
   cpp/src/mapping/occupancy_grid.cpp
   cpp/src/mapping/occupancy_grid_pcl.cpp
+  cpp/src/planning/distance_transform.cpp
+  cpp/src/planning/route_planner.cpp
   cpp/src/scene/grid_dbscan.cpp
   cpp/src/scene/marching_squares.cpp
   cpp/src/sim/lidar.cpp
@@ -73,6 +75,7 @@ if(MEMNAV_BUILD_PYTHON)
     cpp/bindings/bind_field.cpp
     cpp/bindings/bind_control.cpp
     cpp/bindings/bind_sim.cpp
+    cpp/bindings/bind_planning.cpp
   )
   target_link_libraries(_core PRIVATE memnav_core)
   install(TARGETS _core LIBRARY DESTINATION memnav)

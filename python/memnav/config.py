@@ -151,7 +151,8 @@ class GridConfig(_Section):
                           rule="in (l_min, l_max)")
     num_beams: int = _param(720, "", "beams over 360 degrees; the nearest return per beam is kept", ge=8, le=65536)
     z_min: float = _param(0.1, "m", "lowest kept point, world frame (drops the floor)", rule="< z_max")
-    z_max: float = _param(1.8, "m", "highest kept point, world frame (drops what is above the robot)")
+    z_max: float = _param(0.7, "m", "highest kept point, world frame: the robot's height and a margin (what is "
+                          "higher does not block it: the robot passes under a table top)")
     min_range: float = _param(0.2, "m", "planar returns nearer than this are the robot itself", ge=0.0,
                               rule="< max_range")
     max_range: float = _param(10.0, "m", "returns beyond this only clear space", gt=0.0, le=100.0,
@@ -322,6 +323,41 @@ class YieldingConfig(_Section):
 
 
 @dataclass(frozen=True)
+class RouteConfig(_Section):
+    """Memory-aware route: A* over the remembered grid, optimistic about unseen cells, and a
+    waypoint on it for the controller (beyond the paper; see docs/route.md)."""
+
+    _name = "route"
+    enabled: bool = _param(True, "", "false: steer straight to the goal, the paper's local guidance only")
+    replan_period: float = _param(0.5, "s", "the route is replanned at scans at least this far apart", ge=0.0,
+                                  le=10.0)
+    resolution: float = _param(0.1, "m", "planning cell side", ge=0.02, le=1.0)
+    tolerance: float = _param(0.1, "m", "cells with clearance >= robot.radius - this are free",
+                              ge=0.0, rule="<= robot.radius")
+    comfort: float = _param(0.5, "m", "clearance beyond the free threshold that still costs extra", ge=0.0, le=10.0)
+    comfort_weight: float = _param(1.0, "", "extra cost per metre where the route hugs a wall", ge=0.0, le=100.0)
+    tight_cost: float = _param(50.0, "", "cost per metre below the free threshold", ge=1.0, le=1e6)
+    unknown_cost: float = _param(1.0, "", "cost per metre through never-observed cells (1 = optimistic)",
+                                 ge=1.0, le=100.0)
+    margin: float = _param(3.0, "m", "the search raster extends this far around the explored area", ge=0.0,
+                           le=100.0)
+    lookahead: float = _param(3.0, "m", "the waypoint is at most this far along the route", gt=0.0, le=50.0)
+    person_clearance: float = _param(0.2, "m", "occupied cells this far beyond a track's radius are not walls",
+                                     ge=0.0, le=2.0)
+
+    probe_radius: float = _param(1.5, "m", "never-observed cells this close to where the robot has been count "
+                                 "as wall (shadows it could not see into)", ge=0.0, le=10.0)
+
+    def to_core(self, robot: RobotConfig) -> _core.RouteConfig:
+        out = _core.RouteConfig()
+        for f in dataclasses.fields(self):
+            if f.name not in ("enabled", "replan_period"):
+                setattr(out, f.name, getattr(self, f.name))
+        out.robot_radius = robot.radius
+        return out
+
+
+@dataclass(frozen=True)
 class QpConfig(_Section):
     """The ProxQP solve of the controller's QP."""
 
@@ -387,7 +423,7 @@ class SimConfig(_Section):
 
 _SECTIONS = {"robot": RobotConfig, "grid": GridConfig, "scene": SceneConfig, "fields": FieldsConfig,
              "control": ControlConfig, "guidance": GuidanceConfig, "stages": StagesConfig,
-             "yielding": YieldingConfig, "qp": QpConfig, "sim": SimConfig}
+             "yielding": YieldingConfig, "route": RouteConfig, "qp": QpConfig, "sim": SimConfig}
 
 
 @dataclass(frozen=True)
@@ -402,8 +438,14 @@ class MemnavConfig:
     guidance: GuidanceConfig = field(default_factory=GuidanceConfig)
     stages: StagesConfig = field(default_factory=StagesConfig)
     yielding: YieldingConfig = field(default_factory=YieldingConfig)
+    route: RouteConfig = field(default_factory=RouteConfig)
     qp: QpConfig = field(default_factory=QpConfig)
     sim: SimConfig = field(default_factory=SimConfig)
+
+    def __post_init__(self) -> None:
+        if self.route.tolerance > self.robot.radius:
+            raise ConfigError(f"route.tolerance = {self.route.tolerance} must be <= robot.radius = "
+                              f"{self.robot.radius}: the free threshold robot.radius - route.tolerance is a clearance")
 
     def controller_config(self) -> _core.ControllerConfig:
         """The C++ controller's configuration: robot limits and radius, and the control,

@@ -17,7 +17,7 @@ grid:
   l_thr: 0.5           # occupied when above
   num_beams: 720       # beams over 360 degrees
   z_min: 0.1           # m, world frame
-  z_max: 1.8           # m, world frame
+  z_max: 0.7           # m, world frame: the robot's height and a margin; it passes under what is higher
   min_range: 0.2       # m, nearer planar returns are the robot itself
   max_range: 10.0      # m, farther returns only clear
 scene:
@@ -84,6 +84,19 @@ yielding:
   gain: 1.0                # 1/s, class-K gain of the soft barrier
   margin: 0.2              # m, delta of the soft barrier
   samples: 8               # tau samples before the golden-section refinement
+route:
+  enabled: true            # false: steer straight to the goal, the paper's local guidance only
+  replan_period: 0.5       # s, the route is replanned at scans at least this far apart
+  resolution: 0.1          # m, planning cell side
+  tolerance: 0.1           # m, cells with clearance >= robot.radius - this are free
+  comfort: 0.5             # m, clearance beyond the free threshold that still costs extra
+  comfort_weight: 1.0      # extra cost per metre where the route hugs a wall
+  tight_cost: 50.0         # cost per metre below the free threshold
+  unknown_cost: 1.0        # cost per metre through never-observed cells (1 = optimistic)
+  margin: 3.0              # m, the search raster extends this far around the explored area
+  lookahead: 3.0           # m, the waypoint is at most this far along the route
+  person_clearance: 0.2    # m, occupied cells this far beyond a track's radius are not walls
+  probe_radius: 1.5        # m, never-observed cells this close to where the robot has been count as wall
 qp:
   eps_coarse: 0.0001       # first ProxQP solve; its active set is then solved exactly
   eps_abs: 1.0e-09         # second ProxQP solve, when polishing the first fails

@@ -17,6 +17,8 @@ add_executable(memnav_tests
   test_yield.cpp
   test_lidar.cpp
   test_camera.cpp
+  test_distance_transform.cpp
+  test_route_planner.cpp
 )
 target_link_libraries(memnav_tests PRIVATE memnav_core GTest::gtest_main)
 gtest_discover_tests(memnav_tests DISCOVERY_TIMEOUT 60)

@@ -7,7 +7,7 @@ import pytest
 import memnav
 from memnav import _core
 from memnav.config import (ConfigError, FieldsConfig, GridConfig, GuidanceConfig, MemnavConfig, QpConfig, RobotConfig,
-                           SceneConfig, YieldingConfig, describe)
+                           RouteConfig, SceneConfig, YieldingConfig, describe)
 
 
 def test_yaml_defaults_match_the_dataclasses():
@@ -23,6 +23,7 @@ def test_yaml_defaults_match_the_dataclasses():
     (GuidanceConfig, _core.GuidanceConfig()),
     (YieldingConfig, _core.YieldConfig()),
     (QpConfig, _core.QpSettings()),
+    (RouteConfig, _core.RouteConfig()),
 ])
 def test_cpp_defaults_match_python_defaults(section, core):
     shared = [f for f in dataclasses.fields(section) if hasattr(core, f.name) and f.default is not None]
@@ -67,7 +68,7 @@ def test_scene_eps_defaults_to_the_robot_diameter():
     ({"grid": {"num_beams": 3}}, r"grid.num_beams = 3 is out of range: allowed \[8, 65536\]"),
     ({"grid": {"num_beams": 7.5}}, r"grid.num_beams = 7.5 has type float; expected int"),
     ({"grid": {"l_thr": 9.0}}, r"grid.l_thr = 9.0 is out of range: allowed \(grid.l_min, grid.l_max\)"),
-    ({"grid": {"z_min": 2.0}}, r"grid.z_min = 2.0 is out of range: must be < grid.z_max = 1.8"),
+    ({"grid": {"z_min": 2.0}}, r"grid.z_min = 2.0 is out of range: must be < grid.z_max = 0.7"),
     ({"grid": {"max_range": float("nan")}}, r"grid.max_range = nan is not finite"),
     ({"grid": {"resolution": 0.001}}, r"grid.max_range = 10.0 is out of range: must be <= 4000 cells"),
     ({"scene": {"n_s": 0}}, r"scene.n_s = 0 is out of range: allowed \[1, 10000\] points"),
@@ -115,3 +116,8 @@ def test_describe_lists_every_key():
     for section in (memnav.RobotConfig, GridConfig, SceneConfig, FieldsConfig):
         for f in dataclasses.fields(section):
             assert f".{f.name} |" in table
+
+
+def test_route_tolerance_beyond_the_robot_radius_is_one_clear_error():
+    with pytest.raises(ConfigError, match="route.tolerance"):
+        MemnavConfig.from_dict({"robot": {"radius": 0.2}, "route": {"tolerance": 0.3}})

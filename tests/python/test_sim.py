@@ -87,18 +87,9 @@ def test_same_seed_same_trajectory(hospital):
     assert not np.array_equal(a.people_xy, c.people_xy)
 
 
-KNOWN_STATIC_FAILURES = {
-    # Issue 5 open: after leaving a room through its door the robot is drawn back in along
-    # the straight line to the goal (H1, H3), detours into a dead-end room and cannot find
-    # the goal room's door (H5), or stalls in the shelf aisles (W1, W2). docs/sim.md.
-    "H1", "H3", "H5", "W1", "W2"}
-
-
 @pytest.mark.parametrize("world_name,scenario", [("hospital", s) for s in ("H1", "H2", "H3", "H4", "H5", "H6")] +
                          [("warehouse", "W1"), ("warehouse", "W2")])
-def test_static_sanity_mcbf_reaches_the_goal_without_people(world_name, scenario, request):
-    if scenario in KNOWN_STATIC_FAILURES:
-        request.applymarker(pytest.mark.xfail(strict=True, reason="known gap, issue 5 open"))
+def test_static_sanity_mcbf_reaches_the_goal_without_people(world_name, scenario):
     ep = run_episode(SimWorld.builtin(world_name), scenario, people=False, config=short(120.0))
     m = ep.metrics
     assert m["success"], f"stopped at {ep.states[-1].round(2)}"

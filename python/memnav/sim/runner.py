@@ -154,7 +154,8 @@ def run_episode(world: SimWorld, scenario_id: str, method: str = "mcbf", seed: i
             frames.append({"t": t, "state": (state.x, state.y, state.theta), "people": [p for p, _ in people_now],
                            "hits": last_hits, "fields": nav.fields, "stage": cmd.stage,
                            "temporary": np.array(cmd.diagnostics.decision.goal) if
-                           cmd.diagnostics.decision.temporary_goal else None})
+                           cmd.diagnostics.decision.temporary_goal else None,
+                           "waypoint": cmd.waypoint, "route": nav.route.path if nav.route is not None else None})
         last = applied
         state = _core.unicycle_step(state, applied, dt)
         bar.update(1)

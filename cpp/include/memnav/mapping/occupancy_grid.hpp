@@ -34,7 +34,7 @@ struct GridConfig {
   // How a scan becomes beams.
   int num_beams = 720;
   double z_min = 0.1;       ///< [m], world frame
-  double z_max = 1.8;       ///< [m], world frame
+  double z_max = 0.7;       ///< [m], world frame: the robot height and a margin
   double min_range = 0.2;   ///< [m]
   double max_range = 10.0;  ///< [m]
 

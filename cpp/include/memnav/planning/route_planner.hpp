@@ -1,0 +1,101 @@
+#pragma once
+// Memory-aware route to the goal (beyond the paper).
+//
+// The paper's guidance is local: phi comes from rollouts along one isoline with the
+// straight-line distance to the goal as cost, so a robot that must leave a room away from
+// the goal, or whose goal room's door faces away from it, can circle (exit, then re-enter
+// because the inside of the room is nearer the goal). The occupancy grid remembers every
+// wall seen so far; an A* search over it, optimistic about cells never observed, gives the
+// shortest route known to be possibly open. The controller then steers to a waypoint on
+// that route, the farthest point within `lookahead` that the robot sees in a straight,
+// clear line; the MCBF-QP keeps its role of keeping the robot safe around it.
+//
+// The search runs on a coarser raster than the grid (`resolution`); a planning cell is
+// blocked when any grid cell inside it is occupied, except cells inside a tracked
+// person's disc (people are the dynamic fields' job, and they move). Optimism has one
+// trap: a stretch of wall the LiDAR cannot see (behind a chair, under a desk) looks like
+// a way out that the robot never gets to observe, so it circles in front of it. Cells
+// still unknown although the robot has been within probe_radius of them are therefore
+// walls; the planner remembers where the robot has been (every plan's start) for this.
+// A door is seen to be free when the robot is near it, so it stays open.
+
+#include <cstdint>
+#include <vector>
+
+#include "memnav/core/types.hpp"
+#include "memnav/mapping/occupancy_grid.hpp"
+
+namespace memnav {
+
+struct RouteConfig {
+  double resolution = 0.1;      ///< planning cell side [m]; a multiple of the grid's is best
+  double robot_radius = 0.25;   ///< [m]
+  double tolerance = 0.1;       ///< cells with clearance >= robot_radius - tolerance are free [m]
+  double comfort = 0.5;         ///< clearance beyond the free threshold that still costs extra [m]
+  double comfort_weight = 1.0;  ///< extra cost per metre at zero comfort (walls hugged)
+  double tight_cost = 50.0;     ///< cost per metre through cells below the free threshold
+  double unknown_cost = 1.0;    ///< cost per metre through never-observed cells (1 = optimistic)
+  double margin = 3.0;          ///< the search raster extends this far around the explored area [m]
+  double lookahead = 3.0;       ///< the waypoint is at most this far along the route [m]
+  double person_clearance = 0.2; ///< grid cells this far beyond a track's radius are not walls [m]
+  /// Never-observed cells this close to where the robot has been count as wall [m]: the
+  /// robot was near enough to see them and did not, so they lie in a shadow.
+  double probe_radius = 1.5;
+  void validate() const;
+};
+
+struct Route {
+  bool found = false;
+  std::vector<Vec2> path;  ///< planning cell centres from the start to the goal [m]
+  double length = 0.0;     ///< path length [m]
+  double cost = 0.0;       ///< weighted length the search minimised [m]
+  int expanded = 0;        ///< cells the search closed
+  double plan_ms = 0.0;    ///< wall time of plan() [ms]
+};
+
+class RoutePlanner {
+ public:
+  explicit RoutePlanner(const RouteConfig& config = RouteConfig{});
+
+  /// Plans from `start` to `goal` [m] over what `grid` remembers, and remembers `start` as
+  /// visited. Without a route (the goal enclosed by walls already seen) found = false.
+  const Route& plan(const OccupancyGrid& grid, const Vec2& start, const Vec2& goal, const Tracks& tracks);
+
+  /// The point to steer to from `position` along the last route: the farthest route point
+  /// within `lookahead` of arc length (counted from the route point nearest `position`)
+  /// reached by a clear straight line; the goal itself once the route is done. Returns
+  /// `goal` when there is no route.
+  Vec2 waypoint(const Vec2& position, const Vec2& goal) const;
+
+  const Route& route() const { return route_; }
+  const RouteConfig& config() const { return config_; }
+  /// Clearance [m] of the planning cell containing `xy` in the last plan's raster
+  /// (+inf outside it or with no obstacle in it).
+  double clearance(const Vec2& xy) const;
+
+ private:
+  bool in_raster(int ix, int iy) const { return ix >= 0 && iy >= 0 && ix < width_ && iy < height_; }
+  Eigen::Vector2i cell_of(const Vec2& xy) const;
+  Vec2 center_of(int ix, int iy) const;
+  /// Marks the never-observed cells within probe_radius of a visited position.
+  void block_shadows(std::vector<std::uint8_t>& occupied) const;
+  void remember_position(const Vec2& position);
+  /// Whether every planning cell the segment a -> b crosses has clearance >= floor.
+  bool segment_clear(const Vec2& a, const Vec2& b, double floor) const;
+
+  RouteConfig config_;
+  Route route_;
+  std::vector<double> arc_;  ///< arc length of each route point from the start [m]
+  // Raster of the last plan.
+  Vec2 origin_ = Vec2::Zero();  ///< corner of cell (0, 0) [m]
+  int width_ = 0, height_ = 0;
+  std::vector<float> clearance_;       ///< [m]
+  std::vector<std::uint8_t> known_;    ///< 1 when some grid cell inside was observed
+  std::vector<Vec2> visited_;          ///< plan starts, thinned to 2 cells apart [m]
+  // Search scratch, reused.
+  std::vector<double> g_;
+  std::vector<int> parent_;
+  std::vector<std::uint8_t> closed_;
+};
+
+}  // namespace memnav

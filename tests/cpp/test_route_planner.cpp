@@ -1,0 +1,220 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "memnav/planning/route_planner.hpp"
+
+namespace memnav {
+namespace {
+
+// A grid that has seen the box [x0, x1] x [y0, y1] as free floor.
+void observe_free(OccupancyGrid& grid, double x0, double y0, double x1, double y1) {
+  const Eigen::Vector2i a = grid.cell_of({x0, y0}), b = grid.cell_of({x1, y1});
+  for (int cy = a.y(); cy <= b.y(); ++cy) {
+    for (int cx = a.x(); cx <= b.x(); ++cx) grid.set_logodds(cx, cy, -2.0f);
+  }
+}
+
+// A wall of grid cells along a -> b, one cell thick.
+void wall(OccupancyGrid& grid, const Vec2& a, const Vec2& b) {
+  const int n = static_cast<int>(std::ceil((b - a).norm() / (0.5 * grid.resolution()))) + 1;
+  for (int i = 0; i <= n; ++i) {
+    const Eigen::Vector2i c = grid.cell_of(a + (b - a) * (double(i) / n));
+    grid.set_logodds(c.x(), c.y(), 3.5f);
+  }
+}
+
+// Smallest clearance of the route's points from the grid's occupied cells [m].
+double route_clearance(const OccupancyGrid& grid, const Route& route) {
+  double best = 1e9;
+  for (const Vec2& p : route.path) {
+    const Eigen::Vector2i c = grid.cell_of(p);
+    for (int dy = -20; dy <= 20; ++dy) {
+      for (int dx = -20; dx <= 20; ++dx) {
+        if (grid.occupied(c.x() + dx, c.y() + dy)) {
+          best = std::min(best, (grid.cell_center(c.x() + dx, c.y() + dy) - p).norm());
+        }
+      }
+    }
+  }
+  return best;
+}
+
+TEST(RoutePlanner, OpenFloorGivesTheStraightLine) {
+  OccupancyGrid grid;
+  observe_free(grid, -1, -1, 6, 1);
+  RoutePlanner planner;
+  const Route& r = planner.plan(grid, {0, 0}, {5, 0}, {});
+  ASSERT_TRUE(r.found);
+  EXPECT_NEAR(r.length, 5.0, 0.05);
+  EXPECT_LT((planner.waypoint({0, 0}, {5, 0}) - Vec2(3.0, 0.0)).norm(), 0.15) << "lookahead 3 m along the line";
+  EXPECT_EQ(planner.waypoint({3, 0}, {5, 0}), Vec2(5, 0)) << "the goal in sight and within the lookahead";
+}
+
+TEST(RoutePlanner, GoesThroughTheDoorOfAWall) {
+  OccupancyGrid grid;
+  observe_free(grid, -3, -6, 3, 6);
+  // A wall along y = 0 from x = -3 to 3 with a 1 m door centred at x = 2.
+  wall(grid, {-3, 0}, {1.5, 0});
+  wall(grid, {2.5, 0}, {3, 0});
+  // Close the sides so the door is the only way.
+  wall(grid, {-3, -6}, {-3, 6});
+  wall(grid, {3, -6}, {3, 6});
+  RoutePlanner planner;
+  const Route& r = planner.plan(grid, {-2, -2}, {-2, 2}, {});
+  ASSERT_TRUE(r.found);
+  bool through_door = false;
+  for (const Vec2& p : r.path) through_door |= std::abs(p.y()) < 0.06 && p.x() > 1.5 && p.x() < 2.5;
+  EXPECT_TRUE(through_door);
+  // Shortest way: two legs to the door and back, about 2 * hypot(4, 2) = 8.9 m.
+  EXPECT_GT(r.length, 8.5);
+  EXPECT_LT(r.length, 9.8);
+  EXPECT_GT(route_clearance(grid, r), 0.3) << "keeps off the walls by more than the robot radius";
+}
+
+TEST(RoutePlanner, LeavesARoomWhoseDoorFacesAwayFromTheGoal) {
+  // The circling case of the local guidance: a 4 x 4 m room with its door on the side
+  // opposite the goal. The route (and so the first waypoint) heads for the door.
+  OccupancyGrid grid;
+  observe_free(grid, -2, -2, 2, 2);
+  wall(grid, {-2, -2}, {2, -2});
+  wall(grid, {-2, 2}, {2, 2});
+  wall(grid, {2, -2}, {2, 2});                   // east wall, towards the goal, closed
+  wall(grid, {-2, -2}, {-2, -0.5});              // west wall with a 1 m door
+  wall(grid, {-2, 0.5}, {-2, 2});
+  RoutePlanner planner;
+  const Vec2 goal(8, 0);
+  const Route& r = planner.plan(grid, {1, 0}, goal, {});
+  ASSERT_TRUE(r.found);
+  const Vec2 w = planner.waypoint({1, 0}, goal);
+  EXPECT_LT(w.x(), 0.0) << "the waypoint leads west, to the door, not east to the goal";
+  EXPECT_GT(r.length, 12.0);
+}
+
+TEST(RoutePlanner, IsOptimisticAboutCellsNeverSeen) {
+  OccupancyGrid grid;
+  observe_free(grid, -2, -2, 2, 2);  // only the robot's surroundings are known
+  RoutePlanner planner;
+  const Route& r = planner.plan(grid, {0, 0}, {10, 0}, {});
+  ASSERT_TRUE(r.found);
+  EXPECT_NEAR(r.length, 10.0, 0.05);
+}
+
+TEST(RoutePlanner, UnknownCostPrefersSeenFloor) {
+  // Two ways round a wall: 1 m shorter through unseen space, or through observed floor.
+  OccupancyGrid grid;
+  observe_free(grid, -1, -3, 6, 0.5);
+  wall(grid, {2.5, -2}, {2.5, 6});
+  RouteConfig config;
+  config.unknown_cost = 1.0;
+  RoutePlanner optimistic(config);
+  const Route& a = optimistic.plan(grid, {0, 0}, {5, 0}, {});
+  ASSERT_TRUE(a.found);
+  const double a_length = a.length;
+  config.unknown_cost = 3.0;
+  RoutePlanner cautious(config);
+  const Route& b = cautious.plan(grid, {0, 0}, {5, 0}, {});
+  ASSERT_TRUE(b.found);
+  EXPECT_GE(b.length, a_length - 1e-9);
+  EXPECT_GT(b.cost, a_length);
+}
+
+TEST(RoutePlanner, AGoalWalledInByWhatWasSeenHasNoRoute) {
+  OccupancyGrid grid;
+  observe_free(grid, -1, -1, 8, 3);
+  wall(grid, {4, -1}, {6, -1});
+  wall(grid, {4, 1}, {6, 1});
+  wall(grid, {4, -1}, {4, 1});
+  wall(grid, {6, -1}, {6, 1});
+  RoutePlanner planner;
+  EXPECT_FALSE(planner.plan(grid, {0, 0}, {5, 0}, {}).found);
+  EXPECT_EQ(planner.waypoint({0, 0}, {5, 0}), Vec2(5, 0)) << "no route: steer to the goal itself";
+}
+
+TEST(RoutePlanner, PeopleAreNotWalls) {
+  OccupancyGrid grid;
+  observe_free(grid, -1, -1, 6, 1);
+  wall(grid, {-1, -0.6}, {6, -0.6});
+  wall(grid, {-1, 0.6}, {6, 0.6});
+  // A person's returns fill the corridor at x = 3.
+  for (double y = -0.6; y <= 0.6; y += 0.05) {
+    const Eigen::Vector2i c = grid.cell_of({3.0, y});
+    grid.set_logodds(c.x(), c.y(), 3.5f);
+  }
+  RouteConfig config;
+  config.probe_radius = 0.0;  // the corridor's open ends are near the start
+  RoutePlanner planner(config);
+  const Route& around = planner.plan(grid, {0, 0}, {5, 0}, {});
+  ASSERT_TRUE(around.found);
+  EXPECT_GT(around.length, 7.0) << "untracked returns are a wall: round the corridor's ends";
+  Track person;
+  person.position = {3.0, 0.0};
+  person.radius = 0.4;
+  const Route& r = planner.plan(grid, {0, 0}, {5, 0}, {person});
+  ASSERT_TRUE(r.found);
+  EXPECT_NEAR(r.length, 5.0, 0.1);
+}
+
+TEST(RoutePlanner, WaypointStopsAtTheCorner) {
+  // An L-shaped corridor: east 4 m, then north. The straight line from the start to the
+  // waypoint must stay clear, so the waypoint cannot cut the corner.
+  OccupancyGrid grid;
+  observe_free(grid, -1, -1, 5, 6);
+  wall(grid, {-1, -1}, {5, -1});
+  wall(grid, {5, -1}, {5, 6});
+  wall(grid, {-1, 1}, {3, 1});
+  wall(grid, {3, 1}, {3, 6});
+  RouteConfig config;
+  config.lookahead = 8.0;
+  RoutePlanner planner(config);
+  const Vec2 goal(4, 5);
+  ASSERT_TRUE(planner.plan(grid, {0, 0}, goal, {}).found);
+  const Vec2 w = planner.waypoint({0, 0}, goal);
+  EXPECT_GT(w.x(), 2.5) << "as far as the corner";
+  // The sight line to it passes the inner corner (3, 1) on the corridor's side.
+  const Vec2 corner(3, 1);
+  const double t = std::clamp((corner - Vec2::Zero()).dot(w) / w.squaredNorm(), 0.0, 1.0);
+  const Vec2 closest = t * w;
+  EXPECT_LT(closest.y(), corner.y());
+  EXPECT_GT((closest - corner).norm(), 0.1);
+  EXPECT_GT(planner.clearance(w), 0.15);
+}
+
+TEST(RoutePlanner, AShadowTheRobotWasNearIsAWallAndASeenDoorIsNot) {
+  // A closed box with a 0.8 m stretch of its north wall (y = 1, x in [2, 2.8]) never seen.
+  auto make = [](bool gap_seen) {
+    OccupancyGrid grid;
+    observe_free(grid, -1, -1, 6, 0.9);
+    wall(grid, {-1, 1}, {2, 1});
+    wall(grid, {2.8, 1}, {6, 1});
+    wall(grid, {-1, -1}, {6, -1});
+    wall(grid, {-1, -1}, {-1, 1});
+    wall(grid, {6, -1}, {6, 1});
+    if (gap_seen) observe_free(grid, 2.05, 0.9, 2.75, 3);
+    return grid;
+  };
+  const Vec2 goal(2.4, 3);
+  RoutePlanner planner;
+  const OccupancyGrid hidden = make(false);
+  EXPECT_TRUE(planner.plan(hidden, {0, 0}, goal, {}).found) << "far from the gap: it may be a way out";
+  EXPECT_FALSE(planner.plan(hidden, {2.4, 0}, goal, {}).found) << "been within 1.5 m and not seen: a shadow";
+  EXPECT_FALSE(planner.plan(hidden, {0, 0}, goal, {}).found) << "the planner remembers where the robot was";
+  EXPECT_TRUE(planner.plan(make(true), {0, 0}, goal, {}).found) << "a door seen to be open stays open";
+  RouteConfig config;
+  config.probe_radius = 0.0;
+  RoutePlanner optimistic(config);
+  EXPECT_TRUE(optimistic.plan(hidden, {2.4, 0}, goal, {}).found);
+}
+
+TEST(RoutePlanner, RejectsBadConfig) {
+  RouteConfig config;
+  config.resolution = 0.0;
+  EXPECT_THROW(RoutePlanner{config}, std::invalid_argument);
+  config = RouteConfig{};
+  config.tolerance = 1.0;
+  EXPECT_THROW(RoutePlanner{config}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace memnav
