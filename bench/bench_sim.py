@@ -1,7 +1,7 @@
 """Simulator and closed-loop benchmarks (issue 5), one core.
 
     .venv/bin/python bench/bench_sim.py            # LiDAR and closed-loop step timing
-    .venv/bin/python bench/bench_sim.py --table    # also every scenario, 5 seeds, with and without people
+    .venv/bin/python bench/bench_sim.py --table    # also every scenario and method, 5 seeds, with and without people
 
 LiDAR: one 16 x 1024 scan in the hospital with the scenario's 20 people, at 200 poses along
 H1's reference path; the reference is the same scan from the pure-numpy 2.5-D caster
@@ -75,24 +75,34 @@ def loop_table():
     print(f"| simulated / wall time | {sim_time:.1f} s / {wall:.1f} s = {sim_time / wall:.1f}x real time (target >= 5x) |")
 
 
-def scenario_table(seeds=5):
-    rows = []
+def scenario_table(seeds=5, methods=("mcbf", "cbf")):
     cases = [(w, s) for w in ("hospital", "warehouse") for s in SimWorld.builtin(w).scenarios]
     worlds = {w: SimWorld.builtin(w) for w in ("hospital", "warehouse")}
-    print("\n| scenario | no people: reached, time | with people: success | collisions / encounters | "
-          "tortuosity (mean of successes) | infeasible steps (mean) |")
-    print("|---|---|---|---|---|---|")
-    for w, s in tqdm(cases, desc="scenarios", leave=False):
-        static = run_episode(worlds[w], s, seed=0, people=False).metrics
-        eps = [run_episode(worlds[w], s, seed=k).metrics for k in range(seeds)]
+    print(f"\n| scenario | method | no people: reached, time | with people ({seeds} seeds): success | "
+          "collisions / encounters | tortuosity (mean of successes) | time to goal (mean of successes) | "
+          "min clearance to walls | infeasible steps (mean) |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    totals = {m: [0, 0, 0, 0] for m in methods}  # static reached, successes, collisions, encounters
+    for (w, s), method in tqdm([(c, m) for c in cases for m in methods], desc="episodes", leave=False):
+        static = run_episode(worlds[w], s, method, seed=0, people=False).metrics
+        eps = [run_episode(worlds[w], s, method, seed=k).metrics for k in range(seeds)]
         ok = [m for m in eps if m["success"]]
         coll = sum(m["collisions"] for m in eps)
         enc = sum(m["encounters"] for m in eps)
         tort = f"{np.mean([m['tortuosity'] for m in ok]):.2f}" if ok else "-"
+        ttg = f"{np.mean([m['time_to_goal'] for m in ok]):.1f} s" if ok else "-"
         static_text = f"yes, {static['time_to_goal']:.1f} s" if static["success"] else "no"
-        print(f"| {s} | {static_text} | {len(ok)}/{seeds} | {coll}/{enc} | {tort} | "
-              f"{np.mean([m['infeasible_steps'] for m in eps]):.0f} |")
-    return rows
+        clearance = min(m["min_clearance"] for m in eps + [static])
+        print(f"| {s} | {method} | {static_text} | {len(ok)}/{seeds} | {coll}/{enc} | {tort} | {ttg} | "
+              f"{clearance:.3f} m | {np.mean([m['infeasible_steps'] for m in eps]):.0f} |", flush=True)
+        t = totals[method]
+        t[0] += bool(static["success"])
+        t[1] += len(ok)
+        t[2] += coll
+        t[3] += enc
+    for method, (reached, successes, coll, enc) in totals.items():
+        print(f"| all | {method} | {reached}/{len(cases)} | {successes}/{seeds * len(cases)} | {coll}/{enc} = "
+              f"{coll / max(enc, 1):.3f} | | | | |")
 
 
 if __name__ == "__main__":
