@@ -79,30 +79,32 @@ def scenario_table(seeds=5, methods=("mcbf", "cbf")):
     cases = [(w, s) for w in ("hospital", "warehouse") for s in SimWorld.builtin(w).scenarios]
     worlds = {w: SimWorld.builtin(w) for w in ("hospital", "warehouse")}
     print(f"\n| scenario | method | no people: reached, time | with people ({seeds} seeds): success | "
-          "collisions / encounters | tortuosity (mean of successes) | time to goal (mean of successes) | "
+          "collisions / encounters (robot approaching) | tortuosity (mean of successes) | time to goal (mean of successes) | "
           "min clearance to walls | infeasible steps (mean) |")
     print("|---|---|---|---|---|---|---|---|---|")
-    totals = {m: [0, 0, 0, 0] for m in methods}  # static reached, successes, collisions, encounters
+    totals = {m: [0, 0, 0, 0, 0] for m in methods}  # static reached, successes, collisions, encounters, approaching
     for (w, s), method in tqdm([(c, m) for c in cases for m in methods], desc="episodes", leave=False):
         static = run_episode(worlds[w], s, method, seed=0, people=False).metrics
         eps = [run_episode(worlds[w], s, method, seed=k).metrics for k in range(seeds)]
         ok = [m for m in eps if m["success"]]
         coll = sum(m["collisions"] for m in eps)
+        approaching = sum(m["collisions_robot_approaching"] for m in eps)
         enc = sum(m["encounters"] for m in eps)
         tort = f"{np.mean([m['tortuosity'] for m in ok]):.2f}" if ok else "-"
         ttg = f"{np.mean([m['time_to_goal'] for m in ok]):.1f} s" if ok else "-"
         static_text = f"yes, {static['time_to_goal']:.1f} s" if static["success"] else "no"
         clearance = min(m["min_clearance"] for m in eps + [static])
-        print(f"| {s} | {method} | {static_text} | {len(ok)}/{seeds} | {coll}/{enc} | {tort} | {ttg} | "
+        print(f"| {s} | {method} | {static_text} | {len(ok)}/{seeds} | {coll}/{enc} ({approaching}) | {tort} | {ttg} | "
               f"{clearance:.3f} m | {np.mean([m['infeasible_steps'] for m in eps]):.0f} |", flush=True)
         t = totals[method]
         t[0] += bool(static["success"])
         t[1] += len(ok)
         t[2] += coll
         t[3] += enc
-    for method, (reached, successes, coll, enc) in totals.items():
+        t[4] += approaching
+    for method, (reached, successes, coll, enc, approaching) in totals.items():
         print(f"| all | {method} | {reached}/{len(cases)} | {successes}/{seeds * len(cases)} | {coll}/{enc} = "
-              f"{coll / max(enc, 1):.3f} | | | | |")
+              f"{coll / max(enc, 1):.3f} ({approaching}) | | | | |")
 
 
 if __name__ == "__main__":

@@ -6,6 +6,10 @@
 - collisions: people whose disc overlapped the robot's disc at some step (centre distance
   below the sum of the radii); each person counts once per episode.
 - human collision rate: collisions / encounters (0 when there was no encounter).
+- collisions_robot_approaching (beyond the paper): collisions at whose first contact the
+  robot was moving toward the person faster than 0.05 m/s (its velocity over the step
+  before, projected on the direction to the person's centre). The simulated people do not
+  react, so the rest are people walking into a robot that stood or moved away.
 - tortuosity: path length over the straight-line distance from the initial to the final
   position (so a failed run that stopped early is measured on what it drove).
 - static_collisions: steps at which the robot's disc entered static geometry that reaches
@@ -19,7 +23,9 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["episode_metrics", "count_people_events"]
+__all__ = ["episode_metrics", "count_people_events", "robot_approach_speeds"]
+
+APPROACHING = 0.05  # m/s, a robot closing faster than this at first contact ran into the person
 
 
 def count_people_events(robot_xy: np.ndarray, people_xy: np.ndarray, robot_radius: float, people_radius: np.ndarray,
@@ -33,6 +39,23 @@ def count_people_events(robot_xy: np.ndarray, people_xy: np.ndarray, robot_radiu
     encountered = (d < encounter_radius).any(axis=0)
     collided = (d < robot_radius + people_radius[None, :]).any(axis=0)
     return int(encountered.sum()), int(collided.sum())
+
+
+def robot_approach_speeds(robot_xy: np.ndarray, people_xy: np.ndarray, robot_radius: float,
+                          people_radius: np.ndarray, dt: float) -> np.ndarray:
+    """For each person the robot collided with, the robot's speed toward that person's centre
+    at the first contact [m/s] (positive: closing), from the step before it."""
+    if people_xy.size == 0 or len(robot_xy) < 2:
+        return np.zeros(0)
+    d = np.linalg.norm(people_xy - robot_xy[:, None, :], axis=2)
+    contact = d < robot_radius + people_radius[None, :]
+    speeds = []
+    for j in np.flatnonzero(contact.any(axis=0)):
+        k = max(1, int(np.argmax(contact[:, j])))
+        towards = people_xy[k, j] - robot_xy[k]
+        towards /= max(np.linalg.norm(towards), 1e-12)
+        speeds.append(float((robot_xy[k] - robot_xy[k - 1]) @ towards / dt))
+    return np.asarray(speeds)
 
 
 def episode_metrics(*, reached: bool, dt: float, steps: int, robot_xy: np.ndarray, people_xy: np.ndarray,
@@ -49,6 +72,8 @@ def episode_metrics(*, reached: bool, dt: float, steps: int, robot_xy: np.ndarra
         "encounters": encounters,
         "collisions": collisions,
         "collision_rate": collisions / encounters if encounters else 0.0,
+        "collisions_robot_approaching": int(np.sum(robot_approach_speeds(robot_xy, people_xy, robot_radius,
+                                                                         people_radius, dt) > APPROACHING)),
         "static_collisions": entries,
         "tortuosity": path / straight if straight > 1e-9 else float("inf"),
         "path_length": path,

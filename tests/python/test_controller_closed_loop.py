@@ -98,6 +98,49 @@ def test_boxed_in_brakes_and_reports_infeasible():
     assert violation(out.command.omega) <= violation(0.5 - 3.0 * 0.05) + 1e-12
 
 
+def least_violation_osqp(rows, box, brake, weights):
+    """min sum w_i s_i^2 + 1e-4 |u - brake|^2 s.t. a_i u + s_i >= b_i, s >= 0, u in box, by OSQP."""
+    from test_qp_osqp import solve_osqp
+
+    m = len(rows)
+    h = np.diag(np.concatenate([[2e-4, 2e-4], 2.0 * np.asarray(weights)]))
+    g = np.concatenate([-2e-4 * brake, np.zeros(m)])
+    a = np.hstack([np.array([r.a for r in rows]), np.eye(m)])
+    lo = np.concatenate([[box.v_lo, box.omega_lo], np.zeros(m)])
+    hi = np.concatenate([[box.v_hi, box.omega_hi], np.full(m, np.inf)])
+    ref = solve_osqp(h, g, a, np.array([r.b for r in rows]), lo, hi)
+    assert ref.info.status == "solved"
+    return ref.x[:2]
+
+
+def test_squeezed_between_a_wall_and_a_person_the_fallback_keeps_off_the_wall():
+    # A wall 0.4 m to the robot's left, a person closing fast from the right: no admissible
+    # command satisfies both rows. Trading shortfalls one for one (OSQP, equal weights),
+    # the robot would swerve into the wall's row to gain on the person's; the fallback
+    # gives way to the person only as far as the wall allows: no more wall shortfall than
+    # braking, and the static rows' weight reproduced by OSQP.
+    walls = polyline_fields([[(-5.0, 0.4), (5.0, 0.4)]])
+    fields = _core.FieldSet(walls)
+    fields.add_circle(_core.Track(1, np.array([0.2, -0.75]), np.array([0.0, 1.2]), PERSON_RADIUS))
+    ctrl = _core.McbfController(config())
+    last = _core.Command(0.3, 0.0)
+    out = ctrl.step(_core.UnicycleState(0.0, 0.0, 0.0), last, np.array([5.0, 0.0]), fields)
+    assert out.status == QpStatus.INFEASIBLE
+    u = np.array([out.command.v, out.command.omega])
+    box = _core.admissible_commands(_core.UnicycleLimits(), last, 0.05)
+    brake = np.array([0.3 - 1.0 * 0.05, 0.0])
+    static = [fields.entries[r.field_index].kind == _core.FieldKind.ENVIRONMENT for r in out.rows]
+
+    def wall_shortfall(command):
+        return sum(max(0.0, r.b - r.a @ command) for r, k in zip(out.rows, static) if k)
+
+    assert wall_shortfall(u) <= wall_shortfall(brake) + 1e-6
+    np.testing.assert_allclose(u, least_violation_osqp(out.rows, box, brake, [1e4 if k else 1.0 for k in static]),
+                               atol=1e-4)
+    one_for_one = least_violation_osqp(out.rows, box, brake, [1.0] * len(static))
+    assert wall_shortfall(one_for_one) > wall_shortfall(u) + 0.01
+
+
 def test_a_violated_heading_barrier_is_left_by_turning_not_held_by_braking():
     # Parallel to a wall, slightly inside the margin (as after a refit of the wall's field):
     # only turning away raises the heading-augmented barrier. From rest the first steps are

@@ -10,7 +10,7 @@ import memnav
 from memnav import _core
 from memnav.config import MemnavConfig
 from memnav.io.ros_map import RosMap, write_ros_map
-from memnav.metrics import count_people_events
+from memnav.metrics import count_people_events, robot_approach_speeds
 from memnav.sim.people import Walker
 from memnav.sim.runner import run_episode
 from memnav.sim.world import SimWorld
@@ -79,6 +79,20 @@ def test_a_crossing_person_is_one_encounter_and_an_overlap_one_collision():
     assert enc == 2 and coll == 1
 
 
+def test_who_closed_in_at_a_collision():
+    dt = 0.05
+    k = np.arange(100)
+    driving = np.stack([0.05 * k, np.zeros(100)], 1)          # 1 m/s along x
+    standing = np.tile([3.0, 0.0], (100, 1))                   # in the robot's way
+    speeds = robot_approach_speeds(driving, standing[:, None, :], 0.25, np.array([0.3]), dt)
+    assert speeds == pytest.approx([1.0])
+    parked = np.zeros((100, 2))
+    walker = np.stack([3.0 - 0.05 * k, np.zeros(100)], 1)     # walks into the parked robot
+    assert robot_approach_speeds(parked, walker[:, None, :], 0.25, np.array([0.3]), dt) == pytest.approx([0.0])
+    backing = np.stack([-0.02 * k, np.zeros(100)], 1)          # backs away at 0.4 m/s, caught
+    assert robot_approach_speeds(backing, walker[:, None, :], 0.25, np.array([0.3]), dt)[0] < 0.0
+
+
 def test_same_seed_same_trajectory(hospital):
     a = run_episode(hospital, "H6", seed=3, config=short(6.0))
     b = run_episode(hospital, "H6", seed=3, config=short(6.0))
@@ -111,7 +125,7 @@ def test_track_delay_and_noise_reach_the_navigator(hospital):
 def test_metrics_have_every_field(hospital):
     m = run_episode(hospital, "H6", seed=0, config=short(3.0)).metrics
     for key in ("success", "collisions", "encounters", "static_collisions", "tortuosity", "path_length",
-                "time_to_goal", "min_clearance", "control_step_ms", "infeasible_steps"):
+                "time_to_goal", "min_clearance", "control_step_ms", "infeasible_steps", "collisions_robot_approaching"):
         assert key in m
     assert set(m["control_step_ms"]) == {"median", "p99"}
     json.dumps(m)

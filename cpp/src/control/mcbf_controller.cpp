@@ -12,6 +12,7 @@ namespace {
 // A slack above this [m/s] counts as a relaxed row.
 constexpr double kRelaxedSlack = 1e-3;
 constexpr double kBrakeTieBreak = 1e-4;  // weight of |u - u_brake|^2 against the squared shortfalls
+constexpr double kStaticPriority = 1e4;  // weight of a static row's squared shortfall against a person row's
 // Slacks are bounded only so that ProxQP sees a finite box.
 constexpr double kSlackBound = 1e3;
 
@@ -91,15 +92,19 @@ QpProblem McbfController::build_qp(const UnicycleState& s, const CommandBox& box
   return q;
 }
 
-void McbfController::least_violation(const CommandBox& box, const Command& last, ControlOutput& out) {
+void McbfController::least_violation(const CommandBox& box, const Command& last, const FieldSet& fields,
+                                     ControlOutput& out) {
   out.status = QpStatus::Infeasible;
   const Command stop = braking_command(config_.limits, last, config_.dt);
   // No admissible command satisfies every safety row. Take the admissible command that
-  // violates them least (sum of squared shortfalls), nearest the brake among equals: it
-  // decelerates at the limit when that is what the rows ask (approaching a wall), backs
-  // or turns away when a person closes in (braking there only waits for the impact), and
-  // turns when a violated heading barrier can only be left by turning.
-  //   min  sum s_i^2 + eps |u - u_brake|^2   s.t.  a_i u + s_i >= b_i,  s_i >= 0,  u in box.
+  // violates them least (weighted sum of squared shortfalls), nearest the brake among
+  // equals: it decelerates at the limit when that is what the rows ask (approaching a
+  // wall), backs or turns away when a person closes in (braking there only waits for the
+  // impact), and turns when a violated heading barrier can only be left by turning. The
+  // static rows weigh kStaticPriority times more: squeezed between a person who walks on
+  // and a wall, the robot gives way to the person only as far as the wall allows. It does
+  // not itself drive into the static world (braking keeps every static row with h >= 0).
+  //   min  sum w_i s_i^2 + eps |u - u_brake|^2   s.t.  a_i u + s_i >= b_i,  s_i >= 0,  u in box.
   const auto m = static_cast<Eigen::Index>(out.rows.size());
   QpProblem q;
   q.hessian = Eigen::MatrixXd::Identity(2 + m, 2 + m) * 2.0;
@@ -113,6 +118,10 @@ void McbfController::least_violation(const CommandBox& box, const Command& last,
     q.rows.row(i).head<2>() = out.rows[static_cast<std::size_t>(i)].a;
     q.rows(i, 2 + i) = 1.0;
     q.row_lower[i] = out.rows[static_cast<std::size_t>(i)].b;
+    const int field = out.rows[static_cast<std::size_t>(i)].field_index;
+    if (fields.entries()[static_cast<std::size_t>(field)].kind == FieldKind::Environment) {
+      q.hessian(2 + i, 2 + i) = 2.0 * kStaticPriority;
+    }
   }
   set_command_bounds(q, 2 + m, box);
   const QpSolution least = solver_.solve(q);
@@ -165,7 +174,7 @@ ControlOutput McbfController::step(const UnicycleState& s, const Command& last, 
   const auto ts = std::chrono::steady_clock::now();
   if (feasible_commands(box, out.rows).empty()) {
     out.solve_us = micros_since(ts);
-    least_violation(box, last, out);
+    least_violation(box, last, fields, out);
     out.total_us = micros_since(t0);
     return out;
   }
@@ -182,7 +191,7 @@ ControlOutput McbfController::step(const UnicycleState& s, const Command& last, 
       if (r < static_cast<int>(out.rows.size())) out.active_rows.push_back(r);
     }
   } else {
-    least_violation(box, last, out);
+    least_violation(box, last, fields, out);
   }
   out.total_us = micros_since(t0);
   return out;

@@ -10,8 +10,9 @@
 // give way only when the safety rows leave no room for them; the safety rows never do. If
 // no admissible command satisfies the safety rows (decided exactly on the command polygon,
 // command_polygon.hpp) the controller takes the admissible command that violates them
-// least (decelerating at the limit toward a wall, moving away from a person closing in)
-// and reports Infeasible with the rows it still violates.
+// least, the static rows first (decelerating at the limit toward a wall, moving away
+// from a person closing in as far as the walls allow), and reports Infeasible with the
+// rows it still violates.
 
 #include <optional>
 #include <vector>
@@ -74,8 +75,9 @@ class McbfController {
  private:
   QpProblem build_qp(const UnicycleState& s, const CommandBox& box, const ControlOutput& out, bool with_guidance) const;
   /// The fallback when no admissible command is safe: the admissible command of least
-  /// violation (nearest the brake among equals), status Infeasible and the rows it violates.
-  void least_violation(const CommandBox& box, const Command& last, ControlOutput& out);
+  /// violation, static rows weighted first (nearest the brake among equals), status
+  /// Infeasible and the rows it violates.
+  void least_violation(const CommandBox& box, const Command& last, const FieldSet& fields, ControlOutput& out);
 
   ControllerConfig config_;
   Guidance guidance_;
