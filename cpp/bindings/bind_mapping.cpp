@@ -65,7 +65,8 @@ void bind_mapping(py::module_& m) {
       .def_readonly("too_close", &ScanStats::too_close)
       .def_readonly("used", &ScanStats::used)
       .def_readonly("beams_hit", &ScanStats::beams_hit)
-      .def_readonly("beams_clear", &ScanStats::beams_clear);
+      .def_readonly("beams_clear", &ScanStats::beams_clear)
+      .def_readonly("beams_blocked", &ScanStats::beams_blocked);
 
   py::class_<IntegrateStats>(m, "IntegrateStats")
       .def_readonly("scan", &IntegrateStats::scan)

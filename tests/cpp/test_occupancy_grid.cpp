@@ -221,3 +221,36 @@ TEST(OccupancyGrid, RejectsBadConfigAndTracks) {
 
 }  // namespace
 }  // namespace memnav
+
+namespace memnav {
+namespace {
+
+PointsXYZ ring(double radius, int n) {
+  PointsXYZ p(n, 3);
+  for (int i = 0; i < n; ++i) {
+    const double a = (i + 0.5) * 2.0 * M_PI / n;
+    p.row(i) << radius * std::cos(a), radius * std::sin(a), 0.0;
+  }
+  return p;
+}
+
+TEST(OccupancyGrid, ABlockedSensorClearsNothing) {
+  // Walls all round at 2 m, then scans in which something stands over the sensor (every
+  // return nearer than min_range, as from inside a person's cylinder): the walls stay.
+  GridConfig config;
+  OccupancyGrid grid(config);
+  for (int k = 0; k < 5; ++k) grid.integrate(ring(2.0, 2000), sensor_pose({0.01, 0.01}), {});
+  const Eigen::Vector2i wall = grid.cell_of({0.01 + 2.0 * std::cos(0.3), 0.01 + 2.0 * std::sin(0.3)});
+  ASSERT_TRUE(grid.occupied(wall.x(), wall.y()));
+  IntegrateStats stats;
+  for (int k = 0; k < 20; ++k) stats = grid.integrate(ring(0.1, 2000), sensor_pose({0.01, 0.01}), {});
+  EXPECT_EQ(stats.scan.beams_blocked, static_cast<std::size_t>(config.num_beams));
+  EXPECT_EQ(stats.cells_free, 0u);
+  EXPECT_TRUE(grid.occupied(wall.x(), wall.y()));
+  // An empty scan (nothing in the band anywhere) still clears out to max range.
+  for (int k = 0; k < 20; ++k) grid.integrate(PointsXYZ(0, 3), sensor_pose({0.01, 0.01}), {});
+  EXPECT_FALSE(grid.occupied(wall.x(), wall.y()));
+}
+
+}  // namespace
+}  // namespace memnav

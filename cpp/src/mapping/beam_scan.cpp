@@ -45,14 +45,15 @@ BeamScan project_to_beams(const Scalar* xyz, std::size_t n, std::size_t stride,
     const float dx = wx - ox;
     const float dy = wy - oy;
     const float r2 = dx * dx + dy * dy;
-    if (r2 < min_range2) {
-      ++stats.too_close;
-      continue;
-    }
     int bin = static_cast<int>((fast_atan2(dy, dx) + pi) * bins_per_rad);
     if (bin >= num_beams) bin = num_beams - 1;  // atan2 == pi exactly
     if (bin < 0) bin = 0;
     Beam& beam = scan.beams[static_cast<std::size_t>(bin)];
+    if (r2 < min_range2) {
+      ++stats.too_close;
+      beam.blocked = true;
+      continue;
+    }
     if (r2 < beam.range) {  // range holds the squared range until the end of the loop
       beam.range = r2;
       beam.end_x = wx;
@@ -64,7 +65,7 @@ BeamScan project_to_beams(const Scalar* xyz, std::size_t n, std::size_t stride,
   const float max_range = static_cast<float>(config.max_range);
   for (Beam& beam : scan.beams) {
     if (!beam.has_return()) {
-      ++stats.beams_clear;
+      ++(beam.blocked ? stats.beams_blocked : stats.beams_clear);
       continue;
     }
     beam.range = std::sqrt(beam.range);

@@ -171,6 +171,7 @@ IntegrateStats OccupancyGrid::integrate_raw(const Scalar* xyz, std::size_t n, st
   const double max_range = config_.max_range;
   for (std::size_t i = 0; i < scan.beams.size(); ++i) {
     const Beam& beam = scan.beams[i];
+    if (beam.blocked && !beam.has_return()) continue;  // saw only what stands on the sensor
     const bool hit = beam.has_return() && beam.range <= max_range;
     Vec2 end;
     if (hit) {

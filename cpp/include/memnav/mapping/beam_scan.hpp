@@ -28,6 +28,7 @@ struct ScanStats {
   std::size_t used = 0;           ///< binned into a beam
   std::size_t beams_hit = 0;      ///< beams with a return within max_range
   std::size_t beams_clear = 0;    ///< beams with no return, or only beyond max_range
+  std::size_t beams_blocked = 0;  ///< beams with only returns nearer than min_range: they clear nothing
 };
 
 /// Nearest return of one beam, in the world xy plane.
@@ -35,6 +36,9 @@ struct Beam {
   float range = 0.0f;  ///< planar distance from the sensor [m]; +inf when no return
   float end_x = 0.0f;  ///< world x of the return [m] (undefined when no return)
   float end_y = 0.0f;  ///< world y of the return [m]
+  /// Something in the height band nearer than min_range: the sensor is blocked (a person
+  /// standing over it), so the beam saw nothing beyond; without a return it clears nothing.
+  bool blocked = false;
   bool has_return() const { return range < kNoReturn; }
   static constexpr float kNoReturn = 3.0e38f;
 };
