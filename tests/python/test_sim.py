@@ -181,3 +181,18 @@ def test_memnav_run_and_demo_write_their_files(tmp_path):
     assert m["scenario"] == "W1" and m["seed"] == 2
     assert main(["run", "--world", "hospital", "--scenario", "H9", "--out", str(tmp_path / "x")]) == 2
     assert main(["run", "--map", str(tmp_path / "nope.yaml"), "--scenarios", "s.yaml", "--scenario", "A"]) == 2
+
+
+def test_the_navigator_steers_to_the_route_waypoint_and_without_a_route_to_the_goal(hospital):
+    # H1 starts in an office, the goal 10 m away behind its walls: the waypoints are on the
+    # route, never the goal itself.
+    goal = np.asarray(hospital.scenarios["H1"].goal, dtype=float)
+    ep = run_episode(hospital, "H1", people=False, config=short(3.0), frame_every=0.5)
+    route = ep.navigator.route
+    assert route is not None and route.found
+    assert route.length > np.linalg.norm(goal - route.path[0])
+    assert all(np.linalg.norm(f["waypoint"] - goal) > 1.0 for f in ep.frames)
+    plain = MemnavConfig.from_dict({"sim": {"timeout": 1.0}, "route": {"enabled": False}})
+    ep = run_episode(hospital, "H1", people=False, config=plain, frame_every=0.5)
+    assert ep.navigator.route is None
+    assert all(np.array_equal(f["waypoint"], goal) for f in ep.frames)
