@@ -70,8 +70,10 @@ def loop_table():
     print(f"| whole step (control; LiDAR + grid + scene + fields every 2nd step), mean | {per_step:.2f} ms (target <= 5) |")
     print(f"| control call, median / p99 | {ep.metrics['control_step_ms']['median']:.3f} / "
           f"{ep.metrics['control_step_ms']['p99']:.3f} ms |")
-    print(f"| perception update (grid, scene, fields), median / p99 | {ep.metrics['scan_ms']['median']:.2f} / "
-          f"{ep.metrics['scan_ms']['p99']:.2f} ms |")
+    print(f"| perception update (grid, scene, fields, route plan), median / p99 | "
+          f"{ep.metrics['scan_ms']['median']:.2f} / {ep.metrics['scan_ms']['p99']:.2f} ms |")
+    print(f"| of which the route plan (every 0.5 s), median / p99 | {ep.metrics['route_plan_ms']['median']:.2f} / "
+          f"{ep.metrics['route_plan_ms']['p99']:.2f} ms |")
     print(f"| simulated / wall time | {sim_time:.1f} s / {wall:.1f} s = {sim_time / wall:.1f}x real time (target >= 5x) |")
 
 

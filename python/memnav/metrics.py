@@ -28,6 +28,12 @@ __all__ = ["episode_metrics", "count_people_events", "robot_approach_speeds"]
 APPROACHING = 0.05  # m/s, a robot closing faster than this at first contact ran into the person
 
 
+def _distances_and_contacts(robot_xy, people_xy, robot_radius, people_radius):
+    """Centre distances (K, P) [m] and where the discs overlap (K, P)."""
+    d = np.linalg.norm(people_xy - robot_xy[:, None, :], axis=2)
+    return d, d < robot_radius + people_radius[None, :]
+
+
 def count_people_events(robot_xy: np.ndarray, people_xy: np.ndarray, robot_radius: float, people_radius: np.ndarray,
                         encounter_radius: float) -> tuple[int, int]:
     """(encounters, collisions) over an episode: ``robot_xy`` (K, 2), ``people_xy``
@@ -35,10 +41,8 @@ def count_people_events(robot_xy: np.ndarray, people_xy: np.ndarray, robot_radiu
     once for each."""
     if people_xy.size == 0:
         return 0, 0
-    d = np.linalg.norm(people_xy - robot_xy[:, None, :], axis=2)  # (K, P)
-    encountered = (d < encounter_radius).any(axis=0)
-    collided = (d < robot_radius + people_radius[None, :]).any(axis=0)
-    return int(encountered.sum()), int(collided.sum())
+    d, contact = _distances_and_contacts(robot_xy, people_xy, robot_radius, people_radius)
+    return int((d < encounter_radius).any(axis=0).sum()), int(contact.any(axis=0).sum())
 
 
 def robot_approach_speeds(robot_xy: np.ndarray, people_xy: np.ndarray, robot_radius: float,
@@ -47,8 +51,7 @@ def robot_approach_speeds(robot_xy: np.ndarray, people_xy: np.ndarray, robot_rad
     at the first contact [m/s] (positive: closing), from the step before it."""
     if people_xy.size == 0 or len(robot_xy) < 2:
         return np.zeros(0)
-    d = np.linalg.norm(people_xy - robot_xy[:, None, :], axis=2)
-    contact = d < robot_radius + people_radius[None, :]
+    _, contact = _distances_and_contacts(robot_xy, people_xy, robot_radius, people_radius)
     speeds = []
     for j in np.flatnonzero(contact.any(axis=0)):
         k = max(1, int(np.argmax(contact[:, j])))

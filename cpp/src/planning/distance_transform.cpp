@@ -1,7 +1,9 @@
 #include "memnav/planning/distance_transform.hpp"
 
+#include <algorithm>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 namespace memnav {
 namespace {

@@ -79,15 +79,11 @@ void RoutePlanner::remember_position(const Vec2& position) {
   if (visited_.empty() || (visited_.back() - position).norm() >= 2.0 * config_.resolution) visited_.push_back(position);
 }
 
-const Route& RoutePlanner::plan(const OccupancyGrid& grid, const Vec2& start, const Vec2& goal, const Tracks& tracks) {
-  const auto t0 = std::chrono::steady_clock::now();
+std::vector<std::uint8_t> RoutePlanner::build_raster(const OccupancyGrid& grid, const Vec2& start, const Vec2& goal,
+                                                     const Tracks& tracks) {
   const double res = config_.resolution;
   const double grid_res = grid.resolution();
-  route_ = Route{};
-  arc_.clear();
-  remember_position(start);
-
-  // Raster: the explored area, the start and the goal, with a margin; aligned to `res`.
+  // The explored area, the start and the goal, with a margin; aligned to `res`.
   Vec2 lo = start.cwiseMin(goal), hi = start.cwiseMax(goal);
   const CellBox explored = grid.allocated_bounds();
   if (!explored.empty()) {
@@ -141,16 +137,21 @@ const Route& RoutePlanner::plan(const OccupancyGrid& grid, const Vec2& start, co
     // Centre-to-centre distance less half a cell: the distance to the obstacle cell's side.
     clearance_[k] = occupied[k] ? 0.0f : static_cast<float>(std::max(0.0, (std::sqrt(d2[k]) - 0.5) * res));
   }
+  return occupied;
+}
 
+void RoutePlanner::search(std::vector<std::uint8_t>& occupied, const Vec2& start, const Vec2& goal) {
   // A*, 8-connected, no corner cutting, cost = length x the mean factor of the two cells.
-  const double free_floor = config_.robot_radius - config_.tolerance;
+  const double res = config_.resolution;
+  const std::size_t cells = occupied.size();
   auto factor = [&](std::size_t k) {
     const double c = clearance_[k];
     double f;
-    if (c < free_floor) {
+    if (c < free_floor()) {
       f = config_.tight_cost;
     } else {
-      const double short_of_comfort = config_.comfort > 0.0 ? std::max(0.0, 1.0 - (c - free_floor) / config_.comfort) : 0.0;
+      const double short_of_comfort =
+          config_.comfort > 0.0 ? std::max(0.0, 1.0 - (c - free_floor()) / config_.comfort) : 0.0;
       f = 1.0 + config_.comfort_weight * short_of_comfort * short_of_comfort;
     }
     return known_[k] ? f : f * config_.unknown_cost;
@@ -158,10 +159,7 @@ const Route& RoutePlanner::plan(const OccupancyGrid& grid, const Vec2& start, co
   const Eigen::Vector2i s = cell_of(start), g = cell_of(goal);
   const std::size_t s_k = static_cast<std::size_t>(s.y()) * width_ + s.x();
   const std::size_t g_k = static_cast<std::size_t>(g.y()) * width_ + g.x();
-  if (occupied[g_k]) {
-    route_.plan_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    return route_;
-  }
+  if (occupied[g_k]) return;
   occupied[s_k] = 0;  // a robot never stands in a wall; the grid may say so near one
   g_.assign(cells, std::numeric_limits<double>::infinity());
   parent_.assign(cells, -1);
@@ -203,21 +201,29 @@ const Route& RoutePlanner::plan(const OccupancyGrid& grid, const Vec2& start, co
       }
     }
   }
-  if (closed_[g_k]) {
-    route_.found = true;
-    route_.cost = g_[g_k];
-    for (long k = static_cast<long>(g_k); k >= 0; k = parent_[k]) {
-      route_.path.push_back(center_of(static_cast<int>(k % width_), static_cast<int>(k / width_)));
-    }
-    std::reverse(route_.path.begin(), route_.path.end());
-    route_.path.front() = start;
-    route_.path.back() = goal;
-    arc_.assign(route_.path.size(), 0.0);
-    for (std::size_t i = 1; i < route_.path.size(); ++i) {
-      arc_[i] = arc_[i - 1] + (route_.path[i] - route_.path[i - 1]).norm();
-    }
-    route_.length = arc_.back();
+  if (!closed_[g_k]) return;
+  route_.found = true;
+  route_.cost = g_[g_k];
+  for (long k = static_cast<long>(g_k); k >= 0; k = parent_[k]) {
+    route_.path.push_back(center_of(static_cast<int>(k % width_), static_cast<int>(k / width_)));
   }
+  std::reverse(route_.path.begin(), route_.path.end());
+  route_.path.front() = start;
+  route_.path.back() = goal;
+  arc_.assign(route_.path.size(), 0.0);
+  for (std::size_t i = 1; i < route_.path.size(); ++i) {
+    arc_[i] = arc_[i - 1] + (route_.path[i] - route_.path[i - 1]).norm();
+  }
+  route_.length = arc_.back();
+}
+
+const Route& RoutePlanner::plan(const OccupancyGrid& grid, const Vec2& start, const Vec2& goal, const Tracks& tracks) {
+  const auto t0 = std::chrono::steady_clock::now();
+  route_ = Route{};
+  arc_.clear();
+  remember_position(start);
+  std::vector<std::uint8_t> occupied = build_raster(grid, start, goal, tracks);
+  search(occupied, start, goal);
   route_.plan_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return route_;
 }
@@ -235,7 +241,7 @@ Vec2 RoutePlanner::waypoint(const Vec2& position, const Vec2& goal) const {
     }
   }
   // A robot pressed against a wall still sees along the route from where it stands.
-  const double floor = std::min(config_.robot_radius - config_.tolerance, clearance(position));
+  const double floor = std::min(free_floor(), clearance(position));
   std::size_t chosen = std::min(nearest + 1, path.size() - 1);
   for (std::size_t i = nearest + 1; i < path.size() && arc_[i] - arc_[nearest] <= config_.lookahead; ++i) {
     if (!segment_clear(position, path[i], floor)) break;

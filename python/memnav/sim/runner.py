@@ -64,6 +64,10 @@ def _config_for(method: str, config: MemnavConfig) -> MemnavConfig:
     return config
 
 
+def _median_p99(ms: list) -> dict:
+    return {"median": float(np.median(ms)) if ms else None, "p99": float(np.percentile(ms, 99)) if ms else None}
+
+
 def run_episode(world: SimWorld, scenario_id: str, method: str = "mcbf", seed: int = 0,
                 config: MemnavConfig | None = None, people: bool = True, progress: bool = False,
                 frame_every: float | None = None, cameras: CameraRig | None = None) -> Episode:
@@ -101,7 +105,7 @@ def run_episode(world: SimWorld, scenario_id: str, method: str = "mcbf", seed: i
     delay_steps = int(round(sim.track_delay / dt))
     track_history: list = []
     rec = {k: [] for k in ("states", "commands", "stages", "statuses", "temporary", "step_ms", "people", "clear")}
-    scan_ms, frames = [], []
+    scan_ms, plan_ms, frames = [], [], []
     frame_steps = max(1, int(round(frame_every / dt))) if frame_every else 0
     last_hits = np.zeros((0, 2))
     camera_snapshot, camera_seen = None, -1
@@ -132,6 +136,8 @@ def run_episode(world: SimWorld, scenario_id: str, method: str = "mcbf", seed: i
             scan = lidar.scan(world.geometry, cylinders, pos, state.theta, lidar_rng)
             update = nav.update_scan(scan.points, pose_matrix(est[0], est[1], sim.lidar_height, est[2]), t)
             scan_ms.append(update.ms)
+            if update.route is not None:
+                plan_ms.append(update.route.plan_ms)
             if cameras is not None:
                 shot = cameras.render(world, cylinders, state.x, state.y, state.theta, rng)
                 seen = sum(len(f.truth_ids) for f in shot)
@@ -171,8 +177,7 @@ def run_episode(world: SimWorld, scenario_id: str, method: str = "mcbf", seed: i
                               clearance=np.asarray(rec["clear"]), step_ms=step_ms, infeasible_steps=infeasible,
                               encounter_radius=sim.encounter_radius)
     metrics.update({"world": world.name, "scenario": sc.id, "method": method, "seed": int(seed),
-                    "people": len(walkers), "scan_ms": {"median": float(np.median(scan_ms)),
-                                                        "p99": float(np.percentile(scan_ms, 99))}})
+                    "people": len(walkers), "scan_ms": _median_p99(scan_ms), "route_plan_ms": _median_p99(plan_ms)})
     return Episode(world.name, sc.id, method, int(seed), dt, goal, states, np.asarray(rec["commands"]).reshape(-1, 2),
                    rec["stages"], rec["statuses"], np.asarray(rec["temporary"], dtype=bool), step_ms,
                    np.asarray(scan_ms), people_xy, people_radius, np.asarray(rec["clear"]), metrics, nav, frames,

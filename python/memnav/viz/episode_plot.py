@@ -133,10 +133,9 @@ def animate_episode(episode, world, path: str | Path, fps: int = 8) -> Path:
         if len(f["hits"]):
             ax.plot(f["hits"][:, 0], f["hits"][:, 1], ".", ms=1, color="tab:gray")
         _zero_isolines(ax, f["fields"], (x, y))
-        if f.get("route") is not None:
+        if f["route"] is not None:
             ax.plot(f["route"][:, 0], f["route"][:, 1], "--", color="tab:green", lw=1.2)
-        if f.get("waypoint") is not None:
-            ax.plot(*f["waypoint"], "P", color="tab:green", ms=9)
+        ax.plot(*f["waypoint"], "P", color="tab:green", ms=9)
         for p in f["people"]:
             ax.add_patch(plt.Circle(p, 0.3, color="tab:purple", alpha=0.7))
         ax.add_patch(plt.Circle((x, y), radius, color=STAGE_COLOURS[f["stage"]]))

@@ -77,6 +77,14 @@ class RoutePlanner {
   bool in_raster(int ix, int iy) const { return ix >= 0 && iy >= 0 && ix < width_ && iy < height_; }
   Eigen::Vector2i cell_of(const Vec2& xy) const;
   Vec2 center_of(int ix, int iy) const;
+  /// Clearance from which a cell is free of the tight cost [m].
+  double free_floor() const { return config_.robot_radius - config_.tolerance; }
+  /// Sizes the raster around the explored area, the start and the goal; fills known_ and
+  /// clearance_; returns the wall cells (shadows included).
+  std::vector<std::uint8_t> build_raster(const OccupancyGrid& grid, const Vec2& start, const Vec2& goal,
+                                         const Tracks& tracks);
+  /// A* from start to goal over the raster; fills route_ when the goal is reached.
+  void search(std::vector<std::uint8_t>& occupied, const Vec2& start, const Vec2& goal);
   /// Marks the never-observed cells within probe_radius of a visited position.
   void block_shadows(std::vector<std::uint8_t>& occupied) const;
   void remember_position(const Vec2& position);
