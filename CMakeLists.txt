@@ -46,6 +46,14 @@ add_library(memnav_core STATIC
   cpp/src/mapping/beam_scan.cpp
   cpp/src/mapping/occupancy_grid.cpp
   cpp/src/mapping/occupancy_grid_pcl.cpp
+  cpp/src/perception/cross_validation.cpp
+  cpp/src/perception/hungarian.cpp
+  cpp/src/perception/instance_mask.cpp
+  cpp/src/perception/lidar_detector.cpp
+  cpp/src/perception/people_perception.cpp
+  cpp/src/perception/people_tracker.cpp
+  cpp/src/perception/pinhole_camera.cpp
+  cpp/src/perception/shape_fit.cpp
   cpp/src/planning/distance_transform.cpp
   cpp/src/planning/route_planner.cpp
   cpp/src/scene/grid_dbscan.cpp
@@ -76,6 +84,7 @@ if(MEMNAV_BUILD_PYTHON)
     cpp/bindings/bind_control.cpp
     cpp/bindings/bind_sim.cpp
     cpp/bindings/bind_planning.cpp
+    cpp/bindings/bind_perception.cpp
   )
   target_link_libraries(_core PRIVATE memnav_core)
   install(TARGETS _core LIBRARY DESTINATION memnav)

@@ -19,6 +19,14 @@ add_executable(memnav_tests
   test_camera.cpp
   test_distance_transform.cpp
   test_route_planner.cpp
+  test_shape_fit.cpp
+  test_hungarian.cpp
+  test_lidar_detector.cpp
+  test_cross_validation.cpp
+  test_people_tracker.cpp
 )
-target_link_libraries(memnav_tests PRIVATE memnav_core GTest::gtest_main)
+# PCL's Euclidean clustering is the reference the LiDAR branch's clustering is tested against.
+find_package(PCL 1.12 REQUIRED COMPONENTS common kdtree search segmentation)
+target_link_libraries(memnav_tests PRIVATE memnav_core GTest::gtest_main ${PCL_LIBRARIES})
+target_include_directories(memnav_tests SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 gtest_discover_tests(memnav_tests DISCOVERY_TIMEOUT 60)

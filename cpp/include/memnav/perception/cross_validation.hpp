@@ -1,0 +1,79 @@
+#pragma once
+// The two cross-checks of the paper's Sec. III-B between the LiDAR branch and the camera
+// branch, after projecting the band points into every camera:
+// - false-positive suppression: a circle-like candidate stays only when at least a
+//   fraction `tau` of its points that some camera sees fall inside a person mask (a pillar
+//   of a person's shape has none);
+// - false-negative recovery: a mask that matches no kept candidate (a person the geometry
+//   merged into a wall) adds p_image, its point whose pixel lies nearest the mask's pixel
+//   centroid. The mask centroid, not the centroid of the points inside, because a mask that
+//   bleeds past the person's outline takes in points far behind it.
+// Recovered detections of one person seen by two cameras (a seam) are merged into one.
+
+#include <vector>
+
+#include "memnav/perception/instance_mask.hpp"
+#include "memnav/perception/lidar_detector.hpp"
+#include "memnav/perception/pinhole_camera.hpp"
+
+namespace memnav {
+
+struct CrossCheckConfig {
+  double tau = 0.5;                ///< fraction of a candidate's seen points in a person mask to keep it
+  int min_seen_points = 3;         ///< a candidate seen by fewer points is unverified
+  bool keep_unverified = true;     ///< keep candidates no camera sees (safer than dropping a person)
+  int person_class = 0;            ///< masks of other classes are ignored
+  int min_mask_points = 2;         ///< a mask needs this many band points inside for p_image
+  double match_distance = 0.6;     ///< p_image this close to a kept candidate's centre is that candidate [m]
+  double merge_distance = 0.6;     ///< recovered detections this close are one person [m]
+  double person_radius = 0.3;      ///< radius of a recovered detection [m]
+  void validate() const;
+};
+
+enum class DetectionSource {
+  Fused,       ///< circle candidate confirmed by a mask
+  Unverified,  ///< circle candidate no camera saw (or LiDAR alone)
+  Recovered,   ///< from a mask's p_image, geometry found no circle there
+};
+
+struct Detection {
+  Vec2 position = Vec2::Zero();  ///< world xy [m]
+  double radius = 0.3;           ///< [m]
+  DetectionSource source = DetectionSource::Unverified;
+  double mask_fraction = 0.0;    ///< of the candidate's seen points inside person masks
+  int cluster = -1;              ///< LiDAR cluster, -1 for recovered detections
+};
+
+/// What became of one mask.
+struct MaskOutcome {
+  int points = 0;                 ///< band points projecting inside
+  bool has_p_image = false;
+  Vec3 p_image = Vec3::Zero();    ///< world [m]
+  int detection = -1;             ///< the detection it confirmed or created, -1 none
+};
+
+struct CrossCheckResult {
+  std::vector<Detection> detections;
+  std::vector<MaskOutcome> masks;  ///< per input mask
+  int suppressed = 0;              ///< circle candidates dropped as false positives
+  int recovered = 0;               ///< detections added from masks
+  int projected = 0;               ///< (point, camera) pairs landing inside an image
+};
+
+class CrossValidator {
+ public:
+  explicit CrossValidator(const CrossCheckConfig& config = CrossCheckConfig{});
+  const CrossCheckConfig& config() const { return config_; }
+
+  /// `points` the scan in the sensor frame and `lidar` the LiDAR branch's output for it;
+  /// `masks[k].camera()` indexes `cameras`. With no cameras every candidate is unverified:
+  /// the LiDAR-only fallback. Throws std::invalid_argument for a mask naming a missing
+  /// camera or of a size other than its camera's image.
+  CrossCheckResult run(const PointsXYZ& points, const Eigen::Matrix4d& sensor_to_world, const LidarDetections& lidar,
+                       const std::vector<PinholeCamera>& cameras, const std::vector<InstanceMask>& masks) const;
+
+ private:
+  CrossCheckConfig config_;
+};
+
+}  // namespace memnav

@@ -1,0 +1,63 @@
+#pragma once
+// Tracks of people from per-scan detections: a constant-velocity Kalman filter per person,
+// detections assigned to tracks by an optimal assignment (optimal_assignment) inside a
+// Mahalanobis gate. A track is born tentative from an unassigned detection; its second
+// detection sets the velocity, the difference of the two positions over their interval
+// (the tracker the paper cites starts every track at rest and is late on every person
+// that walks); from `confirm_hits` detections on it is published. A track not detected
+// for `max_coast` is dropped.
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "memnav/core/types.hpp"
+#include "memnav/perception/cross_validation.hpp"
+
+namespace memnav {
+
+struct TrackerConfig {
+  double measurement_std = 0.05;   ///< detection position noise [m]
+  double accel_std = 1.0;          ///< white-acceleration process noise [m/s^2]
+  double gate = 3.5;               ///< Mahalanobis distance gate [sigma]
+  double gate_distance = 1.0;      ///< and never farther than this [m]
+  double max_speed = 2.5;          ///< a person's second detection is within max_speed * dt [m/s]
+  int confirm_hits = 2;            ///< detections before a track is published
+  double max_coast = 1.0;          ///< undetected this long, a track is dropped [s]
+  double radius_gain = 0.2;        ///< smoothing of the radius estimate per detection
+  void validate() const;
+};
+
+/// A track as published, with its bookkeeping.
+struct PersonTrack {
+  Track track;                     ///< id, position, velocity, radius at the last update
+  Eigen::Matrix4d covariance = Eigen::Matrix4d::Identity();  ///< of (x, y, vx, vy)
+  int hits = 0;
+  double first_seen = 0.0, last_seen = 0.0;  ///< [s]
+};
+
+class PeopleTracker {
+ public:
+  explicit PeopleTracker(const TrackerConfig& config = TrackerConfig{});
+  const TrackerConfig& config() const { return config_; }
+
+  /// Predicts every track to `stamp` [s], assigns the detections, updates, births and
+  /// drops tracks, and returns the published ones. Throws std::invalid_argument for a
+  /// stamp older than the last one.
+  Tracks update(const std::vector<Detection>& detections, double stamp);
+  /// The published tracks (confirmed, not dropped) at the last update.
+  Tracks published() const;
+  const std::vector<PersonTrack>& all() const { return tracks_; }
+  void reset();
+
+ private:
+  void predict(PersonTrack& t, double dt) const;
+  void correct(PersonTrack& t, const Vec2& z) const;
+
+  TrackerConfig config_;
+  std::vector<PersonTrack> tracks_;
+  double stamp_ = 0.0;
+  bool started_ = false;
+  int next_id_ = 0;
+};
+
+}  // namespace memnav

@@ -1,0 +1,38 @@
+#pragma once
+// A calibrated camera for projecting LiDAR points into its images: pinhole intrinsics K and
+// the camera's pose in the LiDAR (sensor) frame. Optical frame: x right, y down, z forward;
+// pixel (u, v) with u along image columns, v along rows, (0, 0) the corner of the first pixel.
+
+#include <optional>
+
+#include "memnav/core/types.hpp"
+
+namespace memnav {
+
+class PinholeCamera {
+ public:
+  /// `K` 3 x 3 intrinsics [px]; image `width` x `height` [px]; `camera_to_sensor` 4 x 4.
+  /// Throws std::invalid_argument for a K that is not a pinhole matrix, an empty image or
+  /// a transform that is not rigid.
+  PinholeCamera(const Eigen::Matrix3d& K, int width, int height, const Eigen::Matrix4d& camera_to_sensor);
+
+  const Eigen::Matrix3d& K() const { return K_; }
+  int width() const { return width_; }
+  int height() const { return height_; }
+  const Eigen::Matrix4d& camera_to_sensor() const { return camera_to_sensor_; }
+
+  /// The pixel (u, v) a sensor-frame point lands on, or nothing when it lies behind the
+  /// camera (depth below `kNearClip`) or outside the image.
+  std::optional<Vec2> project(const Vec3& point_sensor) const;
+
+  static constexpr double kNearClip = 0.05;  ///< [m]
+
+ private:
+  Eigen::Matrix3d K_;
+  int width_, height_;
+  Eigen::Matrix4d camera_to_sensor_;
+  Eigen::Matrix3d sensor_to_camera_R_;
+  Vec3 sensor_to_camera_t_;
+};
+
+}  // namespace memnav

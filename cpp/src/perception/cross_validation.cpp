@@ -1,0 +1,156 @@
+#include "memnav/perception/cross_validation.hpp"
+
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "memnav/core/config_error.hpp"
+
+namespace memnav {
+
+void CrossCheckConfig::validate() const {
+  if (!(tau >= 0.0 && tau <= 1.0)) throw_bad_config("perception", "tau", tau, "[0, 1]");
+  if (!(min_seen_points >= 1)) throw_bad_config("perception", "min_seen_points", min_seen_points, ">= 1");
+  if (!(min_mask_points >= 1)) throw_bad_config("perception", "min_mask_points", min_mask_points, ">= 1");
+  if (!(match_distance > 0.0)) throw_bad_config("perception", "match_distance", match_distance, "> 0 m");
+  if (!(merge_distance >= 0.0)) throw_bad_config("perception", "merge_distance", merge_distance, ">= 0 m");
+  if (!(person_radius > 0.0 && person_radius <= 3.0))
+    throw_bad_config("perception", "person_radius", person_radius, "(0, 3] m");
+}
+
+CrossValidator::CrossValidator(const CrossCheckConfig& config) : config_(config) { config_.validate(); }
+
+CrossCheckResult CrossValidator::run(const PointsXYZ& points, const Eigen::Matrix4d& sensor_to_world,
+                                     const LidarDetections& lidar, const std::vector<PinholeCamera>& cameras,
+                                     const std::vector<InstanceMask>& masks) const {
+  const CrossCheckConfig& c = config_;
+  CrossCheckResult out;
+  std::vector<std::vector<int>> masks_of_camera(cameras.size());
+  for (std::size_t m = 0; m < masks.size(); ++m) {
+    const InstanceMask& mask = masks[m];
+    if (mask.camera() >= static_cast<int>(cameras.size()))
+      throw std::invalid_argument("mask " + std::to_string(m) + " names camera " + std::to_string(mask.camera()) +
+                                  " of " + std::to_string(cameras.size()));
+    const PinholeCamera& cam = cameras[static_cast<std::size_t>(mask.camera())];
+    if (mask.pixels().cols() != cam.width() || mask.pixels().rows() != cam.height())
+      throw std::invalid_argument("mask " + std::to_string(m) + " is " + std::to_string(mask.pixels().cols()) + " x " +
+                                  std::to_string(mask.pixels().rows()) + ", its camera's image " +
+                                  std::to_string(cam.width()) + " x " + std::to_string(cam.height()));
+    if (mask.class_id() == c.person_class && mask.area() > 0)
+      masks_of_camera[static_cast<std::size_t>(mask.camera())].push_back(static_cast<int>(m));
+  }
+  out.masks.resize(masks.size());
+
+  // Project every band point; count, per cluster, the points some camera sees and those
+  // inside a person mask; per mask, find the point nearest its centroid.
+  const std::size_t n_clusters = lidar.clusters.size();
+  std::vector<int> seen(n_clusters, 0), in_mask(n_clusters, 0);
+  std::vector<double> best(masks.size(), std::numeric_limits<double>::infinity());
+  std::vector<int> best_point(masks.size(), -1);
+  for (std::size_t b = 0; b < lidar.band_points.size(); ++b) {
+    const Vec3 p = points.row(lidar.band_points[b]).transpose();
+    const int cluster = lidar.point_cluster[b];
+    bool any_camera = false, any_mask = false;
+    for (std::size_t k = 0; k < cameras.size(); ++k) {
+      const auto uv = cameras[k].project(p);
+      if (!uv) continue;
+      any_camera = true;
+      ++out.projected;
+      for (int m : masks_of_camera[k]) {
+        const InstanceMask& mask = masks[static_cast<std::size_t>(m)];
+        if (!mask.contains(*uv)) continue;
+        any_mask = true;
+        ++out.masks[static_cast<std::size_t>(m)].points;
+        const double d = (*uv - mask.centroid()).squaredNorm();
+        if (d < best[static_cast<std::size_t>(m)]) {
+          best[static_cast<std::size_t>(m)] = d;
+          best_point[static_cast<std::size_t>(m)] = static_cast<int>(b);
+        }
+      }
+    }
+    if (cluster >= 0) {
+      seen[static_cast<std::size_t>(cluster)] += any_camera;
+      in_mask[static_cast<std::size_t>(cluster)] += any_mask;
+    }
+  }
+
+  // False-positive suppression.
+  std::vector<int> detection_of_cluster(n_clusters, -1);
+  for (int k : lidar.candidates()) {
+    const LidarCluster& cl = lidar.clusters[static_cast<std::size_t>(k)];
+    Detection d;
+    d.position = cl.circle.center;
+    d.radius = cl.circle.radius;
+    d.cluster = k;
+    const int s = seen[static_cast<std::size_t>(k)];
+    if (cameras.empty() || s < c.min_seen_points) {
+      if (!c.keep_unverified && !cameras.empty()) {
+        ++out.suppressed;
+        continue;
+      }
+      d.source = DetectionSource::Unverified;
+    } else {
+      d.mask_fraction = static_cast<double>(in_mask[static_cast<std::size_t>(k)]) / s;
+      if (d.mask_fraction < c.tau) {
+        ++out.suppressed;
+        continue;
+      }
+      d.source = DetectionSource::Fused;
+    }
+    detection_of_cluster[static_cast<std::size_t>(k)] = static_cast<int>(out.detections.size());
+    out.detections.push_back(d);
+  }
+
+  // False-negative recovery.
+  const Eigen::Matrix3d R = sensor_to_world.topLeftCorner<3, 3>();
+  const Vec3 t = sensor_to_world.topRightCorner<3, 1>();
+  const std::size_t kept_candidates = out.detections.size();
+  std::vector<int> merged_count;
+  for (std::size_t m = 0; m < masks.size(); ++m) {
+    MaskOutcome& mo = out.masks[m];
+    if (best_point[m] < 0 || mo.points < c.min_mask_points) continue;
+    const int b = best_point[m];
+    mo.has_p_image = true;
+    mo.p_image = R * points.row(lidar.band_points[static_cast<std::size_t>(b)]).transpose() + t;
+    const Vec2 p = mo.p_image.head<2>();
+    const int cluster = lidar.point_cluster[static_cast<std::size_t>(b)];
+    if (cluster >= 0 && detection_of_cluster[static_cast<std::size_t>(cluster)] >= 0) {
+      mo.detection = detection_of_cluster[static_cast<std::size_t>(cluster)];
+      continue;
+    }
+    double nearest = c.match_distance;
+    for (std::size_t d = 0; d < kept_candidates; ++d) {
+      const double dist = (out.detections[d].position - p).norm();
+      if (dist <= nearest) {
+        nearest = dist;
+        mo.detection = static_cast<int>(d);
+      }
+    }
+    if (mo.detection >= 0) continue;
+    // p_image lies on the surface facing the sensor; the centre is a radius farther.
+    const Vec2 away = p - t.head<2>();
+    const double range = away.norm();
+    const Vec2 centre = range > 1e-9 ? Vec2(p + away / range * c.person_radius) : p;
+    for (std::size_t d = kept_candidates; d < out.detections.size(); ++d) {
+      if ((out.detections[d].position - centre).norm() <= c.merge_distance) {
+        const int n = ++merged_count[d - kept_candidates];
+        out.detections[d].position += (centre - out.detections[d].position) / n;
+        mo.detection = static_cast<int>(d);
+        break;
+      }
+    }
+    if (mo.detection >= 0) continue;
+    Detection d;
+    d.position = centre;
+    d.radius = c.person_radius;
+    d.source = DetectionSource::Recovered;
+    d.mask_fraction = 1.0;
+    mo.detection = static_cast<int>(out.detections.size());
+    out.detections.push_back(d);
+    merged_count.push_back(1);
+    ++out.recovered;
+  }
+  return out;
+}
+
+}  // namespace memnav

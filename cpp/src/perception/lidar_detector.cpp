@@ -1,0 +1,140 @@
+#include "memnav/perception/lidar_detector.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "memnav/core/config_error.hpp"
+
+namespace memnav {
+
+void LidarDetectorConfig::validate() const {
+  if (!(z_min >= -5.0 && z_min < z_max)) throw_bad_config("perception", "z_min", z_min, "[-5, z_max) m");
+  if (!(z_max <= 10.0)) throw_bad_config("perception", "z_max", z_max, "(z_min, 10] m");
+  if (!(max_range > 0.0 && max_range <= 100.0)) throw_bad_config("perception", "max_range", max_range, "(0, 100] m");
+  if (!(cell >= 0.01 && cell <= 0.5)) throw_bad_config("perception", "cell", cell, "[0.01, 0.5] m");
+  if (!(cluster_tolerance >= cell && cluster_tolerance <= 2.0))
+    throw_bad_config("perception", "cluster_tolerance", cluster_tolerance, "[cell, 2] m");
+  if (!(min_cluster_cells >= 1)) throw_bad_config("perception", "min_cluster_cells", min_cluster_cells, ">= 1");
+  if (!(radius_min > 0.0 && radius_min < radius_max))
+    throw_bad_config("perception", "radius_min", radius_min, "(0, radius_max) m");
+  if (!(radius_max <= 3.0)) throw_bad_config("perception", "radius_max", radius_max, "(radius_min, 3] m");
+  if (!(circle_rms_max > 0.0)) throw_bad_config("perception", "circle_rms_max", circle_rms_max, "> 0 m");
+  if (!(line_ratio >= 1.0)) throw_bad_config("perception", "line_ratio", line_ratio, ">= 1");
+  if (!(line_rms_max > 0.0)) throw_bad_config("perception", "line_rms_max", line_rms_max, "> 0 m");
+}
+
+std::vector<int> LidarDetections::candidates() const {
+  std::vector<int> out;
+  for (std::size_t k = 0; k < clusters.size(); ++k)
+    if (clusters[k].shape == ClusterShape::Circle) out.push_back(static_cast<int>(k));
+  return out;
+}
+
+LidarDetector::LidarDetector(const LidarDetectorConfig& config) : config_(config) { config_.validate(); }
+
+const LidarDetections& LidarDetector::detect(const PointsXYZ& points, const Eigen::Matrix4d& sensor_to_world) {
+  const LidarDetectorConfig& c = config_;
+  out_.band_points.clear();
+  out_.point_cluster.clear();
+  out_.clusters.clear();
+  out_.dropped_non_finite = 0;
+
+  const Eigen::Matrix3d R = sensor_to_world.topLeftCorner<3, 3>();
+  const Vec3 t = sensor_to_world.topRightCorner<3, 1>();
+  const Vec2 origin = t.head<2>();
+  const int half = static_cast<int>(std::ceil(c.max_range / c.cell)) + 1;
+  const int side = 2 * half;
+  if (cell_of_window_.size() != static_cast<std::size_t>(side) * side)
+    cell_of_window_.assign(static_cast<std::size_t>(side) * side, -1);
+
+  // Band and binning. Cells are numbered in order of first hit; cells_ keeps window coords.
+  cells_.clear();
+  cell_sum_.clear();
+  cell_count_.clear();
+  point_cell_.clear();
+  const double range2 = c.max_range * c.max_range;
+  const double inv_cell = 1.0 / c.cell;
+  for (Eigen::Index i = 0; i < points.rows(); ++i) {
+    const Vec3 p = points.row(i).transpose();
+    if (!p.allFinite()) {
+      ++out_.dropped_non_finite;
+      continue;
+    }
+    const Vec3 w = R * p + t;
+    if (w.z() < c.z_min || w.z() > c.z_max) continue;
+    const Vec2 rel = w.head<2>() - origin;
+    if (rel.squaredNorm() > range2) continue;
+    const int cx = static_cast<int>(std::floor(rel.x() * inv_cell)) + half;
+    const int cy = static_cast<int>(std::floor(rel.y() * inv_cell)) + half;
+    if (cx < 0 || cy < 0 || cx >= side || cy >= side) continue;
+    int& slot = cell_of_window_[static_cast<std::size_t>(cy) * side + cx];
+    if (slot < 0) {
+      slot = static_cast<int>(cells_.size());
+      cells_.emplace_back(cx, cy);
+      cell_sum_.push_back(Vec2::Zero());
+      cell_count_.push_back(0);
+    }
+    cell_sum_[static_cast<std::size_t>(slot)] += w.head<2>();
+    ++cell_count_[static_cast<std::size_t>(slot)];
+    out_.band_points.push_back(static_cast<int>(i));
+    point_cell_.push_back(slot);
+  }
+  for (const Eigen::Vector2i& cell : cells_) cell_of_window_[static_cast<std::size_t>(cell.y()) * side + cell.x()] = -1;
+
+  // GridDbscan wants the cells sorted by row, then column; min_pts = 1 makes it plain
+  // Euclidean (single-linkage) clustering.
+  const std::size_t n_cells = cells_.size();
+  cell_order_.resize(n_cells);
+  for (std::size_t k = 0; k < n_cells; ++k) cell_order_[k] = static_cast<int>(k);
+  std::sort(cell_order_.begin(), cell_order_.end(), [&](int a, int b) {
+    const auto& A = cells_[static_cast<std::size_t>(a)];
+    const auto& B = cells_[static_cast<std::size_t>(b)];
+    return A.y() != B.y() ? A.y() < B.y() : A.x() < B.x();
+  });
+  std::vector<Eigen::Vector2i> sorted(n_cells);
+  for (std::size_t k = 0; k < n_cells; ++k) sorted[k] = cells_[static_cast<std::size_t>(cell_order_[k])];
+  const GridDbscanResult& db = dbscan_.run(sorted, c.cluster_tolerance * inv_cell, 1);
+
+  std::vector<int> label_of_cell(n_cells, -1);
+  std::vector<std::vector<int>> members(static_cast<std::size_t>(db.num_clusters));
+  for (std::size_t k = 0; k < n_cells; ++k) {
+    const int label = db.labels[k];
+    if (label < 0) continue;
+    members[static_cast<std::size_t>(label)].push_back(cell_order_[k]);
+  }
+  // Fit each group big enough; number the kept groups 0..K-1.
+  for (const std::vector<int>& group : members) {
+    if (static_cast<int>(group.size()) < c.min_cluster_cells) continue;
+    cluster_points_.clear();
+    LidarCluster cl;
+    for (int cell : group) {
+      const auto idx = static_cast<std::size_t>(cell);
+      cluster_points_.push_back(cell_sum_[idx] / cell_count_[idx]);
+      cl.points += cell_count_[idx];
+    }
+    cl.cells = static_cast<int>(group.size());
+    cl.line = fit_line(cluster_points_);
+    cl.centroid = cl.line.centroid;
+    // No person is longer than a diameter; skip the circle fit for walls.
+    if (cl.line.length <= 2.0 * c.radius_max + c.cluster_tolerance) {
+      cl.circle = fit_circle(cluster_points_);
+      const CircleFit& f = cl.circle;
+      // A body is convex toward the sensor: its centre lies beyond the arc seen, where the
+      // inside of a round wall would put it in front.
+      const bool convex = (f.center - origin).norm() > (cl.centroid - origin).norm();
+      if (f.valid && convex && f.radius >= c.radius_min && f.radius <= c.radius_max && f.rms <= c.circle_rms_max &&
+          cl.line.rms >= c.line_ratio * f.rms)
+        cl.shape = ClusterShape::Circle;
+    }
+    if (cl.shape != ClusterShape::Circle && cl.line.rms <= c.line_rms_max) cl.shape = ClusterShape::Line;
+    const int id = static_cast<int>(out_.clusters.size());
+    for (int cell : group) label_of_cell[static_cast<std::size_t>(cell)] = id;
+    out_.clusters.push_back(cl);
+  }
+  out_.point_cluster.resize(point_cell_.size());
+  for (std::size_t i = 0; i < point_cell_.size(); ++i)
+    out_.point_cluster[i] = label_of_cell[static_cast<std::size_t>(point_cell_[i])];
+  return out_;
+}
+
+}  // namespace memnav

@@ -1,0 +1,153 @@
+#include "memnav/perception/people_tracker.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "memnav/core/config_error.hpp"
+#include "memnav/perception/hungarian.hpp"
+
+namespace memnav {
+
+void TrackerConfig::validate() const {
+  if (!(measurement_std > 0.0)) throw_bad_config("perception", "measurement_std", measurement_std, "> 0 m");
+  if (!(accel_std > 0.0)) throw_bad_config("perception", "accel_std", accel_std, "> 0 m/s^2");
+  if (!(gate > 0.0)) throw_bad_config("perception", "gate", gate, "> 0 sigma");
+  if (!(gate_distance > 0.0)) throw_bad_config("perception", "gate_distance", gate_distance, "> 0 m");
+  if (!(max_speed > 0.0)) throw_bad_config("perception", "max_speed", max_speed, "> 0 m/s");
+  if (!(confirm_hits >= 1)) throw_bad_config("perception", "confirm_hits", confirm_hits, ">= 1");
+  if (!(max_coast >= 0.0)) throw_bad_config("perception", "max_coast", max_coast, ">= 0 s");
+  if (!(radius_gain > 0.0 && radius_gain <= 1.0)) throw_bad_config("perception", "radius_gain", radius_gain, "(0, 1]");
+}
+
+PeopleTracker::PeopleTracker(const TrackerConfig& config) : config_(config) { config_.validate(); }
+
+void PeopleTracker::reset() {
+  tracks_.clear();
+  started_ = false;
+  stamp_ = 0.0;
+  next_id_ = 0;
+}
+
+void PeopleTracker::predict(PersonTrack& t, double dt) const {
+  if (dt <= 0.0) return;
+  Eigen::Matrix4d F = Eigen::Matrix4d::Identity();
+  F(0, 2) = F(1, 3) = dt;
+  const double q = config_.accel_std * config_.accel_std;
+  const double a = q * dt * dt * dt * dt / 4.0, b = q * dt * dt * dt / 2.0, c = q * dt * dt;
+  Eigen::Matrix4d Q = Eigen::Matrix4d::Zero();
+  Q(0, 0) = Q(1, 1) = a;
+  Q(0, 2) = Q(2, 0) = Q(1, 3) = Q(3, 1) = b;
+  Q(2, 2) = Q(3, 3) = c;
+  t.track.position += dt * t.track.velocity;
+  t.covariance = F * t.covariance * F.transpose() + Q;
+}
+
+void PeopleTracker::correct(PersonTrack& t, const Vec2& z) const {
+  const double r = config_.measurement_std * config_.measurement_std;
+  const Eigen::Matrix2d S = t.covariance.topLeftCorner<2, 2>() + r * Eigen::Matrix2d::Identity();
+  const Eigen::Matrix<double, 4, 2> K = t.covariance.leftCols<2>() * S.inverse();
+  const Vec2 innovation = z - t.track.position;
+  Eigen::Vector4d x;
+  x << t.track.position, t.track.velocity;
+  x += K * innovation;
+  t.track.position = x.head<2>();
+  t.track.velocity = x.tail<2>();
+  Eigen::Matrix<double, 2, 4> H = Eigen::Matrix<double, 2, 4>::Zero();
+  H(0, 0) = H(1, 1) = 1.0;
+  t.covariance = (Eigen::Matrix4d::Identity() - K * H) * t.covariance;
+  t.covariance = 0.5 * (t.covariance + t.covariance.transpose());
+}
+
+Tracks PeopleTracker::update(const std::vector<Detection>& detections, double stamp) {
+  if (started_ && stamp < stamp_)
+    throw std::invalid_argument("tracker stamp " + std::to_string(stamp) + " s is older than the last, " +
+                                std::to_string(stamp_) + " s");
+  const double dt = started_ ? stamp - stamp_ : 0.0;
+  started_ = true;
+  stamp_ = stamp;
+  const TrackerConfig& c = config_;
+  const double r = c.measurement_std * c.measurement_std;
+
+  for (PersonTrack& t : tracks_)
+    if (t.hits >= 2) predict(t, dt);
+
+  // Cost: squared Mahalanobis distance. A one-detection track has no velocity yet: its
+  // gate is the distance a person can walk since, spread as a 1-sigma disc of gate sigma.
+  const auto n = static_cast<Eigen::Index>(tracks_.size()), m = static_cast<Eigen::Index>(detections.size());
+  const double forbidden = 1e18;
+  Eigen::MatrixXd cost = Eigen::MatrixXd::Constant(n, m, forbidden);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const PersonTrack& t = tracks_[static_cast<std::size_t>(i)];
+    Eigen::Matrix2d S;
+    double reach = c.gate_distance;
+    if (t.hits >= 2) {
+      S = t.covariance.topLeftCorner<2, 2>() + r * Eigen::Matrix2d::Identity();
+    } else {
+      const double walk = c.max_speed * (stamp - t.last_seen) + 3.0 * c.measurement_std;
+      const double s = walk / c.gate;
+      S = (s * s + r) * Eigen::Matrix2d::Identity();
+      reach = std::min(reach, walk);
+    }
+    const Eigen::Matrix2d S_inv = S.inverse();
+    for (Eigen::Index j = 0; j < m; ++j) {
+      const Vec2 d = detections[static_cast<std::size_t>(j)].position - t.track.position;
+      const double d2 = d.dot(S_inv * d);
+      if (d2 <= c.gate * c.gate && d.norm() <= reach) cost(i, j) = d2;
+    }
+  }
+  const std::vector<int> assigned = optimal_assignment(cost, forbidden);
+
+  std::vector<char> used(static_cast<std::size_t>(m), 0);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const int j = assigned[static_cast<std::size_t>(i)];
+    if (j < 0) continue;
+    used[static_cast<std::size_t>(j)] = 1;
+    PersonTrack& t = tracks_[static_cast<std::size_t>(i)];
+    const Detection& det = detections[static_cast<std::size_t>(j)];
+    if (t.hits == 1) {
+      // Second detection: position and velocity from the two, with their covariance.
+      const double span = stamp - t.last_seen;
+      if (span > 1e-6) {
+        t.track.velocity = (det.position - t.track.position) / span;
+        t.covariance.setZero();
+        t.covariance(0, 0) = t.covariance(1, 1) = r;
+        t.covariance(0, 2) = t.covariance(2, 0) = t.covariance(1, 3) = t.covariance(3, 1) = r / span;
+        t.covariance(2, 2) = t.covariance(3, 3) = 2.0 * r / (span * span);
+      }
+      t.track.position = det.position;
+    } else {
+      correct(t, det.position);
+    }
+    if (det.source != DetectionSource::Recovered)
+      t.track.radius += c.radius_gain * (det.radius - t.track.radius);
+    ++t.hits;
+    t.last_seen = stamp;
+  }
+  tracks_.erase(std::remove_if(tracks_.begin(), tracks_.end(),
+                               [&](const PersonTrack& t) { return stamp - t.last_seen > c.max_coast; }),
+                tracks_.end());
+  for (Eigen::Index j = 0; j < m; ++j) {
+    if (used[static_cast<std::size_t>(j)]) continue;
+    const Detection& det = detections[static_cast<std::size_t>(j)];
+    PersonTrack t;
+    t.track = Track{next_id_++, det.position, Vec2::Zero(), det.radius};
+    t.covariance = Eigen::Matrix4d::Zero();
+    t.covariance(0, 0) = t.covariance(1, 1) = r;
+    t.hits = 1;
+    t.first_seen = t.last_seen = stamp;
+    tracks_.push_back(t);
+  }
+  return published();
+}
+
+Tracks PeopleTracker::published() const {
+  Tracks out;
+  for (const PersonTrack& t : tracks_)
+    if (t.hits >= config_.confirm_hits) out.push_back(t.track);
+  return out;
+}
+
+}  // namespace memnav

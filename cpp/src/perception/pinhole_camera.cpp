@@ -1,0 +1,34 @@
+#include "memnav/perception/pinhole_camera.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace memnav {
+
+PinholeCamera::PinholeCamera(const Eigen::Matrix3d& K, int width, int height, const Eigen::Matrix4d& camera_to_sensor)
+    : K_(K), width_(width), height_(height), camera_to_sensor_(camera_to_sensor) {
+  if (width <= 0 || height <= 0)
+    throw std::invalid_argument("camera image size must be positive, got " + std::to_string(width) + " x " +
+                                std::to_string(height));
+  if (!K.allFinite() || !(K(0, 0) > 0.0) || !(K(1, 1) > 0.0) || K(1, 0) != 0.0 || K(2, 0) != 0.0 ||
+      K(2, 1) != 0.0 || K(2, 2) != 1.0)
+    throw std::invalid_argument("camera K must be [[fx, s, cx], [0, fy, cy], [0, 0, 1]] with fx, fy > 0");
+  const Eigen::Matrix3d Rc = camera_to_sensor.topLeftCorner<3, 3>();
+  if (!camera_to_sensor.allFinite() || (Rc.transpose() * Rc - Eigen::Matrix3d::Identity()).norm() > 1e-6 ||
+      Rc.determinant() < 0.0 || camera_to_sensor.row(3) != Eigen::RowVector4d(0, 0, 0, 1))
+    throw std::invalid_argument("camera_to_sensor must be a rigid 4 x 4 transform (rotation and translation)");
+  sensor_to_camera_R_ = Rc.transpose();
+  sensor_to_camera_t_ = -sensor_to_camera_R_ * camera_to_sensor.topRightCorner<3, 1>();
+}
+
+std::optional<Vec2> PinholeCamera::project(const Vec3& point_sensor) const {
+  const Vec3 q = sensor_to_camera_R_ * point_sensor + sensor_to_camera_t_;
+  if (!(q.z() > kNearClip)) return std::nullopt;
+  const double u = (K_(0, 0) * q.x() + K_(0, 1) * q.y()) / q.z() + K_(0, 2);
+  const double v = K_(1, 1) * q.y() / q.z() + K_(1, 2);
+  if (!(u >= 0.0 && v >= 0.0 && u < width_ && v < height_)) return std::nullopt;
+  return Vec2(u, v);
+}
+
+}  // namespace memnav

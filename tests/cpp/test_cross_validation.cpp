@@ -1,0 +1,133 @@
+// The checks of the two cross-checks, on scenes from the simulator's LiDAR and
+// cameras: a person-shaped pillar without a mask is suppressed, a person the geometry
+// merged into a wall is recovered from its mask, a mask bleeding onto the wall behind
+// still puts p_image on the person, and a person on the seam of two cameras is one detection.
+#include <gtest/gtest.h>
+
+#include "memnav/perception/cross_validation.hpp"
+#include "perception_scene.hpp"
+
+namespace memnav {
+namespace {
+
+using test::PerceptionScene;
+
+struct Outcome {
+  LidarDetections lidar;
+  CrossCheckResult result;
+};
+
+Outcome perceive(const PerceptionScene& scene, const PolygonWorld& world, const std::vector<Cylinder>& people,
+                 const std::vector<InstanceMask>& masks, bool cameras = true, std::uint64_t seed = 5) {
+  Rng rng(seed);
+  const LidarScan scan = scene.scan(world, people, rng);
+  LidarDetector detector;
+  Outcome out{detector.detect(scan.points, scene.sensor_to_world()), {}};
+  out.result = CrossValidator().run(scan.points, scene.sensor_to_world(), out.lidar,
+                                    cameras ? scene.cameras() : std::vector<PinholeCamera>{}, masks);
+  return out;
+}
+
+int near(const std::vector<Detection>& ds, const Vec2& p, double tol) {
+  int n = 0;
+  for (const Detection& d : ds) n += (d.position - p).norm() <= tol;
+  return n;
+}
+
+TEST(CrossValidation, APersonShapedPillarWithoutAMaskIsSuppressed) {
+  PerceptionScene scene;
+  const PolygonWorld world({test::pillar(Vec2(3.0, -1.2), 0.3)});
+  const std::vector<Cylinder> people = {Cylinder{Vec2(3.0, 1.2), 0.3, 1.7, 1}};
+  const Outcome fused = perceive(scene, world, people, scene.masks(world, people));
+  ASSERT_EQ(fused.lidar.candidates().size(), 2u) << "geometry alone cannot tell them apart";
+  ASSERT_EQ(fused.result.detections.size(), 1u);
+  EXPECT_EQ(fused.result.suppressed, 1);
+  EXPECT_EQ(fused.result.detections[0].source, DetectionSource::Fused);
+  EXPECT_EQ(near(fused.result.detections, Vec2(3.0, 1.2), 0.05), 1);
+  // LiDAR alone keeps both, unverified.
+  const Outcome alone = perceive(scene, world, people, {}, false);
+  ASSERT_EQ(alone.result.detections.size(), 2u);
+  EXPECT_EQ(alone.result.detections[0].source, DetectionSource::Unverified);
+}
+
+TEST(CrossValidation, APersonMergedIntoAWallIsRecoveredFromItsMask) {
+  PerceptionScene scene;
+  // The wall 0.05 m behind the person's side: one cluster, a line with a bump.
+  const PolygonWorld world({test::wall(Vec2(1.0, 0.9), Vec2(6.0, 0.9))});
+  const Vec2 person(3.0, 0.55);
+  const std::vector<Cylinder> people = {Cylinder{person, 0.3, 1.7, 1}};
+  const Outcome geometry_only = perceive(scene, world, people, {}, false);
+  EXPECT_EQ(near(geometry_only.result.detections, person, 0.5), 0) << "geometry should not find this person";
+  const Outcome fused = perceive(scene, world, people, scene.masks(world, people));
+  ASSERT_EQ(fused.result.detections.size(), 1u);
+  EXPECT_EQ(fused.result.detections[0].source, DetectionSource::Recovered);
+  EXPECT_EQ(fused.result.recovered, 1);
+  EXPECT_LT((fused.result.detections[0].position - person).norm(), 0.15);
+}
+
+TEST(CrossValidation, AMaskBleedingOntoTheWallBehindKeepsPImageOnThePerson) {
+  PerceptionScene scene;
+  const Vec2 person(3.0, 0.0);
+  const PolygonWorld world({test::wall(Vec2(4.0, -3.0), Vec2(4.0, 3.0))});
+  const std::vector<Cylinder> people = {Cylinder{person, 0.3, 1.7, 1}};
+  std::vector<InstanceMask> masks;
+  for (const InstanceMask& m : scene.masks(world, people)) {
+    InstanceMask::Pixels px = m.pixels();
+    for (int grow = 0; grow < 12; ++grow) {  // 12 px of bleed all round
+      InstanceMask::Pixels g = px;
+      g.topRows(px.rows() - 1) = g.topRows(px.rows() - 1).array() || px.bottomRows(px.rows() - 1).array();
+      g.bottomRows(px.rows() - 1) = g.bottomRows(px.rows() - 1).array() || px.topRows(px.rows() - 1).array();
+      g.leftCols(px.cols() - 1) = g.leftCols(px.cols() - 1).array() || px.rightCols(px.cols() - 1).array();
+      g.rightCols(px.cols() - 1) = g.rightCols(px.cols() - 1).array() || px.leftCols(px.cols() - 1).array();
+      px = g;
+    }
+    masks.emplace_back(m.camera(), px);
+  }
+  Rng rng(6);
+  const LidarScan scan = scene.scan(world, people, rng);
+  LidarDetector detector;
+  const LidarDetections& lidar = detector.detect(scan.points, scene.sensor_to_world());
+  const std::vector<PinholeCamera> cams = scene.cameras();
+  const CrossCheckResult r = CrossValidator().run(scan.points, scene.sensor_to_world(), lidar, cams, masks);
+  ASSERT_EQ(r.masks.size(), 1u);
+  ASSERT_TRUE(r.masks[0].has_p_image);
+  // The bleed really takes in wall points...
+  int wall_points = 0;
+  for (int i : lidar.band_points) {
+    const auto uv = cams[static_cast<std::size_t>(masks[0].camera())].project(scan.points.row(i).transpose());
+    if (uv && masks[0].contains(*uv)) wall_points += scan.kind[static_cast<std::size_t>(i)] == HitKind::Static;
+  }
+  ASSERT_GT(wall_points, 10);
+  // ...but p_image is on the person's surface.
+  EXPECT_NEAR((r.masks[0].p_image.head<2>() - person).norm(), 0.3, 0.06);
+}
+
+TEST(CrossValidation, APersonOnTheSeamOfTwoCamerasIsOneDetection) {
+  PerceptionScene scene;
+  const Vec2 person(2.5, 2.5);  // 45 degrees: the edge of camera 0 and of camera 1
+  for (bool by_a_wall : {false, true}) {
+    std::vector<Prism> prisms;
+    if (by_a_wall) prisms.push_back(test::wall(Vec2(2.9, 0.5), Vec2(2.9, 5.0)));
+    const PolygonWorld world(prisms);
+    const std::vector<Cylinder> people = {Cylinder{person, 0.3, 1.7, 1}};
+    const std::vector<InstanceMask> masks = scene.masks(world, people);
+    ASSERT_EQ(masks.size(), 2u);
+    EXPECT_NE(masks[0].camera(), masks[1].camera());
+    const Outcome fused = perceive(scene, world, people, masks);
+    ASSERT_EQ(fused.result.detections.size(), 1u) << (by_a_wall ? "recovered" : "geometric");
+    EXPECT_EQ(fused.result.detections[0].source, by_a_wall ? DetectionSource::Recovered : DetectionSource::Fused);
+    EXPECT_LT((fused.result.detections[0].position - person).norm(), 0.15);
+  }
+}
+
+TEST(CrossValidation, AMaskForAMissingCameraIsAnError) {
+  PerceptionScene scene;
+  const PolygonWorld world({});
+  std::vector<InstanceMask> masks = {InstanceMask(7, InstanceMask::Pixels::Ones(240, 320))};
+  EXPECT_THROW(perceive(scene, world, {}, masks), std::invalid_argument);
+  masks = {InstanceMask(0, InstanceMask::Pixels::Ones(10, 10))};
+  EXPECT_THROW(perceive(scene, world, {}, masks), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace memnav

@@ -1,0 +1,120 @@
+// The LiDAR branch: a person is a circle of the right size where it stands, a wall is a
+// line, and the clustering equals PCL's EuclideanClusterExtraction.
+#include <gtest/gtest.h>
+
+#include <pcl/point_types.h>
+#include <pcl/search/kdtree.h>
+#include <pcl/segmentation/extract_clusters.h>
+
+#include <map>
+#include <random>
+
+#include "memnav/perception/lidar_detector.hpp"
+#include "perception_scene.hpp"
+
+namespace memnav {
+namespace {
+
+using test::PerceptionScene;
+
+TEST(LidarDetector, APersonInTheOpenIsOneCircleOfItsSizeWhereItStands) {
+  PerceptionScene scene;
+  const PolygonWorld world({});
+  const std::vector<Cylinder> people = {Cylinder{Vec2(3.0, 1.0), 0.3, 1.7, 1}};
+  Rng rng(3);
+  const LidarScan scan = scene.scan(world, people, rng);
+  LidarDetector detector;
+  const LidarDetections& out = detector.detect(scan.points, scene.sensor_to_world());
+  const std::vector<int> c = out.candidates();
+  ASSERT_EQ(c.size(), 1u);
+  const LidarCluster& cl = out.clusters[static_cast<std::size_t>(c[0])];
+  EXPECT_LT((cl.circle.center - Vec2(3.0, 1.0)).norm(), 0.03);
+  EXPECT_NEAR(cl.circle.radius, 0.3, 0.04);
+  // The floor returns are outside the band.
+  for (int i : out.band_points) EXPECT_NE(scan.kind[static_cast<std::size_t>(i)], HitKind::Floor);
+}
+
+TEST(LidarDetector, AWallIsALineAndNoCandidate) {
+  PerceptionScene scene;
+  const PolygonWorld world({test::wall(Vec2(2.0, -3.0), Vec2(2.0, 3.0))});
+  Rng rng(4);
+  const LidarScan scan = scene.scan(world, {}, rng);
+  LidarDetector detector;
+  const LidarDetections& out = detector.detect(scan.points, scene.sensor_to_world());
+  ASSERT_EQ(out.clusters.size(), 1u);
+  EXPECT_EQ(out.clusters[0].shape, ClusterShape::Line);
+  EXPECT_TRUE(out.candidates().empty());
+}
+
+TEST(LidarDetector, NonFinitePointsAreDroppedAndCounted) {
+  PointsXYZ pts(3, 3);
+  pts << 1.0, 0.0, 0.5, std::nan(""), 0.0, 0.5, 1.0, INFINITY, 0.5;
+  LidarDetector detector;
+  const LidarDetections& out = detector.detect(pts, Eigen::Matrix4d::Identity());
+  EXPECT_EQ(out.dropped_non_finite, 2);
+  EXPECT_EQ(out.band_points.size(), 1u);
+}
+
+TEST(LidarDetector, ClustersEqualPclEuclideanClusterExtraction) {
+  // Points at distinct cell centres, so that the binning changes nothing.
+  LidarDetectorConfig cfg;
+  cfg.cluster_tolerance = 0.17;  // 3.4 cells: no pair sits exactly at the tolerance
+  cfg.min_cluster_cells = 1;
+  LidarDetector detector(cfg);
+  std::mt19937 gen(11);
+  std::uniform_int_distribution<int> cell(-60, 59);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int trial = 0; trial < 5; ++trial) {
+    std::map<std::pair<int, int>, int> taken;
+    std::vector<Vec3> pts;
+    // Blobs and strands of cells: groups of all sizes, some touching.
+    for (int blob = 0; blob < 25; ++blob) {
+      int x = cell(gen), y = cell(gen);
+      const int len = 1 + static_cast<int>(u(gen) * 20);
+      for (int s = 0; s < len; ++s) {
+        x += static_cast<int>(u(gen) * 5) - 2;
+        y += static_cast<int>(u(gen) * 5) - 2;
+        if (taken.emplace(std::make_pair(x, y), 0).second)
+          pts.emplace_back((x + 0.5) * cfg.cell, (y + 0.5) * cfg.cell, 0.5);
+      }
+    }
+    PointsXYZ P(static_cast<Eigen::Index>(pts.size()), 3);
+    pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      P.row(static_cast<Eigen::Index>(i)) = pts[i].transpose();
+      cloud->push_back(pcl::PointXYZ(static_cast<float>(pts[i].x()), static_cast<float>(pts[i].y()), 0.0f));
+    }
+    const LidarDetections& ours = detector.detect(P, Eigen::Matrix4d::Identity());
+    ASSERT_EQ(ours.band_points.size(), pts.size());
+
+    pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
+    tree->setInputCloud(cloud);
+    std::vector<pcl::PointIndices> theirs;
+    pcl::EuclideanClusterExtraction<pcl::PointXYZ> ec;
+    ec.setClusterTolerance(cfg.cluster_tolerance);
+    ec.setMinClusterSize(1);
+    ec.setMaxClusterSize(1 << 30);
+    ec.setSearchMethod(tree);
+    ec.setInputCloud(cloud);
+    ec.extract(theirs);
+    ASSERT_EQ(ours.clusters.size(), theirs.size()) << "trial " << trial;
+    // Same partition: every PCL cluster maps onto one of ours, of the same size.
+    std::vector<int> ours_of_point(pts.size());
+    for (std::size_t b = 0; b < ours.band_points.size(); ++b)
+      ours_of_point[static_cast<std::size_t>(ours.band_points[b])] = ours.point_cluster[b];
+    for (const pcl::PointIndices& group : theirs) {
+      const int label = ours_of_point[static_cast<std::size_t>(group.indices[0])];
+      for (int i : group.indices) ASSERT_EQ(ours_of_point[static_cast<std::size_t>(i)], label);
+      EXPECT_EQ(ours.clusters[static_cast<std::size_t>(label)].points, static_cast<int>(group.indices.size()));
+    }
+  }
+}
+
+TEST(LidarDetector, RejectsBadConfig) {
+  LidarDetectorConfig cfg;
+  cfg.radius_min = 0.7;  // above radius_max
+  EXPECT_THROW(LidarDetector{cfg}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace memnav
