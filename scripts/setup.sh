@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Sets memnav up on a fresh Debian 12 machine: the system packages the C++ core builds
-# against, a virtual environment in .venv, and memnav installed into it with its test
-# and reference (JAX) extras. Safe to run again; it skips what is already there.
+# against, a virtual environment in .venv, the camera branch's torch, torchvision and
+# ultralytics, and memnav installed into it with its test and reference (JAX) extras.
+# Safe to run again; it skips what is already there.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -26,6 +27,31 @@ if [ ! -x .venv/bin/python ]; then
   "$PYTHON" -m venv .venv
 fi
 .venv/bin/python -m pip install --quiet --upgrade pip
+
+# The YOLO segmenter (camera branch). Installed by hand, on purpose:
+# - torch and torchvision must be a pair built together: PyPI's torchvision does not
+#   import beside a CPU-only torch ("operator torchvision::nms does not exist"), and a bare
+#   `torch` requirement pulls whatever build the index prefers. MEMNAV_TORCH overrides the
+#   pair, e.g. NVIDIA's JetPack wheels on a Jetson.
+# - ultralytics asks for opencv-python, the GUI build, which needs libGL on a headless
+#   machine; opencv-python-headless provides the same cv2. So ultralytics goes in without
+#   its dependencies, and they are listed here instead.
+if ! .venv/bin/python -c "import torch, torchvision, ultralytics, cv2" 2>/dev/null; then
+  case "$(uname -m)" in
+    x86_64) default_torch="torch==2.14.1 torchvision==0.29.1" ;;
+    aarch64) default_torch="torch==2.9.1 torchvision==0.24.1" ;;
+    *) default_torch="torch torchvision" ;;
+  esac
+  echo "setup: installing ${MEMNAV_TORCH:-$default_torch} and ultralytics (YOLO segmentation)"
+  # shellcheck disable=SC2086  # the pair is two words on purpose
+  .venv/bin/python -m pip install --quiet ${MEMNAV_TORCH:-$default_torch}
+  .venv/bin/python -m pip install --quiet --no-deps "ultralytics==8.4.190"
+  .venv/bin/python -m pip install --quiet opencv-python-headless pillow requests psutil polars "ultralytics-thop>=2.2.3"
+  .venv/bin/python -c "import torch, torchvision, ultralytics, cv2" || {
+    echo "setup: torch, torchvision and ultralytics do not import together; set MEMNAV_TORCH to a matching pair" >&2
+    exit 1
+  }
+fi
 echo "setup: building and installing memnav (C++ core included)"
 .venv/bin/python -m pip install --quiet ".[test,reference]"
 echo "setup: done. Run .venv/bin/memnav demo"

@@ -12,14 +12,16 @@ void bind_field(py::module_& m);
 void bind_control(py::module_& m);
 void bind_sim(py::module_& m);
 void bind_planning(py::module_& m);
+void bind_perception(py::module_& m);
 }  // namespace memnav::bindings
 
 PYBIND11_MODULE(_core, m) {
-  m.doc() = "memnav C++ core (mapping, scene extraction, distance fields, control, route planning, simulation)";
+  m.doc() = "memnav C++ core (mapping, scene extraction, distance fields, control, route planning, people perception, simulation)";
   memnav::bindings::bind_mapping(m);
   memnav::bindings::bind_scene(m);
   memnav::bindings::bind_field(m);
   memnav::bindings::bind_control(m);
   memnav::bindings::bind_sim(m);
   memnav::bindings::bind_planning(m);
+  memnav::bindings::bind_perception(m);
 }

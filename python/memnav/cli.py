@@ -24,10 +24,12 @@ def _run_and_write(args: argparse.Namespace, world, scenario: str, config) -> in
 
     from .sim.cameras import CameraRig
 
+    if args.no_cameras and args.perception == "fusion":
+        raise ValueError("--perception fusion needs the cameras: drop --no-cameras or use --perception lidar")
     episode = run_episode(world, scenario, method=args.method, seed=args.seed, config=config,
                           people=not args.no_people, progress=not args.no_progress,
                           frame_every=None if args.no_animation else 0.5,
-                          cameras=None if args.no_cameras else CameraRig())
+                          cameras=None if args.no_cameras else CameraRig(), perception=args.perception)
     written = write_episode(episode, world, args.out, animation=not args.no_animation)
     m = episode.metrics
     time_text = f"{m['time_to_goal']:.1f} s" if m["success"] else "timeout"
@@ -35,8 +37,16 @@ def _run_and_write(args: argparse.Namespace, world, scenario: str, config) -> in
           f"({time_text}), collisions {m['collisions']}/{m['encounters']} encounters, static collisions "
           f"{m['static_collisions']}, tortuosity {m['tortuosity']:.2f}, min clearance {m['min_clearance']:.2f} m, "
           f"control {m['control_step_ms']['median']:.2f} ms median")
+    if "detection" in m:
+        d = m["detection"]
+        print(f"perception {args.perception}: precision {_ratio(d['precision'])}, recall {_ratio(d['recall'])}, "
+              f"position RMSE {_ratio(d['position_rmse'])} m, {d['perception_ms']['median']:.2f} ms median per scan")
     print(f"wrote {', '.join(written)} to {args.out}")
     return 0
+
+
+def _ratio(x) -> str:
+    return "n/a" if x is None else f"{x:.2f}"
 
 
 def _config_from(args: argparse.Namespace):
@@ -85,6 +95,9 @@ def main(argv: list[str] | None = None) -> int:
         p.add_argument("--out", default=out_default, help="output folder (default: %(default)s)")
         p.add_argument("--method", default="mcbf", choices=["mcbf", "cbf"],
                        help="mcbf, or cbf: the same pipeline without the guidance row (default: %(default)s)")
+        p.add_argument("--perception", default="fusion", choices=["fusion", "lidar", "sim-truth"],
+                       help="how the robot finds people: LiDAR + camera masks, LiDAR alone, or ground truth "
+                            "(default: %(default)s)")
         p.add_argument("--seed", type=int, default=0, help="people's start points and sensor noise (default: 0)")
         p.add_argument("--config", help="YAML file of settings over the defaults")
         p.add_argument("--timeout", type=float, help="seconds before the episode fails (default: sim.timeout)")

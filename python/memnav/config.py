@@ -26,7 +26,8 @@ import yaml
 from . import _core
 
 __all__ = ["ConfigError", "RobotConfig", "GridConfig", "SceneConfig", "FieldsConfig", "ControlConfig",
-           "GuidanceConfig", "StagesConfig", "YieldingConfig", "QpConfig", "SimConfig", "MemnavConfig", "describe"]
+           "GuidanceConfig", "StagesConfig", "YieldingConfig", "RouteConfig", "PerceptionConfig", "QpConfig",
+           "SimConfig", "MemnavConfig", "describe"]
 
 
 class ConfigError(ValueError):
@@ -358,6 +359,87 @@ class RouteConfig(_Section):
 
 
 @dataclass(frozen=True)
+class PerceptionConfig(_Section):
+    """People perception (paper Sec. III-B): the LiDAR branch, the cross-checks with the
+    camera masks, the tracker, and the segmenter (see docs/perception.md)."""
+
+    _name = "perception"
+    mode: str = _param("fusion", "", "fusion: LiDAR and camera masks (LiDAR alone while no images arrive); "
+                       "lidar: LiDAR alone; external: tracks come from Navigator.update_tracks",
+                       choices=("fusion", "lidar", "external"))
+    image_timeout: float = _param(0.5, "s", "masks older than this at a scan are not used (LiDAR-only fallback)",
+                                  gt=0.0, le=10.0)
+    # LiDAR branch
+    z_min: float = _param(0.15, "m", "height band bottom above the floor: removes the floor", ge=-5.0,
+                          rule="< z_max")
+    z_max: float = _param(1.2, "m", "height band top: removes structure above the robot", le=10.0)
+    max_range: float = _param(12.0, "m", "points farther from the sensor are not searched for people", gt=0.0,
+                              le=100.0)
+    cell: float = _param(0.05, "m", "floor binning of the band points before clustering", ge=0.01, le=0.5)
+    cluster_tolerance: float = _param(0.2, "m", "Euclidean clustering distance", le=2.0, rule=">= cell")
+    min_cluster_cells: int = _param(3, "", "smaller groups are noise", ge=1, le=10000)
+    radius_min: float = _param(0.1, "m", "smallest circle that can be a person", gt=0.0, rule="< radius_max")
+    radius_max: float = _param(0.6, "m", "largest circle that can be a person", le=3.0)
+    circle_rms_max: float = _param(0.04, "m", "a person's circle fits its points at least this well", gt=0.0, le=1.0)
+    line_ratio: float = _param(2.0, "", "and a line fits them at least this many times worse", ge=1.0, le=100.0)
+    line_rms_max: float = _param(0.04, "m", "a group fitting a line this well is a wall", gt=0.0, le=1.0)
+    # Cross-checks
+    tau: float = _param(0.5, "", "fraction of a candidate's seen points inside a person mask to keep it", ge=0.0,
+                        le=1.0)
+    min_seen_points: int = _param(3, "", "a candidate fewer camera-seen points back is unverified", ge=1, le=10000)
+    keep_unverified: bool = _param(True, "", "keep candidates no camera sees (false: drop them)")
+    person_class: int = _param(0, "", "segmenter class id of a person (COCO: 0)", ge=0, le=10000)
+    min_mask_points: int = _param(2, "", "LiDAR points a mask needs inside it to give p_image", ge=1, le=10000)
+    match_distance: float = _param(0.6, "m", "p_image this close to a kept candidate is that candidate", gt=0.0,
+                                   le=5.0)
+    merge_distance: float = _param(0.6, "m", "recovered detections this close are one person (camera seams)",
+                                   ge=0.0, le=5.0)
+    person_radius: float = _param(0.3, "m", "radius of a person recovered from a mask", gt=0.0, le=3.0)
+    # Tracker
+    measurement_std: float = _param(0.1, "m", "detection position noise", gt=0.0, le=5.0)
+    accel_std: float = _param(1.0, "m/s^2", "white-acceleration process noise of the constant-velocity model",
+                              gt=0.0, le=50.0)
+    gate: float = _param(3.5, "sigma", "Mahalanobis association gate", gt=0.0, le=100.0)
+    gate_distance: float = _param(1.0, "m", "and never farther than this", gt=0.0, le=20.0)
+    max_speed: float = _param(2.5, "m/s", "fastest person, for a track's second detection", gt=0.0, le=20.0)
+    confirm_hits: int = _param(2, "", "detections before a track is published", ge=1, le=100)
+    max_coast: float = _param(1.0, "s", "a track undetected this long is dropped", ge=0.0, le=10.0)
+    radius_gain: float = _param(0.2, "", "smoothing of a track's radius per detection", gt=0.0, le=1.0)
+    # Segmenter (camera branch)
+    segmenter_weights: str = _param("", "", "path of the YOLO segmentation weights (.pt); nothing is downloaded")
+    segmenter_conf: float = _param(0.25, "", "smallest score of a mask", ge=0.0, le=1.0)
+    segmenter_device: str = _param("cpu", "", "torch device of the segmenter: cpu, cuda, cuda:0, ...")
+    segmenter_imgsz: int = _param(640, "px", "inference size of the segmenter", ge=32, le=4096)
+
+    _LIDAR = ("z_min", "z_max", "max_range", "cell", "cluster_tolerance", "min_cluster_cells", "radius_min",
+              "radius_max", "circle_rms_max", "line_ratio", "line_rms_max")
+    _CROSS = ("tau", "min_seen_points", "keep_unverified", "person_class", "min_mask_points", "match_distance",
+              "merge_distance", "person_radius")
+    _TRACKER = ("measurement_std", "accel_std", "gate", "gate_distance", "max_speed", "confirm_hits", "max_coast",
+                "radius_gain")
+
+    def _check_relations(self) -> None:
+        if not self.z_min < self.z_max:
+            self._fail("z_min", f"must be < perception.z_max = {self.z_max}")
+        if not self.radius_min < self.radius_max:
+            self._fail("radius_min", f"must be < perception.radius_max = {self.radius_max}")
+        if not self.cluster_tolerance >= self.cell:
+            self._fail("cluster_tolerance", f"must be >= perception.cell = {self.cell}")
+
+    def _core_section(self, core_type, keys):
+        out = core_type()
+        for key in keys:
+            setattr(out, key, getattr(self, key))
+        return out
+
+    def to_core(self) -> tuple:
+        """The C++ configs: (LidarDetectorConfig, CrossCheckConfig, TrackerConfig)."""
+        return (self._core_section(_core.LidarDetectorConfig, self._LIDAR),
+                self._core_section(_core.CrossCheckConfig, self._CROSS),
+                self._core_section(_core.TrackerConfig, self._TRACKER))
+
+
+@dataclass(frozen=True)
 class QpConfig(_Section):
     """The ProxQP solve of the controller's QP."""
 
@@ -423,7 +505,8 @@ class SimConfig(_Section):
 
 _SECTIONS = {"robot": RobotConfig, "grid": GridConfig, "scene": SceneConfig, "fields": FieldsConfig,
              "control": ControlConfig, "guidance": GuidanceConfig, "stages": StagesConfig,
-             "yielding": YieldingConfig, "route": RouteConfig, "qp": QpConfig, "sim": SimConfig}
+             "yielding": YieldingConfig, "route": RouteConfig, "perception": PerceptionConfig, "qp": QpConfig,
+             "sim": SimConfig}
 
 
 @dataclass(frozen=True)
@@ -439,6 +522,7 @@ class MemnavConfig:
     stages: StagesConfig = field(default_factory=StagesConfig)
     yielding: YieldingConfig = field(default_factory=YieldingConfig)
     route: RouteConfig = field(default_factory=RouteConfig)
+    perception: PerceptionConfig = field(default_factory=PerceptionConfig)
     qp: QpConfig = field(default_factory=QpConfig)
     sim: SimConfig = field(default_factory=SimConfig)
 

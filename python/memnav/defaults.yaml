@@ -97,6 +97,42 @@ route:
   lookahead: 3.0           # m, the waypoint is at most this far along the route
   person_clearance: 0.2    # m, occupied cells this far beyond a track's radius are not walls
   probe_radius: 1.5        # m, never-observed cells this close to where the robot has been count as wall
+
+perception:
+  mode: "fusion"           # fusion | lidar | external (tracks from Navigator.update_tracks)
+  image_timeout: 0.5       # s, masks older than this at a scan are not used (LiDAR-only fallback)
+  z_min: 0.15              # m, height band bottom above the floor: removes the floor
+  z_max: 1.2               # m, height band top: removes structure above the robot
+  max_range: 12.0          # m, points farther from the sensor are not searched for people
+  cell: 0.05               # m, floor binning of the band points before clustering
+  cluster_tolerance: 0.2   # m, Euclidean clustering distance
+  min_cluster_cells: 3     # smaller groups are noise
+  radius_min: 0.1          # m, smallest circle that can be a person
+  radius_max: 0.6          # m, largest circle that can be a person
+  circle_rms_max: 0.04     # m, a person's circle fits its points at least this well
+  line_ratio: 2.0          # and a line fits them at least this many times worse
+  line_rms_max: 0.04       # m, a group fitting a line this well is a wall
+  tau: 0.5                 # fraction of a candidate's seen points inside a person mask to keep it
+  min_seen_points: 3       # a candidate fewer camera-seen points back is unverified
+  keep_unverified: true    # keep candidates no camera sees (false: drop them)
+  person_class: 0          # segmenter class id of a person (COCO: 0)
+  min_mask_points: 2       # LiDAR points a mask needs inside it to give p_image
+  match_distance: 0.6      # m, p_image this close to a kept candidate is that candidate
+  merge_distance: 0.6      # m, recovered detections this close are one person (camera seams)
+  person_radius: 0.3       # m, radius of a person recovered from a mask
+  measurement_std: 0.1     # m, detection position noise
+  accel_std: 1.0           # m/s^2, white-acceleration process noise of the constant-velocity model
+  gate: 3.5                # sigma, Mahalanobis association gate
+  gate_distance: 1.0       # m, and never farther than this
+  max_speed: 2.5           # m/s, fastest person, for a track's second detection
+  confirm_hits: 2          # detections before a track is published
+  max_coast: 1.0           # s, a track undetected this long is dropped
+  radius_gain: 0.2         # smoothing of a track's radius per detection
+  segmenter_weights: ""    # path of the YOLO segmentation weights (.pt); nothing is downloaded
+  segmenter_conf: 0.25     # smallest score of a mask
+  segmenter_device: "cpu"  # torch device of the segmenter: cpu, cuda, cuda:0, ...
+  segmenter_imgsz: 640     # px, inference size of the segmenter
+
 qp:
   eps_coarse: 0.0001       # first ProxQP solve; its active set is then solved exactly
   eps_abs: 1.0e-09         # second ProxQP solve, when polishing the first fails

@@ -1,25 +1,33 @@
 """memnav.Navigator: the one object a robot program scripts against.
 
-It owns the pipeline of the C++ core: the occupancy grid (memory), the scene extractor,
-the distance fields, the route planner and the MCBF-QP controller. Perception runs at the
-scan rate (``update_scan``), control at its own, faster rate (``control``) on the latest
+It owns the pipeline of the C++ core: the people perception (LiDAR branch, camera masks,
+cross-checks, tracker), the occupancy grid (memory), the scene extractor, the distance
+fields, the route planner and the MCBF-QP controller. Images are segmented when they
+arrive (``update_images``); perception and mapping run at the scan rate (``update_scan``),
+with the latest masks while they are recent (``perception.image_timeout``) and on the
+LiDAR alone otherwise; control runs at its own, faster rate (``control``) on the latest
 fields, with the people moved along their velocities to the control time. The route over
 the remembered grid is replanned at scans (``route.replan_period``) and whenever the goal
 changes; the controller steers to its waypoint.
 
 Example::
 
-    nav = memnav.Navigator(memnav.MemnavConfig.from_yaml("robot.yaml"))
-    nav.update_tracks(tracks, stamp)                       # people, world frame
+    nav = memnav.Navigator(memnav.MemnavConfig.from_yaml("robot.yaml"),
+                           segmenter=UltralyticsSegmenter(weights="yolo11n-seg.pt"))
+    nav.update_images(rgb_images, cameras, stamp)          # one per camera, cameras: PinholeCamera
     nav.update_scan(points_xyz, lidar_pose_4x4, stamp)     # sensor frame [m], sensor -> world
     cmd = nav.control((x, y, yaw), (v, omega), goal_xy, stamp)
     cmd.v, cmd.omega, cmd.stage, cmd.status
+
+With ``perception.mode: external`` the people come from your own tracker instead:
+``nav.update_tracks(tracks, stamp)`` before each scan.
 """
 
 from __future__ import annotations
 
+import logging
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -27,11 +35,13 @@ from . import _core
 from .config import MemnavConfig
 from .control import Controller
 from .field import FieldSet
-from .geometry import as_pose_matrix, as_tracks
+from .geometry import as_points_xyz, as_pose_matrix, as_tracks
 from .mapping import OccupancyGrid
 from .scene import SceneExtractor
 
-__all__ = ["Navigator", "NavCommand", "ScanUpdate"]
+__all__ = ["Navigator", "NavCommand", "ScanUpdate", "ImageUpdate", "as_pinhole_cameras"]
+
+_log = logging.getLogger(__name__)
 
 
 @dataclass
@@ -53,7 +63,8 @@ class NavCommand:
 @dataclass
 class ScanUpdate:
     """What one scan did: grid statistics, scene sets, fields (fitted / reused), time [ms],
-    and the route when this scan replanned it."""
+    the route when this scan replanned it, the perception that ran ("fusion", "lidar" or
+    "external") and its time [ms], and the people tracks in use."""
 
     grid: object
     environment_sets: int
@@ -62,11 +73,49 @@ class ScanUpdate:
     reused: int
     ms: float
     route: _core.Route | None = None
+    perception: str = "external"
+    perception_ms: float = 0.0
+    tracks: list = field(default_factory=list)
+
+
+@dataclass
+class ImageUpdate:
+    """What one set of images gave: the masks (``memnav.vision.Mask``) and the segmenter's
+    wall time [ms]."""
+
+    masks: list
+    ms: float
+
+
+def as_pinhole_cameras(cameras) -> list:
+    """``_core.PinholeCamera`` objects from PinholeCameras or (K 3 x 3, width, height,
+    camera_to_sensor 4 x 4) tuples; the LiDAR is the sensor frame."""
+    out = []
+    for k, cam in enumerate(cameras):
+        if isinstance(cam, _core.PinholeCamera):
+            out.append(cam)
+            continue
+        try:
+            K, width, height, camera_to_sensor = cam
+        except (TypeError, ValueError):
+            raise TypeError(f"camera {k} must be a memnav PinholeCamera or (K, width, height, camera_to_sensor)") from None
+        out.append(_core.PinholeCamera(np.asarray(K, dtype=float), int(width), int(height),
+                                       np.asarray(camera_to_sensor, dtype=float)))
+    return out
 
 
 class Navigator:
-    def __init__(self, config: MemnavConfig | None = None):
+    """``segmenter``: any ``memnav.vision.Segmenter``; needed for ``update_images``."""
+
+    def __init__(self, config: MemnavConfig | None = None, segmenter=None):
         self.config = config if config is not None else MemnavConfig()
+        self.segmenter = segmenter
+        mode = self.config.perception.mode
+        self.perception = _core.PeoplePerception(*self.config.perception.to_core()) if mode != "external" else None
+        self._masks: list = []
+        self._cameras: list = []
+        self._images_stamp = -np.inf
+        self._perception_used = mode
         self.grid = OccupancyGrid(self.config.grid)
         self.extractor = SceneExtractor(self.config.scene, self.config.robot)
         self.controller = Controller(self.config)
@@ -83,9 +132,61 @@ class Navigator:
 
     def update_tracks(self, tracks, stamp: float) -> None:
         """The people (``memnav.Track`` or (id, (x, y), (vx, vy), radius) tuples, world
-        frame) as estimated at ``stamp`` [s]."""
+        frame) as estimated at ``stamp`` [s], from a tracker of your own: only with
+        ``perception.mode: external``."""
+        if self.perception is not None:
+            raise RuntimeError(f"perception.mode is '{self.config.perception.mode}': the navigator tracks the people "
+                               f"itself; set perception.mode: external to give it tracks")
         self._tracks = as_tracks(tracks)
         self._tracks_stamp = float(stamp)
+
+    def update_images(self, images, cameras, stamp: float) -> ImageUpdate:
+        """Segments one image per camera taken at ``stamp`` [s] and keeps the masks for the
+        next scans. ``cameras[k]`` (``as_pinhole_cameras``) is the camera of ``images[k]``,
+        its pose given in the LiDAR frame. Raises RuntimeError without a segmenter and
+        ValueError for a count mismatch or a stamp older than the last images'."""
+        if self.segmenter is None:
+            raise RuntimeError("Navigator.update_images() needs a segmenter: Navigator(config, segmenter=...)")
+        cameras = as_pinhole_cameras(cameras)
+        if len(cameras) != len(images):
+            raise ValueError(f"{len(images)} images but {len(cameras)} cameras")
+        if float(stamp) < self._images_stamp:
+            raise ValueError(f"image stamp {stamp} s is older than the last one, {self._images_stamp} s")
+        t0 = time.perf_counter()
+        masks = self.segmenter.segment(images)
+        ms = (time.perf_counter() - t0) * 1e3
+        self._masks = [m.to_core() for m in masks]
+        self._cameras = cameras
+        self._images_stamp = float(stamp)
+        return ImageUpdate(masks, ms)
+
+    @property
+    def perception_mode(self) -> str:
+        """The perception the last scan ran: "fusion", "lidar" (configured, or the fallback
+        while images are missing) or "external"."""
+        return self._perception_used
+
+    @property
+    def tracks(self) -> list:
+        """The people in use (``memnav.Track``, world frame) as of ``tracks_stamp``."""
+        return list(self._tracks)
+
+    def _perceive(self, points, pose, stamp: float) -> str:
+        """Runs the navigator's own people perception on one scan; returns what ran."""
+        fresh = stamp - self._images_stamp <= self.config.perception.image_timeout
+        use_images = self.config.perception.mode == "fusion" and fresh and bool(self._cameras)
+        used = "fusion" if use_images else "lidar"
+        if used != self._perception_used and self.config.perception.mode == "fusion":
+            if used == "lidar":
+                _log.warning("no images for %.2f s: people perception falls back to the LiDAR alone",
+                             stamp - self._images_stamp if np.isfinite(self._images_stamp) else float("inf"))
+            else:
+                _log.info("images again: people perception back to fusion")
+        self._perception_used = used
+        self._tracks = self.perception.update(points, pose, self._cameras if use_images else [],
+                                              self._masks if use_images else [], stamp)
+        self._tracks_stamp = stamp
+        return used
 
     @property
     def tracks_stamp(self) -> float:
@@ -102,6 +203,10 @@ class Navigator:
         fields around the sensor. Tracks are moved to ``stamp`` first."""
         t0 = time.perf_counter()
         pose = as_pose_matrix(sensor_pose)
+        used, perception_ms = "external", 0.0
+        if self.perception is not None:
+            used = self._perceive(as_points_xyz(points_xyz, "points_xyz"), pose, float(stamp))
+            perception_ms = (time.perf_counter() - t0) * 1e3
         tracks = self._tracks_at(float(stamp))
         stats = self.grid.integrate(points_xyz, pose, tracks=tracks)
         self.scene = self.extractor.extract(self.grid, pose[:2, 3], tracks)
@@ -114,7 +219,7 @@ class Navigator:
             route = self._replan(start, self._route_goal, float(stamp), tracks)
         s = self.fields.core.stats
         return ScanUpdate(stats, len(self.scene.environment), len(self.scene.dynamic), s.fitted, s.reused,
-                          (time.perf_counter() - t0) * 1e3, route)
+                          (time.perf_counter() - t0) * 1e3, route, used, perception_ms, tracks)
 
     def _replan(self, start, goal, stamp: float, tracks) -> _core.Route:
         self._route_goal = np.array(goal, dtype=float)
@@ -147,5 +252,5 @@ class Navigator:
         return NavCommand(out.command.v, out.command.omega, out.stage, out.status, out, ms, np.asarray(target))
 
     def reset(self) -> None:
-        """A new episode in a new place: forgets the map, the fields and the tracks."""
-        self.__init__(self.config)
+        """A new episode in a new place: forgets the map, the fields, the tracks and the masks."""
+        self.__init__(self.config, self.segmenter)

@@ -158,7 +158,7 @@ def test_own_map_without_polygons_runs(tmp_path):
 
 
 def test_navigator_needs_a_scan_and_moves_people_to_the_control_time():
-    nav = memnav.Navigator()
+    nav = memnav.Navigator(memnav.MemnavConfig.from_dict({"perception": {"mode": "external"}}))
     with pytest.raises(RuntimeError, match="before the first update_scan"):
         nav.control((0, 0, 0), (0, 0), (5, 0), 0.0)
     nav.update_tracks([memnav.Track(1, (3.0, 0.0), (-1.0, 0.0), 0.3)], 0.0)

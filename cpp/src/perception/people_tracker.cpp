@@ -126,8 +126,14 @@ Tracks PeopleTracker::update(const std::vector<Detection>& detections, double st
     ++t.hits;
     t.last_seen = stamp;
   }
+  // A track coasts at most as long as it has been seen: a person tracked for seconds
+  // keeps its track through a second of occlusion, a flicker on a wall corner does not
+  // linger as a phantom.
   tracks_.erase(std::remove_if(tracks_.begin(), tracks_.end(),
-                               [&](const PersonTrack& t) { return stamp - t.last_seen > c.max_coast; }),
+                               [&](const PersonTrack& t) {
+                                 const double coast = std::min(c.max_coast, t.last_seen - t.first_seen);
+                                 return stamp - t.last_seen > coast + 1e-9;
+                               }),
                 tracks_.end());
   for (Eigen::Index j = 0; j < m; ++j) {
     if (used[static_cast<std::size_t>(j)]) continue;

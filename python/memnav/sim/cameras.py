@@ -94,6 +94,18 @@ class CameraRig:
         T[:3, 3] = (x, y, cfg.mount_height)
         return T
 
+    def pinhole_cameras(self, sensor_height: float) -> list:
+        """The cameras as the perception sees them: ``_core.PinholeCamera`` with the pose
+        in the frame of a LiDAR ``sensor_height`` [m] up at the robot's centre."""
+        sensor_to_robot = np.eye(4)
+        sensor_to_robot[2, 3] = sensor_height
+        out = []
+        for cam in self.cameras:
+            cfg = cam.config
+            camera_to_sensor = np.linalg.inv(sensor_to_robot) @ self.extrinsics(cfg, 0.0, 0.0, 0.0)
+            out.append(_core.PinholeCamera(self.intrinsics(cfg), cfg.width, cfg.height, camera_to_sensor))
+        return out
+
     def render(self, world, people, x: float, y: float, yaw: float, rng: np.random.Generator) -> list[CameraFrame]:
         """One frame per camera for the robot at (x, y, yaw); ``people`` are _core.Cylinder."""
         frames = []

@@ -3,8 +3,12 @@
 Each control period (20 Hz by default) the people move along their routes, the navigator
 computes a command from its current fields, and the robot (a unicycle held to its velocity
 and acceleration limits) moves. At the sensor rate (10 Hz) the LiDAR scans the true world
-and the navigator integrates the scan; the people reach it as ground-truth tracks, with
-optional noise and delay. The grid, the scene and the fields come from the LiDAR alone.
+and the navigator integrates the scan. The people reach it by one of three perceptions:
+``fusion`` (the default: the four cameras render, ``SimSegmenter`` passes their noisy
+masks, and the navigator's own LiDAR-camera perception tracks the people), ``lidar`` (the
+same without cameras) or ``sim-truth`` (ground-truth tracks, with optional noise and
+delay). With the navigator's own perception, every scan is scored against the truth
+(``DetectionScore``). The grid, the scene and the fields come from the LiDAR alone.
 """
 
 from __future__ import annotations
@@ -17,16 +21,19 @@ from tqdm import tqdm
 
 from .. import _core
 from ..config import MemnavConfig
+from ..detection_score import DetectionScore
 from ..geometry import pose_matrix
 from ..metrics import episode_metrics
 from ..navigator import Navigator
+from ..vision.sim_segmenter import SimSegmenter
 from .cameras import CameraRig
 from .people import walkers_for
 from .world import SimWorld
 
-__all__ = ["Episode", "run_episode", "METHODS"]
+__all__ = ["Episode", "run_episode", "METHODS", "PERCEPTIONS"]
 
 METHODS = ("mcbf", "cbf")
+PERCEPTIONS = ("fusion", "lidar", "sim-truth")
 
 
 @dataclass
@@ -55,13 +62,28 @@ class Episode:
     camera_snapshot: list | None = field(default=None, repr=False)  # CameraFrames when the most people were seen
 
 
-def _config_for(method: str, config: MemnavConfig) -> MemnavConfig:
+def _config_for(method: str, perception: str, config: MemnavConfig) -> MemnavConfig:
     if method not in METHODS:
         raise ValueError(f"unknown method '{method}' (known: {', '.join(METHODS)})")
+    if perception not in PERCEPTIONS:
+        raise ValueError(f"unknown perception '{perception}' (known: {', '.join(PERCEPTIONS)})")
+    values = config.to_dict()
     if method == "cbf":  # the paper's ablation: the same pipeline without the guidance row
-        control = {**config.control.to_dict(), "use_modulation": False}
-        return MemnavConfig.from_dict({**config.to_dict(), "control": control})
-    return config
+        values["control"] = {**values["control"], "use_modulation": False}
+    values["perception"] = {**values["perception"], "mode": "external" if perception == "sim-truth" else perception}
+    return MemnavConfig.from_dict(values)
+
+
+def _visible_people(scan, ids: list, centres: list, cfg: MemnavConfig, position: np.ndarray) -> np.ndarray:
+    """Which people (``ids`` at ``centres``) the LiDAR returned band points from within
+    the perception range."""
+    p = cfg.perception
+    kind, obj = np.asarray(scan.kind), np.asarray(scan.object)
+    z = scan.points[:, 2] + cfg.sim.lidar_height
+    person = (kind == int(_core.HitKind.PERSON)) & (z >= p.z_min) & (z <= p.z_max)
+    return np.array([np.linalg.norm(c - position) <= p.max_range and
+                     np.count_nonzero(person & (obj == i)) >= p.min_cluster_cells for i, c in zip(ids, centres)],
+                    dtype=bool)
 
 
 def _median_p99(ms: list) -> dict:
@@ -70,17 +92,20 @@ def _median_p99(ms: list) -> dict:
 
 def run_episode(world: SimWorld, scenario_id: str, method: str = "mcbf", seed: int = 0,
                 config: MemnavConfig | None = None, people: bool = True, progress: bool = False,
-                frame_every: float | None = None, cameras: CameraRig | None = None) -> Episode:
+                frame_every: float | None = None, cameras: CameraRig | None = None,
+                perception: str = "fusion") -> Episode:
     """Runs one scenario to the goal or the timeout (``config.sim.timeout``).
 
     ``people=False`` removes the humans (the static sanity check); ``frame_every`` [s]
     keeps snapshots (robot, people, LiDAR hits in the world, local fields) for
-    the animation. With a ``cameras`` rig the cameras render at the sensor rate, and the
-    frame set that saw the most people is kept (the perception of the next issue reads
-    the masks; here they are not used to steer). Raises ValueError for a start or goal
-    inside an obstacle.
+    the animation. ``perception``: "fusion", "lidar" or "sim-truth" (see the module's
+    docstring). The ``cameras`` rig (a default one for fusion) renders at the sensor rate,
+    and the frame set that saw the most people is kept. Raises ValueError for a start or
+    goal inside an obstacle.
     """
-    cfg = _config_for(method, config if config is not None else MemnavConfig())
+    cfg = _config_for(method, perception, config if config is not None else MemnavConfig())
+    if perception == "fusion" and cameras is None:
+        cameras = CameraRig()
     sim = cfg.sim
     sc = world.scenario(scenario_id)
     radius = cfg.robot.radius
@@ -95,7 +120,10 @@ def run_episode(world: SimWorld, scenario_id: str, method: str = "mcbf", seed: i
     lidar_rng = _core.Rng(int(seed) * 7919 + 17)
     lidar = _core.Lidar(sim.lidar_config())
     walkers = walkers_for(sc.humans, seed, enabled=people)
-    nav = Navigator(cfg)
+    nav = Navigator(cfg, segmenter=SimSegmenter(cfg.perception.person_class) if perception == "fusion" else None)
+    pinholes = cameras.pinhole_cameras(sim.lidar_height) if cameras is not None else []
+    score = DetectionScore()
+    perception_ms, fallback_scans = [], 0
     limits = cfg.robot.to_core_limits()
     goal = np.asarray(sc.goal, dtype=float)
 
@@ -126,23 +154,32 @@ def run_episode(world: SimWorld, scenario_id: str, method: str = "mcbf", seed: i
         dyaw = rng.normal(0.0, sim.localisation_noise_yaw) if sim.localisation_noise_yaw else 0.0
         est = (state.x + dx, state.y + dy, state.theta + dyaw)
         if k % scan_every == 0:
-            tracks = [_core.Track(w.id, p + (rng.normal(0.0, sim.track_noise, 2) if sim.track_noise else 0.0), v,
-                                  w.radius) for w, (p, v) in zip(walkers, people_now)]
-            track_history.append((t, tracks))
-            del track_history[:-(delay_steps // scan_every + 1)]  # only as far back as the delay reaches
-            stamp, delayed = track_history[0]
-            nav.update_tracks(delayed, stamp)
             cylinders = [_core.Cylinder(p, w.radius, sim.person_height, w.id) for w, (p, _) in zip(walkers, people_now)]
+            if perception == "sim-truth":
+                tracks = [_core.Track(w.id, p + (rng.normal(0.0, sim.track_noise, 2) if sim.track_noise else 0.0), v,
+                                      w.radius) for w, (p, v) in zip(walkers, people_now)]
+                track_history.append((t, tracks))
+                del track_history[:-(delay_steps // scan_every + 1)]  # only as far back as the delay reaches
+                stamp, delayed = track_history[0]
+                nav.update_tracks(delayed, stamp)
+            if cameras is not None:
+                shot = cameras.render(world, cylinders, state.x, state.y, state.theta, rng)
+                if perception == "fusion":
+                    nav.update_images(shot, pinholes, t)
+                seen = sum(len(f.truth_ids) for f in shot)
+                if camera_snapshot is None or seen > camera_seen:
+                    camera_snapshot, camera_seen = shot, seen
             scan = lidar.scan(world.geometry, cylinders, pos, state.theta, lidar_rng)
             update = nav.update_scan(scan.points, pose_matrix(est[0], est[1], sim.lidar_height, est[2]), t)
             scan_ms.append(update.ms)
             if update.route is not None:
                 plan_ms.append(update.route.plan_ms)
-            if cameras is not None:
-                shot = cameras.render(world, cylinders, state.x, state.y, state.theta, rng)
-                seen = sum(len(f.truth_ids) for f in shot)
-                if camera_snapshot is None or seen > camera_seen:
-                    camera_snapshot, camera_seen = shot, seen
+            if perception != "sim-truth":
+                perception_ms.append(update.perception_ms)
+                fallback_scans += perception == "fusion" and update.perception != "fusion"
+                centres = [p for p, _ in people_now]
+                score.add(centres, [v for _, v in people_now],
+                          _visible_people(scan, [w.id for w in walkers], centres, cfg, pos), nav.tracks)
             c, s = math.cos(state.theta), math.sin(state.theta)
             p = scan.points
             last_hits = np.stack([pos[0] + c * p[:, 0] - s * p[:, 1], pos[1] + s * p[:, 0] + c * p[:, 1]], 1)[
@@ -177,7 +214,11 @@ def run_episode(world: SimWorld, scenario_id: str, method: str = "mcbf", seed: i
                               clearance=np.asarray(rec["clear"]), step_ms=step_ms, infeasible_steps=infeasible,
                               encounter_radius=sim.encounter_radius)
     metrics.update({"world": world.name, "scenario": sc.id, "method": method, "seed": int(seed),
-                    "people": len(walkers), "scan_ms": _median_p99(scan_ms), "route_plan_ms": _median_p99(plan_ms)})
+                    "people": len(walkers), "scan_ms": _median_p99(scan_ms), "route_plan_ms": _median_p99(plan_ms),
+                    "perception": perception})
+    if perception != "sim-truth":
+        metrics["detection"] = {**score.summary(), "perception_ms": _median_p99(perception_ms),
+                                "fallback_scans": int(fallback_scans)}
     return Episode(world.name, sc.id, method, int(seed), dt, goal, states, np.asarray(rec["commands"]).reshape(-1, 2),
                    rec["stages"], rec["statuses"], np.asarray(rec["temporary"], dtype=bool), step_ms,
                    np.asarray(scan_ms), people_xy, people_radius, np.asarray(rec["clear"]), metrics, nav, frames,

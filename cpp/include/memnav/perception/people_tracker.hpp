@@ -5,7 +5,7 @@
 // detection sets the velocity, the difference of the two positions over their interval
 // (the tracker the paper cites starts every track at rest and is late on every person
 // that walks); from `confirm_hits` detections on it is published. A track not detected
-// for `max_coast` is dropped.
+// for `max_coast`, or for longer than it had been seen, is dropped.
 
 #include <Eigen/Core>
 #include <vector>
@@ -16,13 +16,13 @@
 namespace memnav {
 
 struct TrackerConfig {
-  double measurement_std = 0.05;   ///< detection position noise [m]
+  double measurement_std = 0.1;    ///< detection position noise [m]
   double accel_std = 1.0;          ///< white-acceleration process noise [m/s^2]
   double gate = 3.5;               ///< Mahalanobis distance gate [sigma]
   double gate_distance = 1.0;      ///< and never farther than this [m]
   double max_speed = 2.5;          ///< a person's second detection is within max_speed * dt [m/s]
   int confirm_hits = 2;            ///< detections before a track is published
-  double max_coast = 1.0;          ///< undetected this long, a track is dropped [s]
+  double max_coast = 1.0;          ///< undetected this long (or longer than seen), a track is dropped [s]
   double radius_gain = 0.2;        ///< smoothing of the radius estimate per detection
   void validate() const;
 };
