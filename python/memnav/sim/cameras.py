@@ -1,6 +1,7 @@
 """Four RGB cameras around the robot (90 degrees each, 360 degrees in all) that render
 instance masks of the visible people, with occlusion, through a noise model, and a
-flat-shaded RGB picture. Their output is what a YOLO segmenter would give the perception.
+flat-shaded RGB picture (drawn when asked for). Their masks are what a YOLO segmenter
+would give the perception.
 
 Per camera: intrinsics K (3 x 3, pixels), extrinsics ``camera_to_world`` (4 x 4; optical
 frame x right, y down, z forward), the masks (one boolean image per detected person) and
@@ -44,9 +45,18 @@ class CameraFrame:
     camera_to_world: np.ndarray   # (4, 4)
     masks: list                   # boolean (H, W) per detection
     ids: list                     # person id per mask (-1: a false positive)
-    rgb: np.ndarray               # (H, W, 3) uint8
+    kind: np.ndarray              # (H, W) HitKind per pixel
+    object: np.ndarray            # (H, W) person id or prism index, -1 for none
     depth: np.ndarray             # (H, W) along the optical axis [m], inf where nothing
     truth_ids: list = field(default_factory=list)  # people visible before the noise
+
+    @property
+    def rgb(self) -> np.ndarray:
+        """The flat-shaded picture (H, W, 3) uint8, drawn on first use: the perception
+        reads the masks, only the pictures need it."""
+        if not hasattr(self, "_rgb"):
+            self._rgb = CameraRig._shade(self.kind, self.object, self.depth)
+        return self._rgb
 
 
 def _dilate(mask: np.ndarray, px: int) -> np.ndarray:
@@ -129,8 +139,8 @@ class CameraRig:
             if rng.uniform() < n.p_false and static.any():
                 masks.append(self._false_mask(static, obj, np.asarray(img.depth), cfg, rng))
                 ids.append(-1)
-            frames.append(CameraFrame(self.intrinsics(cfg), self.extrinsics(cfg, x, y, yaw), masks, ids,
-                                      self._shade(kind, obj, np.asarray(img.depth)), np.asarray(img.depth), truth))
+            frames.append(CameraFrame(self.intrinsics(cfg), self.extrinsics(cfg, x, y, yaw), masks, ids, kind, obj,
+                                      np.asarray(img.depth), truth))
         return frames
 
     @staticmethod

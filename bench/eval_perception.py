@@ -1,0 +1,85 @@
+"""End-to-end check of the people perception (issue 6): every hospital scenario, 5 seeds,
+the MCBF controller with --perception fusion, lidar and sim-truth.
+
+    .venv/bin/python bench/eval_perception.py [--seeds 5] [--jobs 2]
+
+Per scenario: detection precision, recall and position / velocity RMSE of the published
+tracks against the truth (memnav.detection_score), and success, collisions per encounter
+and tortuosity next to the same runs with ground-truth tracks.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from multiprocessing import Pool
+
+import numpy as np
+from tqdm import tqdm
+
+PERCEPTIONS = ("fusion", "lidar", "sim-truth")
+
+
+def _one(task):
+    scenario, seed, perception = task
+    from memnav.sim.runner import run_episode
+    from memnav.sim.world import SimWorld
+
+    m = run_episode(SimWorld.builtin("hospital"), scenario, seed=seed, perception=perception).metrics
+    keep = ("success", "collisions", "encounters", "static_collisions", "tortuosity", "time_to_goal", "detection")
+    return scenario, seed, perception, {k: m.get(k) for k in keep}
+
+
+def _fmt(x, digits=2):
+    return "-" if x is None else f"{x:.{digits}f}"
+
+
+def table(results: list) -> str:
+    rows = ["| scenario | perception | precision | recall | position RMSE [m] | velocity RMSE [m/s] | success | "
+            "collisions / encounters | static collisions | tortuosity (median, reached) |",
+            "|---|---|---|---|---|---|---|---|---|---|"]
+    scenarios = sorted({r[0] for r in results})
+    for sc in scenarios + ["all"]:
+        for perception in PERCEPTIONS:
+            runs = [r[3] for r in results if (sc == "all" or r[0] == sc) and r[2] == perception]
+            if not runs:
+                continue
+            det = [r["detection"] for r in runs if r.get("detection")]
+            tp = sum(d["true_positives"] for d in det)
+            fp = sum(d["false_positives"] for d in det)
+            vis = sum(d["visible"] for d in det)
+            miss = sum(d["missed"] for d in det)
+
+            def pooled(key):
+                vals = [(d[key], d["true_positives"]) for d in det if d[key] is not None]
+                return float(np.sqrt(sum(v * v * n for v, n in vals) / sum(n for _, n in vals))) if vals else None
+
+            tort = [r["tortuosity"] for r in runs if r["success"]]
+            rows.append(f"| {sc} | {perception} | {_fmt(tp / (tp + fp) if det and tp + fp else None)} | "
+                        f"{_fmt((vis - miss) / vis if det and vis else None)} | {_fmt(pooled('position_rmse'), 3)} | "
+                        f"{_fmt(pooled('velocity_rmse'))} | {sum(r['success'] for r in runs)}/{len(runs)} | "
+                        f"{sum(r['collisions'] for r in runs)}/{sum(r['encounters'] for r in runs)} | "
+                        f"{sum(r['static_collisions'] for r in runs)} | "
+                        f"{_fmt(float(np.median(tort)) if tort else None)} |")
+    return "\n".join(rows)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--seeds", type=int, default=5)
+    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--scenarios", default="H1,H2,H3,H4,H5,H6")
+    ap.add_argument("--json", help="also write the raw results here")
+    args = ap.parse_args()
+    tasks = [(sc, seed, p) for sc in args.scenarios.split(",") for seed in range(args.seeds) for p in PERCEPTIONS]
+    tasks.sort(key=lambda t: t[2] != "fusion")  # the slow ones first, so the pool ends together
+    with Pool(args.jobs) as pool:
+        results = list(tqdm(pool.imap_unordered(_one, tasks), total=len(tasks), desc="episodes"))
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump(results, f, indent=1)
+    print(table(results))
+
+
+if __name__ == "__main__":
+    main()
