@@ -7,7 +7,8 @@ Units are SI (m, s, rad); frames follow REP-103 with the world frame at the robo
 from importlib.metadata import PackageNotFoundError, version
 
 from . import _core
-from .config import ConfigError, ControlConfig, FieldsConfig, GridConfig, MemnavConfig, RobotConfig, SceneConfig
+from .config import (ConfigError, ControlConfig, FieldsConfig, GridConfig, MemnavConfig, PerceptionConfig,
+                     RobotConfig, SceneConfig)
 from .control import Controller
 from .field import CircleField, FieldKind, FieldSet, Gpdf
 from .geometry import Track, pose_matrix
@@ -15,13 +16,16 @@ from .mapping import GridArray, OccupancyGrid
 from .navigator import NavCommand, Navigator
 from .scene import SceneExtractor
 
+PinholeCamera = _core.PinholeCamera  # K 3 x 3 [px], width, height [px], camera -> LiDAR 4 x 4
+
 try:
     __version__ = version("memnav")
 except PackageNotFoundError:  # running from a source tree without an install
     __version__ = "0.0.0"
 
 __all__ = [
-    "ConfigError", "ControlConfig", "FieldsConfig", "GridConfig", "MemnavConfig", "RobotConfig", "SceneConfig",
+    "ConfigError", "ControlConfig", "FieldsConfig", "GridConfig", "MemnavConfig", "PerceptionConfig", "RobotConfig",
+    "SceneConfig", "PinholeCamera",
     "Controller", "CircleField", "FieldKind", "FieldSet", "Gpdf",
     "Track", "pose_matrix", "GridArray", "OccupancyGrid", "Navigator", "NavCommand", "SceneExtractor", "_core",
 ]

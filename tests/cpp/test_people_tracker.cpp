@@ -46,11 +46,14 @@ TEST(PeopleTracker, TracksAreBornKeepTheirIdAndDieAfterMaxCoast) {
   EXPECT_THROW(tracker.update({}, 0.7), std::invalid_argument);
 }
 
-TEST(PeopleTracker, FarDetectionsStartNewTracks) {
+TEST(PeopleTracker, AFarDetectionStartsANewTrackAndAnUnconfirmedOneDiesAtItsFirstMiss) {
   PeopleTracker tracker;
   tracker.update({at(0, 0)}, 0.0);
-  tracker.update({at(2.0, 0)}, 0.1);  // 20 m/s away: someone else
-  EXPECT_EQ(tracker.all().size(), 2u);
+  const int first = tracker.all().at(0).track.id;
+  EXPECT_TRUE(tracker.update({at(2.0, 0)}, 0.1).empty());  // 20 m/s away: someone else
+  ASSERT_EQ(tracker.all().size(), 1u);
+  EXPECT_NE(tracker.all()[0].track.id, first);
+  EXPECT_EQ(tracker.all()[0].track.position, Vec2(2.0, 0.0));
 }
 
 // People walking straight lines at constant velocity, scanned at 10 Hz.
