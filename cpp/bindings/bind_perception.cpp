@@ -35,6 +35,8 @@ void bind_perception(py::module_& m) {
       .def_readwrite("match_distance", &CrossCheckConfig::match_distance)
       .def_readwrite("merge_distance", &CrossCheckConfig::merge_distance)
       .def_readwrite("person_radius", &CrossCheckConfig::person_radius)
+      .def_readwrite("min_person_width", &CrossCheckConfig::min_person_width)
+      .def_readwrite("max_person_width", &CrossCheckConfig::max_person_width)
       .def("validate", &CrossCheckConfig::validate);
 
   py::class_<TrackerConfig>(m, "TrackerConfig")
@@ -115,13 +117,15 @@ void bind_perception(py::module_& m) {
       .def_readonly("points", &MaskOutcome::points)
       .def_readonly("has_p_image", &MaskOutcome::has_p_image)
       .def_readonly("p_image", &MaskOutcome::p_image)
-      .def_readonly("detection", &MaskOutcome::detection);
+      .def_readonly("detection", &MaskOutcome::detection)
+      .def_readonly("implausible", &MaskOutcome::implausible);
 
   py::class_<CrossCheckResult>(m, "CrossCheckResult")
       .def_readonly("detections", &CrossCheckResult::detections)
       .def_readonly("masks", &CrossCheckResult::masks)
       .def_readonly("suppressed", &CrossCheckResult::suppressed)
       .def_readonly("recovered", &CrossCheckResult::recovered)
+      .def_readonly("implausible", &CrossCheckResult::implausible)
       .def_readonly("projected", &CrossCheckResult::projected);
 
   py::class_<PersonTrack>(m, "PersonTrack")

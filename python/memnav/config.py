@@ -395,9 +395,12 @@ class PerceptionConfig(_Section):
     merge_distance: float = _param(0.6, "m", "recovered detections this close are one person (camera seams)",
                                    ge=0.0, le=5.0)
     person_radius: float = _param(0.3, "m", "radius of a person recovered from a mask", gt=0.0, le=3.0)
+    min_person_width: float = _param(0.25, "m", "a mask narrower than this at its p_image's depth (and not cut "
+                                     "by the image side) recovers no one", ge=0.0, rule="< max_person_width")
+    max_person_width: float = _param(1.2, "m", "nor one wider than this", gt=0.0, le=10.0)
     # Tracker
     measurement_std: float = _param(0.1, "m", "detection position noise", gt=0.0, le=5.0)
-    accel_std: float = _param(1.0, "m/s^2", "white-acceleration process noise of the constant-velocity model",
+    accel_std: float = _param(2.0, "m/s^2", "white-acceleration process noise of the constant-velocity model",
                               gt=0.0, le=50.0)
     gate: float = _param(3.5, "sigma", "Mahalanobis association gate", gt=0.0, le=100.0)
     gate_distance: float = _param(1.0, "m", "and never farther than this", gt=0.0, le=20.0)
@@ -414,7 +417,8 @@ class PerceptionConfig(_Section):
     _LIDAR = ("z_min", "z_max", "max_range", "cell", "cluster_tolerance", "min_cluster_cells", "radius_min",
               "radius_max", "circle_rms_max", "line_ratio", "line_rms_max")
     _CROSS = ("tau", "min_seen_points", "keep_unverified", "person_class", "min_mask_points", "match_distance",
-              "merge_distance", "person_radius")
+              "merge_distance", "person_radius", "min_person_width",
+              "max_person_width")
     _TRACKER = ("measurement_std", "accel_std", "gate", "gate_distance", "max_speed", "confirm_hits", "max_coast",
                 "radius_gain")
 
@@ -423,6 +427,8 @@ class PerceptionConfig(_Section):
             self._fail("z_min", f"must be < perception.z_max = {self.z_max}")
         if not self.radius_min < self.radius_max:
             self._fail("radius_min", f"must be < perception.radius_max = {self.radius_max}")
+        if not self.min_person_width < self.max_person_width:
+            self._fail("min_person_width", f"must be < perception.max_person_width = {self.max_person_width}")
         if not self.cluster_tolerance >= self.cell:
             self._fail("cluster_tolerance", f"must be >= perception.cell = {self.cell}")
 

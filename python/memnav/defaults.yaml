@@ -120,8 +120,10 @@ perception:
   match_distance: 0.6      # m, p_image this close to a kept candidate is that candidate
   merge_distance: 0.6      # m, recovered detections this close are one person (camera seams)
   person_radius: 0.3       # m, radius of a person recovered from a mask
+  min_person_width: 0.25   # m, a mask narrower than this at its p_image's depth (and not cut by the image side) recovers no one
+  max_person_width: 1.2    # m, nor one wider than this
   measurement_std: 0.1     # m, detection position noise
-  accel_std: 1.0           # m/s^2, white-acceleration process noise of the constant-velocity model
+  accel_std: 2.0           # m/s^2, white-acceleration process noise of the constant-velocity model
   gate: 3.5                # sigma, Mahalanobis association gate
   gate_distance: 1.0       # m, and never farther than this
   max_speed: 2.5           # m/s, fastest person, for a track's second detection

@@ -120,6 +120,19 @@ TEST(CrossValidation, APersonOnTheSeamOfTwoCamerasIsOneDetection) {
   }
 }
 
+TEST(CrossValidation, AMaskHoldingOnlyTheWallFarBehindRecoversNoOne) {
+  // The camera sees a person the LiDAR does not (here: absent from the scan); the mask's
+  // points are the wall 8 m away, where a person would be a quarter of the mask's width.
+  PerceptionScene scene;
+  const PolygonWorld world({test::wall(Vec2(8.0, -4.0), Vec2(8.0, 4.0))});
+  const std::vector<Cylinder> people = {Cylinder{Vec2(3.0, 0.0), 0.3, 1.7, 1}};
+  const Outcome fused = perceive(scene, world, {}, scene.masks(world, people));
+  ASSERT_EQ(fused.result.masks.size(), 1u);
+  EXPECT_TRUE(fused.result.masks[0].has_p_image);
+  EXPECT_TRUE(fused.result.masks[0].implausible);
+  EXPECT_TRUE(fused.result.detections.empty());
+}
+
 TEST(CrossValidation, AMaskForAMissingCameraIsAnError) {
   PerceptionScene scene;
   const PolygonWorld world({});

@@ -41,6 +41,21 @@ TEST(ShapeFit, CircleOnAHalfArcFindsTheCentreTheAlgebraicFitMisses) {
   EXPECT_GE(algebraic.rms, geometric.rms);  // Gauss-Newton only improves the geometric error
 }
 
+TEST(ShapeFit, AShortArcOfAKnownRadiusGivesTheCentre) {
+  std::mt19937 gen(3);
+  std::normal_distribution<double> noise(0.0, 0.01);
+  const Vec2 c(2.0, 1.0);
+  std::vector<Vec2> pts;
+  for (int i = 0; i <= 8; ++i) {  // 60 degrees of arc: too short for a free fit's radius
+    const double a = 3.14159265358979 * (5.0 / 6.0 + i / 24.0);
+    pts.push_back(c + (0.3 + noise(gen)) * Vec2(std::cos(a), std::sin(a)));
+  }
+  const CircleFit f = fit_circle_of_radius(pts, 0.3, Vec2(2.3, 0.9));
+  ASSERT_TRUE(f.valid);
+  EXPECT_LT((f.center - c).norm(), 0.03);
+  EXPECT_EQ(f.radius, 0.3);
+}
+
 TEST(ShapeFit, DegenerateInputsAreInvalid) {
   EXPECT_FALSE(fit_circle({Vec2(0, 0), Vec2(1, 0)}).valid);
   EXPECT_FALSE(fit_circle({Vec2(0, 0), Vec2(1, 0), Vec2(2, 0), Vec2(3, 0)}).valid);

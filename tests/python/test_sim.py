@@ -113,11 +113,11 @@ def test_static_sanity_mcbf_reaches_the_goal_without_people(world_name, scenario
 
 
 def test_track_delay_and_noise_reach_the_navigator(hospital):
-    ep = run_episode(hospital, "H6", seed=0, config=short(2.0, track_delay=0.3, track_noise=0.05,
-                                                          localisation_noise_xy=0.02))
+    ep = run_episode(hospital, "H6", seed=0, perception="sim-truth",
+                     config=short(2.0, track_delay=0.3, track_noise=0.05, localisation_noise_xy=0.02))
     last_scan = (len(ep.scan_ms) - 1) * 0.1
     assert ep.navigator.tracks_stamp == pytest.approx(last_scan - 0.3)
-    exact = run_episode(hospital, "H6", seed=0, config=short(2.0))
+    exact = run_episode(hospital, "H6", seed=0, perception="sim-truth", config=short(2.0))
     assert exact.navigator.tracks_stamp == pytest.approx(last_scan)
     assert not np.array_equal(ep.states, exact.states)  # the noise changes what the robot does
 

@@ -1,5 +1,6 @@
 #include "memnav/perception/cross_validation.hpp"
 
+#include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -7,6 +8,10 @@
 #include "memnav/core/config_error.hpp"
 
 namespace memnav {
+
+namespace {
+constexpr double kArcTolerance = 0.1;  // [m] a point this far off the fitted circle is not on the person
+}  // namespace
 
 void CrossCheckConfig::validate() const {
   if (!(tau >= 0.0 && tau <= 1.0)) throw_bad_config("perception", "tau", tau, "[0, 1]");
@@ -16,6 +21,9 @@ void CrossCheckConfig::validate() const {
   if (!(merge_distance >= 0.0)) throw_bad_config("perception", "merge_distance", merge_distance, ">= 0 m");
   if (!(person_radius > 0.0 && person_radius <= 3.0))
     throw_bad_config("perception", "person_radius", person_radius, "(0, 3] m");
+  if (!(min_person_width >= 0.0 && min_person_width < max_person_width))
+    throw_bad_config("perception", "min_person_width", min_person_width, "[0, max_person_width) m");
+  if (!(max_person_width <= 10.0)) throw_bad_config("perception", "max_person_width", max_person_width, "(0, 10] m");
 }
 
 CrossValidator::CrossValidator(const CrossCheckConfig& config) : config_(config) { config_.validate(); }
@@ -47,6 +55,7 @@ CrossCheckResult CrossValidator::run(const PointsXYZ& points, const Eigen::Matri
   std::vector<int> seen(n_clusters, 0), in_mask(n_clusters, 0);
   std::vector<double> best(masks.size(), std::numeric_limits<double>::infinity());
   std::vector<int> best_point(masks.size(), -1);
+  std::vector<std::vector<int>> mask_points(masks.size());
   for (std::size_t b = 0; b < lidar.band_points.size(); ++b) {
     const Vec3 p = points.row(lidar.band_points[b]).transpose();
     const int cluster = lidar.point_cluster[b];
@@ -61,6 +70,7 @@ CrossCheckResult CrossValidator::run(const PointsXYZ& points, const Eigen::Matri
         if (!mask.contains(*uv)) continue;
         any_mask = true;
         ++out.masks[static_cast<std::size_t>(m)].points;
+        mask_points[static_cast<std::size_t>(m)].push_back(static_cast<int>(b));
         const double d = (*uv - mask.centroid()).squaredNorm();
         if (d < best[static_cast<std::size_t>(m)]) {
           best[static_cast<std::size_t>(m)] = d;
@@ -127,10 +137,33 @@ CrossCheckResult CrossValidator::run(const PointsXYZ& points, const Eigen::Matri
       }
     }
     if (mo.detection >= 0) continue;
-    // p_image lies on the surface facing the sensor; the centre is a radius farther.
+    const InstanceMask& mask = masks[m];
+    const PinholeCamera& cam = cameras[static_cast<std::size_t>(mask.camera())];
+    const Vec3 p_sensor = points.row(lidar.band_points[static_cast<std::size_t>(b)]).transpose();
+    const double width = mask.width() * cam.depth(p_sensor) / cam.K()(0, 0);  // [m] at p_image
+    if (width > c.max_person_width || (width < c.min_person_width && !mask.touches_side())) {
+      mo.implausible = true;
+      ++out.implausible;
+      continue;
+    }
+    // The centre: a circle of the person's radius through the mask's points near p_image,
+    // started a radius behind p_image as the sensor sees it.
     const Vec2 away = p - t.head<2>();
     const double range = away.norm();
-    const Vec2 centre = range > 1e-9 ? Vec2(p + away / range * c.person_radius) : p;
+    const Vec2 start = range > 1e-9 ? Vec2(p + away / range * c.person_radius) : p;
+    std::vector<Vec2> arc;
+    for (int i : mask_points[m]) {
+      const Vec3 w = R * points.row(lidar.band_points[static_cast<std::size_t>(i)]).transpose() + t;
+      if ((w.head<2>() - p).norm() <= 2.0 * c.person_radius) arc.push_back(w.head<2>());
+    }
+    CircleFit fit = fit_circle_of_radius(arc, c.person_radius, start);
+    if (fit.valid) {  // once more without the points off that circle (a wall the mask bled onto)
+      std::vector<Vec2> on_circle;
+      for (const Vec2& a : arc)
+        if (std::abs((a - fit.center).norm() - c.person_radius) <= kArcTolerance) on_circle.push_back(a);
+      if (on_circle.size() >= 2) fit = fit_circle_of_radius(on_circle, c.person_radius, fit.center);
+    }
+    const Vec2 centre = fit.valid && (fit.center - start).norm() <= c.person_radius ? fit.center : start;
     for (std::size_t d = kept_candidates; d < out.detections.size(); ++d) {
       if ((out.detections[d].position - centre).norm() <= c.merge_distance) {
         const int n = ++merged_count[d - kept_candidates];

@@ -83,4 +83,35 @@ CircleFit fit_circle(const std::vector<Vec2>& points, int iterations) {
   return out;
 }
 
+CircleFit fit_circle_of_radius(const std::vector<Vec2>& points, double radius, const Vec2& start, int iterations) {
+  CircleFit out;
+  if (points.empty()) return out;
+  Vec2 c = start;
+  for (int it = 0; it < iterations; ++it) {
+    Eigen::Matrix2d JtJ = Eigen::Matrix2d::Zero();
+    Vec2 Jte = Vec2::Zero();
+    for (const Vec2& p : points) {
+      const Vec2 d = c - p;
+      const double dist = std::max(d.norm(), 1e-12);
+      const Vec2 j = d / dist;  // d(|c - p| - r)/dc
+      JtJ += j * j.transpose();
+      Jte += j * (dist - radius);
+    }
+    const Vec2 step = JtJ.ldlt().solve(-Jte);
+    if (!step.allFinite()) break;
+    c += step;
+    if (step.norm() < 1e-9) break;
+  }
+  double sq = 0.0;
+  for (const Vec2& p : points) {
+    const double d = (p - c).norm() - radius;
+    sq += d * d;
+  }
+  out.valid = c.allFinite();
+  out.center = c;
+  out.radius = radius;
+  out.rms = std::sqrt(sq / static_cast<double>(points.size()));
+  return out;
+}
+
 }  // namespace memnav

@@ -8,7 +8,11 @@
 //   merged into a wall) adds p_image, its point whose pixel lies nearest the mask's pixel
 //   centroid. The mask centroid, not the centroid of the points inside, because a mask that
 //   bleeds past the person's outline takes in points far behind it.
-// Recovered detections of one person seen by two cameras (a seam) are merged into one.
+// A recovered person is placed by a circle of `person_radius` through the mask's points
+// near p_image (the arc the LiDAR saw of it). A mask whose width, at the depth of its
+// p_image, is no person's adds nothing: too wide, p_image is on the wall behind a person
+// the LiDAR could not see; too narrow (and not cut by the image's side), p_image is on
+// something in front of them, such as the desk a person stands behind. Recovered detections of one person seen by two cameras (a seam) are merged.
 
 #include <vector>
 
@@ -27,6 +31,8 @@ struct CrossCheckConfig {
   double match_distance = 0.6;     ///< p_image this close to a kept candidate's centre is that candidate [m]
   double merge_distance = 0.6;     ///< recovered detections this close are one person [m]
   double person_radius = 0.3;      ///< radius of a recovered detection [m]
+  double min_person_width = 0.25;  ///< a mask narrower than this at p_image's depth is not that point's [m]
+  double max_person_width = 1.2;   ///< nor one wider than this [m]
   void validate() const;
 };
 
@@ -50,6 +56,7 @@ struct MaskOutcome {
   bool has_p_image = false;
   Vec3 p_image = Vec3::Zero();    ///< world [m]
   int detection = -1;             ///< the detection it confirmed or created, -1 none
+  bool implausible = false;       ///< too wide or narrow for p_image's depth: no detection from it
 };
 
 struct CrossCheckResult {
@@ -57,6 +64,7 @@ struct CrossCheckResult {
   std::vector<MaskOutcome> masks;  ///< per input mask
   int suppressed = 0;              ///< circle candidates dropped as false positives
   int recovered = 0;               ///< detections added from masks
+  int implausible = 0;             ///< masks too wide or narrow for the depth of their p_image
   int projected = 0;               ///< (point, camera) pairs landing inside an image
 };
 

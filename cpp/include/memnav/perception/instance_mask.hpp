@@ -22,6 +22,9 @@ class InstanceMask {
   const Pixels& pixels() const { return pixels_; }
   int area() const { return area_; }              ///< pixels set
   Vec2 centroid() const { return centroid_; }     ///< (u, v) of the mean pixel centre [px]
+  int width() const { return area_ > 0 ? u1_ - u0_ + 1 : 0; }  ///< bounding box [px]
+  /// Whether the mask reaches the image's left or right edge (the person may go on beyond).
+  bool touches_side() const { return area_ > 0 && (u0_ == 0 || u1_ == pixels_.cols() - 1); }
   /// Whether pixel (u, v) (continuous coordinates) is in the mask; false outside it.
   bool contains(const Vec2& uv) const {
     const int u = static_cast<int>(uv.x()), v = static_cast<int>(uv.y());

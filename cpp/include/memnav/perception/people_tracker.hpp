@@ -17,7 +17,7 @@ namespace memnav {
 
 struct TrackerConfig {
   double measurement_std = 0.1;    ///< detection position noise [m]
-  double accel_std = 1.0;          ///< white-acceleration process noise [m/s^2]
+  double accel_std = 2.0;          ///< white-acceleration process noise [m/s^2]
   double gate = 3.5;               ///< Mahalanobis distance gate [sigma]
   double gate_distance = 1.0;      ///< and never farther than this [m]
   double max_speed = 2.5;          ///< a person's second detection is within max_speed * dt [m/s]

@@ -24,6 +24,10 @@ class PinholeCamera {
   /// The pixel (u, v) a sensor-frame point lands on, or nothing when it lies behind the
   /// camera (depth below `kNearClip`) or outside the image.
   std::optional<Vec2> project(const Vec3& point_sensor) const;
+  /// Depth of a sensor-frame point along the optical axis [m] (negative behind).
+  double depth(const Vec3& point_sensor) const {
+    return sensor_to_camera_R_.row(2).dot(point_sensor) + sensor_to_camera_t_.z();
+  }
 
   static constexpr double kNearClip = 0.05;  ///< [m]
 

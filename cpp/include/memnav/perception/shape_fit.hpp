@@ -30,4 +30,10 @@ LineFit fit_line(const std::vector<Vec2>& points);
 /// enough; the algebraic fit alone shrinks the radius on such arcs.
 CircleFit fit_circle(const std::vector<Vec2>& points, int iterations = 10);
 
+/// The centre of a circle of known `radius` through the points (Gauss-Newton on the
+/// distances from `start`): a person's position from the few points of an arc too short,
+/// or too merged with a wall, for a free circle fit.
+CircleFit fit_circle_of_radius(const std::vector<Vec2>& points, double radius, const Vec2& start,
+                               int iterations = 10);
+
 }  // namespace memnav
