@@ -2,6 +2,7 @@
 
     .venv/bin/python bench/bench_sim.py            # LiDAR and closed-loop step timing
     .venv/bin/python bench/bench_sim.py --table    # also every scenario and method, 5 seeds, with and without people
+    .venv/bin/python bench/bench_sim.py --perception fusion   # the navigator's own perception (default: sim-truth)
 
 LiDAR: one 16 x 1024 scan in the hospital with the scenario's 20 people, at 200 poses along
 H1's reference path; the reference is the same scan from the pure-numpy 2.5-D caster
@@ -58,14 +59,14 @@ def lidar_table():
           f"{np.median(ref) / np.median(ours):.1f}x | |")
 
 
-def loop_table():
+def loop_table(perception):
     world = SimWorld.builtin("hospital")
     t0 = time.perf_counter()
-    ep = run_episode(world, "H6", seed=0)
+    ep = run_episode(world, "H6", seed=0, perception=perception)
     wall = time.perf_counter() - t0
     sim_time = ep.metrics["steps"] * ep.dt
     per_step = wall / max(1, ep.metrics["steps"]) * 1e3
-    print("\n| closed loop, hospital H6 with 20 people | value |")
+    print(f"\n| closed loop, hospital H6 with 20 people, --perception {perception} | value |")
     print("|---|---|")
     print(f"| whole step (control; LiDAR + grid + scene + fields every 2nd step), mean | {per_step:.2f} ms (target <= 5) |")
     print(f"| control call, median / p99 | {ep.metrics['control_step_ms']['median']:.3f} / "
@@ -77,7 +78,7 @@ def loop_table():
     print(f"| simulated / wall time | {sim_time:.1f} s / {wall:.1f} s = {sim_time / wall:.1f}x real time (target >= 5x) |")
 
 
-def scenario_table(seeds=5, methods=("mcbf", "cbf")):
+def scenario_table(perception, seeds=5, methods=("mcbf", "cbf")):
     cases = [(w, s) for w in ("hospital", "warehouse") for s in SimWorld.builtin(w).scenarios]
     worlds = {w: SimWorld.builtin(w) for w in ("hospital", "warehouse")}
     print(f"\n| scenario | method | no people: reached, time | with people ({seeds} seeds): success | "
@@ -86,8 +87,8 @@ def scenario_table(seeds=5, methods=("mcbf", "cbf")):
     print("|---|---|---|---|---|---|---|---|---|")
     totals = {m: [0, 0, 0, 0, 0] for m in methods}  # static reached, successes, collisions, encounters, approaching
     for (w, s), method in tqdm([(c, m) for c in cases for m in methods], desc="episodes", leave=False):
-        static = run_episode(worlds[w], s, method, seed=0, people=False).metrics
-        eps = [run_episode(worlds[w], s, method, seed=k).metrics for k in range(seeds)]
+        static = run_episode(worlds[w], s, method, seed=0, people=False, perception=perception).metrics
+        eps = [run_episode(worlds[w], s, method, seed=k, perception=perception).metrics for k in range(seeds)]
         ok = [m for m in eps if m["success"]]
         coll = sum(m["collisions"] for m in eps)
         approaching = sum(m["collisions_robot_approaching"] for m in eps)
@@ -112,10 +113,12 @@ def scenario_table(seeds=5, methods=("mcbf", "cbf")):
 if __name__ == "__main__":
     parser = argparse.ArgumentParser()
     parser.add_argument("--table", action="store_true")
+    parser.add_argument("--perception", default="sim-truth", choices=["sim-truth", "lidar", "fusion"],
+                        help="how the navigator gets the people (default: %(default)s, as in docs/sim.md)")
     args = parser.parse_args()
     if hasattr(os, "sched_setaffinity"):
         os.sched_setaffinity(0, {sorted(os.sched_getaffinity(0))[0]})
     lidar_table()
-    loop_table()
+    loop_table(args.perception)
     if args.table:
-        scenario_table()
+        scenario_table(args.perception)

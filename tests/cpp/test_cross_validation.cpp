@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "memnav/perception/cross_validation.hpp"
+#include "memnav/perception/people_perception.hpp"
 #include "perception_scene.hpp"
 
 namespace memnav {
@@ -62,7 +63,7 @@ TEST(CrossValidation, APersonMergedIntoAWallIsRecoveredFromItsMask) {
   ASSERT_EQ(fused.result.detections.size(), 1u);
   EXPECT_EQ(fused.result.detections[0].source, DetectionSource::Recovered);
   EXPECT_EQ(fused.result.recovered, 1);
-  EXPECT_LT((fused.result.detections[0].position - person).norm(), 0.15);
+  EXPECT_LT((fused.result.detections[0].position - person).norm(), 0.05);
 }
 
 TEST(CrossValidation, AMaskBleedingOntoTheWallBehindKeepsPImageOnThePerson) {
@@ -102,6 +103,20 @@ TEST(CrossValidation, AMaskBleedingOntoTheWallBehindKeepsPImageOnThePerson) {
   EXPECT_NEAR((r.masks[0].p_image.head<2>() - person).norm(), 0.3, 0.06);
 }
 
+TEST(PinholeCamera, ProjectsByTheFormulaAndDropsPointsBehindOrOutside) {
+  const PinholeCamera cam = PerceptionScene().cameras()[0];  // looking along the LiDAR's +x, 0.5 m above it
+  const auto uv = cam.project(Vec3(4.0, 1.0, 0.5));          // at the camera's height, 1 m to its left
+  ASSERT_TRUE(uv.has_value());
+  EXPECT_NEAR(uv->x(), 160.0 - 160.0 * 1.0 / 4.0, 1e-9);
+  EXPECT_NEAR(uv->y(), 120.0, 1e-9);
+  EXPECT_NEAR(cam.depth(Vec3(4.0, 1.0, 0.5)), 4.0, 1e-12);
+  EXPECT_FALSE(cam.project(Vec3(-4.0, 0.0, 0.5)).has_value()) << "behind";
+  EXPECT_FALSE(cam.project(Vec3(1.0, 3.0, 0.5)).has_value()) << "outside the 90 degree view";
+  Eigen::Matrix4d skewed = Eigen::Matrix4d::Identity();
+  skewed(0, 1) = 0.5;
+  EXPECT_THROW(PinholeCamera(cam.K(), 320, 240, skewed), std::invalid_argument);
+}
+
 TEST(CrossValidation, APersonOnTheSeamOfTwoCamerasIsOneDetection) {
   PerceptionScene scene;
   const Vec2 person(2.5, 2.5);  // 45 degrees: the edge of camera 0 and of camera 1
@@ -117,6 +132,15 @@ TEST(CrossValidation, APersonOnTheSeamOfTwoCamerasIsOneDetection) {
     ASSERT_EQ(fused.result.detections.size(), 1u) << (by_a_wall ? "recovered" : "geometric");
     EXPECT_EQ(fused.result.detections[0].source, by_a_wall ? DetectionSource::Recovered : DetectionSource::Fused);
     EXPECT_LT((fused.result.detections[0].position - person).norm(), 0.15);
+    // ...and one track.
+    PeoplePerception perception;
+    Rng rng(8);
+    Tracks tracks;
+    for (int k = 0; k < 5; ++k)
+      tracks = perception.update(scene.scan(world, people, rng).points, scene.sensor_to_world(), scene.cameras(),
+                                 masks, 0.1 * k);
+    EXPECT_EQ(tracks.size(), 1u);
+    EXPECT_EQ(perception.tracker().all().size(), 1u);
   }
 }
 

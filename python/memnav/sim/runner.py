@@ -198,7 +198,8 @@ def run_episode(world: SimWorld, scenario_id: str, method: str = "mcbf", seed: i
                            "hits": last_hits, "fields": nav.fields, "stage": cmd.stage,
                            "temporary": np.array(cmd.diagnostics.decision.goal) if
                            cmd.diagnostics.decision.temporary_goal else None,
-                           "waypoint": cmd.waypoint, "route": nav.route.path if nav.route is not None else None})
+                           "waypoint": cmd.waypoint, "route": nav.route.path if nav.route is not None else None,
+                           "tracks": nav.tracks})
         last = applied
         state = _core.unicycle_step(state, applied, dt)
         bar.update(1)

@@ -115,7 +115,8 @@ def _zero_isolines(ax, fields, centre, half=4.0, n=50):
 
 
 def animate_episode(episode, world, path: str | Path, fps: int = 8) -> Path:
-    """A GIF of the kept frames: robot (disc and heading), people, the LiDAR hits of the
+    """A GIF of the kept frames: robot (disc and heading), people (true: purple discs;
+    tracked: black rings with their id and a 1 s velocity arrow), the LiDAR hits of the
     last scan, the fields' zero isoline (blue) and robot-radius isoline (cyan), the route
     over the remembered grid (green, dashed) and the waypoint the controller steers to."""
     path = Path(path)
@@ -138,6 +139,10 @@ def animate_episode(episode, world, path: str | Path, fps: int = 8) -> Path:
         ax.plot(*f["waypoint"], "P", color="tab:green", ms=9)
         for p in f["people"]:
             ax.add_patch(plt.Circle(p, 0.3, color="tab:purple", alpha=0.7))
+        for t in f.get("tracks", []):
+            ax.add_patch(plt.Circle(t.position, t.radius, fill=False, color="k", lw=1.0))
+            ax.arrow(*t.position, *t.velocity, color="k", width=0.02, head_width=0.12, length_includes_head=True)
+            ax.text(t.position[0] + t.radius, t.position[1] + t.radius, str(t.id), fontsize=6)
         ax.add_patch(plt.Circle((x, y), radius, color=STAGE_COLOURS[f["stage"]]))
         ax.plot([x, x + 0.5 * np.cos(yaw)], [y, y + 0.5 * np.sin(yaw)], "k-", lw=1.5)
         if f["temporary"] is not None:
