@@ -1,4 +1,4 @@
-"""People perception benchmark (issue 6), one core.
+"""People perception benchmark (issue 6): the C++ perception on one core, YOLO on all.
 
     .venv/bin/python bench/bench_perception.py [--repeats 300] [--yolo-repeats 20] [--device cpu]
 
@@ -15,6 +15,7 @@ YOLO: ``UltralyticsSegmenter`` with YOLO11n-seg built from ultralytics' packaged
 from __future__ import annotations
 
 import argparse
+import os
 import tempfile
 import time
 from pathlib import Path
@@ -32,16 +33,21 @@ from memnav.vision import SimSegmenter
 LIDAR_HEIGHT = 0.5
 
 
+def _in_sight(world, a, b, step=0.1) -> bool:
+    n = max(2, int(np.linalg.norm(b - a) / step))
+    return all(world.clearance(a + (b - a) * k / n, 1.7) > 0.05 for k in range(1, n))
+
+
 def scene(seed: int = 0):
+    """The hospital's open hall (H2's start) with 20 people in the LiDAR's sight within 8 m."""
     world = SimWorld.builtin("hospital")
-    sc = world.scenario("H2")
-    robot = np.array(sc.start[:2])
+    robot = np.array(world.scenario("H2").start[:2])
     rng = np.random.default_rng(seed)
     people = []
     while len(people) < 20:
         p = robot + rng.uniform(-8, 8, 2)
-        if world.clearance(p, 1.7) > 0.35 and np.linalg.norm(p - robot) > 0.8 and \
-                all(np.linalg.norm(p - q.center) > 0.7 for q in people):
+        if world.clearance(p, 1.7) > 0.35 and 0.8 < np.linalg.norm(p - robot) <= 8.0 and \
+                all(np.linalg.norm(p - q.center) > 0.7 for q in people) and _in_sight(world, robot, p):
             people.append(_core.Cylinder(p, 0.3, 1.7, len(people)))
     lidar_cfg = MemnavConfig().sim.lidar_config()
     lidar_cfg.channels = 32
@@ -100,8 +106,10 @@ def perception_table(repeats: int) -> None:
             rows["reference_cells"].append(reference_clustering_ms(band, cfg.cluster_tolerance, cfg.cell))
     det = perception.cross_check.detections
     found = sum(any(np.linalg.norm(d.position - p.center) < 0.3 for d in det) for p in people)
-    print(f"scan: {len(points)} points, {len(band)} in the band, {len(perception.lidar.clusters)} clusters, "
-          f"{len(masks)} masks in 4 cameras of 640 x 480; {len(det)} detections, {found} of 20 people found, "
+    person_hits = np.asarray(scan.object)[np.asarray(scan.kind) == int(_core.HitKind.PERSON)]
+    seen = sum(np.count_nonzero(person_hits == p.id) >= cfg.min_cluster_cells for p in people)
+    print(f"\nscan: {len(points)} points, {len(band)} in the band, {len(perception.lidar.clusters)} clusters, "
+          f"{len(masks)} masks in 4 cameras of 640 x 480; {len(det)} detections: {found} of the {seen} people the LiDAR sees (of 20), "
           f"{len(perception.tracker.published())} tracks")
     ref_median = stats(rows["reference_cells"])[0]
     print("| step | median [ms] | p99 [ms] | reference (binned) / memnav, median |")
@@ -125,20 +133,25 @@ def yolo_table(repeats: int, device: str) -> None:
     from memnav.vision.ultralytics_segmenter import import_ultralytics
 
     folder = Path(tempfile.mkdtemp(prefix="memnav-bench-yolo-"))
-    YOLO = import_ultralytics(folder)
+    YOLO = import_ultralytics(folder)  # ultralytics sets torch to cpu_count - 1 threads on import
     torch.manual_seed(0)
     path = folder / "untrained-yolo11n-seg.pt"
     YOLO("yolo11n-seg.yaml", task="segment").save(str(path))
     seg = UltralyticsSegmenter(weights=path, device=device)
     image = np.random.default_rng(0).integers(0, 255, (480, 640, 3), dtype=np.uint8)
-    seg.segment([image])  # warm-up: first call builds the predictor
-    ms = []
-    for _ in tqdm(range(repeats), desc="yolo", leave=False):
-        seg.segment([image])
-        ms.append(seg.last_ms)
-    med, p99 = stats(ms)
-    print(f"| YOLO11n-seg, 640 x 480, {device}, torch {torch.__version__}, {torch.get_num_threads()} threads "
-          f"| {med:.1f} | {p99:.1f} |")
+    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+    print("\n| segmenter | median [ms] | p99 [ms] |")
+    print("|---|---|---|")
+    for threads in sorted({1, cores}):
+        torch.set_num_threads(threads)
+        seg.segment([image])  # warm-up: the first call builds the predictor
+        ms = []
+        for _ in tqdm(range(repeats), desc=f"yolo, {threads} threads", leave=False):
+            seg.segment([image])
+            ms.append(seg.last_ms)
+        med, p99 = stats(ms)
+        print(f"| YOLO11n-seg, 640 x 480, {device}, torch {torch.__version__}, {threads} thread(s) | {med:.1f} | "
+              f"{p99:.1f} |")
 
 
 def main() -> None:
@@ -147,10 +160,12 @@ def main() -> None:
     ap.add_argument("--yolo-repeats", type=int, default=20)
     ap.add_argument("--device", default="cpu")
     args = ap.parse_args()
+    cores = os.sched_getaffinity(0) if hasattr(os, "sched_getaffinity") else None
+    if cores:
+        os.sched_setaffinity(0, {sorted(cores)[0]})  # the perception target is for one core
     perception_table(args.repeats)
-    print()
-    print("| segmenter | median [ms] | p99 [ms] |")
-    print("|---|---|---|")
+    if cores:
+        os.sched_setaffinity(0, cores)  # YOLO with every core torch finds
     yolo_table(args.yolo_repeats, args.device)
 
 

@@ -28,6 +28,73 @@ void CrossCheckConfig::validate() const {
 
 CrossValidator::CrossValidator(const CrossCheckConfig& config) : config_(config) { config_.validate(); }
 
+namespace {
+
+// What projecting the band points into the cameras gave.
+struct Projection {
+  std::vector<int> seen, in_mask;             // per cluster: points some camera sees, and inside a person mask
+  std::vector<int> best_point;                // per mask: band point nearest its centroid in pixels, -1 none
+  std::vector<std::vector<int>> mask_points;  // per mask: band points inside it
+};
+
+Projection project(const PointsXYZ& points, const LidarDetections& lidar, const std::vector<PinholeCamera>& cameras,
+                   const std::vector<InstanceMask>& masks, const std::vector<std::vector<int>>& masks_of_camera,
+                   CrossCheckResult& out) {
+  Projection pr;
+  pr.seen.assign(lidar.clusters.size(), 0);
+  pr.in_mask.assign(lidar.clusters.size(), 0);
+  pr.best_point.assign(masks.size(), -1);
+  pr.mask_points.resize(masks.size());
+  std::vector<double> best(masks.size(), std::numeric_limits<double>::infinity());
+  for (std::size_t b = 0; b < lidar.band_points.size(); ++b) {
+    const Vec3 p = points.row(lidar.band_points[b]).transpose();
+    bool any_camera = false, any_mask = false;
+    for (std::size_t k = 0; k < cameras.size(); ++k) {
+      const auto uv = cameras[k].project(p);
+      if (!uv) continue;
+      any_camera = true;
+      ++out.projected;
+      for (int m : masks_of_camera[k]) {
+        const auto mi = static_cast<std::size_t>(m);
+        if (!masks[mi].contains(*uv)) continue;
+        any_mask = true;
+        pr.mask_points[mi].push_back(static_cast<int>(b));
+        const double d = (*uv - masks[mi].centroid()).squaredNorm();
+        if (d < best[mi]) {
+          best[mi] = d;
+          pr.best_point[mi] = static_cast<int>(b);
+        }
+      }
+    }
+    const int cluster = lidar.point_cluster[b];
+    if (cluster >= 0) {
+      pr.seen[static_cast<std::size_t>(cluster)] += any_camera;
+      pr.in_mask[static_cast<std::size_t>(cluster)] += any_mask;
+    }
+  }
+  for (std::size_t m = 0; m < masks.size(); ++m) out.masks[m].points = static_cast<int>(pr.mask_points[m].size());
+  return pr;
+}
+
+// A recovered person's centre: a circle of `radius` through the `arc` points near p_image,
+// started a radius behind p_image as the sensor at `sensor` sees it, refitted once without
+// the points off that circle (a wall the mask bled onto).
+Vec2 recovered_centre(const Vec2& p_image, const Vec2& sensor, const std::vector<Vec2>& arc, double radius) {
+  const Vec2 away = p_image - sensor;
+  const double range = away.norm();
+  const Vec2 start = range > 1e-9 ? Vec2(p_image + away / range * radius) : p_image;
+  CircleFit fit = fit_circle_of_radius(arc, radius, start);
+  if (fit.valid) {
+    std::vector<Vec2> on_circle;
+    for (const Vec2& a : arc)
+      if (std::abs((a - fit.center).norm() - radius) <= kArcTolerance) on_circle.push_back(a);
+    if (on_circle.size() >= 2) fit = fit_circle_of_radius(on_circle, radius, fit.center);
+  }
+  return fit.valid && (fit.center - start).norm() <= radius ? fit.center : start;
+}
+
+}  // namespace
+
 CrossCheckResult CrossValidator::run(const PointsXYZ& points, const Eigen::Matrix4d& sensor_to_world,
                                      const LidarDetections& lidar, const std::vector<PinholeCamera>& cameras,
                                      const std::vector<InstanceMask>& masks) const {
@@ -48,59 +115,25 @@ CrossCheckResult CrossValidator::run(const PointsXYZ& points, const Eigen::Matri
       masks_of_camera[static_cast<std::size_t>(mask.camera())].push_back(static_cast<int>(m));
   }
   out.masks.resize(masks.size());
-
-  // Project every band point; count, per cluster, the points some camera sees and those
-  // inside a person mask; per mask, find the point nearest its centroid.
-  const std::size_t n_clusters = lidar.clusters.size();
-  std::vector<int> seen(n_clusters, 0), in_mask(n_clusters, 0);
-  std::vector<double> best(masks.size(), std::numeric_limits<double>::infinity());
-  std::vector<int> best_point(masks.size(), -1);
-  std::vector<std::vector<int>> mask_points(masks.size());
-  for (std::size_t b = 0; b < lidar.band_points.size(); ++b) {
-    const Vec3 p = points.row(lidar.band_points[b]).transpose();
-    const int cluster = lidar.point_cluster[b];
-    bool any_camera = false, any_mask = false;
-    for (std::size_t k = 0; k < cameras.size(); ++k) {
-      const auto uv = cameras[k].project(p);
-      if (!uv) continue;
-      any_camera = true;
-      ++out.projected;
-      for (int m : masks_of_camera[k]) {
-        const InstanceMask& mask = masks[static_cast<std::size_t>(m)];
-        if (!mask.contains(*uv)) continue;
-        any_mask = true;
-        ++out.masks[static_cast<std::size_t>(m)].points;
-        mask_points[static_cast<std::size_t>(m)].push_back(static_cast<int>(b));
-        const double d = (*uv - mask.centroid()).squaredNorm();
-        if (d < best[static_cast<std::size_t>(m)]) {
-          best[static_cast<std::size_t>(m)] = d;
-          best_point[static_cast<std::size_t>(m)] = static_cast<int>(b);
-        }
-      }
-    }
-    if (cluster >= 0) {
-      seen[static_cast<std::size_t>(cluster)] += any_camera;
-      in_mask[static_cast<std::size_t>(cluster)] += any_mask;
-    }
-  }
+  const Projection pr = project(points, lidar, cameras, masks, masks_of_camera, out);
 
   // False-positive suppression.
-  std::vector<int> detection_of_cluster(n_clusters, -1);
+  std::vector<int> detection_of_cluster(lidar.clusters.size(), -1);
   for (int k : lidar.candidates()) {
     const LidarCluster& cl = lidar.clusters[static_cast<std::size_t>(k)];
     Detection d;
     d.position = cl.circle.center;
     d.radius = cl.circle.radius;
     d.cluster = k;
-    const int s = seen[static_cast<std::size_t>(k)];
-    if (cameras.empty() || s < c.min_seen_points) {
+    const int seen = pr.seen[static_cast<std::size_t>(k)];
+    if (cameras.empty() || seen < c.min_seen_points) {
       if (!c.keep_unverified && !cameras.empty()) {
         ++out.suppressed;
         continue;
       }
       d.source = DetectionSource::Unverified;
     } else {
-      d.mask_fraction = static_cast<double>(in_mask[static_cast<std::size_t>(k)]) / s;
+      d.mask_fraction = static_cast<double>(pr.in_mask[static_cast<std::size_t>(k)]) / seen;
       if (d.mask_fraction < c.tau) {
         ++out.suppressed;
         continue;
@@ -114,14 +147,17 @@ CrossCheckResult CrossValidator::run(const PointsXYZ& points, const Eigen::Matri
   // False-negative recovery.
   const Eigen::Matrix3d R = sensor_to_world.topLeftCorner<3, 3>();
   const Vec3 t = sensor_to_world.topRightCorner<3, 1>();
+  const auto to_world = [&](int band_point) -> Vec3 {
+    return R * points.row(lidar.band_points[static_cast<std::size_t>(band_point)]).transpose() + t;
+  };
   const std::size_t kept_candidates = out.detections.size();
-  std::vector<int> merged_count;
+  std::vector<int> merged_count;  // per recovered detection: masks merged into it
   for (std::size_t m = 0; m < masks.size(); ++m) {
     MaskOutcome& mo = out.masks[m];
-    if (best_point[m] < 0 || mo.points < c.min_mask_points) continue;
-    const int b = best_point[m];
+    const int b = pr.best_point[m];
+    if (b < 0 || mo.points < c.min_mask_points) continue;
     mo.has_p_image = true;
-    mo.p_image = R * points.row(lidar.band_points[static_cast<std::size_t>(b)]).transpose() + t;
+    mo.p_image = to_world(b);
     const Vec2 p = mo.p_image.head<2>();
     const int cluster = lidar.point_cluster[static_cast<std::size_t>(b)];
     if (cluster >= 0 && detection_of_cluster[static_cast<std::size_t>(cluster)] >= 0) {
@@ -139,31 +175,19 @@ CrossCheckResult CrossValidator::run(const PointsXYZ& points, const Eigen::Matri
     if (mo.detection >= 0) continue;
     const InstanceMask& mask = masks[m];
     const PinholeCamera& cam = cameras[static_cast<std::size_t>(mask.camera())];
-    const Vec3 p_sensor = points.row(lidar.band_points[static_cast<std::size_t>(b)]).transpose();
-    const double width = mask.width() * cam.depth(p_sensor) / cam.K()(0, 0);  // [m] at p_image
+    const double depth = cam.depth(points.row(lidar.band_points[static_cast<std::size_t>(b)]).transpose());
+    const double width = mask.width() * depth / cam.K()(0, 0);  // the mask's width at p_image [m]
     if (width > c.max_person_width || (width < c.min_person_width && !mask.touches_side())) {
       mo.implausible = true;
       ++out.implausible;
       continue;
     }
-    // The centre: a circle of the person's radius through the mask's points near p_image,
-    // started a radius behind p_image as the sensor sees it.
-    const Vec2 away = p - t.head<2>();
-    const double range = away.norm();
-    const Vec2 start = range > 1e-9 ? Vec2(p + away / range * c.person_radius) : p;
     std::vector<Vec2> arc;
-    for (int i : mask_points[m]) {
-      const Vec3 w = R * points.row(lidar.band_points[static_cast<std::size_t>(i)]).transpose() + t;
-      if ((w.head<2>() - p).norm() <= 2.0 * c.person_radius) arc.push_back(w.head<2>());
+    for (int i : pr.mask_points[m]) {
+      const Vec2 w = to_world(i).head<2>();
+      if ((w - p).norm() <= 2.0 * c.person_radius) arc.push_back(w);
     }
-    CircleFit fit = fit_circle_of_radius(arc, c.person_radius, start);
-    if (fit.valid) {  // once more without the points off that circle (a wall the mask bled onto)
-      std::vector<Vec2> on_circle;
-      for (const Vec2& a : arc)
-        if (std::abs((a - fit.center).norm() - c.person_radius) <= kArcTolerance) on_circle.push_back(a);
-      if (on_circle.size() >= 2) fit = fit_circle_of_radius(on_circle, c.person_radius, fit.center);
-    }
-    const Vec2 centre = fit.valid && (fit.center - start).norm() <= c.person_radius ? fit.center : start;
+    const Vec2 centre = recovered_centre(p, t.head<2>(), arc, c.person_radius);
     for (std::size_t d = kept_candidates; d < out.detections.size(); ++d) {
       if ((out.detections[d].position - centre).norm() <= c.merge_distance) {
         const int n = ++merged_count[d - kept_candidates];

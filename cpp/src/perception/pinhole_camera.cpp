@@ -23,11 +23,16 @@ PinholeCamera::PinholeCamera(const Eigen::Matrix3d& K, int width, int height, co
 }
 
 std::optional<Vec2> PinholeCamera::project(const Vec3& point_sensor) const {
-  const Vec3 q = sensor_to_camera_R_ * point_sensor + sensor_to_camera_t_;
-  if (!(q.z() > kNearClip)) return std::nullopt;
-  const double u = (K_(0, 0) * q.x() + K_(0, 1) * q.y()) / q.z() + K_(0, 2);
-  const double v = K_(1, 1) * q.y() / q.z() + K_(1, 2);
-  if (!(u >= 0.0 && v >= 0.0 && u < width_ && v < height_)) return std::nullopt;
+  // Depth first: with cameras all round, most points are behind most of them.
+  const double z = depth(point_sensor);
+  if (!(z > kNearClip)) return std::nullopt;
+  const double x = sensor_to_camera_R_.row(0).dot(point_sensor) + sensor_to_camera_t_.x();
+  const double y = sensor_to_camera_R_.row(1).dot(point_sensor) + sensor_to_camera_t_.y();
+  const double inv_z = 1.0 / z;
+  const double u = (K_(0, 0) * x + K_(0, 1) * y) * inv_z + K_(0, 2);
+  if (!(u >= 0.0 && u < width_)) return std::nullopt;
+  const double v = K_(1, 1) * y * inv_z + K_(1, 2);
+  if (!(v >= 0.0 && v < height_)) return std::nullopt;
   return Vec2(u, v);
 }
 
