@@ -142,7 +142,7 @@ def animate_episode(episode, world, path: str | Path, fps: int = 8) -> Path:
         for t in f.get("tracks", []):
             ax.add_patch(plt.Circle(t.position, t.radius, fill=False, color="k", lw=1.0))
             ax.arrow(*t.position, *t.velocity, color="k", width=0.02, head_width=0.12, length_includes_head=True)
-            ax.text(t.position[0] + t.radius, t.position[1] + t.radius, str(t.id), fontsize=6)
+            ax.text(t.position[0] + t.radius, t.position[1] + t.radius, str(t.id), fontsize=6, clip_on=True)
         ax.add_patch(plt.Circle((x, y), radius, color=STAGE_COLOURS[f["stage"]]))
         ax.plot([x, x + 0.5 * np.cos(yaw)], [y, y + 0.5 * np.sin(yaw)], "k-", lw=1.5)
         if f["temporary"] is not None:
