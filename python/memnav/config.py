@@ -367,8 +367,8 @@ class PerceptionConfig(_Section):
     mode: str = _param("fusion", "", "fusion: LiDAR and camera masks (LiDAR alone while no images arrive); "
                        "lidar: LiDAR alone; external: tracks come from Navigator.update_tracks",
                        choices=("fusion", "lidar", "external"))
-    image_timeout: float = _param(0.5, "s", "masks older than this at a scan are not used (LiDAR-only fallback)",
-                                  gt=0.0, le=10.0)
+    image_timeout: float = _param(0.3, "s", "masks older than this at a scan are not used (LiDAR-only fallback); "
+                                  "a person walks 0.45 m in 0.3 s", gt=0.0, le=10.0)
     # LiDAR branch
     z_min: float = _param(0.15, "m", "height band bottom above the floor: removes the floor", ge=-5.0,
                           rule="< z_max")

@@ -100,7 +100,7 @@ route:
 
 perception:
   mode: "fusion"           # fusion | lidar | external (tracks from Navigator.update_tracks)
-  image_timeout: 0.5       # s, masks older than this at a scan are not used (LiDAR-only fallback)
+  image_timeout: 0.3       # s, masks older than this at a scan are not used (LiDAR-only fallback); a person walks 0.45 m in 0.3 s
   z_min: 0.15              # m, height band bottom above the floor: removes the floor
   z_max: 1.2               # m, height band top: removes structure above the robot
   max_range: 12.0          # m, points farther from the sensor are not searched for people

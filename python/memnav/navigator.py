@@ -13,8 +13,8 @@ changes; the controller steers to its waypoint.
 Example::
 
     nav = memnav.Navigator(memnav.MemnavConfig.from_yaml("robot.yaml"),
-                           segmenter=UltralyticsSegmenter(weights="yolo11n-seg.pt"))
-    nav.update_images(rgb_images, cameras, stamp)          # one per camera, cameras: PinholeCamera
+                           segmenter=UltralyticsSegmenter(weights="/models/yolo11n-seg.pt"))
+    nav.update_images(rgb_images, cameras, stamp, lidar_pose_4x4)   # one per camera: PinholeCamera
     nav.update_scan(points_xyz, lidar_pose_4x4, stamp)     # sensor frame [m], sensor -> world
     cmd = nav.control((x, y, yaw), (v, omega), goal_xy, stamp)
     cmd.v, cmd.omega, cmd.stage, cmd.status
@@ -105,16 +105,25 @@ def as_pinhole_cameras(cameras) -> list:
 
 
 class Navigator:
-    """``segmenter``: any ``memnav.vision.Segmenter``; needed for ``update_images``."""
+    """``segmenter``: any ``memnav.vision.Segmenter``, needed for ``update_images``; without
+    one, ``perception.segmenter_weights`` (when set, in fusion mode) builds an
+    ``UltralyticsSegmenter``."""
 
     def __init__(self, config: MemnavConfig | None = None, segmenter=None):
         self.config = config if config is not None else MemnavConfig()
+        p = self.config.perception
+        if segmenter is None and p.mode == "fusion" and p.segmenter_weights:
+            from .vision.ultralytics_segmenter import UltralyticsSegmenter
+
+            segmenter = UltralyticsSegmenter(weights=p.segmenter_weights, classes=[p.person_class],
+                                             conf=p.segmenter_conf, device=p.segmenter_device, imgsz=p.segmenter_imgsz)
         self.segmenter = segmenter
-        mode = self.config.perception.mode
+        mode = p.mode
         self.perception = _core.PeoplePerception(*self.config.perception.to_core()) if mode != "external" else None
         self._masks: list = []
         self._cameras: list = []
         self._images_stamp = -np.inf
+        self._images_pose: np.ndarray | None = None
         self._perception_used = mode
         self.grid = OccupancyGrid(self.config.grid)
         self.extractor = SceneExtractor(self.config.scene, self.config.robot)
@@ -140,11 +149,14 @@ class Navigator:
         self._tracks = as_tracks(tracks)
         self._tracks_stamp = float(stamp)
 
-    def update_images(self, images, cameras, stamp: float) -> ImageUpdate:
+    def update_images(self, images, cameras, stamp: float, sensor_pose=None) -> ImageUpdate:
         """Segments one image per camera taken at ``stamp`` [s] and keeps the masks for the
         next scans. ``cameras[k]`` (``as_pinhole_cameras``) is the camera of ``images[k]``,
-        its pose given in the LiDAR frame. Raises RuntimeError without a segmenter and
-        ValueError for a count mismatch or a stamp older than the last images'."""
+        its pose given in the LiDAR frame. ``sensor_pose``: the LiDAR's 4 x 4 pose in the
+        world when the images were taken; with it, a later scan is projected into the
+        cameras where they were, not where they are (the robot may have turned since).
+        Raises RuntimeError without a segmenter and ValueError for a count mismatch or a
+        stamp older than the last images'."""
         if self.segmenter is None:
             raise RuntimeError("Navigator.update_images() needs a segmenter: Navigator(config, segmenter=...)")
         cameras = as_pinhole_cameras(cameras)
@@ -158,7 +170,16 @@ class Navigator:
         self._masks = [m.to_core() for m in masks]
         self._cameras = cameras
         self._images_stamp = float(stamp)
+        self._images_pose = as_pose_matrix(sensor_pose) if sensor_pose is not None else None
         return ImageUpdate(masks, ms)
+
+    def _cameras_for_scan(self, scan_pose: np.ndarray) -> list:
+        """The cameras as seen from the LiDAR at ``scan_pose``: moved by the LiDAR's motion
+        since the images, when their pose is known."""
+        if self._images_pose is None:
+            return self._cameras
+        motion = np.linalg.inv(scan_pose) @ self._images_pose  # LiDAR then, in the LiDAR now
+        return [_core.PinholeCamera(c.K, c.width, c.height, motion @ c.camera_to_sensor) for c in self._cameras]
 
     @property
     def perception_mode(self) -> str:
@@ -173,7 +194,7 @@ class Navigator:
 
     def _perceive(self, points, pose, stamp: float) -> str:
         """Runs the navigator's own people perception on one scan; returns what ran."""
-        fresh = stamp - self._images_stamp <= self.config.perception.image_timeout
+        fresh = stamp - self._images_stamp <= self.config.perception.image_timeout + 1e-9
         use_images = self.config.perception.mode == "fusion" and fresh and bool(self._cameras)
         used = "fusion" if use_images else "lidar"
         if used != self._perception_used and self.config.perception.mode == "fusion":
@@ -183,7 +204,7 @@ class Navigator:
             else:
                 _log.info("images again: people perception back to fusion")
         self._perception_used = used
-        self._tracks = self.perception.update(points, pose, self._cameras if use_images else [],
+        self._tracks = self.perception.update(points, pose, self._cameras_for_scan(pose) if use_images else [],
                                               self._masks if use_images else [], stamp)
         self._tracks_stamp = stamp
         return used

@@ -70,12 +70,36 @@ def test_fusion_suppresses_a_pillar_and_falls_back_to_lidar_when_images_stop():
 
     seen = [step(0.1 * k, images=True) for k in range(5)]
     assert seen[-1] == ("fusion", 0, 1)
-    stale = [step(0.5 + 0.1 * k, images=False) for k in range(1, 11)]
-    assert [s[0] for s in stale[:4]] == ["fusion"] * 4  # masks of up to image_timeout = 0.5 s still count
+    stale = [step(0.4 + 0.1 * k, images=False) for k in range(1, 11)]
+    timeout_scans = int(round(nav.config.perception.image_timeout / 0.1))
+    assert [s[0] for s in stale[:timeout_scans + 1]] == ["fusion"] * timeout_scans + ["lidar"]
     assert stale[-1] == ("lidar", 1, 1)  # the pillar cannot be told from a person any more
     assert nav.perception_mode == "lidar"
-    back = [step(1.6 + 0.1 * k, images=True) for k in range(12)]
+    back = [step(1.5 + 0.1 * k, images=True) for k in range(12)]
     assert back[-1] == ("fusion", 0, 1)  # the pillar's track has coasted out
+
+
+def test_masks_from_before_a_turn_are_matched_where_the_cameras_were():
+    world = SimpleNamespace(geometry=_core.PolygonWorld([_pillar((3.0, -1.2))]))
+    person = _core.Cylinder(np.array([3.0, 1.2]), 0.3, 1.7, 7)
+    rig = CameraRig(noise=CameraNoise(p_miss=0.0, p_false=0.0, p_bleed=0.0))
+    lidar_cfg = _core.LidarConfig()
+    lidar_cfg.mount_height = LIDAR_HEIGHT
+    lidar = _core.Lidar(lidar_cfg)
+    then = memnav.pose_matrix(0.0, 0.0, LIDAR_HEIGHT, 0.0)
+    now_yaw = 0.5  # the robot turned 29 degrees between the images and the scan
+    now = memnav.pose_matrix(0.0, 0.0, LIDAR_HEIGHT, now_yaw)
+    frames = rig.render(world, [person], 0.0, 0.0, 0.0, np.random.default_rng(0))
+    scan = lidar.scan(world.geometry, [person], np.zeros(2), now_yaw, _core.Rng(2)).points
+
+    def kept_after_turn(with_pose: bool):
+        nav = memnav.Navigator(segmenter=SimSegmenter())
+        nav.update_images(frames, rig.pinhole_cameras(LIDAR_HEIGHT), 0.0, then if with_pose else None)
+        nav.update_scan(scan, now, 0.1)
+        return [(str(d.source).split(".")[-1], tuple(np.round(d.position, 1))) for d in nav.perception.cross_check.detections]
+
+    assert kept_after_turn(True) == [("FUSED", (3.0, 1.2))]
+    assert ("FUSED", (3.0, 1.2)) not in kept_after_turn(False)  # the masks land beside the people
 
 
 def test_detection_score_counts_hidden_people_fairly():
@@ -129,10 +153,11 @@ def test_ultralytics_segmenter_runs_offline_on_numpy_images(untrained_yolo_weigh
     for m in masks:
         assert m.pixels.dtype == bool and m.pixels.shape == images[m.camera].shape[:2]
         assert m.class_id == 0 and 0.25 <= m.score <= 1.0
-    # ...and the masks go through the navigator's fusion.
+    # ...and the masks go through the navigator's fusion, with the segmenter built from the config.
     K = np.array([[320.0, 0, 320], [0, 320, 240], [0, 0, 1]])
     cam = (K, 640, 480, CameraRig.extrinsics(CameraRig().cameras[0].config, 0, 0, 0))
-    nav = memnav.Navigator(segmenter=seg)
+    nav = memnav.Navigator(MemnavConfig.from_dict({"perception": {"segmenter_weights": str(untrained_yolo_weights)}}))
+    assert isinstance(nav.segmenter, UltralyticsSegmenter)
     nav.update_images(images[:1], [cam], 0.0)
     assert nav.update_scan(np.zeros((0, 3)), memnav.pose_matrix(0, 0, LIDAR_HEIGHT, 0), 0.0).perception == "fusion"
 
@@ -140,6 +165,8 @@ def test_ultralytics_segmenter_runs_offline_on_numpy_images(untrained_yolo_weigh
 def test_ultralytics_segmenter_never_downloads_and_checks_its_input(tmp_path, untrained_yolo_weights):
     with pytest.raises(FileNotFoundError, match="never downloads"):
         UltralyticsSegmenter(weights="yolo11n-seg.pt")
+    with pytest.raises(FileNotFoundError, match="never downloads"):
+        memnav.Navigator(MemnavConfig.from_dict({"perception": {"segmenter_weights": str(tmp_path / "none.pt")}}))
     seg = UltralyticsSegmenter(weights=untrained_yolo_weights)
     with pytest.raises(ValueError, match="uint8 RGB"):
         seg.segment([np.zeros((10, 10), np.uint8)])

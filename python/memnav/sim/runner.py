@@ -165,7 +165,7 @@ def run_episode(world: SimWorld, scenario_id: str, method: str = "mcbf", seed: i
             if cameras is not None:
                 shot = cameras.render(world, cylinders, state.x, state.y, state.theta, rng)
                 if perception == "fusion":
-                    nav.update_images(shot, pinholes, t)
+                    nav.update_images(shot, pinholes, t, pose_matrix(est[0], est[1], sim.lidar_height, est[2]))
                 seen = sum(len(f.truth_ids) for f in shot)
                 if camera_snapshot is None or seen > camera_seen:
                     camera_snapshot, camera_seen = shot, seen
