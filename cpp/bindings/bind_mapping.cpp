@@ -56,6 +56,7 @@ void bind_mapping(py::module_& m) {
       .def_readwrite("z_max", &GridConfig::z_max)
       .def_readwrite("min_range", &GridConfig::min_range)
       .def_readwrite("max_range", &GridConfig::max_range)
+      .def_readwrite("min_scan_points", &GridConfig::min_scan_points)
       .def("validate", &GridConfig::validate);
 
   py::class_<ScanStats>(m, "ScanStats")
@@ -66,7 +67,9 @@ void bind_mapping(py::module_& m) {
       .def_readonly("used", &ScanStats::used)
       .def_readonly("beams_hit", &ScanStats::beams_hit)
       .def_readonly("beams_clear", &ScanStats::beams_clear)
-      .def_readonly("beams_blocked", &ScanStats::beams_blocked);
+      .def_readonly("beams_blocked", &ScanStats::beams_blocked)
+      .def_readonly("seeing", &ScanStats::seeing)
+      .def_readonly("blinded", &ScanStats::blinded);
 
   py::class_<IntegrateStats>(m, "IntegrateStats")
       .def_readonly("scan", &IntegrateStats::scan)

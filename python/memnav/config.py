@@ -158,6 +158,8 @@ class GridConfig(_Section):
                               rule="< max_range")
     max_range: float = _param(10.0, "m", "returns beyond this only clear space", gt=0.0, le=100.0,
                               rule="<= 4000 x resolution")
+    min_scan_points: int = _param(30, "", "a scan with fewer returns (any height, beyond min_range) is a blinded "
+                                  "sensor and clears nothing (a person covering the LiDAR)", ge=0, le=10**7)
 
     def _check_relations(self) -> None:
         if not self.l_min < self.l_max:

@@ -20,6 +20,7 @@ grid:
   z_max: 0.7           # m, world frame: the robot's height and a margin; it passes under what is higher
   min_range: 0.2       # m, nearer planar returns are the robot itself
   max_range: 10.0      # m, farther returns only clear
+  min_scan_points: 30  # a scan with fewer returns (any height, beyond min_range) is a blinded sensor: it clears nothing
 scene:
   r_proc: 5.0          # m, processing radius around the robot
   eps: null            # m, DBSCAN radius; null = 2 x robot.radius

@@ -23,6 +23,7 @@ PointsXYZ single_point(double x, double y) {
 TEST(OccupancyGrid, RayClearsCellsAndMarksEndpoint) {
   GridConfig config;
   config.num_beams = 360;
+  config.min_scan_points = 0;  // one return is a whole scan here, not a blinded sensor
   OccupancyGrid grid(config);
   // One return 2 m ahead (bearing 0.5 degrees keeps it inside a single beam).
   const double a = 0.5 * M_PI / 180.0;
@@ -150,6 +151,7 @@ TEST(OccupancyGrid, HitInAJustVacatedCellCountsFromLinit) {
 TEST(OccupancyGrid, GrowsByTilesWhenTheSensorLeavesTheFirstTile) {
   GridConfig config;
   config.max_range = 2.0;
+  config.min_scan_points = 0;  // empty scans that still clear
   OccupancyGrid grid(config);
   const std::vector<Segment> none;
   grid.integrate(planar_scan({0, 0}, none, {}), sensor_pose({0.1, 0.1}), {});
@@ -247,8 +249,27 @@ TEST(OccupancyGrid, ABlockedSensorClearsNothing) {
   EXPECT_EQ(stats.scan.beams_blocked, static_cast<std::size_t>(config.num_beams));
   EXPECT_EQ(stats.cells_free, 0u);
   EXPECT_TRUE(grid.occupied(wall.x(), wall.y()));
-  // An empty scan (nothing in the band anywhere) still clears out to max range.
-  for (int k = 0; k < 20; ++k) grid.integrate(PointsXYZ(0, 3), sensor_pose({0.01, 0.01}), {});
+}
+
+TEST(OccupancyGrid, ABlindedSensorClearsNothingButOneSeeingOnlyFloorClearsToMaxRange) {
+  GridConfig config;
+  OccupancyGrid grid(config);
+  for (int k = 0; k < 5; ++k) grid.integrate(ring(2.0, 2000), sensor_pose({0.01, 0.01}), {});
+  const Eigen::Vector2i wall = grid.cell_of({0.01 + 2.0 * std::cos(0.3), 0.01 + 2.0 * std::sin(0.3)});
+  ASSERT_TRUE(grid.occupied(wall.x(), wall.y()));
+  // No return at all (a person's cylinder around the LiDAR drops every return below its
+  // minimum range before the driver reports it): blinded, the walls stay.
+  IntegrateStats stats;
+  for (int k = 0; k < 20; ++k) stats = grid.integrate(PointsXYZ(0, 3), sensor_pose({0.01, 0.01}), {});
+  EXPECT_TRUE(stats.scan.blinded);
+  EXPECT_EQ(stats.cells_free, 0u);
+  EXPECT_TRUE(grid.occupied(wall.x(), wall.y()));
+  // Floor returns all round and nothing in the band: the sensor sees open space, which clears.
+  PointsXYZ floor = ring(1.5, 2000);
+  floor.col(2).setConstant(-0.5);  // the floor, 0.5 m below the sensor: under the band
+  for (int k = 0; k < 20; ++k) stats = grid.integrate(floor, sensor_pose({0.01, 0.01}), {});
+  EXPECT_FALSE(stats.scan.blinded);
+  EXPECT_GT(stats.scan.seeing, 1000u);
   EXPECT_FALSE(grid.occupied(wall.x(), wall.y()));
 }
 

@@ -34,13 +34,16 @@ def test_nan_and_inf_points_are_dropped_and_counted(room_walls):
     np.testing.assert_array_equal(clean.to_array().logodds, dirty.to_array().logodds)
 
 
-def test_empty_scan_clears_to_max_range():
+def test_an_empty_scan_is_a_blinded_sensor_unless_told_otherwise():
     grid = memnav.OccupancyGrid()
     for empty in (np.zeros((0, 3)), []):
         stats = grid.integrate(empty, sensor_pose(0, 0))
-        assert stats.scan.points_in == 0
-        assert stats.scan.beams_clear == grid.config.num_beams
-        assert stats.cells_occupied == 0
+        assert stats.scan.points_in == 0 and stats.scan.blinded
+        assert stats.cells_free == 0 and stats.cells_occupied == 0
+    # With min_scan_points = 0 an empty scan is open space: it clears out to max range.
+    grid = memnav.OccupancyGrid(memnav.GridConfig(min_scan_points=0))
+    stats = grid.integrate(np.zeros((0, 3)), sensor_pose(0, 0))
+    assert not stats.scan.blinded and stats.scan.beams_clear == grid.config.num_beams
     assert grid.logodds(5.0, 0.01) < 0
     assert grid.logodds(11.0, 0.01) == grid.config.l_init
 
@@ -95,7 +98,7 @@ def test_bad_scan_input_is_rejected(points, pose, message):
 
 
 def test_grid_grows_in_tiles_and_keeps_what_it_saw():
-    grid = memnav.OccupancyGrid(memnav.GridConfig(max_range=3.0))
+    grid = memnav.OccupancyGrid(memnav.GridConfig(max_range=3.0, min_scan_points=0))  # empty scans clear
     assert grid.num_tiles == 0 and grid.bounds().empty
     grid.integrate(np.zeros((0, 3)), sensor_pose(0.1, 0.1))
     first = grid.num_tiles

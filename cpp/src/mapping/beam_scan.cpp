@@ -36,15 +36,16 @@ BeamScan project_to_beams(const Scalar* xyz, std::size_t n, std::size_t stride,
       continue;
     }
     const float wz = rotation(2, 0) * px + rotation(2, 1) * py + rotation(2, 2) * pz + translation.z();
-    if (wz < z_min || wz > z_max) {
-      ++stats.out_of_band;
-      continue;
-    }
     const float wx = rotation(0, 0) * px + rotation(0, 1) * py + rotation(0, 2) * pz + ox;
     const float wy = rotation(1, 0) * px + rotation(1, 1) * py + rotation(1, 2) * pz + oy;
     const float dx = wx - ox;
     const float dy = wy - oy;
     const float r2 = dx * dx + dy * dy;
+    stats.seeing += r2 >= min_range2;
+    if (wz < z_min || wz > z_max) {
+      ++stats.out_of_band;
+      continue;
+    }
     int bin = static_cast<int>((fast_atan2(dy, dx) + pi) * bins_per_rad);
     if (bin >= num_beams) bin = num_beams - 1;  // atan2 == pi exactly
     if (bin < 0) bin = 0;
@@ -62,6 +63,7 @@ BeamScan project_to_beams(const Scalar* xyz, std::size_t n, std::size_t stride,
     ++stats.used;
   }
 
+  stats.blinded = stats.seeing < static_cast<std::size_t>(config.min_scan_points);
   const float max_range = static_cast<float>(config.max_range);
   for (Beam& beam : scan.beams) {
     if (!beam.has_return()) {

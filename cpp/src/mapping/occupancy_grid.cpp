@@ -31,6 +31,7 @@ void GridConfig::validate() const {
   if (!(z_min < z_max)) bad_key("z_min", z_min, "< z_max");
   if (!(min_range >= 0.0)) bad_key("min_range", min_range, ">= 0 m");
   if (!(max_range > min_range && max_range <= 100.0)) bad_key("max_range", max_range, "(min_range, 100] m");
+  if (!(min_scan_points >= 0)) bad_key("min_scan_points", min_scan_points, ">= 0");
   // The per-scan window spans 2 * max_range; its cells are addressed with 16 bits a side.
   if (!(max_range / resolution <= kMaxRangeCells)) {
     bad_key("max_range", max_range, "<= 4000 cells (grid.resolution * 4000 m)");
@@ -171,7 +172,9 @@ IntegrateStats OccupancyGrid::integrate_raw(const Scalar* xyz, std::size_t n, st
   const double max_range = config_.max_range;
   for (std::size_t i = 0; i < scan.beams.size(); ++i) {
     const Beam& beam = scan.beams[i];
-    if (beam.blocked && !beam.has_return()) continue;  // saw only what stands on the sensor
+    // Without a return a beam clears only when the sensor could see: not past something
+    // standing on it (blocked), not when the whole scan is dark (blinded).
+    if (!beam.has_return() && (beam.blocked || scan.stats.blinded)) continue;
     const bool hit = beam.has_return() && beam.range <= max_range;
     Vec2 end;
     if (hit) {

@@ -17,6 +17,7 @@ struct BeamScanConfig {
   double z_max = 1.8;       ///< highest kept point, world frame [m]
   double min_range = 0.2;   ///< planar returns nearer than this are the robot itself [m]
   double max_range = 10.0;  ///< beyond this a return only clears space [m]
+  int min_scan_points = 30; ///< fewer seeing returns make the scan blinded
 };
 
 /// Counts of what happened to the points of one scan.
@@ -29,6 +30,11 @@ struct ScanStats {
   std::size_t beams_hit = 0;      ///< beams with a return within max_range
   std::size_t beams_clear = 0;    ///< beams with no return, or only beyond max_range
   std::size_t beams_blocked = 0;  ///< beams with only returns nearer than min_range: they clear nothing
+  /// Returns at any height at least min_range away, in the band or not (the floor counts).
+  std::size_t seeing = 0;
+  /// Fewer than min_scan_points seeing returns: something covers the sensor (a person
+  /// walking through the robot), so no beam without a return clears anything.
+  bool blinded = false;
 };
 
 /// Nearest return of one beam, in the world xy plane.

@@ -37,8 +37,11 @@ struct GridConfig {
   double z_max = 0.7;       ///< [m], world frame: the robot height and a margin
   double min_range = 0.2;   ///< [m]
   double max_range = 10.0;  ///< [m]
+  /// A scan with fewer returns (any height, beyond min_range) is a blinded sensor and
+  /// clears nothing: otherwise a person covering the LiDAR would erase the map.
+  int min_scan_points = 30;
 
-  BeamScanConfig beam_config() const { return {num_beams, z_min, z_max, min_range, max_range}; }
+  BeamScanConfig beam_config() const { return {num_beams, z_min, z_max, min_range, max_range, min_scan_points}; }
   /// Throws std::invalid_argument naming the first bad key, its value and the allowed range.
   void validate() const;
 };
