@@ -58,7 +58,7 @@ void bind_perception(py::module_& m) {
       .def_property_readonly("width", &PinholeCamera::width)
       .def_property_readonly("height", &PinholeCamera::height)
       .def_property_readonly("camera_to_sensor", &PinholeCamera::camera_to_sensor)
-      .def("project", &PinholeCamera::project, py::arg("point_sensor"));
+      .def("project", py::overload_cast<const Vec3&>(&PinholeCamera::project, py::const_), py::arg("point_sensor"));
 
   py::class_<InstanceMask>(m, "InstanceMask")
       .def(py::init<int, InstanceMask::Pixels, int, double>(), py::arg("camera"), py::arg("pixels"),

@@ -1,6 +1,7 @@
 #include "memnav/perception/cross_validation.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -46,31 +47,39 @@ Projection project(const PointsXYZ& points, const LidarDetections& lidar, const 
   pr.best_point.assign(masks.size(), -1);
   pr.mask_points.resize(masks.size());
   std::vector<double> best(masks.size(), std::numeric_limits<double>::infinity());
-  for (std::size_t b = 0; b < lidar.band_points.size(); ++b) {
-    const Vec3 p = points.row(lidar.band_points[b]).transpose();
-    bool any_camera = false, any_mask = false;
-    for (std::size_t k = 0; k < cameras.size(); ++k) {
-      const auto uv = cameras[k].project(p);
-      if (!uv) continue;
-      any_camera = true;
+  const auto n = static_cast<Eigen::Index>(lidar.band_points.size());
+  // The band points in one contiguous block, so that each camera's transform of all of
+  // them is one vectorised product: this loop is most of the cross-check's time.
+  Eigen::Matrix<double, Eigen::Dynamic, 3> band(n, 3);
+  for (Eigen::Index b = 0; b < n; ++b) band.row(b) = points.row(lidar.band_points[static_cast<std::size_t>(b)]);
+  std::vector<std::uint8_t> any_camera(static_cast<std::size_t>(n), 0), any_mask(static_cast<std::size_t>(n), 0);
+  Eigen::Matrix<double, Eigen::Dynamic, 2> uvs;
+  std::vector<std::uint8_t> inside;
+  for (std::size_t k = 0; k < cameras.size(); ++k) {
+    cameras[k].project(band, uvs, inside);
+    for (Eigen::Index b = 0; b < n; ++b) {
+      if (!inside[static_cast<std::size_t>(b)]) continue;
+      const Vec2 uv = uvs.row(b).transpose();
+      any_camera[static_cast<std::size_t>(b)] = 1;
       ++out.projected;
       for (int m : masks_of_camera[k]) {
         const auto mi = static_cast<std::size_t>(m);
-        if (!masks[mi].contains(*uv)) continue;
-        any_mask = true;
+        if (!masks[mi].contains(uv)) continue;
+        any_mask[static_cast<std::size_t>(b)] = 1;
         pr.mask_points[mi].push_back(static_cast<int>(b));
-        const double d = (*uv - masks[mi].centroid()).squaredNorm();
+        const double d = (uv - masks[mi].centroid()).squaredNorm();
         if (d < best[mi]) {
           best[mi] = d;
           pr.best_point[mi] = static_cast<int>(b);
         }
       }
     }
-    const int cluster = lidar.point_cluster[b];
-    if (cluster >= 0) {
-      pr.seen[static_cast<std::size_t>(cluster)] += any_camera;
-      pr.in_mask[static_cast<std::size_t>(cluster)] += any_mask;
-    }
+  }
+  for (Eigen::Index b = 0; b < n; ++b) {
+    const int cluster = lidar.point_cluster[static_cast<std::size_t>(b)];
+    if (cluster < 0) continue;
+    pr.seen[static_cast<std::size_t>(cluster)] += any_camera[static_cast<std::size_t>(b)];
+    pr.in_mask[static_cast<std::size_t>(cluster)] += any_mask[static_cast<std::size_t>(b)];
   }
   for (std::size_t m = 0; m < masks.size(); ++m) out.masks[m].points = static_cast<int>(pr.mask_points[m].size());
   return pr;

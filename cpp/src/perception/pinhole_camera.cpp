@@ -22,18 +22,35 @@ PinholeCamera::PinholeCamera(const Eigen::Matrix3d& K, int width, int height, co
   sensor_to_camera_t_ = -sensor_to_camera_R_ * camera_to_sensor.topRightCorner<3, 1>();
 }
 
-std::optional<Vec2> PinholeCamera::project(const Vec3& point_sensor) const {
-  // Depth first: with cameras all round, most points are behind most of them.
-  const double z = depth(point_sensor);
+std::optional<Vec2> PinholeCamera::pixel(double x, double y, double z) const {
   if (!(z > kNearClip)) return std::nullopt;
-  const double x = sensor_to_camera_R_.row(0).dot(point_sensor) + sensor_to_camera_t_.x();
-  const double y = sensor_to_camera_R_.row(1).dot(point_sensor) + sensor_to_camera_t_.y();
   const double inv_z = 1.0 / z;
   const double u = (K_(0, 0) * x + K_(0, 1) * y) * inv_z + K_(0, 2);
   if (!(u >= 0.0 && u < width_)) return std::nullopt;
   const double v = K_(1, 1) * y * inv_z + K_(1, 2);
   if (!(v >= 0.0 && v < height_)) return std::nullopt;
   return Vec2(u, v);
+}
+
+std::optional<Vec2> PinholeCamera::project(const Vec3& point_sensor) const {
+  const Vec3 q = sensor_to_camera_R_ * point_sensor + sensor_to_camera_t_;
+  return pixel(q.x(), q.y(), q.z());
+}
+
+void PinholeCamera::project(const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 3>>& points_sensor,
+                            Eigen::Matrix<double, Eigen::Dynamic, 2>& uv, std::vector<std::uint8_t>& inside) const {
+  const Eigen::Index n = points_sensor.rows();
+  const Eigen::VectorXd x = (points_sensor * sensor_to_camera_R_.row(0).transpose()).array() + sensor_to_camera_t_.x();
+  const Eigen::VectorXd y = (points_sensor * sensor_to_camera_R_.row(1).transpose()).array() + sensor_to_camera_t_.y();
+  const Eigen::VectorXd z = (points_sensor * sensor_to_camera_R_.row(2).transpose()).array() + sensor_to_camera_t_.z();
+  uv.resize(n, 2);
+  inside.assign(static_cast<std::size_t>(n), 0);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const auto p = pixel(x(i), y(i), z(i));
+    if (!p) continue;
+    uv.row(i) = p->transpose();
+    inside[static_cast<std::size_t>(i)] = 1;
+  }
 }
 
 }  // namespace memnav
