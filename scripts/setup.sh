@@ -36,6 +36,8 @@ fi
 # - ultralytics asks for opencv-python, the GUI build, which needs libGL on a headless
 #   machine; opencv-python-headless provides the same cv2. So ultralytics goes in without
 #   its dependencies, and they are listed here instead.
+# Importing ultralytics writes a settings file: keep it out of the user's home, offline.
+export YOLO_OFFLINE=1 YOLO_CONFIG_DIR="${TMPDIR:-/tmp}/memnav-ultralytics"
 if ! .venv/bin/python -c "import torch, torchvision, ultralytics, cv2" 2>/dev/null; then
   case "$(uname -m)" in
     x86_64) default_torch="torch==2.14.1 torchvision==0.29.1" ;;
@@ -46,7 +48,10 @@ if ! .venv/bin/python -c "import torch, torchvision, ultralytics, cv2" 2>/dev/nu
   # shellcheck disable=SC2086  # the pair is two words on purpose
   .venv/bin/python -m pip install --quiet ${MEMNAV_TORCH:-$default_torch}
   .venv/bin/python -m pip install --quiet --no-deps "ultralytics==8.4.190"
-  .venv/bin/python -m pip install --quiet opencv-python-headless pillow requests psutil polars "ultralytics-thop>=2.2.3"
+  echo "setup: (pip may say ultralytics wants opencv-python, nvidia-ml-py and ultralytics-platform: expected;"
+  echo "setup:  opencv-python-headless stands in for the first, the others are optional)"
+  .venv/bin/python -m pip install --quiet numpy opencv-python-headless pillow requests psutil polars pyyaml matplotlib \
+    "ultralytics-thop>=2.2.3"
   .venv/bin/python -c "import torch, torchvision, ultralytics, cv2" || {
     echo "setup: torch, torchvision and ultralytics do not import together; set MEMNAV_TORCH to a matching pair" >&2
     exit 1
