@@ -155,6 +155,7 @@ def run_episode(world: SimWorld, scenario_id: str, method: str = "mcbf", seed: i
         est = (state.x + dx, state.y + dy, state.theta + dyaw)
         if k % scan_every == 0:
             cylinders = [_core.Cylinder(p, w.radius, sim.person_height, w.id) for w, (p, _) in zip(walkers, people_now)]
+            sensor_pose = pose_matrix(est[0], est[1], sim.lidar_height, est[2])
             if perception == "sim-truth":
                 tracks = [_core.Track(w.id, p + (rng.normal(0.0, sim.track_noise, 2) if sim.track_noise else 0.0), v,
                                       w.radius) for w, (p, v) in zip(walkers, people_now)]
@@ -165,12 +166,12 @@ def run_episode(world: SimWorld, scenario_id: str, method: str = "mcbf", seed: i
             if cameras is not None:
                 shot = cameras.render(world, cylinders, state.x, state.y, state.theta, rng)
                 if perception == "fusion":
-                    nav.update_images(shot, pinholes, t, pose_matrix(est[0], est[1], sim.lidar_height, est[2]))
+                    nav.update_images(shot, pinholes, t, sensor_pose)
                 seen = sum(len(f.truth_ids) for f in shot)
                 if camera_snapshot is None or seen > camera_seen:
                     camera_snapshot, camera_seen = shot, seen
             scan = lidar.scan(world.geometry, cylinders, pos, state.theta, lidar_rng)
-            update = nav.update_scan(scan.points, pose_matrix(est[0], est[1], sim.lidar_height, est[2]), t)
+            update = nav.update_scan(scan.points, sensor_pose, t)
             scan_ms.append(update.ms)
             if update.route is not None:
                 plan_ms.append(update.route.plan_ms)
