@@ -236,13 +236,20 @@ PointsXYZ ring(double radius, int n) {
   return p;
 }
 
-TEST(OccupancyGrid, ABlockedSensorClearsNothing) {
-  // Walls all round at 2 m, then scans in which something stands over the sensor (every
-  // return nearer than min_range, as from inside a person's cylinder): the walls stay.
-  GridConfig config;
+// A grid that has seen walls all round at 2 m; `wall` gets one of their cells.
+OccupancyGrid walled_in(const GridConfig& config, Eigen::Vector2i* wall) {
   OccupancyGrid grid(config);
   for (int k = 0; k < 5; ++k) grid.integrate(ring(2.0, 2000), sensor_pose({0.01, 0.01}), {});
-  const Eigen::Vector2i wall = grid.cell_of({0.01 + 2.0 * std::cos(0.3), 0.01 + 2.0 * std::sin(0.3)});
+  *wall = grid.cell_of({0.01 + 2.0 * std::cos(0.3), 0.01 + 2.0 * std::sin(0.3)});
+  return grid;
+}
+
+TEST(OccupancyGrid, ABlockedSensorClearsNothing) {
+  // Scans in which something stands over the sensor (every return nearer than min_range,
+  // as from inside a person's cylinder): the walls stay.
+  GridConfig config;
+  Eigen::Vector2i wall;
+  OccupancyGrid grid = walled_in(config, &wall);
   ASSERT_TRUE(grid.occupied(wall.x(), wall.y()));
   IntegrateStats stats;
   for (int k = 0; k < 20; ++k) stats = grid.integrate(ring(0.1, 2000), sensor_pose({0.01, 0.01}), {});
@@ -252,10 +259,8 @@ TEST(OccupancyGrid, ABlockedSensorClearsNothing) {
 }
 
 TEST(OccupancyGrid, ABlindedSensorClearsNothingButOneSeeingOnlyFloorClearsToMaxRange) {
-  GridConfig config;
-  OccupancyGrid grid(config);
-  for (int k = 0; k < 5; ++k) grid.integrate(ring(2.0, 2000), sensor_pose({0.01, 0.01}), {});
-  const Eigen::Vector2i wall = grid.cell_of({0.01 + 2.0 * std::cos(0.3), 0.01 + 2.0 * std::sin(0.3)});
+  Eigen::Vector2i wall;
+  OccupancyGrid grid = walled_in(GridConfig{}, &wall);
   ASSERT_TRUE(grid.occupied(wall.x(), wall.y()));
   // No return at all (a person's cylinder around the LiDAR drops every return below its
   // minimum range before the driver reports it): blinded, the walls stay.
