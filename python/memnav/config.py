@@ -408,7 +408,8 @@ class PerceptionConfig(_Section):
     gate_distance: float = _param(1.0, "m", "and never farther than this", gt=0.0, le=20.0)
     max_speed: float = _param(2.5, "m/s", "fastest person, for a track's second detection", gt=0.0, le=20.0)
     confirm_hits: int = _param(2, "", "detections before a track is published", ge=1, le=100)
-    max_coast: float = _param(1.0, "s", "a track undetected this long is dropped", ge=0.0, le=10.0)
+    max_coast: float = _param(1.0, "s", "a track undetected this long, or longer than it had been seen, is "
+                                "dropped", ge=0.0, le=10.0)
     radius_gain: float = _param(0.2, "", "smoothing of a track's radius per detection", gt=0.0, le=1.0)
     # Segmenter (camera branch)
     segmenter_weights: str = _param("", "", "path of the YOLO segmentation weights (.pt); nothing is downloaded")
@@ -419,8 +420,7 @@ class PerceptionConfig(_Section):
     _LIDAR = ("z_min", "z_max", "max_range", "cell", "cluster_tolerance", "min_cluster_cells", "radius_min",
               "radius_max", "circle_rms_max", "line_ratio", "line_rms_max")
     _CROSS = ("tau", "min_seen_points", "keep_unverified", "person_class", "min_mask_points", "match_distance",
-              "merge_distance", "person_radius", "min_person_width",
-              "max_person_width")
+              "merge_distance", "person_radius", "min_person_width", "max_person_width")
     _TRACKER = ("measurement_std", "accel_std", "gate", "gate_distance", "max_speed", "confirm_hits", "max_coast",
                 "radius_gain")
 

@@ -129,7 +129,7 @@ perception:
   gate_distance: 1.0       # m, and never farther than this
   max_speed: 2.5           # m/s, fastest person, for a track's second detection
   confirm_hits: 2          # detections before a track is published
-  max_coast: 1.0           # s, a track undetected this long is dropped
+  max_coast: 1.0           # s, a track undetected this long, or longer than it had been seen, is dropped
   radius_gain: 0.2         # smoothing of a track's radius per detection
   segmenter_weights: ""    # path of the YOLO segmentation weights (.pt); nothing is downloaded
   segmenter_conf: 0.25     # smallest score of a mask

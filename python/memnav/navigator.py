@@ -224,12 +224,13 @@ class Navigator:
         fields around the sensor. Tracks are moved to ``stamp`` first."""
         t0 = time.perf_counter()
         pose = as_pose_matrix(sensor_pose)
+        points = as_points_xyz(points_xyz, "points_xyz")
         used, perception_ms = "external", 0.0
         if self.perception is not None:
-            used = self._perceive(as_points_xyz(points_xyz, "points_xyz"), pose, float(stamp))
+            used = self._perceive(points, pose, float(stamp))
             perception_ms = (time.perf_counter() - t0) * 1e3
         tracks = self._tracks_at(float(stamp))
-        stats = self.grid.integrate(points_xyz, pose, tracks=tracks)
+        stats = self.grid.integrate(points, pose, tracks=tracks)
         self.scene = self.extractor.extract(self.grid, pose[:2, 3], tracks)
         self.fields = FieldSet.from_scene(self.scene, tracks, self.config.fields, previous=self.fields)
         self._fields_stamp = float(stamp)

@@ -48,14 +48,20 @@ def _pillar(centre, radius=0.3, sides=32):
     return _core.Prism(np.stack([centre[0] + radius * np.cos(a), centre[1] + radius * np.sin(a)], 1), 0.0, 2.5)
 
 
-def test_fusion_suppresses_a_pillar_and_falls_back_to_lidar_when_images_stop():
+def _pillar_and_person():
+    """A person-shaped pillar at (3, -1.2) and a person at (3, 1.2) before a robot at the
+    origin: the world, the person, a noise-free camera rig and the LiDAR."""
     world = SimpleNamespace(geometry=_core.PolygonWorld([_pillar((3.0, -1.2))]))
     person = _core.Cylinder(np.array([3.0, 1.2]), 0.3, 1.7, 7)
     rig = CameraRig(noise=CameraNoise(p_miss=0.0, p_false=0.0, p_bleed=0.0))
-    cameras = rig.pinhole_cameras(LIDAR_HEIGHT)
     lidar_cfg = _core.LidarConfig()
     lidar_cfg.mount_height = LIDAR_HEIGHT
-    lidar = _core.Lidar(lidar_cfg)
+    return world, person, rig, _core.Lidar(lidar_cfg)
+
+
+def test_fusion_suppresses_a_pillar_and_falls_back_to_lidar_when_images_stop():
+    world, person, rig, lidar = _pillar_and_person()
+    cameras = rig.pinhole_cameras(LIDAR_HEIGHT)
     lidar_rng, rng = _core.Rng(1), np.random.default_rng(1)
     nav = memnav.Navigator(segmenter=SimSegmenter())
     pose = memnav.pose_matrix(0.0, 0.0, LIDAR_HEIGHT, 0.0)
@@ -80,12 +86,7 @@ def test_fusion_suppresses_a_pillar_and_falls_back_to_lidar_when_images_stop():
 
 
 def test_masks_from_before_a_turn_are_matched_where_the_cameras_were():
-    world = SimpleNamespace(geometry=_core.PolygonWorld([_pillar((3.0, -1.2))]))
-    person = _core.Cylinder(np.array([3.0, 1.2]), 0.3, 1.7, 7)
-    rig = CameraRig(noise=CameraNoise(p_miss=0.0, p_false=0.0, p_bleed=0.0))
-    lidar_cfg = _core.LidarConfig()
-    lidar_cfg.mount_height = LIDAR_HEIGHT
-    lidar = _core.Lidar(lidar_cfg)
+    world, person, rig, lidar = _pillar_and_person()
     then = memnav.pose_matrix(0.0, 0.0, LIDAR_HEIGHT, 0.0)
     now_yaw = 0.5  # the robot turned 29 degrees between the images and the scan
     now = memnav.pose_matrix(0.0, 0.0, LIDAR_HEIGHT, now_yaw)

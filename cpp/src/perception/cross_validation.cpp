@@ -38,7 +38,9 @@ struct Projection {
   std::vector<std::vector<int>> mask_points;  // per mask: band points inside it
 };
 
-Projection project(const PointsXYZ& points, const LidarDetections& lidar, const std::vector<PinholeCamera>& cameras,
+using BandPoints = Eigen::Matrix<double, Eigen::Dynamic, 3>;
+
+Projection project(const BandPoints& band, const LidarDetections& lidar, const std::vector<PinholeCamera>& cameras,
                    const std::vector<InstanceMask>& masks, const std::vector<std::vector<int>>& masks_of_camera,
                    CrossCheckResult& out) {
   Projection pr;
@@ -47,11 +49,7 @@ Projection project(const PointsXYZ& points, const LidarDetections& lidar, const 
   pr.best_point.assign(masks.size(), -1);
   pr.mask_points.resize(masks.size());
   std::vector<double> best(masks.size(), std::numeric_limits<double>::infinity());
-  const auto n = static_cast<Eigen::Index>(lidar.band_points.size());
-  // The band points in one contiguous block, so that each camera's transform of all of
-  // them is one vectorised product: this loop is most of the cross-check's time.
-  Eigen::Matrix<double, Eigen::Dynamic, 3> band(n, 3);
-  for (Eigen::Index b = 0; b < n; ++b) band.row(b) = points.row(lidar.band_points[static_cast<std::size_t>(b)]);
+  const Eigen::Index n = band.rows();
   std::vector<std::uint8_t> any_camera(static_cast<std::size_t>(n), 0), any_mask(static_cast<std::size_t>(n), 0);
   Eigen::Matrix<double, Eigen::Dynamic, 2> uvs;
   std::vector<std::uint8_t> inside;
@@ -124,7 +122,12 @@ CrossCheckResult CrossValidator::run(const PointsXYZ& points, const Eigen::Matri
       masks_of_camera[static_cast<std::size_t>(mask.camera())].push_back(static_cast<int>(m));
   }
   out.masks.resize(masks.size());
-  const Projection pr = project(points, lidar, cameras, masks, masks_of_camera, out);
+  // The band points (sensor frame) in one contiguous block, so that each camera's
+  // transform of all of them is one vectorised product: that loop is most of the time.
+  const auto n_band = static_cast<Eigen::Index>(lidar.band_points.size());
+  BandPoints band(n_band, 3);
+  for (Eigen::Index b = 0; b < n_band; ++b) band.row(b) = points.row(lidar.band_points[static_cast<std::size_t>(b)]);
+  const Projection pr = project(band, lidar, cameras, masks, masks_of_camera, out);
 
   // False-positive suppression.
   std::vector<int> detection_of_cluster(lidar.clusters.size(), -1);
@@ -156,9 +159,7 @@ CrossCheckResult CrossValidator::run(const PointsXYZ& points, const Eigen::Matri
   // False-negative recovery.
   const Eigen::Matrix3d R = sensor_to_world.topLeftCorner<3, 3>();
   const Vec3 t = sensor_to_world.topRightCorner<3, 1>();
-  const auto to_world = [&](int band_point) -> Vec3 {
-    return R * points.row(lidar.band_points[static_cast<std::size_t>(band_point)]).transpose() + t;
-  };
+  const auto to_world = [&](int b) -> Vec3 { return R * band.row(b).transpose() + t; };
   const std::size_t kept_candidates = out.detections.size();
   std::vector<int> merged_count;  // per recovered detection: masks merged into it
   for (std::size_t m = 0; m < masks.size(); ++m) {
@@ -184,7 +185,7 @@ CrossCheckResult CrossValidator::run(const PointsXYZ& points, const Eigen::Matri
     if (mo.detection >= 0) continue;
     const InstanceMask& mask = masks[m];
     const PinholeCamera& cam = cameras[static_cast<std::size_t>(mask.camera())];
-    const double depth = cam.depth(points.row(lidar.band_points[static_cast<std::size_t>(b)]).transpose());
+    const double depth = cam.depth(band.row(b).transpose());
     const double width = mask.width() * depth / cam.K()(0, 0);  // the mask's width at p_image [m]
     if (width > c.max_person_width || (width < c.min_person_width && !mask.touches_side())) {
       mo.implausible = true;

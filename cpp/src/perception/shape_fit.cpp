@@ -7,6 +7,18 @@
 
 namespace memnav {
 
+namespace {
+// Root-mean-square of |p - center| - radius over the points [m].
+double rms_off_circle(const std::vector<Vec2>& points, const Vec2& center, double radius) {
+  double sq = 0.0;
+  for (const Vec2& p : points) {
+    const double d = (p - center).norm() - radius;
+    sq += d * d;
+  }
+  return std::sqrt(sq / static_cast<double>(points.size()));
+}
+}  // namespace
+
 LineFit fit_line(const std::vector<Vec2>& points) {
   LineFit out;
   if (points.empty()) return out;
@@ -70,16 +82,11 @@ CircleFit fit_circle(const std::vector<Vec2>& points, int iterations) {
     r += step(2);
     if (step.norm() < 1e-9) break;
   }
-  double sq = 0.0;
-  for (const Vec2& p : points) {
-    const double d = ((p - mean) - c).norm() - r;
-    sq += d * d;
-  }
   if (!(r > 0.0) || !std::isfinite(r)) return out;
   out.valid = true;
   out.center = c + mean;
   out.radius = r;
-  out.rms = std::sqrt(sq / static_cast<double>(n));
+  out.rms = rms_off_circle(points, out.center, r);
   return out;
 }
 
@@ -102,15 +109,10 @@ CircleFit fit_circle_of_radius(const std::vector<Vec2>& points, double radius, c
     c += step;
     if (step.norm() < 1e-9) break;
   }
-  double sq = 0.0;
-  for (const Vec2& p : points) {
-    const double d = (p - c).norm() - radius;
-    sq += d * d;
-  }
   out.valid = c.allFinite();
   out.center = c;
   out.radius = radius;
-  out.rms = std::sqrt(sq / static_cast<double>(points.size()));
+  out.rms = rms_off_circle(points, c, radius);
   return out;
 }
 

@@ -18,10 +18,12 @@ Noise model (seeded, per frame):
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
 from .. import _core
+from ..raster import dilate
 
 __all__ = ["CameraNoise", "CameraFrame", "CameraRig"]
 
@@ -50,25 +52,11 @@ class CameraFrame:
     depth: np.ndarray             # (H, W) along the optical axis [m], inf where nothing
     truth_ids: list = field(default_factory=list)  # people visible before the noise
 
-    @property
+    @cached_property
     def rgb(self) -> np.ndarray:
         """The flat-shaded picture (H, W, 3) uint8, drawn on first use: the perception
         reads the masks, only the pictures need it."""
-        if not hasattr(self, "_rgb"):
-            self._rgb = CameraRig._shade(self.kind, self.object, self.depth)
-        return self._rgb
-
-
-def _dilate(mask: np.ndarray, px: int) -> np.ndarray:
-    out = mask.copy()
-    for _ in range(px):
-        grown = out.copy()
-        grown[1:] |= out[:-1]
-        grown[:-1] |= out[1:]
-        grown[:, 1:] |= out[:, :-1]
-        grown[:, :-1] |= out[:, 1:]
-        out = grown
-    return out
+        return CameraRig._shade(self.kind, self.object, self.depth)
 
 
 class CameraRig:
@@ -132,7 +120,7 @@ class CameraRig:
                     continue
                 m = person & (obj == pid)
                 if rng.uniform() < n.p_bleed:
-                    m = _dilate(m, n.bleed_px) & ~(person & (obj != pid))
+                    m = dilate(m, n.bleed_px) & ~(person & (obj != pid))
                 masks.append(m)
                 ids.append(pid)
             static = kind == int(_core.HitKind.STATIC)

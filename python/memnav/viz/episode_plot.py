@@ -14,7 +14,8 @@ from matplotlib.animation import FuncAnimation, PillowWriter  # noqa: E402
 from matplotlib.collections import LineCollection  # noqa: E402
 
 from .. import _core  # noqa: E402
-from .grid_plot import draw_truth, widened  # noqa: E402
+from ..raster import dilate  # noqa: E402
+from .grid_plot import draw_truth  # noqa: E402
 
 __all__ = ["plot_trajectory", "plot_timeline", "plot_cameras", "animate_episode", "STAGE_COLOURS"]
 
@@ -39,7 +40,7 @@ def plot_trajectory(episode, world, path: str | Path) -> Path:
     _truth_image(ax, world.truth)
     grid = episode.navigator.grid
     dense = grid.to_array()
-    occupied = widened(dense.logodds > grid.config.l_thr)
+    occupied = dilate(dense.logodds > grid.config.l_thr)  # cell-thin walls drawn 3 wide
     extent = dense.extent
     overlay = np.zeros(occupied.shape + (4,))
     overlay[occupied] = (0.0, 0.0, 0.0, 0.9)

@@ -12,8 +12,9 @@ import numpy as np  # noqa: E402
 
 from ..io.ros_map import RosMap  # noqa: E402
 from ..mapping import OccupancyGrid  # noqa: E402
+from ..raster import dilate  # noqa: E402
 
-__all__ = ["plot_grid", "draw_truth", "widened"]
+__all__ = ["plot_grid", "draw_truth"]
 
 
 def draw_truth(ax, truth: RosMap, unknown: float = 0.8, occupied: float = 0.0) -> None:
@@ -25,16 +26,6 @@ def draw_truth(ax, truth: RosMap, unknown: float = 0.8, occupied: float = 0.0) -
               extent=(x0, x0 + w * truth.resolution, y0, y0 + h * truth.resolution))
 
 
-def widened(occupied: np.ndarray) -> np.ndarray:
-    """Walls are one cell thin; drawn three cells wide so they survive the figure's scale."""
-    wide = occupied.copy()
-    wide[1:] |= occupied[:-1]
-    wide[:-1] |= occupied[1:]
-    wide[:, 1:] |= occupied[:, :-1]
-    wide[:, :-1] |= occupied[:, 1:]
-    return wide
-
-
 def _shade_image(grid: OccupancyGrid):
     """RGB image of the grid: free cells white to grey by log-odds, occupied cells black,
     cells never observed (unallocated, or still at l_init) light blue."""
@@ -44,7 +35,7 @@ def _shade_image(grid: OccupancyGrid):
     shade = np.where(l < 0, 0.5 + 0.5 * np.clip(l / cfg.l_min, 0, 1), 0.5 - 0.5 * np.clip(l / cfg.l_max, 0, 1))
     rgb = np.repeat(shade[..., None], 3, axis=2)
     rgb[~dense.known | (dense.logodds == cfg.l_init)] = (0.78, 0.83, 0.92)
-    rgb[widened(l > cfg.l_thr)] = 0.0
+    rgb[dilate(l > cfg.l_thr)] = 0.0  # walls are a cell thin: drawn 3 wide to survive the scale
     return rgb, dense.extent
 
 
