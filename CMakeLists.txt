@@ -78,6 +78,7 @@ if(MEMNAV_BUILD_PYTHON)
   memnav_find_pybind11()
   pybind11_add_module(_core
     cpp/bindings/module.cpp
+    cpp/bindings/bind_settings.cpp
     cpp/bindings/bind_mapping.cpp
     cpp/bindings/bind_scene.cpp
     cpp/bindings/bind_field.cpp

@@ -24,9 +24,9 @@ import numpy as np
 from tqdm import tqdm
 
 from memnav import _core
-from memnav.config import MemnavConfig
+from memnav.config import MemnavConfig, SimConfig
 from memnav.geometry import pose_matrix
-from memnav.sim.cameras import CameraNoise, CameraRig
+from memnav.sim.cameras import CameraRig
 from memnav.sim.world import SimWorld
 from memnav.vision import SimSegmenter
 
@@ -52,7 +52,7 @@ def scene(seed: int = 0):
     lidar_cfg = MemnavConfig().sim.lidar_config()
     lidar_cfg.channels = 32
     scan = _core.Lidar(lidar_cfg).scan(world.geometry, people, robot, 0.0, _core.Rng(seed))
-    rig = CameraRig(width=640, height=480, noise=CameraNoise(p_miss=0.0, p_false=0.0, p_bleed=0.0))
+    rig = CameraRig(SimConfig(camera_width=640, camera_height=480, camera_p_miss=0.0, camera_p_false=0.0, camera_p_bleed=0.0))
     frames = rig.render(world, people, robot[0], robot[1], 0.0, rng)
     masks = [m.to_core() for m in SimSegmenter().segment(frames)]
     return world, robot, people, scan, rig.pinhole_cameras(LIDAR_HEIGHT), masks

@@ -6,6 +6,7 @@
 #include "memnav/control/mcbf_controller.hpp"
 #include "memnav/control/qp_solver.hpp"
 #include "memnav/control/unicycle.hpp"
+#include "bind_settings.hpp"
 
 namespace py = pybind11;
 
@@ -35,15 +36,7 @@ void bind_control(py::module_& m) {
       .def_readonly("rows_to_solver", &QpSolution::rows_to_solver)
       .def_readonly("polished", &QpSolution::polished);
 
-  py::class_<QpSettings>(m, "QpSettings")
-      .def(py::init<>())
-      .def_readwrite("eps_coarse", &QpSettings::eps_coarse)
-      .def_readwrite("eps_abs", &QpSettings::eps_abs)
-      .def_readwrite("max_iterations", &QpSettings::max_iterations)
-      .def_readwrite("max_inner_iterations", &QpSettings::max_inner_iterations)
-      .def_readwrite("initial_mu_in", &QpSettings::initial_mu_in)
-      .def_readwrite("feasibility_tol", &QpSettings::feasibility_tol)
-      .def_readwrite("active_tol", &QpSettings::active_tol);
+  bind_settings<QpSettings>(m, "QpSettings");
 
   py::class_<QpSolver>(m, "QpSolver")
       .def(py::init<const QpSettings&>(), py::arg("settings") = QpSettings{})
@@ -51,14 +44,7 @@ void bind_control(py::module_& m) {
 
   m.def("solve_qp", &solve_qp, py::arg("problem"), py::arg("settings") = QpSettings{});
 
-  py::class_<UnicycleLimits>(m, "UnicycleLimits")
-      .def(py::init<>())
-      .def_readwrite("v_min", &UnicycleLimits::v_min)
-      .def_readwrite("v_max", &UnicycleLimits::v_max)
-      .def_readwrite("omega_max", &UnicycleLimits::omega_max)
-      .def_readwrite("accel_max", &UnicycleLimits::accel_max)
-      .def_readwrite("alpha_max", &UnicycleLimits::alpha_max)
-      .def("validate", &UnicycleLimits::validate);
+  bind_settings<UnicycleLimits>(m, "UnicycleLimits");
 
   py::class_<UnicycleState>(m, "UnicycleState")
       .def(py::init([](double x, double y, double theta) { return UnicycleState{x, y, theta}; }), py::arg("x"),
@@ -85,13 +71,7 @@ void bind_control(py::module_& m) {
       .value("LOOK_AHEAD", BarrierForm::LookAhead)
       .value("HEADING_AUGMENTED", BarrierForm::HeadingAugmented);
 
-  py::class_<BarrierConfig>(m, "BarrierConfig")
-      .def(py::init<>())
-      .def_readwrite("form", &BarrierConfig::form)
-      .def_readwrite("robot_radius", &BarrierConfig::robot_radius)
-      .def_readwrite("lookahead", &BarrierConfig::lookahead)
-      .def_readwrite("heading_weight", &BarrierConfig::heading_weight)
-      .def_readwrite("sensing_range", &BarrierConfig::sensing_range);
+  bind_settings<BarrierConfig>(m, "BarrierConfig").def_readwrite("form", &BarrierConfig::form);
 
   py::class_<BarrierParams>(m, "BarrierParams")
       .def(py::init([](double gain, double margin) { return BarrierParams{gain, margin}; }), py::arg("gain"),
@@ -116,52 +96,15 @@ void bind_control(py::module_& m) {
   m.def("cbf_rows", &cbf_rows, py::arg("fields"), py::arg("state"), py::arg("config"), py::arg("environment"),
         py::arg("dynamic"));
 
-  py::class_<NominalConfig>(m, "NominalConfig")
-      .def(py::init<>())
-      .def_readwrite("k_v", &NominalConfig::k_v)
-      .def_readwrite("k_omega", &NominalConfig::k_omega)
-      .def_readwrite("v_nominal", &NominalConfig::v_nominal);
+  bind_settings<NominalConfig>(m, "NominalConfig");
 
-  py::class_<GuidanceConfig>(m, "GuidanceConfig")
-      .def(py::init<>())
-      .def_readwrite("steps", &GuidanceConfig::steps)
-      .def_readwrite("activation_range", &GuidanceConfig::activation_range)
-      .def_readwrite("clearance", &GuidanceConfig::clearance)
-      .def_readwrite("nu_phi", &GuidanceConfig::nu_phi)
-      .def_readwrite("hysteresis", &GuidanceConfig::hysteresis)
-      .def_readwrite("projection_steps", &GuidanceConfig::projection_steps);
+  bind_settings<GuidanceConfig>(m, "GuidanceConfig");
 
   py::enum_<Stage>(m, "Stage").value("NORMAL", Stage::Normal).value("NARROW", Stage::Narrow).value("DYNAMIC", Stage::Dynamic);
 
-  py::class_<StageConfig>(m, "StageConfig")
-      .def(py::init<>())
-      .def_readwrite("r_close", &StageConfig::r_close)
-      .def_readwrite("v_close", &StageConfig::v_close)
-      .def_readwrite("rect_length", &StageConfig::rect_length)
-      .def_readwrite("rect_width", &StageConfig::rect_width)
-      .def_readwrite("r_narrow", &StageConfig::r_narrow)
-      .def_readwrite("bins", &StageConfig::bins)
-      .def_readwrite("d_confined", &StageConfig::d_confined)
-      .def_readwrite("confined_fraction", &StageConfig::confined_fraction)
-      .def_readwrite("opening_jump", &StageConfig::opening_jump)
-      .def_readwrite("opening_depth", &StageConfig::opening_depth)
-      .def_readwrite("goal_near", &StageConfig::goal_near)
-      .def_readwrite("temporary_reached", &StageConfig::temporary_reached)
-      .def_readwrite("opening_clearance", &StageConfig::opening_clearance)
-      .def_readwrite("normal", &StageConfig::normal)
-      .def_readwrite("narrow", &StageConfig::narrow)
-      .def_readwrite("dynamic", &StageConfig::dynamic);
+  bind_settings<StageConfig>(m, "StageConfig");
 
-  py::class_<YieldConfig>(m, "YieldConfig")
-      .def(py::init<>())
-      .def_readwrite("enabled", &YieldConfig::enabled)
-      .def_readwrite("horizon", &YieldConfig::horizon)
-      .def_readwrite("min_speed", &YieldConfig::min_speed)
-      .def_readwrite("activation", &YieldConfig::activation)
-      .def_readwrite("gain", &YieldConfig::gain)
-      .def_readwrite("margin", &YieldConfig::margin)
-      .def_readwrite("samples", &YieldConfig::samples)
-      .def("validate", &YieldConfig::validate);
+  bind_settings<YieldConfig>(m, "YieldConfig");
 
   py::class_<SweptDistance>(m, "SweptDistance")
       .def_readonly("distance", &SweptDistance::distance)
@@ -176,21 +119,14 @@ void bind_control(py::module_& m) {
 
   m.def("way_blocked", &way_blocked, py::arg("fields"), py::arg("from"), py::arg("to"), py::arg("clearance"));
 
-  py::class_<ControllerConfig>(m, "ControllerConfig")
-      .def(py::init<>())
+  bind_settings<ControllerConfig>(m, "ControllerConfig")
       .def_readwrite("limits", &ControllerConfig::limits)
       .def_readwrite("barrier", &ControllerConfig::barrier)
       .def_readwrite("nominal", &ControllerConfig::nominal)
       .def_readwrite("guidance", &ControllerConfig::guidance)
       .def_readwrite("stages", &ControllerConfig::stages)
       .def_readwrite("yielding", &ControllerConfig::yielding)
-      .def_readwrite("qp", &ControllerConfig::qp)
-      .def_readwrite("use_modulation", &ControllerConfig::use_modulation)
-      .def_readwrite("use_stages", &ControllerConfig::use_stages)
-      .def_readwrite("dt", &ControllerConfig::dt)
-      .def_readwrite("weight_v", &ControllerConfig::weight_v)
-      .def_readwrite("weight_omega", &ControllerConfig::weight_omega)
-      .def_readwrite("slack_penalty", &ControllerConfig::slack_penalty);
+      .def_readwrite("qp", &ControllerConfig::qp);
 
   py::class_<GuidanceResult>(m, "GuidanceResult")
       .def_readonly("defined", &GuidanceResult::defined)

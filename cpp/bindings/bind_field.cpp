@@ -4,6 +4,7 @@
 #include <pybind11/stl.h>
 
 #include "memnav/field/field_set.hpp"
+#include "bind_settings.hpp"
 
 namespace py = pybind11;
 
@@ -57,13 +58,7 @@ void bind_field(py::module_& m) {
       .def_readonly("gradient", &FieldValue::gradient)
       .def_readonly("hessian", &FieldValue::hessian);
 
-  py::class_<GpdfConfig>(m, "GpdfConfig")
-      .def(py::init<>())
-      .def_readwrite("length_scale", &GpdfConfig::length_scale)
-      .def_readwrite("noise", &GpdfConfig::noise)
-      .def_readwrite("offset", &GpdfConfig::offset)
-      .def_readwrite("min_separation", &GpdfConfig::min_separation)
-      .def("validate", &GpdfConfig::validate);
+  bind_settings<GpdfConfig>(m, "GpdfConfig");
 
   py::class_<GpdfFitReport>(m, "GpdfFitReport")
       .def_readonly("points_in", &GpdfFitReport::points_in)
@@ -94,10 +89,7 @@ void bind_field(py::module_& m) {
 
   py::enum_<FieldKind>(m, "FieldKind").value("ENVIRONMENT", FieldKind::Environment).value("DYNAMIC", FieldKind::Dynamic);
 
-  py::class_<FieldSetConfig>(m, "FieldSetConfig")
-      .def(py::init<>())
-      .def_readwrite("gpdf", &FieldSetConfig::gpdf)
-      .def_readwrite("min_gpdf_extent", &FieldSetConfig::min_gpdf_extent);
+  bind_settings<FieldSetConfig>(m, "FieldSetConfig").def_readwrite("gpdf", &FieldSetConfig::gpdf);
 
   py::class_<FieldEntry>(m, "FieldEntry")
       .def_readonly("kind", &FieldEntry::kind)

@@ -5,6 +5,7 @@
 
 #include "memnav/mapping/bresenham.hpp"
 #include "memnav/mapping/occupancy_grid.hpp"
+#include "bind_settings.hpp"
 
 namespace py = pybind11;
 
@@ -42,22 +43,7 @@ void bind_mapping(py::module_& m) {
                std::to_string(t.position.y()) + "), radius=" + std::to_string(t.radius) + ")";
       });
 
-  py::class_<GridConfig>(m, "GridConfig")
-      .def(py::init<>())
-      .def_readwrite("resolution", &GridConfig::resolution)
-      .def_readwrite("l_init", &GridConfig::l_init)
-      .def_readwrite("l_free", &GridConfig::l_free)
-      .def_readwrite("l_occ", &GridConfig::l_occ)
-      .def_readwrite("l_min", &GridConfig::l_min)
-      .def_readwrite("l_max", &GridConfig::l_max)
-      .def_readwrite("l_thr", &GridConfig::l_thr)
-      .def_readwrite("num_beams", &GridConfig::num_beams)
-      .def_readwrite("z_min", &GridConfig::z_min)
-      .def_readwrite("z_max", &GridConfig::z_max)
-      .def_readwrite("min_range", &GridConfig::min_range)
-      .def_readwrite("max_range", &GridConfig::max_range)
-      .def_readwrite("min_scan_points", &GridConfig::min_scan_points)
-      .def("validate", &GridConfig::validate);
+  bind_settings<GridConfig>(m, "GridConfig");
 
   py::class_<ScanStats>(m, "ScanStats")
       .def_readonly("points_in", &ScanStats::points_in)

@@ -4,52 +4,18 @@
 
 #include "memnav/perception/hungarian.hpp"
 #include "memnav/perception/people_perception.hpp"
+#include "bind_settings.hpp"
 
 namespace py = pybind11;
 
 namespace memnav::bindings {
 
 void bind_perception(py::module_& m) {
-  py::class_<LidarDetectorConfig>(m, "LidarDetectorConfig")
-      .def(py::init<>())
-      .def_readwrite("z_min", &LidarDetectorConfig::z_min)
-      .def_readwrite("z_max", &LidarDetectorConfig::z_max)
-      .def_readwrite("max_range", &LidarDetectorConfig::max_range)
-      .def_readwrite("cell", &LidarDetectorConfig::cell)
-      .def_readwrite("cluster_tolerance", &LidarDetectorConfig::cluster_tolerance)
-      .def_readwrite("min_cluster_cells", &LidarDetectorConfig::min_cluster_cells)
-      .def_readwrite("radius_min", &LidarDetectorConfig::radius_min)
-      .def_readwrite("radius_max", &LidarDetectorConfig::radius_max)
-      .def_readwrite("circle_rms_max", &LidarDetectorConfig::circle_rms_max)
-      .def_readwrite("line_ratio", &LidarDetectorConfig::line_ratio)
-      .def_readwrite("line_rms_max", &LidarDetectorConfig::line_rms_max)
-      .def("validate", &LidarDetectorConfig::validate);
+  bind_settings<LidarDetectorConfig>(m, "LidarDetectorConfig");
 
-  py::class_<CrossCheckConfig>(m, "CrossCheckConfig")
-      .def(py::init<>())
-      .def_readwrite("tau", &CrossCheckConfig::tau)
-      .def_readwrite("min_seen_points", &CrossCheckConfig::min_seen_points)
-      .def_readwrite("keep_unverified", &CrossCheckConfig::keep_unverified)
-      .def_readwrite("person_class", &CrossCheckConfig::person_class)
-      .def_readwrite("min_mask_points", &CrossCheckConfig::min_mask_points)
-      .def_readwrite("match_distance", &CrossCheckConfig::match_distance)
-      .def_readwrite("merge_distance", &CrossCheckConfig::merge_distance)
-      .def_readwrite("person_radius", &CrossCheckConfig::person_radius)
-      .def_readwrite("min_person_width", &CrossCheckConfig::min_person_width)
-      .def_readwrite("max_person_width", &CrossCheckConfig::max_person_width)
-      .def("validate", &CrossCheckConfig::validate);
+  bind_settings<CrossCheckConfig>(m, "CrossCheckConfig");
 
-  py::class_<TrackerConfig>(m, "TrackerConfig")
-      .def(py::init<>())
-      .def_readwrite("measurement_std", &TrackerConfig::measurement_std)
-      .def_readwrite("accel_std", &TrackerConfig::accel_std)
-      .def_readwrite("gate", &TrackerConfig::gate)
-      .def_readwrite("gate_distance", &TrackerConfig::gate_distance)
-      .def_readwrite("max_speed", &TrackerConfig::max_speed)
-      .def_readwrite("confirm_hits", &TrackerConfig::confirm_hits)
-      .def_readwrite("max_coast", &TrackerConfig::max_coast)
-      .def_readwrite("radius_gain", &TrackerConfig::radius_gain)
-      .def("validate", &TrackerConfig::validate);
+  bind_settings<TrackerConfig>(m, "TrackerConfig");
 
   py::class_<PinholeCamera>(m, "PinholeCamera")
       .def(py::init<const Eigen::Matrix3d&, int, int, const Eigen::Matrix4d&>(), py::arg("K"), py::arg("width"),

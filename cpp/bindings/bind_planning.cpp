@@ -3,26 +3,14 @@
 #include <pybind11/stl.h>
 
 #include "memnav/planning/route_planner.hpp"
+#include "bind_settings.hpp"
 
 namespace py = pybind11;
 
 namespace memnav::bindings {
 
 void bind_planning(py::module_& m) {
-  py::class_<RouteConfig>(m, "RouteConfig")
-      .def(py::init<>())
-      .def_readwrite("resolution", &RouteConfig::resolution)
-      .def_readwrite("robot_radius", &RouteConfig::robot_radius)
-      .def_readwrite("tolerance", &RouteConfig::tolerance)
-      .def_readwrite("comfort", &RouteConfig::comfort)
-      .def_readwrite("comfort_weight", &RouteConfig::comfort_weight)
-      .def_readwrite("tight_cost", &RouteConfig::tight_cost)
-      .def_readwrite("unknown_cost", &RouteConfig::unknown_cost)
-      .def_readwrite("margin", &RouteConfig::margin)
-      .def_readwrite("lookahead", &RouteConfig::lookahead)
-      .def_readwrite("person_clearance", &RouteConfig::person_clearance)
-      .def_readwrite("probe_radius", &RouteConfig::probe_radius)
-      .def("validate", &RouteConfig::validate);
+  bind_settings<RouteConfig>(m, "RouteConfig").def_readwrite("robot_radius", &RouteConfig::robot_radius);
 
   py::class_<Route>(m, "Route")
       .def_readonly("found", &Route::found)

@@ -8,6 +8,7 @@
 #include "memnav/core/point_sets.hpp"
 #include "memnav/scene/resample.hpp"
 #include "memnav/scene/scene_extractor.hpp"
+#include "bind_settings.hpp"
 
 namespace py = pybind11;
 
@@ -30,17 +31,7 @@ PointsXY contour_array(const Contour& loop) {
 }  // namespace
 
 void bind_scene(py::module_& m) {
-  py::class_<SceneConfig>(m, "SceneConfig")
-      .def(py::init<>())
-      .def_readwrite("r_proc", &SceneConfig::r_proc)
-      .def_readwrite("eps", &SceneConfig::eps)
-      .def_readwrite("min_pts", &SceneConfig::min_pts)
-      .def_readwrite("r_dyn", &SceneConfig::r_dyn)
-      .def_readwrite("n_min", &SceneConfig::n_min)
-      .def_readwrite("n_s", &SceneConfig::n_s)
-      .def_readwrite("jitter_sigma", &SceneConfig::jitter_sigma)
-      .def_readwrite("seed", &SceneConfig::seed)
-      .def("validate", &SceneConfig::validate);
+  bind_settings<SceneConfig>(m, "SceneConfig");
 
   py::class_<ObstacleSet>(m, "ObstacleSet")
       .def_readonly("cluster", &ObstacleSet::cluster)

@@ -5,6 +5,7 @@
 #include "memnav/sim/camera.hpp"
 #include "memnav/sim/lidar.hpp"
 #include "memnav/sim/polygon_world.hpp"
+#include "bind_settings.hpp"
 
 namespace py = pybind11;
 
@@ -30,17 +31,7 @@ void bind_sim(py::module_& m) {
       .def_property_readonly("num_prisms", [](const PolygonWorld& w) { return w.prisms().size(); })
       .def_property_readonly("num_edges", [](const PolygonWorld& w) { return w.edges().size(); });
 
-  py::class_<LidarConfig>(m, "LidarConfig")
-      .def(py::init<>())
-      .def_readwrite("channels", &LidarConfig::channels)
-      .def_readwrite("elevation_min", &LidarConfig::elevation_min)
-      .def_readwrite("elevation_max", &LidarConfig::elevation_max)
-      .def_readwrite("horizontal_rays", &LidarConfig::horizontal_rays)
-      .def_readwrite("max_range", &LidarConfig::max_range)
-      .def_readwrite("min_range", &LidarConfig::min_range)
-      .def_readwrite("range_noise", &LidarConfig::range_noise)
-      .def_readwrite("mount_height", &LidarConfig::mount_height)
-      .def("validate", &LidarConfig::validate);
+  bind_settings<LidarConfig>(m, "LidarConfig");
 
   py::class_<Cylinder>(m, "Cylinder")
       .def(py::init([](const Vec2& c, double r, double h, int id) { return Cylinder{c, r, h, id}; }),
@@ -70,16 +61,9 @@ void bind_sim(py::module_& m) {
         return Eigen::Map<const Eigen::VectorXi>(s.object.data(), static_cast<Eigen::Index>(s.object.size())).eval();
       });
 
-  py::class_<CameraConfig>(m, "CameraConfig")
-      .def(py::init<>())
-      .def_readwrite("width", &CameraConfig::width)
-      .def_readwrite("height", &CameraConfig::height)
-      .def_readwrite("hfov", &CameraConfig::hfov)
-      .def_readwrite("mount_height", &CameraConfig::mount_height)
+  bind_settings<CameraConfig>(m, "CameraConfig")
       .def_readwrite("yaw_offset", &CameraConfig::yaw_offset)
-      .def_readwrite("max_range", &CameraConfig::max_range)
-      .def_property_readonly("focal", &CameraConfig::focal)
-      .def("validate", &CameraConfig::validate);
+      .def_property_readonly("focal", &CameraConfig::focal);
 
   py::class_<CameraImage>(m, "CameraImage")
       .def_readonly("kind", &CameraImage::kind)

@@ -6,6 +6,7 @@
 namespace py = pybind11;
 
 namespace memnav::bindings {
+void bind_settings_schema(py::module_& m);
 void bind_mapping(py::module_& m);
 void bind_scene(py::module_& m);
 void bind_field(py::module_& m);
@@ -17,6 +18,7 @@ void bind_perception(py::module_& m);
 
 PYBIND11_MODULE(_core, m) {
   m.doc() = "memnav C++ core (mapping, scene extraction, distance fields, control, route planning, people perception, simulation)";
+  memnav::bindings::bind_settings_schema(m);
   memnav::bindings::bind_mapping(m);
   memnav::bindings::bind_scene(m);
   memnav::bindings::bind_field(m);

@@ -29,7 +29,7 @@ def _run_and_write(args: argparse.Namespace, world, scenario: str, config) -> in
     episode = run_episode(world, scenario, method=args.method, seed=args.seed, config=config,
                           people=not args.no_people, progress=not args.no_progress,
                           frame_every=None if args.no_animation else 0.5,
-                          cameras=None if args.no_cameras else CameraRig(), perception=args.perception)
+                          cameras=None if args.no_cameras else CameraRig(config.sim), perception=args.perception)
     written = write_episode(episode, world, args.out, animation=not args.no_animation)
     m = episode.metrics
     time_text = f"{m['time_to_goal']:.1f} s" if m["success"] else "timeout"
@@ -54,7 +54,7 @@ def _config_from(args: argparse.Namespace):
 
     cfg = MemnavConfig.from_yaml(args.config) if args.config else MemnavConfig()
     if getattr(args, "timeout", None):
-        cfg = MemnavConfig.from_dict({**cfg.to_dict(), "sim": {**cfg.sim.to_dict(), "timeout": args.timeout}})
+        cfg = cfg.replace("sim.timeout", args.timeout)
     return cfg
 
 
@@ -69,9 +69,9 @@ def _run(args: argparse.Namespace) -> int:
 
 
 def _config(args: argparse.Namespace) -> int:
-    from .config import describe
+    from .config import MemnavConfig, describe
 
-    print(describe())
+    print(MemnavConfig.defaults_yaml() if args.yaml else describe(), end="\n" if not args.yaml else "")
     return 0
 
 
@@ -120,7 +120,9 @@ def main(argv: list[str] | None = None) -> int:
     episode_options(run, "memnav_run")
     run.set_defaults(run=_run)
 
-    sub.add_parser("config", help="print every setting with its default, unit and range").set_defaults(run=_config)
+    p = sub.add_parser("config", help="print every setting with its default, unit and range")
+    p.add_argument("--yaml", action="store_true", help="print the defaults as a commented YAML file instead")
+    p.set_defaults(run=_config)
     sub.add_parser("worlds", help="list the built-in worlds and their scenarios").set_defaults(run=_worlds)
 
     args = parser.parse_args(argv)

@@ -43,7 +43,6 @@ struct PerceptionScene {
   std::vector<CameraConfig> camera_configs;
 
   PerceptionScene() {
-    lidar.range_noise = 0.01;
     for (int k = 0; k < 4; ++k) {
       CameraConfig c;
       c.yaw_offset = 2.0 * kPi * k / 4;

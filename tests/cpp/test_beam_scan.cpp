@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "memnav/mapping/beam_scan.hpp"
+#include "memnav/mapping/occupancy_grid.hpp"
 
 namespace memnav {
 namespace {
@@ -40,7 +41,7 @@ TEST(BeamScan, KeepsNearestReturnPerBeamAndCountsDrops) {
       {0.1, 0.0, 0.0},    // closer than min_range
       {-4.0 * s, 4.0 * c, 0.0},  // beam 270, 4 m
   };
-  BeamScanConfig config;
+  BeamScanConfig config = GridConfig{}.beam_config();
   config.num_beams = 360;
   const BeamScan scan = project_to_beams(&pts[0][0], 8, 3, pose, config);
   EXPECT_EQ(scan.stats.points_in, 8u);
@@ -64,7 +65,7 @@ TEST(BeamScan, RotatedSensorBinsInWorldBearing) {
   pose.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   pose.translation().z() = 0.5;
   const double pts[][3] = {{2.5, 0.5, 0.0}};  // world (-0.5, 2.5): bearing 101 degrees
-  BeamScanConfig config;
+  BeamScanConfig config = GridConfig{}.beam_config();
   config.num_beams = 4;
   const BeamScan scan = project_to_beams(&pts[0][0], 1, 3, pose, config);
   // Beams of 90 degrees: [-pi,-pi/2), [-pi/2,0), [0,pi/2), [pi/2,pi).
@@ -76,7 +77,7 @@ TEST(BeamScan, RotatedSensorBinsInWorldBearing) {
 
 TEST(BeamScan, ReturnBeyondMaxRangeOnlyClears) {
   const double pts[][3] = {{15.0, 0.0, 0.5}};
-  BeamScanConfig config;
+  BeamScanConfig config = GridConfig{}.beam_config();
   config.max_range = 10.0;
   const BeamScan scan = project_to_beams(&pts[0][0], 1, 3, Eigen::Isometry3d::Identity(), config);
   EXPECT_EQ(scan.stats.beams_hit, 0u);

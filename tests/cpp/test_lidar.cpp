@@ -17,6 +17,7 @@ LidarConfig flat_ring(int rays) {
   c.channels = 1;
   c.elevation_min = c.elevation_max = 0.0;
   c.horizontal_rays = rays;
+  c.range_noise = 0.0;
   return c;
 }
 
@@ -70,6 +71,7 @@ TEST(Lidar, PersonCylinderAndALowTable) {
   c.elevation_min = 0.0;  // level ring at 0.5 m: hits the table side
   c.elevation_max = 0.3;  // upward ring: passes over the table
   c.horizontal_rays = 2048;
+  c.range_noise = 0.0;
   const Lidar lidar(c);
   Rng rng(1);
   const std::vector<Cylinder> people = {Cylinder{Vec2(4.0, 0.0), 0.3, 1.7, 7}};

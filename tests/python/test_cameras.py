@@ -3,12 +3,18 @@
 import numpy as np
 
 from memnav import _core
-from memnav.sim.cameras import CameraNoise, CameraRig
+from memnav.config import SimConfig
+from memnav.sim.cameras import CameraRig
 from memnav.sim.world import SimWorld
 
 EMPTY = SimWorld.__new__(SimWorld)
 EMPTY.geometry = _core.PolygonWorld([])
 
+
+
+def rig_of(count, p_miss, p_false, p_bleed, bleed_px):
+    return CameraRig(SimConfig(cameras=count, camera_p_miss=p_miss, camera_p_false=p_false, camera_p_bleed=p_bleed,
+                               camera_bleed_px=bleed_px))
 
 def project(frame, point_world):
     T = np.linalg.inv(frame.camera_to_world)
@@ -20,7 +26,7 @@ def project(frame, point_world):
 
 
 def test_each_person_lands_in_the_camera_its_bearing_says_at_the_projected_pixel():
-    rig = CameraRig(noise=CameraNoise(0.0, 0.0, 0.0, 0))
+    rig = rig_of(4, 0.0, 0.0, 0.0, 0)
     people = [_core.Cylinder(np.array(c), 0.3, 1.7, k) for k, c in
               enumerate([(4.0, 0.5), (-0.5, 5.0), (-6.0, -1.0), (1.0, -3.0)])]
     frames = rig.render(EMPTY, people, 0.0, 0.0, 0.0, np.random.default_rng(0))
@@ -36,13 +42,13 @@ def test_noise_model_misses_invents_and_bleeds():
     wall = SimWorld.__new__(SimWorld)
     wall.geometry = _core.PolygonWorld([_core.Prism(np.array([[6.0, -3], [6.5, -3], [6.5, 3], [6.0, 3]]), 0, 2.5)])
     rng = np.random.default_rng(1)
-    missed = CameraRig(count=1, noise=CameraNoise(p_miss=1.0, p_false=0.0, p_bleed=0.0)).render(
+    missed = rig_of(1, 1.0, 0.0, 0.0, 3).render(
         wall, person, 0, 0, 0, rng)[0]
     assert missed.ids == [] and missed.truth_ids == [7]
-    exact = CameraRig(count=1, noise=CameraNoise(0.0, 0.0, 0.0, 0)).render(wall, person, 0, 0, 0, rng)[0]
-    bled = CameraRig(count=1, noise=CameraNoise(0.0, 0.0, 1.0, 3)).render(wall, person, 0, 0, 0, rng)[0]
+    exact = rig_of(1, 0.0, 0.0, 0.0, 0).render(wall, person, 0, 0, 0, rng)[0]
+    bled = rig_of(1, 0.0, 0.0, 1.0, 3).render(wall, person, 0, 0, 0, rng)[0]
     assert bled.masks[0].sum() > exact.masks[0].sum() and (bled.masks[0] | exact.masks[0]).sum() == bled.masks[0].sum()
-    false = CameraRig(count=1, noise=CameraNoise(0.0, 1.0, 0.0, 0)).render(wall, person, 0, 0, 0, rng)[0]
+    false = rig_of(1, 0.0, 1.0, 0.0, 0).render(wall, person, 0, 0, 0, rng)[0]
     assert false.ids == [7, -1]
     static = np.asarray(_core.Camera(_core.CameraConfig()).render(wall.geometry, person, np.zeros(2), 0.0).kind)
     assert np.all(static[false.masks[1]] == int(_core.HitKind.STATIC))

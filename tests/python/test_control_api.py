@@ -31,6 +31,6 @@ def test_bad_config_is_refused_with_the_key():
     with pytest.raises(memnav.ConfigError, match="robot.v_max"):
         memnav.Controller(memnav.MemnavConfig.from_dict({"robot": {"v_max": -1.0}}))
     cfg = _core.ControllerConfig()
-    cfg.stages.dynamic = _core.BarrierParams(5.0, 0.2)  # alpha_dyn > alpha_normal
-    with pytest.raises(ValueError, match="stages"):
+    cfg.stages.dynamic_gain = 5.0  # alpha_dyn > alpha_normal
+    with pytest.raises(ValueError, match="stages.normal_gain = 1 is out of range: allowed stages.dynamic_gain <="):
         memnav.Controller(cfg)

@@ -10,9 +10,9 @@ import pytest
 
 import memnav
 from memnav import _core
-from memnav.config import ConfigError, MemnavConfig
+from memnav.config import ConfigError, MemnavConfig, SimConfig
 from memnav.detection_score import DetectionScore
-from memnav.sim.cameras import CameraNoise, CameraRig
+from memnav.sim.cameras import CameraRig
 from memnav.sim.runner import run_episode
 from memnav.sim.world import SimWorld
 from memnav.vision import Segmenter, SimSegmenter, UltralyticsSegmenter
@@ -53,9 +53,10 @@ def _pillar_and_person():
     origin: the world, the person, a noise-free camera rig and the LiDAR."""
     world = SimpleNamespace(geometry=_core.PolygonWorld([_pillar((3.0, -1.2))]))
     person = _core.Cylinder(np.array([3.0, 1.2]), 0.3, 1.7, 7)
-    rig = CameraRig(noise=CameraNoise(p_miss=0.0, p_false=0.0, p_bleed=0.0))
+    rig = CameraRig(SimConfig(camera_p_miss=0.0, camera_p_false=0.0, camera_p_bleed=0.0))
     lidar_cfg = _core.LidarConfig()
     lidar_cfg.mount_height = LIDAR_HEIGHT
+    lidar_cfg.range_noise = 0.0
     return world, person, rig, _core.Lidar(lidar_cfg)
 
 

@@ -2,18 +2,8 @@
 
 #include <cmath>
 
-#include "memnav/core/config_error.hpp"
 
 namespace memnav {
-
-void BarrierConfig::validate() const {
-  if (!(robot_radius >= 0.0 && robot_radius <= 5.0)) throw_bad_config("barrier", "robot_radius", robot_radius, "[0, 5] m");
-  if (!(lookahead > 0.0 && lookahead <= 2.0)) throw_bad_config("barrier", "lookahead", lookahead, "(0, 2] m");
-  if (!(heading_weight >= 0.0 && heading_weight <= 1.0)) {
-    throw_bad_config("barrier", "heading_weight", heading_weight, "[0, 1] m");
-  }
-  if (!(sensing_range > 0.0 && sensing_range <= 50.0)) throw_bad_config("barrier", "sensing_range", sensing_range, "(0, 50] m");
-}
 
 BarrierValue evaluate_barrier(const DistanceField& field, const Vec2& obstacle_velocity, const UnicycleState& s,
                               const BarrierConfig& config, double margin) {

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <limits>
 
-#include "memnav/core/config_error.hpp"
 
 namespace memnav {
 
@@ -15,19 +14,6 @@ constexpr double kReach = 0.3;          // GPDF distance error allowance near a 
 constexpr int kCorrections = 2;         // Newton steps back onto the isoline per rollout step
 
 }  // namespace
-
-void GuidanceConfig::validate() const {
-  if (steps < 1 || steps > 1000) throw_bad_config("guidance", "steps", steps, "[1, 1000]");
-  if (!(activation_range > 0.0 && activation_range <= 50.0)) {
-    throw_bad_config("guidance", "activation_range", activation_range, "(0, 50] m");
-  }
-  if (!(clearance >= 0.0 && clearance <= 5.0)) throw_bad_config("guidance", "clearance", clearance, "[0, 5] m");
-  if (!(nu_phi > 0.0 && nu_phi <= 5.0)) throw_bad_config("guidance", "nu_phi", nu_phi, "(0, 5] m/s");
-  if (!(hysteresis >= 0.0 && hysteresis < 1.0)) throw_bad_config("guidance", "hysteresis", hysteresis, "[0, 1)");
-  if (projection_steps < 0 || projection_steps > 100) {
-    throw_bad_config("guidance", "projection_steps", projection_steps, "[0, 100]");
-  }
-}
 
 Vec2 project_to_isoline(const DistanceField& field, Vec2 x, double level, int steps) {
   for (int i = 0; i < steps; ++i) {

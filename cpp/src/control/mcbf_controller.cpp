@@ -3,7 +3,6 @@
 #include <chrono>
 
 #include "memnav/control/command_polygon.hpp"
-#include "memnav/core/config_error.hpp"
 
 namespace memnav {
 
@@ -38,10 +37,7 @@ void ControllerConfig::validate() const {
   stages.validate();
   yielding.validate();
   qp.validate();
-  if (!(dt > 0.0 && dt <= 1.0)) throw_bad_config("control", "dt", dt, "(0, 1] s");
-  if (!(weight_v > 0.0)) throw_bad_config("control", "weight_v", weight_v, "> 0");
-  if (!(weight_omega > 0.0)) throw_bad_config("control", "weight_omega", weight_omega, "> 0");
-  if (!(slack_penalty > 0.0)) throw_bad_config("control", "slack_penalty", slack_penalty, "> 0");
+  settings().check(*this);
 }
 
 McbfController::McbfController(const ControllerConfig& config)

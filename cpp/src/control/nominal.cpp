@@ -3,15 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "memnav/core/config_error.hpp"
 
 namespace memnav {
-
-void NominalConfig::validate() const {
-  if (!(k_v > 0.0 && k_v <= 100.0)) throw_bad_config("nominal", "k_v", k_v, "(0, 100] 1/s");
-  if (!(k_omega > 0.0 && k_omega <= 100.0)) throw_bad_config("nominal", "k_omega", k_omega, "(0, 100] 1/s");
-  if (!(v_nominal > 0.0 && v_nominal <= 10.0)) throw_bad_config("nominal", "v_nominal", v_nominal, "(0, 10] m/s");
-}
 
 Command nominal_command(const UnicycleState& s, const Vec2& goal, const NominalConfig& config,
                         const UnicycleLimits& limits) {

@@ -7,7 +7,6 @@
 #include <limits>
 #include <stdexcept>
 
-#include "memnav/core/config_error.hpp"
 
 namespace memnav {
 
@@ -131,13 +130,8 @@ const char* to_string(QpStatus status) {
 }
 
 void QpSettings::validate() const {
-  if (!(eps_abs > 0.0)) throw_bad_config("qp", "eps_abs", eps_abs, "> 0");
-  if (!(eps_coarse >= eps_abs)) throw_bad_config("qp", "eps_coarse", eps_coarse, ">= eps_abs");
-  if (max_iterations < 1) throw_bad_config("qp", "max_iterations", max_iterations, ">= 1");
-  if (max_inner_iterations < 1) throw_bad_config("qp", "max_inner_iterations", max_inner_iterations, ">= 1");
-  if (!(initial_mu_in > 0.0)) throw_bad_config("qp", "initial_mu_in", initial_mu_in, "> 0");
-  if (!(feasibility_tol > 0.0)) throw_bad_config("qp", "feasibility_tol", feasibility_tol, "> 0");
-  if (!(active_tol > 0.0)) throw_bad_config("qp", "active_tol", active_tol, "> 0");
+  settings().check(*this);
+  if (!(eps_coarse >= eps_abs)) settings().fail(&QpSettings::eps_coarse, *this, ">= qp.eps_abs");
 }
 
 struct QpSolver::Workspace {

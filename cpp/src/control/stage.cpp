@@ -5,7 +5,6 @@
 #include <limits>
 #include <vector>
 
-#include "memnav/core/config_error.hpp"
 #include "memnav/core/fast_atan2.hpp"
 
 namespace memnav {
@@ -20,33 +19,21 @@ const char* to_string(Stage stage) {
 }
 
 void StageConfig::validate() const {
-  if (!(r_close > 0.0)) throw_bad_config("stages", "r_close", r_close, "> 0 m");
-  if (!(v_close > 0.0)) throw_bad_config("stages", "v_close", v_close, "> 0 m/s");
-  if (!(rect_length > 0.0)) throw_bad_config("stages", "rect_length", rect_length, "> 0 m");
-  if (!(rect_width > 0.0)) throw_bad_config("stages", "rect_width", rect_width, "> 0 m");
-  if (!(r_narrow > 0.0)) throw_bad_config("stages", "r_narrow", r_narrow, "> 0 m");
-  if (bins < 4 || bins > 3600) throw_bad_config("stages", "bins", bins, "[4, 3600]");
-  if (!(d_confined > 0.0)) throw_bad_config("stages", "d_confined", d_confined, "> 0 m");
-  if (!(confined_fraction > 0.0 && confined_fraction <= 1.0)) {
-    throw_bad_config("stages", "confined_fraction", confined_fraction, "(0, 1]");
+  settings().check(*this);
+  if (!(dynamic_gain <= normal_gain && normal_gain <= narrow_gain)) {
+    settings().fail(&StageConfig::normal_gain, *this, "stages.dynamic_gain <= stages.normal_gain <= stages.narrow_gain");
   }
-  if (!(opening_jump > 0.0)) throw_bad_config("stages", "opening_jump", opening_jump, "> 0 m");
-  if (!(temporary_reached > 0.0)) throw_bad_config("stages", "temporary_reached", temporary_reached, "> 0 m");
-  if (!(opening_clearance >= 0.0)) throw_bad_config("stages", "opening_clearance", opening_clearance, ">= 0 m");
-  if (!(dynamic.gain <= normal.gain && normal.gain <= narrow.gain)) {
-    throw_bad_config("stages", "normal.gain", normal.gain, "dynamic.gain <= normal.gain <= narrow.gain");
+  if (!(narrow_margin <= normal_margin && normal_margin <= dynamic_margin)) {
+    settings().fail(&StageConfig::normal_margin, *this,
+                    "stages.narrow_margin <= stages.normal_margin <= stages.dynamic_margin");
   }
-  if (!(narrow.margin <= normal.margin && normal.margin <= dynamic.margin)) {
-    throw_bad_config("stages", "normal.margin", normal.margin, "narrow.margin <= normal.margin <= dynamic.margin");
-  }
-  if (!(dynamic.gain > 0.0)) throw_bad_config("stages", "dynamic.gain", dynamic.gain, "> 0 1/s");
 }
 
-const BarrierParams& StageConfig::params(Stage stage) const {
+BarrierParams StageConfig::params(Stage stage) const {
   switch (stage) {
-    case Stage::Narrow: return narrow;
-    case Stage::Dynamic: return dynamic;
-    default: return normal;
+    case Stage::Narrow: return {narrow_gain, narrow_margin};
+    case Stage::Dynamic: return {dynamic_gain, dynamic_margin};
+    default: return {normal_gain, normal_margin};
   }
 }
 

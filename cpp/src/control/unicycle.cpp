@@ -3,17 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "memnav/core/config_error.hpp"
 
 namespace memnav {
-
-void UnicycleLimits::validate() const {
-  if (!(v_min <= 0.0 && v_min >= -10.0)) throw_bad_config("robot", "v_min", v_min, "[-10, 0] m/s");
-  if (!(v_max > 0.0 && v_max <= 10.0)) throw_bad_config("robot", "v_max", v_max, "(0, 10] m/s");
-  if (!(omega_max > 0.0 && omega_max <= 20.0)) throw_bad_config("robot", "omega_max", omega_max, "(0, 20] rad/s");
-  if (!(accel_max > 0.0 && accel_max <= 50.0)) throw_bad_config("robot", "accel_max", accel_max, "(0, 50] m/s^2");
-  if (!(alpha_max > 0.0 && alpha_max <= 100.0)) throw_bad_config("robot", "alpha_max", alpha_max, "(0, 100] rad/s^2");
-}
 
 CommandBox admissible_commands(const UnicycleLimits& l, const Command& last, double dt) {
   // The acceleration box around the last command, clipped to the velocity limits. When

@@ -2,7 +2,6 @@
 
 #include <cmath>
 
-#include "memnav/core/config_error.hpp"
 
 namespace memnav {
 
@@ -14,15 +13,6 @@ constexpr int kGoldenIterations = 20;  // shrinks the bracket by 1e-4
 constexpr double kSearchFactor = 2.0;
 
 }  // namespace
-
-void YieldConfig::validate() const {
-  if (!(horizon > 0.0 && horizon <= 10.0)) throw_bad_config("yield", "horizon", horizon, "(0, 10] s");
-  if (!(min_speed > 0.0)) throw_bad_config("yield", "min_speed", min_speed, "> 0 m/s");
-  if (!(activation >= 0.0)) throw_bad_config("yield", "activation", activation, ">= 0 m");
-  if (!(gain > 0.0)) throw_bad_config("yield", "gain", gain, "> 0 1/s");
-  if (!(margin >= 0.0)) throw_bad_config("yield", "margin", margin, ">= 0 m");
-  if (samples < 2 || samples > 100) throw_bad_config("yield", "samples", samples, "[2, 100]");
-}
 
 SweptDistance swept_distance(const DistanceField& field, const Vec2& sweep, const Vec2& q, const Vec2& right,
                              const YieldConfig& config) {

@@ -3,16 +3,13 @@
 #include <cmath>
 #include <unordered_map>
 
-#include "memnav/core/config_error.hpp"
 #include "memnav/core/point_sets.hpp"
 
 namespace memnav {
 
 void FieldSetConfig::validate() const {
   gpdf.validate();
-  if (!(min_gpdf_extent >= 0.0 && min_gpdf_extent <= 100.0)) {
-    throw_bad_config("fields", "min_gpdf_extent", min_gpdf_extent, "[0, 100] m");
-  }
+  settings().check(*this);
 }
 
 namespace {

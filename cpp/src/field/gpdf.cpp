@@ -6,7 +6,6 @@
 #include <limits>
 #include <stdexcept>
 
-#include "memnav/core/config_error.hpp"
 #include "memnav/core/point_sets.hpp"
 
 namespace memnav {
@@ -59,15 +58,6 @@ Eigen::VectorXd solve_with_jitter(const Eigen::MatrixXd& kernel, double noise, G
     // Near-duplicate points make K singular in floating point: add a growing diagonal.
     extra = extra == 0.0 ? 1e-10 : extra * 10.0;
     if (extra > 1e-2) throw std::runtime_error("Gpdf: kernel matrix is not positive definite even with jitter 1e-2");
-  }
-}
-
-void GpdfConfig::validate() const {
-  if (!(length_scale > 0.0 && length_scale <= 100.0)) throw_bad_config("gpdf", "length_scale", length_scale, "(0, 100] m");
-  if (!(noise >= 0.0 && noise <= 1.0)) throw_bad_config("gpdf", "noise", noise, "[0, 1]");
-  if (!std::isfinite(offset)) throw_bad_config("gpdf", "offset", offset, "a finite number of metres");
-  if (!(min_separation >= 1e-15 && min_separation <= 0.1)) {
-    throw_bad_config("gpdf", "min_separation", min_separation, "[1e-15, 0.1] m");
   }
 }
 

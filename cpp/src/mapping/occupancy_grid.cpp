@@ -5,36 +5,27 @@
 #include <iterator>
 #include <stdexcept>
 
-#include "memnav/core/config_error.hpp"
 #include "memnav/mapping/bresenham.hpp"
 
 namespace memnav {
 
 namespace {
 
-[[noreturn]] void bad_key(const char* key, double value, const char* allowed) {
-  throw_bad_config("grid", key, value, allowed);
-}
-
 int floor_div_tile(int c) { return c >> OccupancyGrid::kTileBits; }  // arithmetic shift floors
 
 }  // namespace
 
 void GridConfig::validate() const {
-  if (!(resolution > 0.0 && resolution <= 1.0)) bad_key("resolution", resolution, "(0, 1] m");
-  if (!(l_free < 0.0)) bad_key("l_free", l_free, "< 0");
-  if (!(l_occ > 0.0)) bad_key("l_occ", l_occ, "> 0");
-  if (!(l_min < l_max)) bad_key("l_min", l_min, "< l_max");
-  if (!(l_init >= l_min && l_init <= l_max)) bad_key("l_init", l_init, "[l_min, l_max]");
-  if (!(l_thr > l_min && l_thr < l_max)) bad_key("l_thr", l_thr, "(l_min, l_max)");
-  if (!(num_beams >= 8 && num_beams <= 65536)) bad_key("num_beams", num_beams, "[8, 65536]");
-  if (!(z_min < z_max)) bad_key("z_min", z_min, "< z_max");
-  if (!(min_range >= 0.0)) bad_key("min_range", min_range, ">= 0 m");
-  if (!(max_range > min_range && max_range <= 100.0)) bad_key("max_range", max_range, "(min_range, 100] m");
-  if (!(min_scan_points >= 0)) bad_key("min_scan_points", min_scan_points, ">= 0");
+  const auto& table = settings();
+  table.check(*this);
+  if (!(l_min < l_max)) table.fail(&GridConfig::l_min, *this, "< grid.l_max");
+  if (!(l_init >= l_min && l_init <= l_max)) table.fail(&GridConfig::l_init, *this, "[grid.l_min, grid.l_max]");
+  if (!(l_thr > l_min && l_thr < l_max)) table.fail(&GridConfig::l_thr, *this, "(grid.l_min, grid.l_max)");
+  if (!(z_min < z_max)) table.fail(&GridConfig::z_min, *this, "< grid.z_max");
+  if (!(min_range < max_range)) table.fail(&GridConfig::min_range, *this, "< grid.max_range");
   // The per-scan window spans 2 * max_range; its cells are addressed with 16 bits a side.
   if (!(max_range / resolution <= kMaxRangeCells)) {
-    bad_key("max_range", max_range, "<= 4000 cells (grid.resolution * 4000 m)");
+    table.fail(&GridConfig::max_range, *this, "<= 4000 cells (grid.resolution * 4000 m)");
   }
 }
 

@@ -6,7 +6,6 @@
 #include <stdexcept>
 #include <string>
 
-#include "memnav/core/config_error.hpp"
 
 namespace memnav {
 
@@ -15,16 +14,10 @@ constexpr double kArcTolerance = 0.1;  // [m] a point this far off the fitted ci
 }  // namespace
 
 void CrossCheckConfig::validate() const {
-  if (!(tau >= 0.0 && tau <= 1.0)) throw_bad_config("perception", "tau", tau, "[0, 1]");
-  if (!(min_seen_points >= 1)) throw_bad_config("perception", "min_seen_points", min_seen_points, ">= 1");
-  if (!(min_mask_points >= 1)) throw_bad_config("perception", "min_mask_points", min_mask_points, ">= 1");
-  if (!(match_distance > 0.0)) throw_bad_config("perception", "match_distance", match_distance, "> 0 m");
-  if (!(merge_distance >= 0.0)) throw_bad_config("perception", "merge_distance", merge_distance, ">= 0 m");
-  if (!(person_radius > 0.0 && person_radius <= 3.0))
-    throw_bad_config("perception", "person_radius", person_radius, "(0, 3] m");
-  if (!(min_person_width >= 0.0 && min_person_width < max_person_width))
-    throw_bad_config("perception", "min_person_width", min_person_width, "[0, max_person_width) m");
-  if (!(max_person_width <= 10.0)) throw_bad_config("perception", "max_person_width", max_person_width, "(0, 10] m");
+  settings().check(*this);
+  if (!(min_person_width < max_person_width)) {
+    settings().fail(&CrossCheckConfig::min_person_width, *this, "< perception.max_person_width");
+  }
 }
 
 CrossValidator::CrossValidator(const CrossCheckConfig& config) : config_(config) { config_.validate(); }

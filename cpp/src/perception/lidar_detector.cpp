@@ -3,24 +3,15 @@
 #include <algorithm>
 #include <cmath>
 
-#include "memnav/core/config_error.hpp"
 
 namespace memnav {
 
 void LidarDetectorConfig::validate() const {
-  if (!(z_min >= -5.0 && z_min < z_max)) throw_bad_config("perception", "z_min", z_min, "[-5, z_max) m");
-  if (!(z_max <= 10.0)) throw_bad_config("perception", "z_max", z_max, "(z_min, 10] m");
-  if (!(max_range > 0.0 && max_range <= 100.0)) throw_bad_config("perception", "max_range", max_range, "(0, 100] m");
-  if (!(cell >= 0.01 && cell <= 0.5)) throw_bad_config("perception", "cell", cell, "[0.01, 0.5] m");
-  if (!(cluster_tolerance >= cell && cluster_tolerance <= 2.0))
-    throw_bad_config("perception", "cluster_tolerance", cluster_tolerance, "[cell, 2] m");
-  if (!(min_cluster_cells >= 1)) throw_bad_config("perception", "min_cluster_cells", min_cluster_cells, ">= 1");
-  if (!(radius_min > 0.0 && radius_min < radius_max))
-    throw_bad_config("perception", "radius_min", radius_min, "(0, radius_max) m");
-  if (!(radius_max <= 3.0)) throw_bad_config("perception", "radius_max", radius_max, "(radius_min, 3] m");
-  if (!(circle_rms_max > 0.0)) throw_bad_config("perception", "circle_rms_max", circle_rms_max, "> 0 m");
-  if (!(line_ratio >= 1.0)) throw_bad_config("perception", "line_ratio", line_ratio, ">= 1");
-  if (!(line_rms_max > 0.0)) throw_bad_config("perception", "line_rms_max", line_rms_max, "> 0 m");
+  const auto& table = settings();
+  table.check(*this);
+  if (!(z_min < z_max)) table.fail(&LidarDetectorConfig::z_min, *this, "< perception.z_max");
+  if (!(cluster_tolerance >= cell)) table.fail(&LidarDetectorConfig::cluster_tolerance, *this, ">= perception.cell");
+  if (!(radius_min < radius_max)) table.fail(&LidarDetectorConfig::radius_min, *this, "< perception.radius_max");
 }
 
 std::vector<int> LidarDetections::candidates() const {

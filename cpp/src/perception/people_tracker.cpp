@@ -6,21 +6,9 @@
 #include <stdexcept>
 #include <string>
 
-#include "memnav/core/config_error.hpp"
 #include "memnav/perception/hungarian.hpp"
 
 namespace memnav {
-
-void TrackerConfig::validate() const {
-  if (!(measurement_std > 0.0)) throw_bad_config("perception", "measurement_std", measurement_std, "> 0 m");
-  if (!(accel_std > 0.0)) throw_bad_config("perception", "accel_std", accel_std, "> 0 m/s^2");
-  if (!(gate > 0.0)) throw_bad_config("perception", "gate", gate, "> 0 sigma");
-  if (!(gate_distance > 0.0)) throw_bad_config("perception", "gate_distance", gate_distance, "> 0 m");
-  if (!(max_speed > 0.0)) throw_bad_config("perception", "max_speed", max_speed, "> 0 m/s");
-  if (!(confirm_hits >= 1)) throw_bad_config("perception", "confirm_hits", confirm_hits, ">= 1");
-  if (!(max_coast >= 0.0)) throw_bad_config("perception", "max_coast", max_coast, ">= 0 s");
-  if (!(radius_gain > 0.0 && radius_gain <= 1.0)) throw_bad_config("perception", "radius_gain", radius_gain, "(0, 1]");
-}
 
 PeopleTracker::PeopleTracker(const TrackerConfig& config) : config_(config) { config_.validate(); }
 

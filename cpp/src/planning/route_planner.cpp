@@ -6,33 +6,15 @@
 #include <limits>
 #include <queue>
 
-#include "memnav/core/config_error.hpp"
 #include "memnav/planning/distance_transform.hpp"
 
 namespace memnav {
 
 void RouteConfig::validate() const {
-  if (!(resolution >= 0.02 && resolution <= 1.0)) throw_bad_config("route", "resolution", resolution, "[0.02, 1] m");
-  if (!(robot_radius >= 0.0 && robot_radius <= 5.0)) throw_bad_config("route", "robot_radius", robot_radius, "[0, 5] m");
-  if (!(tolerance >= 0.0 && tolerance <= robot_radius)) {
-    throw_bad_config("route", "tolerance", tolerance, "[0, robot radius] m");
-  }
-  if (!(comfort >= 0.0 && comfort <= 10.0)) throw_bad_config("route", "comfort", comfort, "[0, 10] m");
-  if (!(comfort_weight >= 0.0 && comfort_weight <= 100.0)) {
-    throw_bad_config("route", "comfort_weight", comfort_weight, "[0, 100]");
-  }
-  if (!(tight_cost >= 1.0 && tight_cost <= 1e6)) throw_bad_config("route", "tight_cost", tight_cost, "[1, 1e6]");
-  if (!(unknown_cost >= 1.0 && unknown_cost <= 100.0)) {
-    throw_bad_config("route", "unknown_cost", unknown_cost, "[1, 100]");
-  }
-  if (!(margin >= 0.0 && margin <= 100.0)) throw_bad_config("route", "margin", margin, "[0, 100] m");
-  if (!(lookahead > 0.0 && lookahead <= 50.0)) throw_bad_config("route", "lookahead", lookahead, "(0, 50] m");
-  if (!(probe_radius >= 0.0 && probe_radius <= 10.0)) {
-    throw_bad_config("route", "probe_radius", probe_radius, "[0, 10] m");
-  }
-  if (!(person_clearance >= 0.0 && person_clearance <= 2.0)) {
-    throw_bad_config("route", "person_clearance", person_clearance, "[0, 2] m");
-  }
+  settings().check(*this);
+  // robot_radius is robot.radius, whose range BarrierConfig's settings give.
+  if (!(robot_radius > 0.0 && robot_radius <= 5.0)) throw_bad_setting("robot.radius", robot_radius, "(0, 5] m");
+  if (!(tolerance <= robot_radius)) settings().fail(&RouteConfig::tolerance, *this, "<= robot.radius");
 }
 
 RoutePlanner::RoutePlanner(const RouteConfig& config) : config_(config) { config_.validate(); }

@@ -6,7 +6,6 @@
 #include <map>
 #include <stdexcept>
 
-#include "memnav/core/config_error.hpp"
 #include "memnav/core/random.hpp"
 #include "memnav/scene/grid_dbscan.hpp"
 #include "memnav/core/point_sets.hpp"
@@ -16,10 +15,6 @@ namespace memnav {
 
 namespace {
 
-[[noreturn]] void bad_key(const char* key, double value, const char* allowed) {
-  throw_bad_config("scene", key, value, allowed);
-}
-
 // Contour points of one set, with the length of the segments whose both ends belong to it.
 struct SetBuilder {
   std::vector<Vec2> points;
@@ -27,16 +22,6 @@ struct SetBuilder {
 };
 
 }  // namespace
-
-void SceneConfig::validate() const {
-  if (!(r_proc > 0.0 && r_proc <= 50.0)) bad_key("r_proc", r_proc, "(0, 50] m");
-  if (!(eps > 0.0 && eps <= 5.0)) bad_key("eps", eps, "(0, 5] m");
-  if (min_pts < 1) bad_key("min_pts", min_pts, ">= 1");
-  if (!(r_dyn >= 0.0 && r_dyn <= 5.0)) bad_key("r_dyn", r_dyn, "[0, 5] m");
-  if (n_min < 1) bad_key("n_min", n_min, ">= 1");
-  if (n_s < 1 || n_s > 10000) bad_key("n_s", n_s, "[1, 10000]");
-  if (!(jitter_sigma >= 0.0 && jitter_sigma <= 0.5)) bad_key("jitter_sigma", jitter_sigma, "[0, 0.5] m");
-}
 
 SceneExtractor::SceneExtractor(const SceneConfig& config) : config_(config) { config_.validate(); }
 

@@ -3,16 +3,12 @@
 #include <cmath>
 #include <limits>
 
-#include "memnav/core/config_error.hpp"
 
 namespace memnav {
 
 void CameraConfig::validate() const {
-  if (width < 1 || width > 8192) throw_bad_config("camera", "width", width, "[1, 8192] px");
-  if (height < 1 || height > 8192) throw_bad_config("camera", "height", height, "[1, 8192] px");
-  if (!(hfov > 0.0 && hfov < 3.0)) throw_bad_config("camera", "hfov", hfov, "(0, 3) rad");
-  if (!(mount_height > 0.0 && mount_height <= 10.0)) throw_bad_config("camera", "mount_height", mount_height, "(0, 10] m");
-  if (!(max_range > 0.0)) throw_bad_config("camera", "max_range", max_range, "> 0 m");
+  settings().check(*this);
+  if (!std::isfinite(yaw_offset)) throw_bad_setting("camera yaw_offset", yaw_offset, "a finite angle [rad]");
 }
 
 double CameraConfig::focal() const { return 0.5 * width / std::tan(0.5 * hfov); }

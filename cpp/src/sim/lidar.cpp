@@ -2,22 +2,15 @@
 
 #include <cmath>
 
-#include "memnav/core/config_error.hpp"
 
 namespace memnav {
 
 void LidarConfig::validate() const {
-  if (channels < 1 || channels > 512) throw_bad_config("lidar", "channels", channels, "[1, 512]");
-  if (horizontal_rays < 1 || horizontal_rays > 16384) {
-    throw_bad_config("lidar", "horizontal_rays", horizontal_rays, "[1, 16384]");
+  settings().check(*this);
+  if (!(elevation_min <= elevation_max)) {
+    settings().fail(&LidarConfig::elevation_min, *this, "<= sim.lidar_elevation_max");
   }
-  if (!(elevation_min >= -1.5 && elevation_min <= elevation_max && elevation_max <= 1.5)) {
-    throw_bad_config("lidar", "elevation_min", elevation_min, "[-1.5, elevation_max] rad");
-  }
-  if (!(max_range > 0.0 && max_range <= 300.0)) throw_bad_config("lidar", "max_range", max_range, "(0, 300] m");
-  if (!(min_range >= 0.0 && min_range < max_range)) throw_bad_config("lidar", "min_range", min_range, "[0, max_range) m");
-  if (!(range_noise >= 0.0 && range_noise <= 1.0)) throw_bad_config("lidar", "range_noise", range_noise, "[0, 1] m");
-  if (!(mount_height > 0.0 && mount_height <= 10.0)) throw_bad_config("lidar", "mount_height", mount_height, "(0, 10] m");
+  if (!(min_range < max_range)) settings().fail(&LidarConfig::min_range, *this, "< sim.lidar_max_range");
 }
 
 Lidar::Lidar(const LidarConfig& config) : config_(config) {

@@ -7,7 +7,7 @@ Per camera: intrinsics K (3 x 3, pixels), extrinsics ``camera_to_world`` (4 x 4;
 frame x right, y down, z forward), the masks (one boolean image per detected person) and
 the RGB image (uint8, H x W x 3).
 
-Noise model (seeded, per frame):
+Noise model (seeded, per frame; the ``sim.camera_*`` settings):
 - a visible person is missed with probability ``p_miss``;
 - with probability ``p_false`` a false mask appears on a visible static object (a patch of
   its pixels the size of a person at that depth), labelled id -1;
@@ -23,6 +23,7 @@ from functools import cached_property
 import numpy as np
 
 from .. import _core
+from ..config import SimConfig
 from ..raster import dilate
 
 __all__ = ["CameraNoise", "CameraFrame", "CameraRig"]
@@ -33,10 +34,16 @@ _KIND_COLOURS = {int(_core.HitKind.FLOOR): (170, 160, 140), int(_core.HitKind.ST
 
 @dataclass(frozen=True)
 class CameraNoise:
-    p_miss: float = 0.05
-    p_false: float = 0.02
-    p_bleed: float = 0.2
-    bleed_px: int = 3
+    """The mask noise of the ``sim.camera_*`` settings (probabilities, and pixels)."""
+
+    p_miss: float
+    p_false: float
+    p_bleed: float
+    bleed_px: int
+
+    @classmethod
+    def from_config(cls, sim: SimConfig) -> "CameraNoise":
+        return cls(sim.camera_p_miss, sim.camera_p_false, sim.camera_p_bleed, sim.camera_bleed_px)
 
 
 @dataclass
@@ -60,20 +67,17 @@ class CameraFrame:
 
 
 class CameraRig:
-    """``count`` cameras evenly spaced in yaw, each ``width`` x ``height`` with ``hfov``."""
+    """The ``sim.cameras`` cameras of ``sim`` (default: the default settings), evenly
+    spaced in yaw, each as ``sim.camera_*`` describes, with its mask noise."""
 
-    def __init__(self, count: int = 4, width: int = 320, height: int = 240, hfov: float = np.pi / 2,
-                 mount_height: float = 1.0, max_range: float = 20.0, noise: CameraNoise | None = None):
-        if count < 1:
-            raise ValueError("a rig needs at least one camera")
+    def __init__(self, sim: SimConfig | None = None):
+        sim = sim if sim is not None else SimConfig()
         self.cameras = []
-        for k in range(count):
-            cfg = _core.CameraConfig()
-            cfg.width, cfg.height, cfg.hfov = width, height, hfov
-            cfg.mount_height, cfg.max_range = mount_height, max_range
-            cfg.yaw_offset = 2 * np.pi * k / count
+        for k in range(sim.cameras):
+            cfg = sim.camera_config()
+            cfg.yaw_offset = 2 * np.pi * k / sim.cameras
             self.cameras.append(_core.Camera(cfg))
-        self.noise = noise if noise is not None else CameraNoise()
+        self.noise = CameraNoise.from_config(sim)
 
     @staticmethod
     def intrinsics(cfg) -> np.ndarray:

@@ -105,7 +105,7 @@ def run_episode(world: SimWorld, scenario_id: str, method: str = "mcbf", seed: i
     """
     cfg = _config_for(method, perception, config if config is not None else MemnavConfig())
     if perception == "fusion" and cameras is None:
-        cameras = CameraRig()
+        cameras = CameraRig(cfg.sim)
     sim = cfg.sim
     sc = world.scenario(scenario_id)
     radius = cfg.robot.radius

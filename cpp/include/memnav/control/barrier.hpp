@@ -22,12 +22,30 @@ enum class BarrierForm { LookAhead, HeadingAugmented };
 
 struct BarrierConfig {
   BarrierForm form = BarrierForm::HeadingAugmented;  // chosen by the closed-loop results, docs/control.md
-  double robot_radius = 0.25;   ///< r [m]
-  double lookahead = 0.2;       ///< a [m], LookAhead form
-  double heading_weight = 0.05; ///< w [m], HeadingAugmented form
-  double sensing_range = 3.0;   ///< fields farther than this [m] give no row
-  void validate() const;
+  double robot_radius = 0.25;
+  double lookahead = 0.2;
+  double heading_weight = 0.05;
+  double sensing_range = 3.0;
+  static const Settings<BarrierConfig>& settings();
+  void validate() const { settings().check(*this); }
 };
+
+inline const Settings<BarrierConfig>& BarrierConfig::settings() {
+  static const auto table = Settings<BarrierConfig>("control", "BarrierConfig")
+      .choice(MEMNAV_MEMBER(BarrierConfig, form), {"look_ahead", "heading_augmented"},
+              "barrier form: the look-ahead point's h = d(p + a e) - (r + a) - delta, or the paper's "
+              "h = d + w <e, n> - r - delta")
+      .as("control", "barrier")
+      .real(MEMNAV_MEMBER(BarrierConfig, robot_radius), "m", Range().gt(0.0).le(5.0),
+            "r: radius of the disc covering the footprint")
+      .as("robot", "radius")
+      .real(MEMNAV_MEMBER(BarrierConfig, lookahead), "m", Range().gt(0.0).le(2.0),
+            "a: look-ahead distance (look_ahead form, guidance and yield rows)")
+      .real(MEMNAV_MEMBER(BarrierConfig, heading_weight), "m", Range().ge(0.0).le(1.0), "w of the heading_augmented form")
+      .real(MEMNAV_MEMBER(BarrierConfig, sensing_range), "m", Range().gt(0.0).le(50.0),
+            "fields farther than this give no CBF row");
+  return table;
+}
 
 /// Class-K function alpha(h) = gain * h and margin delta of one stage.
 struct BarrierParams {

@@ -10,19 +10,37 @@
 #include <functional>
 #include <vector>
 
+#include "memnav/core/settings.hpp"
 #include "memnav/field/field_set.hpp"
 
 namespace memnav {
 
 struct GuidanceConfig {
-  int steps = 40;                 ///< N, rollout steps per candidate
-  double activation_range = 3.0;  ///< h^phi is only considered this close to the robot [m]
-  double clearance = 0.35;        ///< a field obstructs the segment when it passes this close [m]
-  double nu_phi = 0.3;            ///< minimum speed along phi in the QP row [m/s]
-  double hysteresis = 0.15;       ///< relative cost bonus for last cycle's direction
-  int projection_steps = 8;       ///< Newton steps onto the zero isoline (narrow stage)
-  void validate() const;
+  int steps = 40;
+  double activation_range = 3.0;
+  double clearance = 0.35;
+  double nu_phi = 0.3;
+  double hysteresis = 0.15;
+  int projection_steps = 8;
+  static const Settings<GuidanceConfig>& settings();
+  void validate() const { settings().check(*this); }
 };
+
+inline const Settings<GuidanceConfig>& GuidanceConfig::settings() {
+  static const auto table = Settings<GuidanceConfig>("guidance", "GuidanceConfig")
+      .integer(MEMNAV_MEMBER(GuidanceConfig, steps), "", Range().ge(1).le(1000), "N: rollout steps per candidate direction")
+      .real(MEMNAV_MEMBER(GuidanceConfig, activation_range), "m", Range().gt(0.0).le(50.0),
+            "h^phi is only taken from clusters this close")
+      .real(MEMNAV_MEMBER(GuidanceConfig, clearance), "m", Range().ge(0.0).le(5.0),
+            "a cluster obstructs the straight path when it passes this close")
+      .real(MEMNAV_MEMBER(GuidanceConfig, nu_phi), "m/s", Range().gt(0.0).le(5.0),
+            "minimum speed along phi in the guidance row")
+      .real(MEMNAV_MEMBER(GuidanceConfig, hysteresis), "", Range().ge(0.0).lt(1.0),
+            "relative cost bonus of last cycle's direction")
+      .integer(MEMNAV_MEMBER(GuidanceConfig, projection_steps), "", Range().ge(0).le(100),
+               "Newton steps onto the zero isoline (narrow stage)");
+  return table;
+}
 
 /// c(x, goal): the cost per metre of rollout at x; by default |x - goal|.
 using GuidanceCost = std::function<double(const Vec2& x, const Vec2& goal)>;

@@ -34,14 +34,30 @@ struct ControllerConfig {
   StageConfig stages;
   YieldConfig yielding;
   QpSettings qp;
-  bool use_modulation = true;   ///< false: the paper's "Adaptive CBF" ablation (no guidance row)
-  bool use_stages = true;       ///< false: always the normal stage's parameters, no temporary goals
-  double dt = 0.05;             ///< control period [s]
-  double weight_v = 1.0;        ///< W diagonal
+  bool use_modulation = true;
+  bool use_stages = true;
+  double dt = 0.05;
+  double weight_v = 1.0;
   double weight_omega = 0.05;
-  double slack_penalty = 1e4;   ///< cost per (m/s)^2 of guidance- or yield-row slack
+  double slack_penalty = 1e4;
+  /// This struct's own keys; the nested structs have theirs.
+  static const Settings<ControllerConfig>& settings();
   void validate() const;
 };
+
+inline const Settings<ControllerConfig>& ControllerConfig::settings() {
+  static const auto table = Settings<ControllerConfig>("control", "ControllerConfig")
+      .real(MEMNAV_MEMBER(ControllerConfig, dt), "s", Range().gt(0.0).le(1.0), "control period")
+      .flag(MEMNAV_MEMBER(ControllerConfig, use_modulation), "false: no guidance row (the paper's Adaptive CBF ablation)")
+      .flag(MEMNAV_MEMBER(ControllerConfig, use_stages), "false: always the normal stage, no temporary targets")
+      .real(MEMNAV_MEMBER(ControllerConfig, weight_v), "1/(m/s)^2", Range().gt(0.0).le(1e6),
+            "QP weight on (v - v_nom)^2")
+      .real(MEMNAV_MEMBER(ControllerConfig, weight_omega), "1/(rad/s)^2", Range().gt(0.0).le(1e6),
+            "QP weight on (omega - omega_nom)^2")
+      .real(MEMNAV_MEMBER(ControllerConfig, slack_penalty), "1/(m/s)^2", Range().gt(0.0).le(1e12),
+            "QP cost of guidance- and yield-row slack");
+  return table;
+}
 
 struct ControlOutput {
   Command command;

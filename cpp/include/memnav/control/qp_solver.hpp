@@ -22,6 +22,8 @@
 
 #include <Eigen/Core>
 
+#include "memnav/core/settings.hpp"
+
 namespace memnav {
 
 struct QpProblem {
@@ -38,16 +40,34 @@ enum class QpStatus { Solved, Infeasible, MaxIterations };
 const char* to_string(QpStatus status);
 
 struct QpSettings {
-  double eps_coarse = 1e-4;       ///< ProxQP tolerance of the first solve, whose active set is polished
-  double eps_abs = 1e-9;          ///< ProxQP tolerance when the coarse solve's active set fails
-  int max_iterations = 50;        ///< ProxQP outer iterations; 2-3 variables converge in a few
-  int max_inner_iterations = 30;  ///< per outer iteration; bounds the cost of a hard problem
-  double initial_mu_in = 1e-4;    ///< ProxQP's initial inequality penalty (its default 0.1 is
-                                  ///< tuned for large, badly scaled problems; ours are small)
-  double feasibility_tol = 1e-7;  ///< largest violation of a row or bound accepted as solved
-  double active_tol = 1e-6;       ///< a row this close to its bound is reported as active
+  double eps_coarse = 1e-4;
+  double eps_abs = 1e-9;
+  int max_iterations = 50;        // 2-3 variables converge in a few
+  int max_inner_iterations = 30;  // bounds the cost of a hard problem
+  // ProxQP's default 0.1 is tuned for large, badly scaled problems; ours are small.
+  double initial_mu_in = 1e-4;
+  double feasibility_tol = 1e-7;
+  double active_tol = 1e-6;
+  static const Settings<QpSettings>& settings();
   void validate() const;
 };
+
+inline const Settings<QpSettings>& QpSettings::settings() {
+  static const auto table = Settings<QpSettings>("qp", "QpSettings")
+      .real(MEMNAV_MEMBER(QpSettings, eps_coarse), "", Range().gt(0.0).le(0.1),
+            "ProxQP tolerance of the first solve; its active set is then solved exactly (polished)", ">= qp.eps_abs")
+      .real(MEMNAV_MEMBER(QpSettings, eps_abs), "", Range().gt(0.0).le(0.01),
+            "ProxQP tolerance of the second solve, when polishing the first fails")
+      .integer(MEMNAV_MEMBER(QpSettings, max_iterations), "", Range().ge(1).le(100000), "ProxQP outer iterations")
+      .integer(MEMNAV_MEMBER(QpSettings, max_inner_iterations), "", Range().ge(1).le(100000),
+               "ProxQP inner iterations per outer one")
+      .real(MEMNAV_MEMBER(QpSettings, initial_mu_in), "", Range().gt(0.0).le(1.0), "ProxQP's initial inequality penalty")
+      .real(MEMNAV_MEMBER(QpSettings, feasibility_tol), "m/s", Range().gt(0.0).le(0.01),
+            "largest row or bound violation accepted as solved")
+      .real(MEMNAV_MEMBER(QpSettings, active_tol), "m/s", Range().gt(0.0).le(0.01),
+            "a row this close to its bound is reported active");
+  return table;
+}
 
 struct QpSolution {
   QpStatus status = QpStatus::Infeasible;

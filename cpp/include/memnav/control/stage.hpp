@@ -22,26 +22,64 @@ enum class Stage { Normal, Narrow, Dynamic };
 const char* to_string(Stage stage);
 
 struct StageConfig {
-  double r_close = 1.5;          ///< [m]
-  double v_close = 0.2;          ///< closing speed [m/s]
-  double rect_length = 3.0;      ///< L [m]
-  double rect_width = 1.6;       ///< W [m]
-  double r_narrow = 1.3;         ///< a gap narrower than this is a narrow passage [m]
-  int bins = 36;                 ///< N_bin
-  double d_confined = 4.0;       ///< a bin is blocked by a point nearer than this [m]
+  double r_close = 1.5;
+  double v_close = 0.2;
+  double rect_length = 3.0;
+  double rect_width = 1.6;
+  double r_narrow = 1.3;
+  int bins = 36;
+  double d_confined = 4.0;
   double confined_fraction = 0.9;
-  double opening_jump = 1.0;     ///< d_bin change between neighbours that marks an opening [m]
-  double opening_depth = 0.8;    ///< the temporary target lies this far out through the opening [m]
-  double goal_near = 2.5;        ///< a confined goal switches to narrow within this [m]
-  double temporary_reached = 0.5;  ///< the temporary target is dropped this close to it [m]
-  double opening_clearance = 0.25; ///< the way to a temporary target keeps this far from the environment [m]
-  BarrierParams normal{1.0, 0.05};
-  BarrierParams narrow{2.0, 0.0};
-  BarrierParams dynamic{0.6, 0.2};
+  double opening_jump = 1.0;
+  double opening_depth = 0.8;
+  double goal_near = 2.5;
+  double temporary_reached = 0.5;
+  double opening_clearance = 0.25;
+  double normal_gain = 1.0;
+  double narrow_gain = 2.0;
+  double dynamic_gain = 0.6;
+  double normal_margin = 0.05;
+  double narrow_margin = 0.0;
+  double dynamic_margin = 0.2;
+  static const Settings<StageConfig>& settings();
   /// Also checks alpha_dyn <= alpha_normal <= alpha_narrow and delta_narrow <= delta_normal <= delta_dyn.
   void validate() const;
-  const BarrierParams& params(Stage stage) const;
+  BarrierParams params(Stage stage) const;
 };
+
+inline const Settings<StageConfig>& StageConfig::settings() {
+  static const auto table = Settings<StageConfig>("stages", "StageConfig")
+      .real(MEMNAV_MEMBER(StageConfig, r_close), "m", Range().gt(0.0).le(50.0), "dynamic stage: a person closer than this ...")
+      .real(MEMNAV_MEMBER(StageConfig, v_close), "m/s", Range().gt(0.0).le(20.0), "... and approaching faster than this")
+      .real(MEMNAV_MEMBER(StageConfig, rect_length), "m", Range().gt(0.0).le(50.0), "L of the inter-cluster rectangle")
+      .real(MEMNAV_MEMBER(StageConfig, rect_width), "m", Range().gt(0.0).le(50.0), "W of the inter-cluster rectangle")
+      .real(MEMNAV_MEMBER(StageConfig, r_narrow), "m", Range().gt(0.0).le(50.0),
+            "narrow stage: clusters closer than this inside the rectangle")
+      .integer(MEMNAV_MEMBER(StageConfig, bins), "", Range().ge(4).le(3600), "N_bin: bearing bins of the confinement test")
+      .real(MEMNAV_MEMBER(StageConfig, d_confined), "m", Range().gt(0.0).le(50.0),
+            "a bin is blocked by a point nearer than this")
+      .real(MEMNAV_MEMBER(StageConfig, confined_fraction), "", Range().gt(0.0).le(1.0),
+            "confined when this share of the bins is blocked")
+      .real(MEMNAV_MEMBER(StageConfig, opening_jump), "m", Range().gt(0.0).le(50.0),
+            "a d_bin change this large between neighbours marks an opening")
+      .real(MEMNAV_MEMBER(StageConfig, opening_depth), "m", Range().ge(0.0).le(50.0),
+            "the temporary target lies this far out through the opening")
+      .real(MEMNAV_MEMBER(StageConfig, goal_near), "m", Range().ge(0.0).le(50.0),
+            "a confined goal switches to the narrow stage within this")
+      .real(MEMNAV_MEMBER(StageConfig, temporary_reached), "m", Range().gt(0.0).le(50.0),
+            "the temporary target is dropped this close to it")
+      .real(MEMNAV_MEMBER(StageConfig, opening_clearance), "m", Range().ge(0.0).le(5.0),
+            "the straight way to a temporary target keeps this far from the environment, else it is dropped")
+      .real(MEMNAV_MEMBER(StageConfig, normal_gain), "1/s", Range().gt(0.0).le(100.0), "class-K gain, normal stage",
+            "dynamic_gain <= normal_gain <= narrow_gain")
+      .real(MEMNAV_MEMBER(StageConfig, narrow_gain), "1/s", Range().gt(0.0).le(100.0), "class-K gain, narrow stage")
+      .real(MEMNAV_MEMBER(StageConfig, dynamic_gain), "1/s", Range().gt(0.0).le(100.0), "class-K gain, dynamic stage")
+      .real(MEMNAV_MEMBER(StageConfig, normal_margin), "m", Range().ge(0.0).le(5.0), "delta, normal stage",
+            "narrow_margin <= normal_margin <= dynamic_margin")
+      .real(MEMNAV_MEMBER(StageConfig, narrow_margin), "m", Range().ge(0.0).le(5.0), "delta, narrow stage")
+      .real(MEMNAV_MEMBER(StageConfig, dynamic_margin), "m", Range().ge(0.0).le(5.0), "delta, dynamic stage");
+  return table;
+}
 
 struct Confinement {
   bool confined = false;

@@ -4,19 +4,32 @@
 
 #include <Eigen/Core>
 
+#include "memnav/core/settings.hpp"
 #include "memnav/core/types.hpp"
 
 namespace memnav {
 
+/// The robot's command limits; keys, units and ranges in settings() below.
 struct UnicycleLimits {
-  double v_min = -1.0;       ///< [m/s]
-  double v_max = 1.0;        ///< [m/s]
-  double omega_max = 2.0;    ///< |omega| bound [rad/s]
-  double accel_max = 1.0;    ///< |dv/dt| bound [m/s^2]
-  double alpha_max = 3.0;    ///< |domega/dt| bound [rad/s^2]
+  double v_min = -1.0;
+  double v_max = 1.0;
+  double omega_max = 2.0;
+  double accel_max = 1.0;
+  double alpha_max = 3.0;
+  static const Settings<UnicycleLimits>& settings();
   /// Throws std::invalid_argument naming the first bad key, its value and the allowed range.
-  void validate() const;
+  void validate() const { settings().check(*this); }
 };
+
+inline const Settings<UnicycleLimits>& UnicycleLimits::settings() {
+  static const auto table = Settings<UnicycleLimits>("robot", "UnicycleLimits")
+      .real(MEMNAV_MEMBER(UnicycleLimits, v_min), "m/s", Range().ge(-10.0).le(0.0), "most negative (reverse) speed")
+      .real(MEMNAV_MEMBER(UnicycleLimits, v_max), "m/s", Range().gt(0.0).le(10.0), "top forward speed")
+      .real(MEMNAV_MEMBER(UnicycleLimits, omega_max), "rad/s", Range().gt(0.0).le(20.0), "turn-rate bound")
+      .real(MEMNAV_MEMBER(UnicycleLimits, accel_max), "m/s^2", Range().gt(0.0).le(50.0), "bound on dv/dt")
+      .real(MEMNAV_MEMBER(UnicycleLimits, alpha_max), "rad/s^2", Range().gt(0.0).le(100.0), "bound on domega/dt");
+  return table;
+}
 
 struct UnicycleState {
   double x = 0.0, y = 0.0, theta = 0.0;  ///< [m, m, rad]

@@ -22,14 +22,31 @@ namespace memnav {
 
 struct YieldConfig {
   bool enabled = true;
-  double horizon = 3.0;       ///< T: prediction horizon [s]
-  double min_speed = 0.2;     ///< obstacles slower than this [m/s] are not predicted
-  double activation = 0.5;    ///< a row is added when h_y is below this [m]
-  double gain = 1.0;          ///< class-K gain of the soft barrier [1/s]
-  double margin = 0.2;        ///< delta of the soft barrier [m]
-  int samples = 8;            ///< tau samples before the golden-section refinement
-  void validate() const;
+  double horizon = 3.0;
+  double min_speed = 0.2;
+  double activation = 0.5;
+  double gain = 1.0;
+  double margin = 0.2;
+  int samples = 8;
+  static const Settings<YieldConfig>& settings();
+  void validate() const { settings().check(*this); }
 };
+
+inline const Settings<YieldConfig>& YieldConfig::settings() {
+  static const auto table = Settings<YieldConfig>("yielding", "YieldConfig")
+      .flag(MEMNAV_MEMBER(YieldConfig, enabled), "false: only the paper's CBF rows against people")
+      .real(MEMNAV_MEMBER(YieldConfig, horizon), "s", Range().gt(0.0).le(10.0),
+            "T: closest approaches within this time ahead are yielded to")
+      .real(MEMNAV_MEMBER(YieldConfig, min_speed), "m/s", Range().gt(0.0).le(20.0),
+            "obstacles slower than this are not predicted")
+      .real(MEMNAV_MEMBER(YieldConfig, activation), "m", Range().ge(0.0).le(10.0),
+            "a row is added when the soft barrier h_y is below this")
+      .real(MEMNAV_MEMBER(YieldConfig, gain), "1/s", Range().gt(0.0).le(100.0), "class-K gain of the soft barrier")
+      .real(MEMNAV_MEMBER(YieldConfig, margin), "m", Range().ge(0.0).le(5.0), "delta of the soft barrier")
+      .integer(MEMNAV_MEMBER(YieldConfig, samples), "", Range().ge(2).le(100),
+               "tau samples before the golden-section refinement");
+  return table;
+}
 
 /// The swept distance of one field at `q`: d_S, the tau that attains it [s], and the
 /// direction of steepest ascent used in the row (unit).

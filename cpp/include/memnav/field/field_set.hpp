@@ -15,11 +15,19 @@ enum class FieldKind { Environment, Dynamic };
 
 struct FieldSetConfig {
   GpdfConfig gpdf;
-  /// A dynamic set whose bounding-box diagonal is at least this [m] gets its own GPDF;
-  /// smaller tracked obstacles (people) are circles from their track.
   double min_gpdf_extent = 1.0;
+  /// This struct's own keys; gpdf has its own.
+  static const Settings<FieldSetConfig>& settings();
   void validate() const;
 };
+
+inline const Settings<FieldSetConfig>& FieldSetConfig::settings() {
+  static const auto table = Settings<FieldSetConfig>("fields", "FieldSetConfig")
+      .real(MEMNAV_MEMBER(FieldSetConfig, min_gpdf_extent), "m", Range().ge(0.0).le(100.0),
+            "a dynamic set whose bounding-box diagonal is at least this gets a GPDF; smaller tracks (people) are "
+            "circles");
+  return table;
+}
 
 /// One obstacle's field and what the controller needs to know about it.
 struct FieldEntry {

@@ -9,18 +9,31 @@
 
 #include <cstddef>
 
+#include "memnav/core/settings.hpp"
 #include "memnav/field/distance_field.hpp"
 
 namespace memnav {
 
 struct GpdfConfig {
-  double length_scale = 0.2;  ///< kernel length scale L [m]
-  double noise = 1e-6;        ///< sigma_o^2, added to the kernel diagonal (kernel values are <= 1)
-  double offset = 0.0;        ///< added to the distance [m]
-  double min_separation = 1e-9;  ///< points closer than this [m] are one point (coincident)
+  double length_scale = 0.2;
+  double noise = 1e-6;
+  double offset = 0.0;
+  double min_separation = 1e-9;
+  static const Settings<GpdfConfig>& settings();
   /// Throws std::invalid_argument naming the first bad key, its value and the allowed range.
-  void validate() const;
+  void validate() const { settings().check(*this); }
 };
+
+inline const Settings<GpdfConfig>& GpdfConfig::settings() {
+  static const auto table = Settings<GpdfConfig>("fields", "GpdfConfig")
+      .real(MEMNAV_MEMBER(GpdfConfig, length_scale), "m", Range().gt(0.0).le(100.0), "GPDF kernel length scale L")
+      .real(MEMNAV_MEMBER(GpdfConfig, noise), "", Range().ge(0.0).le(1.0),
+            "GPDF sigma_o^2 on the kernel diagonal (kernel values are <= 1)")
+      .real(MEMNAV_MEMBER(GpdfConfig, offset), "m", Range().ge(-100.0).le(100.0), "added to every GPDF distance")
+      .real(MEMNAV_MEMBER(GpdfConfig, min_separation), "m", Range().ge(1e-15).le(0.1),
+            "GPDF points closer than this are one point");
+  return table;
+}
 
 /// How the fit went.
 struct GpdfFitReport {

@@ -11,13 +11,18 @@
 
 namespace memnav {
 
+/// The grid's keys that shape the beams, as GridConfig::beam_config() hands them over
+/// (meanings and ranges in GridConfig's settings).
 struct BeamScanConfig {
-  int num_beams = 720;      ///< beams over 360 degrees
-  double z_min = 0.1;       ///< lowest kept point, world frame [m]
-  double z_max = 1.8;       ///< highest kept point, world frame [m]
-  double min_range = 0.2;   ///< planar returns nearer than this are the robot itself [m]
-  double max_range = 10.0;  ///< beyond this a return only clears space [m]
-  int min_scan_points = 30; ///< fewer seeing returns make the scan blinded
+  BeamScanConfig(int num_beams, double z_min, double z_max, double min_range, double max_range, int min_scan_points)
+      : num_beams(num_beams), z_min(z_min), z_max(z_max), min_range(min_range), max_range(max_range),
+        min_scan_points(min_scan_points) {}
+  int num_beams;
+  double z_min;
+  double z_max;
+  double min_range;
+  double max_range;
+  int min_scan_points;
 };
 
 /// Counts of what happened to the points of one scan.

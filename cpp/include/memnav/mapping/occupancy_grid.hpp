@@ -14,6 +14,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "memnav/core/settings.hpp"
 #include "memnav/core/types.hpp"
 #include "memnav/mapping/beam_scan.hpp"
 
@@ -23,28 +24,55 @@ namespace memnav {
 inline constexpr double kMaxRangeCells = 4000.0;
 
 struct GridConfig {
-  double resolution = 0.05;  ///< cell side [m]
+  double resolution = 0.05;
   // Log-odds (Elfes 1989). A cell starts at l_init and is occupied when l > l_thr.
   double l_init = 0.0;
-  double l_free = -0.4;  ///< added to every cell a beam passes through (< 0)
-  double l_occ = 0.85;   ///< added to the cell of a return (> 0)
-  double l_min = -2.0;   ///< clamp floor; also the value a vacated cell is reset to
-  double l_max = 3.5;    ///< clamp ceiling
-  double l_thr = 0.5;    ///< occupancy threshold
+  double l_free = -0.4;
+  double l_occ = 0.85;
+  double l_min = -2.0;
+  double l_max = 3.5;
+  double l_thr = 0.5;
   // How a scan becomes beams.
   int num_beams = 720;
-  double z_min = 0.1;       ///< [m], world frame
-  double z_max = 0.7;       ///< [m], world frame: the robot height and a margin
-  double min_range = 0.2;   ///< [m]
-  double max_range = 10.0;  ///< [m]
-  /// A scan with fewer returns (any height, beyond min_range) is a blinded sensor and
-  /// clears nothing: otherwise a person covering the LiDAR would erase the map.
+  double z_min = 0.1;
+  double z_max = 0.7;
+  double min_range = 0.2;
+  double max_range = 10.0;
   int min_scan_points = 30;
 
   BeamScanConfig beam_config() const { return {num_beams, z_min, z_max, min_range, max_range, min_scan_points}; }
+  static const Settings<GridConfig>& settings();
   /// Throws std::invalid_argument naming the first bad key, its value and the allowed range.
   void validate() const;
 };
+
+inline const Settings<GridConfig>& GridConfig::settings() {
+  static const auto table = Settings<GridConfig>("grid", "GridConfig")
+      .real(MEMNAV_MEMBER(GridConfig, resolution), "m", Range().gt(0.0).le(1.0), "cell side")
+      .real(MEMNAV_MEMBER(GridConfig, l_init), "log-odds", Range(), "value of a cell never observed",
+            "in [grid.l_min, grid.l_max]")
+      .real(MEMNAV_MEMBER(GridConfig, l_free), "log-odds", Range().lt(0.0), "update of a cell a beam passes through")
+      .real(MEMNAV_MEMBER(GridConfig, l_occ), "log-odds", Range().gt(0.0), "update of the cell of a return")
+      .real(MEMNAV_MEMBER(GridConfig, l_min), "log-odds", Range(), "clamp floor; value of a vacated cell", "< grid.l_max")
+      .real(MEMNAV_MEMBER(GridConfig, l_max), "log-odds", Range(), "clamp ceiling")
+      .real(MEMNAV_MEMBER(GridConfig, l_thr), "log-odds", Range(), "a cell is occupied when its value exceeds this",
+            "in (grid.l_min, grid.l_max)")
+      .integer(MEMNAV_MEMBER(GridConfig, num_beams), "", Range().ge(8).le(65536),
+               "beams over 360 degrees; the nearest return per beam is kept")
+      .real(MEMNAV_MEMBER(GridConfig, z_min), "m", Range(), "lowest kept point, world frame (drops the floor)",
+            "< grid.z_max")
+      .real(MEMNAV_MEMBER(GridConfig, z_max), "m", Range(),
+            "highest kept point, world frame: the robot's height and a margin (what is higher does not block it: "
+            "the robot passes under a table top)")
+      .real(MEMNAV_MEMBER(GridConfig, min_range), "m", Range().ge(0.0),
+            "planar returns nearer than this are the robot itself", "< grid.max_range")
+      .real(MEMNAV_MEMBER(GridConfig, max_range), "m", Range().gt(0.0).le(100.0),
+            "returns beyond this only clear space", "<= 4000 x grid.resolution")
+      .integer(MEMNAV_MEMBER(GridConfig, min_scan_points), "", Range().ge(0).le(1e7),
+               "a scan with fewer returns (any height, beyond min_range) is a blinded sensor and clears nothing "
+               "(a person covering the LiDAR)");
+  return table;
+}
 
 /// What one integrate() did.
 struct IntegrateStats {

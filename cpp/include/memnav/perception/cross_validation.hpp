@@ -23,18 +23,43 @@
 namespace memnav {
 
 struct CrossCheckConfig {
-  double tau = 0.5;                ///< fraction of a candidate's seen points in a person mask to keep it
-  int min_seen_points = 3;         ///< a candidate seen by fewer points is unverified
-  bool keep_unverified = true;     ///< keep candidates no camera sees (safer than dropping a person)
-  int person_class = 0;            ///< masks of other classes are ignored
-  int min_mask_points = 2;         ///< a mask needs this many band points inside for p_image
-  double match_distance = 0.6;     ///< p_image this close to a kept candidate's centre is that candidate [m]
-  double merge_distance = 0.6;     ///< recovered detections this close are one person [m]
-  double person_radius = 0.3;      ///< radius of a recovered detection [m]
-  double min_person_width = 0.25;  ///< a mask narrower than this at p_image's depth is not that point's [m]
-  double max_person_width = 1.2;   ///< nor one wider than this [m]
+  double tau = 0.5;
+  int min_seen_points = 3;
+  bool keep_unverified = true;  // safer than dropping a person
+  int person_class = 0;
+  int min_mask_points = 2;
+  double match_distance = 0.6;
+  double merge_distance = 0.6;
+  double person_radius = 0.3;
+  double min_person_width = 0.25;
+  double max_person_width = 1.2;
+  static const Settings<CrossCheckConfig>& settings();
   void validate() const;
 };
+
+inline const Settings<CrossCheckConfig>& CrossCheckConfig::settings() {
+  static const auto table = Settings<CrossCheckConfig>("perception", "CrossCheckConfig")
+      .real(MEMNAV_MEMBER(CrossCheckConfig, tau), "", Range().ge(0.0).le(1.0),
+            "fraction of a candidate's seen points inside a person mask to keep it")
+      .integer(MEMNAV_MEMBER(CrossCheckConfig, min_seen_points), "", Range().ge(1).le(10000),
+               "a candidate fewer camera-seen points back is unverified")
+      .flag(MEMNAV_MEMBER(CrossCheckConfig, keep_unverified), "keep candidates no camera sees (false: drop them)")
+      .integer(MEMNAV_MEMBER(CrossCheckConfig, person_class), "", Range().ge(0).le(10000),
+               "segmenter class id of a person (COCO: 0)")
+      .integer(MEMNAV_MEMBER(CrossCheckConfig, min_mask_points), "", Range().ge(1).le(10000),
+               "LiDAR points a mask needs inside it to give p_image")
+      .real(MEMNAV_MEMBER(CrossCheckConfig, match_distance), "m", Range().gt(0.0).le(5.0),
+            "p_image this close to a kept candidate is that candidate")
+      .real(MEMNAV_MEMBER(CrossCheckConfig, merge_distance), "m", Range().ge(0.0).le(5.0),
+            "recovered detections this close are one person (camera seams)")
+      .real(MEMNAV_MEMBER(CrossCheckConfig, person_radius), "m", Range().gt(0.0).le(3.0),
+            "radius of a person recovered from a mask")
+      .real(MEMNAV_MEMBER(CrossCheckConfig, min_person_width), "m", Range().ge(0.0).le(10.0),
+            "a mask narrower than this at its p_image's depth (and not cut by the image side) recovers no one",
+            "< perception.max_person_width")
+      .real(MEMNAV_MEMBER(CrossCheckConfig, max_person_width), "m", Range().gt(0.0).le(10.0), "nor one wider than this");
+  return table;
+}
 
 enum class DetectionSource {
   Fused,       ///< circle candidate confirmed by a mask

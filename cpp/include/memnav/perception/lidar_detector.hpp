@@ -13,6 +13,7 @@
 
 #include <vector>
 
+#include "memnav/core/settings.hpp"
 #include "memnav/core/types.hpp"
 #include "memnav/perception/shape_fit.hpp"
 #include "memnav/scene/grid_dbscan.hpp"
@@ -20,19 +21,45 @@
 namespace memnav {
 
 struct LidarDetectorConfig {
-  double z_min = 0.15;              ///< band bottom, above the floor (world z) [m]
-  double z_max = 1.2;               ///< band top [m]
-  double max_range = 12.0;          ///< farther points (horizontal distance to the sensor) are ignored [m]
-  double cell = 0.05;               ///< floor binning [m]
-  double cluster_tolerance = 0.2;   ///< Euclidean clustering distance [m]
-  int min_cluster_cells = 3;        ///< smaller groups are noise
-  double radius_min = 0.1;          ///< smallest circle that can be a person [m]
-  double radius_max = 0.6;          ///< largest [m]
-  double circle_rms_max = 0.04;     ///< a circle fits no worse than this [m]
-  double line_ratio = 2.0;          ///< and the line's residual is at least this many times the circle's
-  double line_rms_max = 0.04;       ///< a line-like group fits a line this well [m]
+  double z_min = 0.15;
+  double z_max = 1.2;
+  double max_range = 12.0;
+  double cell = 0.05;
+  double cluster_tolerance = 0.2;
+  int min_cluster_cells = 3;
+  double radius_min = 0.1;
+  double radius_max = 0.6;
+  double circle_rms_max = 0.04;
+  double line_ratio = 2.0;
+  double line_rms_max = 0.04;
+  static const Settings<LidarDetectorConfig>& settings();
   void validate() const;
 };
+
+inline const Settings<LidarDetectorConfig>& LidarDetectorConfig::settings() {
+  static const auto table = Settings<LidarDetectorConfig>("perception", "LidarDetectorConfig")
+      .real(MEMNAV_MEMBER(LidarDetectorConfig, z_min), "m", Range().ge(-5.0).le(10.0),
+            "height band bottom above the floor: removes the floor", "< perception.z_max")
+      .real(MEMNAV_MEMBER(LidarDetectorConfig, z_max), "m", Range().ge(-5.0).le(10.0),
+            "height band top: removes structure above the robot")
+      .real(MEMNAV_MEMBER(LidarDetectorConfig, max_range), "m", Range().gt(0.0).le(100.0),
+            "points farther from the sensor are not searched for people")
+      .real(MEMNAV_MEMBER(LidarDetectorConfig, cell), "m", Range().ge(0.01).le(0.5),
+            "floor binning of the band points before clustering")
+      .real(MEMNAV_MEMBER(LidarDetectorConfig, cluster_tolerance), "m", Range().gt(0.0).le(2.0),
+            "Euclidean clustering distance", ">= perception.cell")
+      .integer(MEMNAV_MEMBER(LidarDetectorConfig, min_cluster_cells), "", Range().ge(1).le(10000), "smaller groups are noise")
+      .real(MEMNAV_MEMBER(LidarDetectorConfig, radius_min), "m", Range().gt(0.0).le(3.0),
+            "smallest circle that can be a person", "< perception.radius_max")
+      .real(MEMNAV_MEMBER(LidarDetectorConfig, radius_max), "m", Range().gt(0.0).le(3.0), "largest circle that can be a person")
+      .real(MEMNAV_MEMBER(LidarDetectorConfig, circle_rms_max), "m", Range().gt(0.0).le(1.0),
+            "a person's circle fits its points at least this well")
+      .real(MEMNAV_MEMBER(LidarDetectorConfig, line_ratio), "", Range().ge(1.0).le(100.0),
+            "and a line fits them at least this many times worse")
+      .real(MEMNAV_MEMBER(LidarDetectorConfig, line_rms_max), "m", Range().gt(0.0).le(1.0),
+            "a group fitting a line this well is a wall");
+  return table;
+}
 
 enum class ClusterShape { Circle, Line, Other };
 

@@ -10,22 +10,41 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include "memnav/core/settings.hpp"
 #include "memnav/core/types.hpp"
 #include "memnav/perception/cross_validation.hpp"
 
 namespace memnav {
 
 struct TrackerConfig {
-  double measurement_std = 0.1;    ///< detection position noise [m]
-  double accel_std = 2.0;          ///< white-acceleration process noise [m/s^2]
-  double gate = 3.5;               ///< Mahalanobis distance gate [sigma]
-  double gate_distance = 1.0;      ///< and never farther than this [m]
-  double max_speed = 2.5;          ///< a person's second detection is within max_speed * dt [m/s]
-  int confirm_hits = 2;            ///< detections before a track is published
-  double max_coast = 1.0;          ///< undetected this long (or longer than seen), a track is dropped [s]
-  double radius_gain = 0.2;        ///< smoothing of the radius estimate per detection
-  void validate() const;
+  double measurement_std = 0.1;
+  double accel_std = 2.0;
+  double gate = 3.5;
+  double gate_distance = 1.0;
+  double max_speed = 2.5;
+  int confirm_hits = 2;
+  double max_coast = 1.0;
+  double radius_gain = 0.2;
+  static const Settings<TrackerConfig>& settings();
+  void validate() const { settings().check(*this); }
 };
+
+inline const Settings<TrackerConfig>& TrackerConfig::settings() {
+  static const auto table = Settings<TrackerConfig>("perception", "TrackerConfig")
+      .real(MEMNAV_MEMBER(TrackerConfig, measurement_std), "m", Range().gt(0.0).le(5.0), "detection position noise")
+      .real(MEMNAV_MEMBER(TrackerConfig, accel_std), "m/s^2", Range().gt(0.0).le(50.0),
+            "white-acceleration process noise of the constant-velocity model")
+      .real(MEMNAV_MEMBER(TrackerConfig, gate), "sigma", Range().gt(0.0).le(100.0), "Mahalanobis association gate")
+      .real(MEMNAV_MEMBER(TrackerConfig, gate_distance), "m", Range().gt(0.0).le(20.0), "and never farther than this")
+      .real(MEMNAV_MEMBER(TrackerConfig, max_speed), "m/s", Range().gt(0.0).le(20.0),
+            "fastest person, for a track's second detection")
+      .integer(MEMNAV_MEMBER(TrackerConfig, confirm_hits), "", Range().ge(1).le(100), "detections before a track is published")
+      .real(MEMNAV_MEMBER(TrackerConfig, max_coast), "s", Range().ge(0.0).le(10.0),
+            "a track undetected this long, or longer than it had been seen, is dropped")
+      .real(MEMNAV_MEMBER(TrackerConfig, radius_gain), "", Range().gt(0.0).le(1.0),
+            "smoothing of a track's radius per detection");
+  return table;
+}
 
 /// A track as published, with its bookkeeping.
 struct PersonTrack {

@@ -28,21 +28,45 @@
 namespace memnav {
 
 struct RouteConfig {
-  double resolution = 0.1;      ///< planning cell side [m]; a multiple of the grid's is best
-  double robot_radius = 0.25;   ///< [m]
-  double tolerance = 0.1;       ///< cells with clearance >= robot_radius - tolerance are free [m]
-  double comfort = 0.5;         ///< clearance beyond the free threshold that still costs extra [m]
-  double comfort_weight = 1.0;  ///< extra cost per metre at zero comfort (walls hugged)
-  double tight_cost = 50.0;     ///< cost per metre through cells below the free threshold
-  double unknown_cost = 1.0;    ///< cost per metre through never-observed cells (1 = optimistic)
-  double margin = 3.0;          ///< the search raster extends this far around the explored area [m]
-  double lookahead = 3.0;       ///< the waypoint is at most this far along the route [m]
-  double person_clearance = 0.2; ///< grid cells this far beyond a track's radius are not walls [m]
-  /// Never-observed cells this close to where the robot has been count as wall [m]: the
-  /// robot was near enough to see them and did not, so they lie in a shadow.
+  double resolution = 0.1;
+  double robot_radius = 0.25;  ///< [m]; memnav.config sets it from robot.radius
+  double tolerance = 0.1;
+  double comfort = 0.5;
+  double comfort_weight = 1.0;
+  double tight_cost = 50.0;
+  double unknown_cost = 1.0;
+  double margin = 3.0;
+  double lookahead = 3.0;
+  double person_clearance = 0.2;
   double probe_radius = 1.5;
+  static const Settings<RouteConfig>& settings();
   void validate() const;
 };
+
+inline const Settings<RouteConfig>& RouteConfig::settings() {
+  static const auto table = Settings<RouteConfig>("route", "RouteConfig")
+      .real(MEMNAV_MEMBER(RouteConfig, resolution), "m", Range().ge(0.02).le(1.0),
+            "planning cell side; a multiple of the grid's is best")
+      .real(MEMNAV_MEMBER(RouteConfig, tolerance), "m", Range().ge(0.0).le(5.0),
+            "cells with clearance >= robot.radius - this are free", "<= robot.radius")
+      .real(MEMNAV_MEMBER(RouteConfig, comfort), "m", Range().ge(0.0).le(10.0),
+            "clearance beyond the free threshold that still costs extra")
+      .real(MEMNAV_MEMBER(RouteConfig, comfort_weight), "", Range().ge(0.0).le(100.0),
+            "extra cost per metre where the route hugs a wall")
+      .real(MEMNAV_MEMBER(RouteConfig, tight_cost), "", Range().ge(1.0).le(1e6), "cost per metre below the free threshold")
+      .real(MEMNAV_MEMBER(RouteConfig, unknown_cost), "", Range().ge(1.0).le(100.0),
+            "cost per metre through never-observed cells (1 = optimistic)")
+      .real(MEMNAV_MEMBER(RouteConfig, margin), "m", Range().ge(0.0).le(100.0),
+            "the search raster extends this far around the explored area")
+      .real(MEMNAV_MEMBER(RouteConfig, lookahead), "m", Range().gt(0.0).le(50.0),
+            "the waypoint is at most this far along the route")
+      .real(MEMNAV_MEMBER(RouteConfig, person_clearance), "m", Range().ge(0.0).le(2.0),
+            "occupied cells this far beyond a track's radius are not walls")
+      .real(MEMNAV_MEMBER(RouteConfig, probe_radius), "m", Range().ge(0.0).le(10.0),
+            "never-observed cells this close to where the robot has been count as wall (shadows it could not see "
+            "into)");
+  return table;
+}
 
 struct Route {
   bool found = false;

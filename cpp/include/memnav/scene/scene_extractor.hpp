@@ -13,18 +13,36 @@
 namespace memnav {
 
 struct SceneConfig {
-  double r_proc = 5.0;          ///< occupied cells farther than this from the robot are ignored [m]
-  double eps = 0.5;             ///< DBSCAN radius [m]: gaps narrower than the robot join clusters
-  int min_pts = 3;              ///< DBSCAN core threshold, cells, the cell itself included
-  double r_dyn = 0.5;           ///< contour points this close to a track are dynamic [m]
-  int n_min = 5;                ///< sets with fewer points after the split are dropped
-  int n_s = 200;                ///< points per resampled set
-  double jitter_sigma = 0.01;   ///< std. dev. of the jitter copies [m]
-  std::uint64_t seed = 0;       ///< base seed of every random choice
+  double r_proc = 5.0;
+  double eps = 0.5;
+  int min_pts = 3;
+  double r_dyn = 0.5;
+  int n_min = 5;
+  int n_s = 200;
+  double jitter_sigma = 0.01;
+  std::uint64_t seed = 0;
 
+  static const Settings<SceneConfig>& settings();
   /// Throws std::invalid_argument naming the first bad key, its value and the allowed range.
-  void validate() const;
+  void validate() const { settings().check(*this); }
 };
+
+inline const Settings<SceneConfig>& SceneConfig::settings() {
+  static const auto table = Settings<SceneConfig>("scene", "SceneConfig")
+      .real(MEMNAV_MEMBER(SceneConfig, r_proc), "m", Range().gt(0.0).le(50.0), "occupied cells farther from the robot are ignored")
+      .real(MEMNAV_MEMBER(SceneConfig, eps), "m", Range().gt(0.0).le(20.0),
+            "DBSCAN radius: gaps the robot cannot pass join clusters (memnav.config: null means 2 x robot.radius)")
+      .integer(MEMNAV_MEMBER(SceneConfig, min_pts), "cells", Range().ge(1).le(10000),
+               "DBSCAN core threshold, the cell itself included")
+      .real(MEMNAV_MEMBER(SceneConfig, r_dyn), "m", Range().ge(0.0).le(5.0), "contour points this close to a track are dynamic")
+      .integer(MEMNAV_MEMBER(SceneConfig, n_min), "points", Range().ge(1).le(100000),
+               "sets with fewer points after the split are dropped as noise")
+      .integer(MEMNAV_MEMBER(SceneConfig, n_s), "points", Range().ge(1).le(10000), "points per resampled set (the GPDF size)")
+      .real(MEMNAV_MEMBER(SceneConfig, jitter_sigma), "m", Range().ge(0.0).le(0.5), "standard deviation of the jitter copies")
+      .integer(MEMNAV_MEMBER(SceneConfig, seed), "", Range().ge(0).le(9007199254740992.0),
+               "base seed of every random choice (at most 2^53, exact as a double)");
+  return table;
+}
 
 /// One obstacle point set in the world frame.
 struct ObstacleSet {

@@ -10,20 +10,32 @@
 
 #include <cstdint>
 
+#include "memnav/core/settings.hpp"
 #include "memnav/sim/ray_fan.hpp"
 
 namespace memnav {
 
 struct CameraConfig {
-  int width = 320;              ///< [px]
-  int height = 240;             ///< [px]
-  double hfov = 1.5707963267948966;  ///< horizontal field of view [rad] (90 deg)
-  double mount_height = 1.0;    ///< [m] above the floor
-  double yaw_offset = 0.0;      ///< optical axis relative to the robot heading [rad]
-  double max_range = 20.0;      ///< farther hits count as nothing [m]
+  int width = 320;
+  int height = 240;
+  double hfov = 1.5707963267948966;  // 90 deg
+  double mount_height = 1.0;
+  double yaw_offset = 0.0;  ///< optical axis relative to the robot heading [rad]; set per camera of a rig
+  double max_range = 20.0;
+  static const Settings<CameraConfig>& settings();
   void validate() const;
-  double focal() const;         ///< fx = fy [px]
+  double focal() const;  ///< fx = fy [px]
 };
+
+inline const Settings<CameraConfig>& CameraConfig::settings() {
+  static const auto table = Settings<CameraConfig>("sim", "CameraConfig", "camera_")
+      .integer(MEMNAV_MEMBER(CameraConfig, width), "px", Range().ge(1).le(8192), "image width of each simulated camera")
+      .integer(MEMNAV_MEMBER(CameraConfig, height), "px", Range().ge(1).le(8192), "image height")
+      .real(MEMNAV_MEMBER(CameraConfig, hfov), "rad", Range().gt(0.0).lt(3.0), "horizontal field of view")
+      .real(MEMNAV_MEMBER(CameraConfig, mount_height), "m", Range().gt(0.0).le(10.0), "camera height above the floor")
+      .real(MEMNAV_MEMBER(CameraConfig, max_range), "m", Range().gt(0.0).le(1000.0), "farther hits count as nothing");
+  return table;
+}
 
 struct CameraImage {
   using IntImage = Eigen::Matrix<int, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
