@@ -78,8 +78,9 @@ class Setting:
             return " | ".join(self.choices)
         if self.type == "str":
             return "text"
-        lo = "-inf" if self.lo == -_INF else f"{self.lo:g}"
-        hi = "inf" if self.hi == _INF else f"{self.hi:g}"
+        number = (lambda x: str(int(x))) if self.type == "int" else (lambda x: f"{x:g}")
+        lo = "-inf" if self.lo == -_INF else number(self.lo)
+        hi = "inf" if self.hi == _INF else number(self.hi)
         text = f"{'[' if self.lo_closed else '('}{lo}, {hi}{']' if self.hi_closed else ')'}"
         return f"{text} {self.unit}" if self.unit else text
 

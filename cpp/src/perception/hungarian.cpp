@@ -11,51 +11,57 @@ namespace {
 // Square-or-wide case (n <= m): every row gets a column. Index 0 of u, p, way is a
 // sentinel, so rows and columns are 1-based inside.
 std::vector<int> assign_rows(const Eigen::MatrixXd& a) {
-  const int n = static_cast<int>(a.rows()), m = static_cast<int>(a.cols());
+  using Index = std::size_t;
+  const Index n = static_cast<Index>(a.rows()), m = static_cast<Index>(a.cols());
   const double inf = std::numeric_limits<double>::infinity();
-  std::vector<double> u(static_cast<std::size_t>(n) + 1, 0.0), v(static_cast<std::size_t>(m) + 1, 0.0);
-  std::vector<int> p(static_cast<std::size_t>(m) + 1, 0), way(static_cast<std::size_t>(m) + 1, 0);
-  for (int i = 1; i <= n; ++i) {
+  std::vector<double> u(n + 1, 0.0), v(m + 1, 0.0);
+  std::vector<Index> p(m + 1, 0), way(m + 1, 0);  // p[j]: the row of column j (0: none)
+  std::vector<double> minv(m + 1);
+  std::vector<char> used(m + 1);
+  const auto cost = [&](Index i, Index j) {
+    return a(static_cast<Eigen::Index>(i - 1), static_cast<Eigen::Index>(j - 1));
+  };
+  for (Index i = 1; i <= n; ++i) {
     p[0] = i;
-    int j0 = 0;
-    std::vector<double> minv(static_cast<std::size_t>(m) + 1, inf);
-    std::vector<char> used(static_cast<std::size_t>(m) + 1, 0);
+    Index j0 = 0;
+    std::fill(minv.begin(), minv.end(), inf);
+    std::fill(used.begin(), used.end(), 0);
     do {
-      used[static_cast<std::size_t>(j0)] = 1;
-      const int i0 = p[static_cast<std::size_t>(j0)];
+      used[j0] = 1;
+      const Index i0 = p[j0];
       double delta = inf;
-      int j1 = 0;
-      for (int j = 1; j <= m; ++j) {
-        if (used[static_cast<std::size_t>(j)]) continue;
-        const double cur = a(i0 - 1, j - 1) - u[static_cast<std::size_t>(i0)] - v[static_cast<std::size_t>(j)];
-        if (cur < minv[static_cast<std::size_t>(j)]) {
-          minv[static_cast<std::size_t>(j)] = cur;
-          way[static_cast<std::size_t>(j)] = j0;
+      Index j1 = 0;
+      for (Index j = 1; j <= m; ++j) {
+        if (used[j]) continue;
+        const double cur = cost(i0, j) - u[i0] - v[j];
+        if (cur < minv[j]) {
+          minv[j] = cur;
+          way[j] = j0;
         }
-        if (minv[static_cast<std::size_t>(j)] < delta) {
-          delta = minv[static_cast<std::size_t>(j)];
+        if (minv[j] < delta) {
+          delta = minv[j];
           j1 = j;
         }
       }
-      for (int j = 0; j <= m; ++j) {
-        if (used[static_cast<std::size_t>(j)]) {
-          u[static_cast<std::size_t>(p[static_cast<std::size_t>(j)])] += delta;
-          v[static_cast<std::size_t>(j)] -= delta;
+      for (Index j = 0; j <= m; ++j) {
+        if (used[j]) {
+          u[p[j]] += delta;
+          v[j] -= delta;
         } else {
-          minv[static_cast<std::size_t>(j)] -= delta;
+          minv[j] -= delta;
         }
       }
       j0 = j1;
-    } while (p[static_cast<std::size_t>(j0)] != 0);
+    } while (p[j0] != 0);
     do {
-      const int j1 = way[static_cast<std::size_t>(j0)];
-      p[static_cast<std::size_t>(j0)] = p[static_cast<std::size_t>(j1)];
+      const Index j1 = way[j0];
+      p[j0] = p[j1];
       j0 = j1;
     } while (j0 != 0);
   }
-  std::vector<int> out(static_cast<std::size_t>(n), -1);
-  for (int j = 1; j <= m; ++j)
-    if (p[static_cast<std::size_t>(j)] > 0) out[static_cast<std::size_t>(p[static_cast<std::size_t>(j)] - 1)] = j - 1;
+  std::vector<int> out(n, -1);
+  for (Index j = 1; j <= m; ++j)
+    if (p[j] > 0) out[p[j] - 1] = static_cast<int>(j - 1);
   return out;
 }
 

@@ -9,7 +9,7 @@
 //    e = (cos theta, sin theta) and n the field's unit normal. Its derivative needs the
 //    field's Hessian (through dn/dp).
 // delta is subtracted, so the paper's ordering delta_dyn >= delta_normal >= delta_narrow
-// means more clearance from people and less in narrow passages (REFERENCE.md section 3).
+// means more clearance from people and less in narrow passages.
 
 #include <vector>
 

@@ -39,8 +39,8 @@ inline const Settings<SceneConfig>& SceneConfig::settings() {
                "sets with fewer points after the split are dropped as noise")
       .integer(MEMNAV_MEMBER(SceneConfig, n_s), "points", Range().ge(1).le(10000), "points per resampled set (the GPDF size)")
       .real(MEMNAV_MEMBER(SceneConfig, jitter_sigma), "m", Range().ge(0.0).le(0.5), "standard deviation of the jitter copies")
-      .integer(MEMNAV_MEMBER(SceneConfig, seed), "", Range().ge(0).le(9007199254740992.0),
-               "base seed of every random choice (at most 2^53, exact as a double)");
+      .integer(MEMNAV_MEMBER(SceneConfig, seed), "", Range().ge(0).le(9007199254740991.0),
+               "base seed of every random choice (below 2^53, exact as a double)");
   return table;
 }
 
