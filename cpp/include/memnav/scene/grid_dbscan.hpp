@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 namespace memnav {
@@ -27,9 +28,30 @@ class GridDbscan {
   const GridDbscanResult& run(const std::vector<Eigen::Vector2i>& cells, double eps_cells, int min_pts);
 
  private:
+  struct Window;
+  struct Disc;
+  static Window window_of(const std::vector<Eigen::Vector2i>& cells);
+  Disc disc_of(double eps_cells);
+  void rasterise(const std::vector<Eigen::Vector2i>& cells, const Window& win);
+  void build_prefix(const Window& win, std::uint8_t level, std::vector<int>& prefix) const;
+  void find_core_cells(const std::vector<Eigen::Vector2i>& cells, const Window& win, const Disc& disc, int min_pts);
+  void index_core_cells(const std::vector<Eigen::Vector2i>& cells, const Window& win);
+  /// Positions in core_cells_ of the first and one past the last core cell of row y with
+  /// column in [lo, hi].
+  std::pair<int, int> core_span(const Window& win, int y, int lo, int hi) const;
+  /// Position in core_cells_ of the core cell (x, y).
+  int core_position(const Window& win, int x, int y) const;
+  bool is_core(const Window& win, int x, int y) const;
+  void join_core_cells(const std::vector<Eigen::Vector2i>& cells, const Window& win, const Disc& disc);
+  void number_clusters();
+  void label_border_cells(const std::vector<Eigen::Vector2i>& cells, const Window& win, const Disc& disc);
+  int nearest_core_cell(const std::vector<Eigen::Vector2i>& cells, const Window& win, const Disc& disc, int x,
+                        int y) const;
+
   GridDbscanResult result_;
   std::vector<std::uint8_t> state_;  // dense window: 0 empty, 1 occupied, 2 core
   std::vector<int> occupied_prefix_, core_prefix_, row_core_begin_, core_cells_, parent_, cluster_of_root_;
+  std::vector<int> disc_half_width_;
 };
 
 /// One-off clustering of a cell list; see GridDbscan::run.
