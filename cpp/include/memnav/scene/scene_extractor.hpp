@@ -63,6 +63,9 @@ class SceneExtractor {
   Scene extract(const OccupancyGrid& grid, const Vec2& robot_xy, const Tracks& tracks);
 
  private:
+  CellBox gather_occupied_cells(const OccupancyGrid& grid, const Vec2& robot_xy);
+  std::vector<Contour> boundary_loops(const CellBox& b, const std::vector<int>& members);
+
   SceneConfig config_;
   std::vector<float> logodds_;
   std::vector<Eigen::Vector2i> cells_;
