@@ -31,14 +31,44 @@ CrossValidator::CrossValidator(const CrossCheckConfig& config) : config_(config)
 
 namespace {
 
+using BandPoints = Eigen::Matrix<double, Eigen::Dynamic, 3>;
+
+// Per camera, its masks of the person class; throws for a mask naming a missing camera or
+// of a size other than its camera's image.
+std::vector<std::vector<int>> person_masks_of_cameras(const std::vector<PinholeCamera>& cameras,
+                                                      const std::vector<InstanceMask>& masks, int person_class) {
+  std::vector<std::vector<int>> masks_of_camera(cameras.size());
+  for (std::size_t m = 0; m < masks.size(); ++m) {
+    const InstanceMask& mask = masks[m];
+    if (mask.camera() >= static_cast<int>(cameras.size()))
+      throw std::invalid_argument("mask " + std::to_string(m) + " names camera " + std::to_string(mask.camera()) +
+                                  " of " + std::to_string(cameras.size()));
+    const PinholeCamera& cam = cameras[static_cast<std::size_t>(mask.camera())];
+    if (mask.pixels().cols() != cam.width() || mask.pixels().rows() != cam.height())
+      throw std::invalid_argument("mask " + std::to_string(m) + " is " + std::to_string(mask.pixels().cols()) + " x " +
+                                  std::to_string(mask.pixels().rows()) + ", its camera's image " +
+                                  std::to_string(cam.width()) + " x " + std::to_string(cam.height()));
+    if (mask.class_id() == person_class && mask.area() > 0)
+      masks_of_camera[static_cast<std::size_t>(mask.camera())].push_back(static_cast<int>(m));
+  }
+  return masks_of_camera;
+}
+
+// The band points (sensor frame) in one contiguous block, so that each camera's transform
+// of all of them is one vectorised product: that loop is most of the time.
+BandPoints gather_band(const PointsXYZ& points, const LidarDetections& lidar) {
+  const auto n_band = static_cast<Eigen::Index>(lidar.band_points.size());
+  BandPoints band(n_band, 3);
+  for (Eigen::Index b = 0; b < n_band; ++b) band.row(b) = points.row(lidar.band_points[static_cast<std::size_t>(b)]);
+  return band;
+}
+
 // What projecting the band points into the cameras gave.
 struct Projection {
   std::vector<int> seen, in_mask;             // per cluster: points some camera sees, and inside a person mask
   std::vector<int> best_point;                // per mask: band point nearest its centroid in pixels, -1 none
   std::vector<std::vector<int>> mask_points;  // per mask: band points inside it
 };
-
-using BandPoints = Eigen::Matrix<double, Eigen::Dynamic, 3>;
 
 Projection project(const BandPoints& band, const LidarDetections& lidar, const std::vector<PinholeCamera>& cameras,
                    const std::vector<InstanceMask>& masks, const std::vector<std::vector<int>>& masks_of_camera,
@@ -100,52 +130,33 @@ Vec2 recovered_centre(const Vec2& p_image, const Vec2& sensor, const std::vector
   return fit.valid && (fit.center - start).norm() <= radius ? fit.center : start;
 }
 
-}  // namespace
+// One run's inputs, with the band points gathered and projected: what both cross-checks read.
+struct Evidence {
+  const LidarDetections& lidar;
+  const std::vector<PinholeCamera>& cameras;
+  const std::vector<InstanceMask>& masks;
+  const BandPoints& band;
+  const Projection& projection;
+};
 
-CrossCheckResult CrossValidator::run(const PointsXYZ& points, const Eigen::Matrix4d& sensor_to_world,
-                                     const LidarDetections& lidar, const std::vector<PinholeCamera>& cameras,
-                                     const std::vector<InstanceMask>& masks) const {
-  const CrossCheckConfig& c = config_;
-  CrossCheckResult out;
-  std::vector<std::vector<int>> masks_of_camera(cameras.size());
-  for (std::size_t m = 0; m < masks.size(); ++m) {
-    const InstanceMask& mask = masks[m];
-    if (mask.camera() >= static_cast<int>(cameras.size()))
-      throw std::invalid_argument("mask " + std::to_string(m) + " names camera " + std::to_string(mask.camera()) +
-                                  " of " + std::to_string(cameras.size()));
-    const PinholeCamera& cam = cameras[static_cast<std::size_t>(mask.camera())];
-    if (mask.pixels().cols() != cam.width() || mask.pixels().rows() != cam.height())
-      throw std::invalid_argument("mask " + std::to_string(m) + " is " + std::to_string(mask.pixels().cols()) + " x " +
-                                  std::to_string(mask.pixels().rows()) + ", its camera's image " +
-                                  std::to_string(cam.width()) + " x " + std::to_string(cam.height()));
-    if (mask.class_id() == c.person_class && mask.area() > 0)
-      masks_of_camera[static_cast<std::size_t>(mask.camera())].push_back(static_cast<int>(m));
-  }
-  out.masks.resize(masks.size());
-  // The band points (sensor frame) in one contiguous block, so that each camera's
-  // transform of all of them is one vectorised product: that loop is most of the time.
-  const auto n_band = static_cast<Eigen::Index>(lidar.band_points.size());
-  BandPoints band(n_band, 3);
-  for (Eigen::Index b = 0; b < n_band; ++b) band.row(b) = points.row(lidar.band_points[static_cast<std::size_t>(b)]);
-  const Projection pr = project(band, lidar, cameras, masks, masks_of_camera, out);
-
-  // False-positive suppression.
-  std::vector<int> detection_of_cluster(lidar.clusters.size(), -1);
-  for (int k : lidar.candidates()) {
-    const LidarCluster& cl = lidar.clusters[static_cast<std::size_t>(k)];
+// False-positive suppression. Returns the detection kept for each cluster, -1 for none.
+std::vector<int> suppress_false_positives(const CrossCheckConfig& c, const Evidence& e, CrossCheckResult& out) {
+  std::vector<int> detection_of_cluster(e.lidar.clusters.size(), -1);
+  for (int k : e.lidar.candidates()) {
+    const LidarCluster& cl = e.lidar.clusters[static_cast<std::size_t>(k)];
     Detection d;
     d.position = cl.circle.center;
     d.radius = cl.circle.radius;
     d.cluster = k;
-    const int seen = pr.seen[static_cast<std::size_t>(k)];
-    if (cameras.empty() || seen < c.min_seen_points) {
-      if (!c.keep_unverified && !cameras.empty()) {
+    const int seen = e.projection.seen[static_cast<std::size_t>(k)];
+    if (e.cameras.empty() || seen < c.min_seen_points) {
+      if (!c.keep_unverified && !e.cameras.empty()) {
         ++out.suppressed;
         continue;
       }
       d.source = DetectionSource::Unverified;
     } else {
-      d.mask_fraction = static_cast<double>(pr.in_mask[static_cast<std::size_t>(k)]) / seen;
+      d.mask_fraction = static_cast<double>(e.projection.in_mask[static_cast<std::size_t>(k)]) / seen;
       if (d.mask_fraction < c.tau) {
         ++out.suppressed;
         continue;
@@ -155,68 +166,117 @@ CrossCheckResult CrossValidator::run(const PointsXYZ& points, const Eigen::Matri
     detection_of_cluster[static_cast<std::size_t>(k)] = static_cast<int>(out.detections.size());
     out.detections.push_back(d);
   }
+  return detection_of_cluster;
+}
 
-  // False-negative recovery.
-  const Eigen::Matrix3d R = sensor_to_world.topLeftCorner<3, 3>();
-  const Vec3 t = sensor_to_world.topRightCorner<3, 1>();
-  const auto to_world = [&](int b) -> Vec3 { return R * band.row(b).transpose() + t; };
+// The band points in the world frame.
+struct BandInWorld {
+  const BandPoints& band;
+  Eigen::Matrix3d R;
+  Vec3 t;
+  Vec3 operator()(int b) const { return R * band.row(b).transpose() + t; }
+};
+
+// Of the first `count` detections, the one nearest p within max_distance (the last of
+// equals); -1 for none.
+int nearest_detection(const std::vector<Detection>& detections, std::size_t count, const Vec2& p,
+                      double max_distance) {
+  int match = -1;
+  double nearest = max_distance;
+  for (std::size_t d = 0; d < count; ++d) {
+    const double dist = (detections[d].position - p).norm();
+    if (dist <= nearest) {
+      nearest = dist;
+      match = static_cast<int>(d);
+    }
+  }
+  return match;
+}
+
+// Whether the mask is too wide or too narrow for a person at the depth of its p_image.
+bool implausible_width(const CrossCheckConfig& c, const InstanceMask& mask, const PinholeCamera& cam,
+                       const Vec3& p_image_sensor) {
+  const double depth = cam.depth(p_image_sensor);
+  const double width = mask.width() * depth / cam.K()(0, 0);  // the mask's width at p_image [m]
+  return width > c.max_person_width || (width < c.min_person_width && !mask.touches_side());
+}
+
+// The mask's band points within `reach` of p, world xy.
+std::vector<Vec2> arc_near(const Vec2& p, const std::vector<int>& mask_points, const BandInWorld& world,
+                           double reach) {
+  std::vector<Vec2> arc;
+  for (int i : mask_points) {
+    const Vec2 w = world(i).head<2>();
+    if ((w - p).norm() <= reach) arc.push_back(w);
+  }
+  return arc;
+}
+
+// The recovered detection at `centre`: the first one after the kept candidates within
+// merge_distance, moved to the mean of the centres merged into it, or a new one.
+int merge_or_add(const CrossCheckConfig& c, const Vec2& centre, std::size_t kept_candidates,
+                 std::vector<int>& merged_count, CrossCheckResult& out) {
+  for (std::size_t d = kept_candidates; d < out.detections.size(); ++d) {
+    if ((out.detections[d].position - centre).norm() <= c.merge_distance) {
+      const int n = ++merged_count[d - kept_candidates];
+      out.detections[d].position += (centre - out.detections[d].position) / n;
+      return static_cast<int>(d);
+    }
+  }
+  Detection d;
+  d.position = centre;
+  d.radius = c.person_radius;
+  d.source = DetectionSource::Recovered;
+  d.mask_fraction = 1.0;
+  out.detections.push_back(d);
+  merged_count.push_back(1);
+  ++out.recovered;
+  return static_cast<int>(out.detections.size()) - 1;
+}
+
+// False-negative recovery, after the suppression has left its kept candidates in `out`.
+void recover_false_negatives(const CrossCheckConfig& c, const Evidence& e, const Eigen::Matrix4d& sensor_to_world,
+                             const std::vector<int>& detection_of_cluster, CrossCheckResult& out) {
+  const BandInWorld world{e.band, sensor_to_world.topLeftCorner<3, 3>(), sensor_to_world.topRightCorner<3, 1>()};
   const std::size_t kept_candidates = out.detections.size();
   std::vector<int> merged_count;  // per recovered detection: masks merged into it
-  for (std::size_t m = 0; m < masks.size(); ++m) {
+  for (std::size_t m = 0; m < e.masks.size(); ++m) {
     MaskOutcome& mo = out.masks[m];
-    const int b = pr.best_point[m];
+    const int b = e.projection.best_point[m];
     if (b < 0 || mo.points < c.min_mask_points) continue;
     mo.has_p_image = true;
-    mo.p_image = to_world(b);
+    mo.p_image = world(b);
     const Vec2 p = mo.p_image.head<2>();
-    const int cluster = lidar.point_cluster[static_cast<std::size_t>(b)];
-    if (cluster >= 0 && detection_of_cluster[static_cast<std::size_t>(cluster)] >= 0) {
-      mo.detection = detection_of_cluster[static_cast<std::size_t>(cluster)];
-      continue;
-    }
-    double nearest = c.match_distance;
-    for (std::size_t d = 0; d < kept_candidates; ++d) {
-      const double dist = (out.detections[d].position - p).norm();
-      if (dist <= nearest) {
-        nearest = dist;
-        mo.detection = static_cast<int>(d);
-      }
-    }
+    const int cluster = e.lidar.point_cluster[static_cast<std::size_t>(b)];
+    mo.detection = cluster >= 0 && detection_of_cluster[static_cast<std::size_t>(cluster)] >= 0
+                       ? detection_of_cluster[static_cast<std::size_t>(cluster)]
+                       : nearest_detection(out.detections, kept_candidates, p, c.match_distance);
     if (mo.detection >= 0) continue;
-    const InstanceMask& mask = masks[m];
-    const PinholeCamera& cam = cameras[static_cast<std::size_t>(mask.camera())];
-    const double depth = cam.depth(band.row(b).transpose());
-    const double width = mask.width() * depth / cam.K()(0, 0);  // the mask's width at p_image [m]
-    if (width > c.max_person_width || (width < c.min_person_width && !mask.touches_side())) {
+    const InstanceMask& mask = e.masks[m];
+    if (implausible_width(c, mask, e.cameras[static_cast<std::size_t>(mask.camera())], e.band.row(b).transpose())) {
       mo.implausible = true;
       ++out.implausible;
       continue;
     }
-    std::vector<Vec2> arc;
-    for (int i : pr.mask_points[m]) {
-      const Vec2 w = to_world(i).head<2>();
-      if ((w - p).norm() <= 2.0 * c.person_radius) arc.push_back(w);
-    }
-    const Vec2 centre = recovered_centre(p, t.head<2>(), arc, c.person_radius);
-    for (std::size_t d = kept_candidates; d < out.detections.size(); ++d) {
-      if ((out.detections[d].position - centre).norm() <= c.merge_distance) {
-        const int n = ++merged_count[d - kept_candidates];
-        out.detections[d].position += (centre - out.detections[d].position) / n;
-        mo.detection = static_cast<int>(d);
-        break;
-      }
-    }
-    if (mo.detection >= 0) continue;
-    Detection d;
-    d.position = centre;
-    d.radius = c.person_radius;
-    d.source = DetectionSource::Recovered;
-    d.mask_fraction = 1.0;
-    mo.detection = static_cast<int>(out.detections.size());
-    out.detections.push_back(d);
-    merged_count.push_back(1);
-    ++out.recovered;
+    const std::vector<Vec2> arc = arc_near(p, e.projection.mask_points[m], world, 2.0 * c.person_radius);
+    const Vec2 centre = recovered_centre(p, world.t.head<2>(), arc, c.person_radius);
+    mo.detection = merge_or_add(c, centre, kept_candidates, merged_count, out);
   }
+}
+
+}  // namespace
+
+CrossCheckResult CrossValidator::run(const PointsXYZ& points, const Eigen::Matrix4d& sensor_to_world,
+                                     const LidarDetections& lidar, const std::vector<PinholeCamera>& cameras,
+                                     const std::vector<InstanceMask>& masks) const {
+  CrossCheckResult out;
+  const std::vector<std::vector<int>> masks_of_camera = person_masks_of_cameras(cameras, masks, config_.person_class);
+  out.masks.resize(masks.size());
+  const BandPoints band = gather_band(points, lidar);
+  const Projection projection = project(band, lidar, cameras, masks, masks_of_camera, out);
+  const Evidence evidence{lidar, cameras, masks, band, projection};
+  const std::vector<int> detection_of_cluster = suppress_false_positives(config_, evidence, out);
+  recover_false_negatives(config_, evidence, sensor_to_world, detection_of_cluster, out);
   return out;
 }
 
