@@ -33,12 +33,30 @@ std::vector<int> LidarDetections::candidates() const {
 LidarDetector::LidarDetector(const LidarDetectorConfig& config) : config_(config) { config_.validate(); }
 
 const LidarDetections& LidarDetector::detect(const PointsXYZ& points, const Eigen::Matrix4d& sensor_to_world) {
-  const LidarDetectorConfig& c = config_;
   out_.band_points.clear();
   out_.point_cluster.clear();
   out_.clusters.clear();
   out_.dropped_non_finite = 0;
+  bin_band_points(points, sensor_to_world);
+  const std::vector<std::vector<int>> groups = cells_by_cluster(cluster_cells());
+  // Fit each group big enough; number the kept groups 0..K-1.
+  const Vec2 sensor_xy = sensor_to_world.topRightCorner<2, 1>();
+  std::vector<int> label_of_cell(cells_.size(), -1);
+  for (const std::vector<int>& group : groups) {
+    if (static_cast<int>(group.size()) < config_.min_cluster_cells) continue;
+    const int id = static_cast<int>(out_.clusters.size());
+    for (int cell : group) label_of_cell[static_cast<std::size_t>(cell)] = id;
+    out_.clusters.push_back(fit_cluster(group, sensor_xy));
+  }
+  out_.point_cluster.resize(point_cell_.size());
+  for (std::size_t i = 0; i < point_cell_.size(); ++i)
+    out_.point_cluster[i] = label_of_cell[static_cast<std::size_t>(point_cell_[i])];
+  return out_;
+}
 
+// Band and binning. Cells are numbered in order of first hit; cells_ keeps window coords.
+void LidarDetector::bin_band_points(const PointsXYZ& points, const Eigen::Matrix4d& sensor_to_world) {
+  const LidarDetectorConfig& c = config_;
   const Eigen::Matrix3d R = sensor_to_world.topLeftCorner<3, 3>();
   const Vec3 t = sensor_to_world.topRightCorner<3, 1>();
   const Vec2 origin = t.head<2>();
@@ -46,8 +64,6 @@ const LidarDetections& LidarDetector::detect(const PointsXYZ& points, const Eige
   const int side = 2 * half;
   if (cell_of_window_.size() != static_cast<std::size_t>(side) * side)
     cell_of_window_.assign(static_cast<std::size_t>(side) * side, -1);
-
-  // Band and binning. Cells are numbered in order of first hit; cells_ keeps window coords.
   cells_.clear();
   cell_sum_.clear();
   cell_count_.clear();
@@ -67,22 +83,28 @@ const LidarDetections& LidarDetector::detect(const PointsXYZ& points, const Eige
     const int cx = static_cast<int>(std::floor(rel.x() * inv_cell)) + half;
     const int cy = static_cast<int>(std::floor(rel.y() * inv_cell)) + half;
     if (cx < 0 || cy < 0 || cx >= side || cy >= side) continue;
-    int& slot = cell_of_window_[static_cast<std::size_t>(cy) * side + cx];
-    if (slot < 0) {
-      slot = static_cast<int>(cells_.size());
-      cells_.emplace_back(cx, cy);
-      cell_sum_.push_back(Vec2::Zero());
-      cell_count_.push_back(0);
-    }
-    cell_sum_[static_cast<std::size_t>(slot)] += w.head<2>();
-    ++cell_count_[static_cast<std::size_t>(slot)];
+    add_to_cell(cx, cy, side, w.head<2>());
     out_.band_points.push_back(static_cast<int>(i));
-    point_cell_.push_back(slot);
   }
   for (const Eigen::Vector2i& cell : cells_) cell_of_window_[static_cast<std::size_t>(cell.y()) * side + cell.x()] = -1;
+}
 
-  // GridDbscan wants the cells sorted by row, then column; min_pts = 1 makes it plain
-  // Euclidean (single-linkage) clustering.
+inline void LidarDetector::add_to_cell(int cx, int cy, int side, const Vec2& xy) {
+  int& slot = cell_of_window_[static_cast<std::size_t>(cy) * side + cx];
+  if (slot < 0) {
+    slot = static_cast<int>(cells_.size());
+    cells_.emplace_back(cx, cy);
+    cell_sum_.push_back(Vec2::Zero());
+    cell_count_.push_back(0);
+  }
+  cell_sum_[static_cast<std::size_t>(slot)] += xy;
+  ++cell_count_[static_cast<std::size_t>(slot)];
+  point_cell_.push_back(slot);
+}
+
+// GridDbscan wants the cells sorted by row, then column; min_pts = 1 makes it plain
+// Euclidean (single-linkage) clustering.
+const GridDbscanResult& LidarDetector::cluster_cells() {
   const std::size_t n_cells = cells_.size();
   cell_order_.resize(n_cells);
   for (std::size_t k = 0; k < n_cells; ++k) cell_order_[k] = static_cast<int>(k);
@@ -93,48 +115,47 @@ const LidarDetections& LidarDetector::detect(const PointsXYZ& points, const Eige
   });
   std::vector<Eigen::Vector2i> sorted(n_cells);
   for (std::size_t k = 0; k < n_cells; ++k) sorted[k] = cells_[static_cast<std::size_t>(cell_order_[k])];
-  const GridDbscanResult& db = dbscan_.run(sorted, c.cluster_tolerance * inv_cell, 1);
+  const double inv_cell = 1.0 / config_.cell;
+  return dbscan_.run(sorted, config_.cluster_tolerance * inv_cell, 1);
+}
 
-  std::vector<int> label_of_cell(n_cells, -1);
+// The cells of each cluster (cells_ indices), in the clusters' order.
+std::vector<std::vector<int>> LidarDetector::cells_by_cluster(const GridDbscanResult& db) const {
   std::vector<std::vector<int>> members(static_cast<std::size_t>(db.num_clusters));
-  for (std::size_t k = 0; k < n_cells; ++k) {
+  for (std::size_t k = 0; k < cells_.size(); ++k) {
     const int label = db.labels[k];
     if (label < 0) continue;
     members[static_cast<std::size_t>(label)].push_back(cell_order_[k]);
   }
-  // Fit each group big enough; number the kept groups 0..K-1.
-  for (const std::vector<int>& group : members) {
-    if (static_cast<int>(group.size()) < c.min_cluster_cells) continue;
-    cluster_points_.clear();
-    LidarCluster cl;
-    for (int cell : group) {
-      const auto idx = static_cast<std::size_t>(cell);
-      cluster_points_.push_back(cell_sum_[idx] / cell_count_[idx]);
-      cl.points += cell_count_[idx];
-    }
-    cl.cells = static_cast<int>(group.size());
-    cl.line = fit_line(cluster_points_);
-    cl.centroid = cl.line.centroid;
-    // No person is longer than a diameter; skip the circle fit for walls.
-    if (cl.line.length <= 2.0 * c.radius_max + c.cluster_tolerance) {
-      cl.circle = fit_circle(cluster_points_);
-      const CircleFit& f = cl.circle;
-      // A body is convex toward the sensor: its centre lies beyond the arc seen, where the
-      // inside of a round wall would put it in front.
-      const bool convex = (f.center - origin).norm() > (cl.centroid - origin).norm();
-      if (f.valid && convex && f.radius >= c.radius_min && f.radius <= c.radius_max && f.rms <= c.circle_rms_max &&
-          cl.line.rms >= c.line_ratio * f.rms)
-        cl.shape = ClusterShape::Circle;
-    }
-    if (cl.shape != ClusterShape::Circle && cl.line.rms <= c.line_rms_max) cl.shape = ClusterShape::Line;
-    const int id = static_cast<int>(out_.clusters.size());
-    for (int cell : group) label_of_cell[static_cast<std::size_t>(cell)] = id;
-    out_.clusters.push_back(cl);
+  return members;
+}
+
+// A line and, for a group no longer than a person, a circle through the group's cell means.
+LidarCluster LidarDetector::fit_cluster(const std::vector<int>& group, const Vec2& sensor_xy) {
+  const LidarDetectorConfig& c = config_;
+  cluster_points_.clear();
+  LidarCluster cl;
+  for (int cell : group) {
+    const auto idx = static_cast<std::size_t>(cell);
+    cluster_points_.push_back(cell_sum_[idx] / cell_count_[idx]);
+    cl.points += cell_count_[idx];
   }
-  out_.point_cluster.resize(point_cell_.size());
-  for (std::size_t i = 0; i < point_cell_.size(); ++i)
-    out_.point_cluster[i] = label_of_cell[static_cast<std::size_t>(point_cell_[i])];
-  return out_;
+  cl.cells = static_cast<int>(group.size());
+  cl.line = fit_line(cluster_points_);
+  cl.centroid = cl.line.centroid;
+  // No person is longer than a diameter; skip the circle fit for walls.
+  if (cl.line.length <= 2.0 * c.radius_max + c.cluster_tolerance) {
+    cl.circle = fit_circle(cluster_points_);
+    const CircleFit& f = cl.circle;
+    // A body is convex toward the sensor: its centre lies beyond the arc seen, where the
+    // inside of a round wall would put it in front.
+    const bool convex = (f.center - sensor_xy).norm() > (cl.centroid - sensor_xy).norm();
+    if (f.valid && convex && f.radius >= c.radius_min && f.radius <= c.radius_max && f.rms <= c.circle_rms_max &&
+        cl.line.rms >= c.line_ratio * f.rms)
+      cl.shape = ClusterShape::Circle;
+  }
+  if (cl.shape != ClusterShape::Circle && cl.line.rms <= c.line_rms_max) cl.shape = ClusterShape::Line;
+  return cl;
 }
 
 }  // namespace memnav

@@ -64,6 +64,13 @@ class LidarDetector {
   const LidarDetections& last() const { return out_; }
 
  private:
+  void bin_band_points(const PointsXYZ& points, const Eigen::Matrix4d& sensor_to_world);
+  /// Adds a band point at `xy` to the window cell (cx, cy), numbering the cell on its first point.
+  void add_to_cell(int cx, int cy, int side, const Vec2& xy);
+  const GridDbscanResult& cluster_cells();
+  std::vector<std::vector<int>> cells_by_cluster(const GridDbscanResult& db) const;
+  LidarCluster fit_cluster(const std::vector<int>& group, const Vec2& sensor_xy);
+
   LidarDetectorConfig config_;
   LidarDetections out_;
   GridDbscan dbscan_;
