@@ -137,6 +137,11 @@ IntegrateStats OccupancyGrid::integrate(const Eigen::Ref<const PointsXYZ>& point
                        static_cast<std::size_t>(points.outerStride()), sensor_to_world, tracks);
 }
 
+// The scratch window around the sensor: `side` x `side` cells from (x0, y0).
+struct OccupancyGrid::ScanWindow {
+  int x0 = 0, y0 = 0, side = 0;
+};
+
 template <class Scalar>
 IntegrateStats OccupancyGrid::integrate_raw(const Scalar* xyz, std::size_t n, std::size_t stride,
                                             const Eigen::Isometry3d& sensor_to_world,
@@ -145,59 +150,68 @@ IntegrateStats OccupancyGrid::integrate_raw(const Scalar* xyz, std::size_t n, st
   stats.cells_vacated = update_tracks(tracks);
   const BeamScan scan = project_to_beams(xyz, n, stride, sensor_to_world, config_.beam_config());
   stats.scan = scan.stats;
-
-  const double res = config_.resolution;
   const Eigen::Vector2i sensor_cell = cell_of(scan.origin);
-  // The scratch window holds every cell a beam can reach: max_range plus a cell of slack
-  // for the rounding of the end cell.
-  const int half = static_cast<int>(std::ceil(config_.max_range / res)) + 2;
-  const int side = 2 * half + 1;
-  const int x0 = sensor_cell.x() - half;
-  const int y0 = sensor_cell.y() - half;
-  if (marks_.size() != static_cast<std::size_t>(side) * side) {
-    marks_.assign(static_cast<std::size_t>(side) * side, kUntouched);
+  const ScanWindow win = scan_window(sensor_cell);
+  trace_beams(scan, sensor_cell, win);
+  apply_marks(win, stats);
+  return stats;
+}
+
+// The window holds every cell a beam can reach: max_range plus a cell of slack for the
+// rounding of the end cell.
+OccupancyGrid::ScanWindow OccupancyGrid::scan_window(const Eigen::Vector2i& sensor_cell) {
+  const int half = static_cast<int>(std::ceil(config_.max_range / config_.resolution)) + 2;
+  ScanWindow win;
+  win.side = 2 * half + 1;
+  win.x0 = sensor_cell.x() - half;
+  win.y0 = sensor_cell.y() - half;
+  if (marks_.size() != static_cast<std::size_t>(win.side) * win.side) {
+    marks_.assign(static_cast<std::size_t>(win.side) * win.side, kUntouched);
   }
   touched_.clear();
+  return win;
+}
 
+void OccupancyGrid::trace_beams(const BeamScan& scan, const Eigen::Vector2i& sensor_cell, ScanWindow win) {
   // Touched cells are kept as (row << 16 | column) in the window: no division to undo.
   auto mark = [&](int cx, int cy, Mark value) {
-    const int lx = cx - x0;
-    const int ly = cy - y0;
-    std::uint8_t& m = marks_[static_cast<std::size_t>(ly) * side + lx];
+    const int lx = cx - win.x0;
+    const int ly = cy - win.y0;
+    std::uint8_t& m = marks_[static_cast<std::size_t>(ly) * win.side + lx];
     if (m == kUntouched) touched_.push_back((static_cast<std::uint32_t>(ly) << 16) | static_cast<std::uint32_t>(lx));
     // A return wins over a pass-through from another beam of the same scan.
     if (value > m) m = value;
   };
-
-  const double max_range = config_.max_range;
   for (std::size_t i = 0; i < scan.beams.size(); ++i) {
     const Beam& beam = scan.beams[i];
     // Without a return a beam clears only when the sensor could see: not past something
     // standing on it (blocked), not when the whole scan is dark (blinded).
     if (!beam.has_return() && (beam.blocked || scan.stats.blinded)) continue;
-    const bool hit = beam.has_return() && beam.range <= max_range;
-    Vec2 end;
-    if (hit) {
-      end = {beam.end_x, beam.end_y};
-    } else if (beam.has_return()) {
-      // Clear along the far return's own bearing, up to max_range.
-      end = scan.origin + (Vec2(beam.end_x, beam.end_y) - scan.origin) * (max_range / beam.range);
-    } else {
-      end = scan.origin + max_range * beam_directions_[i];
-    }
-    const Eigen::Vector2i end_cell = cell_of(end);
+    const bool hit = beam.has_return() && beam.range <= config_.max_range;
+    const Eigen::Vector2i end_cell = cell_of(beam_end(scan, i, hit));
     bresenham(sensor_cell.x(), sensor_cell.y(), end_cell.x(), end_cell.y(), [&](int cx, int cy) {
       const bool last = cx == end_cell.x() && cy == end_cell.y();
       mark(cx, cy, (last && hit) ? kHit : kFree);
       return true;
     });
   }
+}
 
-  // Apply one update per touched cell: each scan is one measurement of each cell it saw.
-  const int tx_min = floor_div_tile(x0);
-  const int ty_min = floor_div_tile(y0);
-  const int tiles_x = floor_div_tile(x0 + side - 1) - tx_min + 1;
-  const int tiles_y = floor_div_tile(y0 + side - 1) - ty_min + 1;
+Vec2 OccupancyGrid::beam_end(const BeamScan& scan, std::size_t i, bool hit) const {
+  const Beam& beam = scan.beams[i];
+  const double max_range = config_.max_range;
+  if (hit) return Vec2(beam.end_x, beam.end_y);
+  // Clear along the far return's own bearing, up to max_range.
+  if (beam.has_return()) return scan.origin + (Vec2(beam.end_x, beam.end_y) - scan.origin) * (max_range / beam.range);
+  return scan.origin + max_range * beam_directions_[i];
+}
+
+// One update per touched cell: each scan is one measurement of each cell it saw.
+void OccupancyGrid::apply_marks(ScanWindow win, IntegrateStats& stats) {
+  const int tx_min = floor_div_tile(win.x0);
+  const int ty_min = floor_div_tile(win.y0);
+  const int tiles_x = floor_div_tile(win.x0 + win.side - 1) - tx_min + 1;
+  const int tiles_y = floor_div_tile(win.y0 + win.side - 1) - ty_min + 1;
   std::vector<Tile*> window_tiles(static_cast<std::size_t>(tiles_x) * tiles_y, nullptr);
   const float l_free = static_cast<float>(config_.l_free);
   const float l_occ = static_cast<float>(config_.l_occ);
@@ -205,9 +219,9 @@ IntegrateStats OccupancyGrid::integrate_raw(const Scalar* xyz, std::size_t n, st
   for (const std::uint32_t packed : touched_) {
     const int lx = static_cast<int>(packed & 0xffffu);
     const int ly = static_cast<int>(packed >> 16);
-    std::uint8_t& m = marks_[static_cast<std::size_t>(ly) * side + lx];
-    const int cx = x0 + lx;
-    const int cy = y0 + ly;
+    std::uint8_t& m = marks_[static_cast<std::size_t>(ly) * win.side + lx];
+    const int cx = win.x0 + lx;
+    const int cy = win.y0 + ly;
     Tile*& tile = window_tiles[static_cast<std::size_t>((floor_div_tile(cy) - ty_min) * tiles_x +
                                                         (floor_div_tile(cx) - tx_min))];
     if (!tile) tile = &tile_for_cell(cx, cy, &stats.tiles_allocated);
@@ -216,10 +230,7 @@ IntegrateStats OccupancyGrid::integrate_raw(const Scalar* xyz, std::size_t n, st
       // A return inside a cell that was vacated this very cycle is new evidence of a
       // static object: start it from l_init rather than from the reset floor, so walls
       // next to a person who walks away do not flicker out for several scans.
-      if (!vacated_now_.empty() &&
-          std::binary_search(vacated_now_.begin(), vacated_now_.end(), cell_key(cx, cy))) {
-        l = l_init;
-      }
+      if (vacated_this_cycle(cx, cy)) l = l_init;
       l = clamp(l + l_occ);
       ++stats.cells_occupied;
     } else {
@@ -229,7 +240,10 @@ IntegrateStats OccupancyGrid::integrate_raw(const Scalar* xyz, std::size_t n, st
     m = kUntouched;
   }
   touched_.clear();
-  return stats;
+}
+
+bool OccupancyGrid::vacated_this_cycle(int cx, int cy) const {
+  return !vacated_now_.empty() && std::binary_search(vacated_now_.begin(), vacated_now_.end(), cell_key(cx, cy));
 }
 
 template IntegrateStats OccupancyGrid::integrate_raw<double>(const double*, std::size_t, std::size_t,

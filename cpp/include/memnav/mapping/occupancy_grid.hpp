@@ -131,6 +131,15 @@ class OccupancyGrid {
   float clamp(float value) const {
     return std::min(std::max(value, static_cast<float>(config_.l_min)), static_cast<float>(config_.l_max));
   }
+  struct ScanWindow;
+  ScanWindow scan_window(const Eigen::Vector2i& sensor_cell);
+  /// Marks every cell the beams of `scan` pass (kFree) or end in (kHit).
+  void trace_beams(const BeamScan& scan, const Eigen::Vector2i& sensor_cell, ScanWindow win);
+  /// Where beam i of `scan` stops clearing; `hit` when it ends in a return within max_range.
+  Vec2 beam_end(const BeamScan& scan, std::size_t i, bool hit) const;
+  /// Applies the marks to the tiles and clears them.
+  void apply_marks(ScanWindow win, IntegrateStats& stats);
+  bool vacated_this_cycle(int cx, int cy) const;
 
   GridConfig config_;
   std::vector<Vec2> beam_directions_;  ///< unit vector of each beam's centre bearing
