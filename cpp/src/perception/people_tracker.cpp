@@ -61,6 +61,10 @@ void PeopleTracker::correct(PersonTrack& t, const Vec2& z) const {
   t.covariance = 0.5 * (t.covariance + t.covariance.transpose());
 }
 
+namespace {
+constexpr double kForbidden = 1e18;  // the cost of a pair outside the gate
+}  // namespace
+
 Tracks PeopleTracker::update(const std::vector<Detection>& detections, double stamp) {
   if (started_ && stamp < stamp_)
     throw std::invalid_argument("tracker stamp " + std::to_string(stamp) + " s is older than the last, " +
@@ -68,17 +72,29 @@ Tracks PeopleTracker::update(const std::vector<Detection>& detections, double st
   const double dt = started_ ? stamp - stamp_ : 0.0;
   started_ = true;
   stamp_ = stamp;
-  const TrackerConfig& c = config_;
-  const double r = c.measurement_std * c.measurement_std;
-
   for (PersonTrack& t : tracks_)
     if (t.hits >= 2) predict(t, dt);
+  const std::vector<int> assigned = optimal_assignment(gated_costs(detections, stamp), kForbidden);
+  std::vector<char> used(detections.size(), 0);
+  for (std::size_t i = 0; i < tracks_.size(); ++i) {
+    const int j = assigned[i];
+    if (j < 0) continue;
+    used[static_cast<std::size_t>(j)] = 1;
+    add_detection(tracks_[i], detections[static_cast<std::size_t>(j)], stamp);
+  }
+  drop_lost_tracks(stamp);
+  for (std::size_t j = 0; j < detections.size(); ++j)
+    if (!used[j]) start_track(detections[j], stamp);
+  return published();
+}
 
-  // Cost: squared Mahalanobis distance. A one-detection track has no velocity yet: its
-  // gate is the distance a person can walk since, spread as a 1-sigma disc of gate sigma.
+// Cost: squared Mahalanobis distance. A one-detection track has no velocity yet: its
+// gate is the distance a person can walk since, spread as a 1-sigma disc of gate sigma.
+Eigen::MatrixXd PeopleTracker::gated_costs(const std::vector<Detection>& detections, double stamp) const {
+  const TrackerConfig& c = config_;
+  const double r = c.measurement_std * c.measurement_std;
   const auto n = static_cast<Eigen::Index>(tracks_.size()), m = static_cast<Eigen::Index>(detections.size());
-  const double forbidden = 1e18;
-  Eigen::MatrixXd cost = Eigen::MatrixXd::Constant(n, m, forbidden);
+  Eigen::MatrixXd cost = Eigen::MatrixXd::Constant(n, m, kForbidden);
   for (Eigen::Index i = 0; i < n; ++i) {
     const PersonTrack& t = tracks_[static_cast<std::size_t>(i)];
     Eigen::Matrix2d S;
@@ -98,55 +114,56 @@ Tracks PeopleTracker::update(const std::vector<Detection>& detections, double st
       if (d2 <= c.gate * c.gate && d.norm() <= reach) cost(i, j) = d2;
     }
   }
-  const std::vector<int> assigned = optimal_assignment(cost, forbidden);
+  return cost;
+}
 
-  std::vector<char> used(static_cast<std::size_t>(m), 0);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const int j = assigned[static_cast<std::size_t>(i)];
-    if (j < 0) continue;
-    used[static_cast<std::size_t>(j)] = 1;
-    PersonTrack& t = tracks_[static_cast<std::size_t>(i)];
-    const Detection& det = detections[static_cast<std::size_t>(j)];
-    if (t.hits == 1) {
-      // Second detection: position and velocity from the two, with their covariance.
-      const double span = stamp - t.last_seen;
-      if (span > 1e-6) {
-        t.track.velocity = (det.position - t.track.position) / span;
-        t.covariance.setZero();
-        t.covariance(0, 0) = t.covariance(1, 1) = r;
-        t.covariance(0, 2) = t.covariance(2, 0) = t.covariance(1, 3) = t.covariance(3, 1) = r / span;
-        t.covariance(2, 2) = t.covariance(3, 3) = 2.0 * r / (span * span);
-      }
-      t.track.position = det.position;
-    } else {
-      correct(t, det.position);
-    }
-    if (det.source != DetectionSource::Recovered)
-      t.track.radius += c.radius_gain * (det.radius - t.track.radius);
-    ++t.hits;
-    t.last_seen = stamp;
+// Track t's assigned detection.
+void PeopleTracker::add_detection(PersonTrack& t, const Detection& det, double stamp) const {
+  if (t.hits == 1) {
+    initialise_velocity(t, det.position, stamp);
+  } else {
+    correct(t, det.position);
   }
-  // A track coasts at most as long as it has been seen: a person tracked for seconds
-  // keeps its track through a second of occlusion, a flicker on a wall corner does not
-  // linger as a phantom.
+  if (det.source != DetectionSource::Recovered) t.track.radius += config_.radius_gain * (det.radius - t.track.radius);
+  ++t.hits;
+  t.last_seen = stamp;
+}
+
+// Second detection: position and velocity from the two, with their covariance.
+void PeopleTracker::initialise_velocity(PersonTrack& t, const Vec2& z, double stamp) const {
+  const double r = config_.measurement_std * config_.measurement_std;
+  const double span = stamp - t.last_seen;
+  if (span > 1e-6) {
+    t.track.velocity = (z - t.track.position) / span;
+    t.covariance.setZero();
+    t.covariance(0, 0) = t.covariance(1, 1) = r;
+    t.covariance(0, 2) = t.covariance(2, 0) = t.covariance(1, 3) = t.covariance(3, 1) = r / span;
+    t.covariance(2, 2) = t.covariance(3, 3) = 2.0 * r / (span * span);
+  }
+  t.track.position = z;
+}
+
+// A track coasts at most as long as it has been seen: a person tracked for seconds
+// keeps its track through a second of occlusion, a flicker on a wall corner does not
+// linger as a phantom.
+void PeopleTracker::drop_lost_tracks(double stamp) {
   tracks_.erase(std::remove_if(tracks_.begin(), tracks_.end(),
                                [&](const PersonTrack& t) {
-                                 const double coast = std::min(c.max_coast, t.last_seen - t.first_seen);
+                                 const double coast = std::min(config_.max_coast, t.last_seen - t.first_seen);
                                  return stamp - t.last_seen > coast + 1e-9;
                                }),
                 tracks_.end());
-  for (Eigen::Index j = 0; j < m; ++j) {
-    if (used[static_cast<std::size_t>(j)]) continue;
-    const Detection& det = detections[static_cast<std::size_t>(j)];
-    PersonTrack t;
-    t.track = Track{next_id_++, det.position, Vec2::Zero(), det.radius};
-    t.covariance = Eigen::Matrix4d::Zero();
-    t.covariance(0, 0) = t.covariance(1, 1) = r;
-    t.hits = 1;
-    t.first_seen = t.last_seen = stamp;
-    tracks_.push_back(t);
-  }
-  return published();
+}
+
+void PeopleTracker::start_track(const Detection& det, double stamp) {
+  const double r = config_.measurement_std * config_.measurement_std;
+  PersonTrack t;
+  t.track = Track{next_id_++, det.position, Vec2::Zero(), det.radius};
+  t.covariance = Eigen::Matrix4d::Zero();
+  t.covariance(0, 0) = t.covariance(1, 1) = r;
+  t.hits = 1;
+  t.first_seen = t.last_seen = stamp;
+  tracks_.push_back(t);
 }
 
 Tracks PeopleTracker::published() const {

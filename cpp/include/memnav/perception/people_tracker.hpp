@@ -52,6 +52,11 @@ class PeopleTracker {
  private:
   void predict(PersonTrack& t, double dt) const;
   void correct(PersonTrack& t, const Vec2& z) const;
+  Eigen::MatrixXd gated_costs(const std::vector<Detection>& detections, double stamp) const;
+  void add_detection(PersonTrack& t, const Detection& det, double stamp) const;
+  void initialise_velocity(PersonTrack& t, const Vec2& z, double stamp) const;
+  void drop_lost_tracks(double stamp);
+  void start_track(const Detection& det, double stamp);
 
   TrackerConfig config_;
   std::vector<PersonTrack> tracks_;
