@@ -1,4 +1,4 @@
-"""Control step benchmark (issue 4): stage selection + guidance + QP with 10 environment
+"""Control step benchmark: stage selection + guidance + QP with 10 environment
 GPDFs of n_s = 100 and 10 walking people (circles), at 400 robot states. Pinned to one core.
 
     .venv/bin/python bench/bench_control.py [--states 400]

@@ -19,7 +19,7 @@ import memnav
 from memnav.io import load_ros_map, read_ros_map
 from memnav.reference.grid_numpy import NumpyGrid
 from memnav.sim import RasterLidar
-from memnav.worlds import load_world
+from memnav.sim.scenarios import load_world
 
 
 def timed(fn, repeats: int) -> np.ndarray:

@@ -1,4 +1,4 @@
-"""People perception benchmark (issue 6): the C++ perception on one core, YOLO on all.
+"""People perception benchmark: the C++ perception on one core, YOLO on all.
 
     .venv/bin/python bench/bench_perception.py [--repeats 300] [--yolo-repeats 20] [--device cpu]
 

@@ -1,4 +1,4 @@
-"""Simulator and closed-loop benchmarks (issue 5), one core.
+"""Simulator and closed-loop benchmarks, one core.
 
     .venv/bin/python bench/bench_sim.py            # LiDAR and closed-loop step timing
     .venv/bin/python bench/bench_sim.py --table    # also every scenario and method, 5 seeds, with and without people
@@ -27,7 +27,7 @@ from memnav.sim.people import walkers_for
 from memnav.sim.raster_lidar import RasterLidar
 from memnav.sim.runner import run_episode
 from memnav.sim.world import SimWorld
-from memnav.worlds import load_world
+from memnav.sim.scenarios import load_world
 
 
 def timed(fn, items):

@@ -12,7 +12,7 @@ from tqdm import tqdm
 
 from memnav import _core
 from memnav.control import BarrierForm, QpStatus
-from memnav.control_scenarios import CORRIDOR, STATIC_SCENARIOS, min_clearance, run_head_on, run_static
+from memnav.eval.control_scenarios import CORRIDOR, STATIC_SCENARIOS, min_clearance, run_head_on, run_static
 
 
 def config(form, stages=True, yielding=True):

@@ -1,10 +1,10 @@
-"""End-to-end check of the people perception (issue 6): every hospital scenario, 5 seeds,
+"""End-to-end check of the people perception: every hospital scenario, 5 seeds,
 the MCBF controller with --perception fusion, lidar and sim-truth.
 
     .venv/bin/python bench/eval_perception.py [--seeds 5] [--jobs 2]
 
 Per scenario: detection precision, recall and position / velocity RMSE of the published
-tracks against the truth (memnav.detection_score), and success, collisions per encounter
+tracks against the truth (memnav.eval.detection_score), and success, collisions per encounter
 and tortuosity next to the same runs with ground-truth tracks.
 """
 

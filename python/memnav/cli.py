@@ -19,7 +19,7 @@ def _load_world(args: argparse.Namespace):
 
 
 def _run_and_write(args: argparse.Namespace, world, scenario: str, config) -> int:
-    from .episode_outputs import write_episode
+    from .eval.episode_outputs import write_episode
     from .sim.runner import run_episode
 
     from .sim.cameras import CameraRig
@@ -76,7 +76,7 @@ def _config(args: argparse.Namespace) -> int:
 
 
 def _worlds(args: argparse.Namespace) -> int:
-    from .worlds import list_worlds, load_world
+    from .sim.scenarios import list_worlds, load_world
 
     for name in list_worlds():
         world = load_world(name)

@@ -5,7 +5,7 @@ import pytest
 
 import memnav
 from memnav import _core
-from memnav.control_scenarios import STATIC_SCENARIOS, polyline_fields
+from memnav.eval.control_scenarios import STATIC_SCENARIOS, polyline_fields
 
 
 def test_controller_from_config_matches_the_core_controller():

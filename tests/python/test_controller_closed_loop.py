@@ -6,8 +6,8 @@ import pytest
 
 from memnav import _core
 from memnav.control import BarrierForm, QpStatus, Stage
-from memnav.control_scenarios import (CORRIDOR, PERSON_RADIUS, STATIC_SCENARIOS, min_clearance, polyline_fields,
-                                      run_head_on, run_static)
+from memnav.eval.control_scenarios import (CORRIDOR, PERSON_RADIUS, STATIC_SCENARIOS, min_clearance,
+                                           polyline_fields, run_head_on, run_static)
 
 
 def config(form=BarrierForm.HEADING_AUGMENTED, modulation=True, stages=True, yielding=True):

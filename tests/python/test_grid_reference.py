@@ -7,7 +7,7 @@ import memnav
 from memnav.io import read_ros_map
 from memnav.reference.grid_numpy import NumpyGrid
 from memnav.sim import RasterLidar
-from memnav.worlds import load_world
+from memnav.sim.scenarios import load_world
 
 
 @pytest.mark.parametrize("pose", [(-1.6, -4.6, -1.57), (0.5, 0.4, 0.3), (4.0, -9.0, 2.0)])

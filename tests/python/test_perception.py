@@ -11,7 +11,7 @@ import pytest
 import memnav
 from memnav import _core
 from memnav.config import ConfigError, MemnavConfig
-from memnav.detection_score import DetectionScore
+from memnav.eval.detection_score import DetectionScore
 from memnav.sim.cameras import CameraNoise, CameraRig
 from memnav.sim.runner import run_episode
 from memnav.sim.world import SimWorld

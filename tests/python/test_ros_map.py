@@ -6,7 +6,7 @@ import pytest
 import memnav
 from memnav.io import grid_to_ros_map, load_ros_map, read_ros_map, save_ros_map, write_ros_map
 from memnav.io.ros_map import RosMap
-from memnav.worlds import load_world
+from memnav.sim.scenarios import load_world
 from conftest import planar_scan, sensor_pose
 
 

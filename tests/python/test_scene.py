@@ -55,7 +55,7 @@ def test_r_proc_crops_and_extraction_is_deterministic(room_walls):
 
 def test_boundary_points_are_distinct_on_a_cluttered_map():
     from memnav.io import load_ros_map
-    from memnav.worlds import load_world
+    from memnav.sim.scenarios import load_world
 
     grid = load_ros_map(load_world("hospital").map_yaml)
     scene = memnav.SceneExtractor().extract(grid, (-8.5, -12.0))

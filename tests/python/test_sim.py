@@ -10,11 +10,11 @@ import memnav
 from memnav import _core
 from memnav.config import MemnavConfig
 from memnav.io.ros_map import RosMap, write_ros_map
-from memnav.metrics import count_people_events, robot_approach_speeds
+from memnav.eval.metrics import count_people_events, robot_approach_speeds
 from memnav.sim.people import Walker
 from memnav.sim.runner import run_episode
 from memnav.sim.world import SimWorld
-from memnav.worlds import Human
+from memnav.sim.scenarios import Human, load_world
 
 
 @pytest.fixture(scope="module")
@@ -43,7 +43,7 @@ def test_builtin_worlds_load_from_the_package(hospital):
     assert all(len(s.humans) == 20 for s in hospital.scenarios.values())
     # Package data, never ../shared.
     from pathlib import Path
-    assert Path(memnav.__file__).parent in memnav.worlds.load_world("hospital").folder.parents
+    assert Path(memnav.__file__).parent in load_world("hospital").folder.parents
 
 
 def test_lidar_in_the_hospital_sees_floor_walls_and_people(hospital):

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..worlds import Human
+from .scenarios import Human
 
 __all__ = ["Walker", "walkers_for"]
 

@@ -21,9 +21,9 @@ from tqdm import tqdm
 
 from .. import _core
 from ..config import MemnavConfig
-from ..detection_score import DetectionScore
+from ..eval.detection_score import DetectionScore
+from ..eval.metrics import episode_metrics
 from ..geometry import pose_matrix
-from ..metrics import episode_metrics
 from ..navigator import Navigator
 from ..vision.sim_segmenter import SimSegmenter
 from .cameras import CameraRig

@@ -18,7 +18,7 @@ import yaml
 
 from .. import _core
 from ..io.ros_map import RosMap, read_ros_map
-from ..worlds import Scenario, load_world, parse_scenarios
+from .scenarios import Scenario, load_world, parse_scenarios
 
 __all__ = ["SimWorld"]
 

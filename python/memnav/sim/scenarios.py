@@ -1,4 +1,6 @@
-"""The worlds that ship with memnav: AWS RoboMaker hospital and small warehouse.
+"""The scenarios the simulator runs (a start, a goal and the people's routes, from a
+scenarios YAML) and the worlds that ship with memnav: AWS RoboMaker hospital and small
+warehouse.
 
 Each world folder holds a ROS map (``map.yaml`` + ``map.pgm``), ``obstacles.json``
 (polygons with heights) and ``scenarios.yaml``; ``data/worlds/README.md`` documents them.

@@ -1,4 +1,4 @@
-"""The controller's closed-loop scenarios (issue 4): obstacles as polylines of known
+"""The controller's closed-loop scenarios: obstacles as polylines of known
 geometry, turned into GPDFs, and a person walking head-on down a corridor. Used by the
 tests and by ``bench/control_scenarios.py``, which prints the tables of docs/control.md.
 
@@ -11,9 +11,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import _core
-from .control import Episode, run_kinematic
-from .reference.shapes import boundary_points, true_distance
+from .. import _core
+from ..reference.shapes import boundary_points, true_distance
+from ..sim.kinematic import KinematicEpisode, run_kinematic
 
 __all__ = ["Scenario", "STATIC_SCENARIOS", "CORRIDOR", "PERSON_RADIUS", "polyline_fields", "min_clearance",
            "room", "run_static", "run_head_on"]
@@ -31,7 +31,7 @@ def polyline_fields(polylines, spacing: float = 0.05, n_max: int = 400) -> _core
     return fields
 
 
-def min_clearance(episode: Episode, polylines, robot_radius: float = 0.25) -> float:
+def min_clearance(episode: KinematicEpisode, polylines, robot_radius: float = 0.25) -> float:
     """Smallest true distance from the robot centre to any outline, minus the radius [m]."""
     return min(true_distance([np.asarray(l, float)], episode.states[:, :2]).min() for l in polylines) - robot_radius
 

@@ -6,8 +6,8 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from .viz.episode_plot import animate_episode, plot_cameras, plot_timeline, plot_trajectory
-from .viz.grid_plot import plot_grid
+from ..viz.episode_plot import animate_episode, plot_cameras, plot_timeline, plot_trajectory
+from ..viz.grid_plot import plot_grid
 
 __all__ = ["write_episode"]
 
