@@ -14,6 +14,7 @@ from .field import CircleField, FieldKind, FieldSet, Gpdf
 from .geometry import Track, pose_matrix
 from .mapping import GridArray, OccupancyGrid
 from .navigator import NavCommand, Navigator
+from .perception import PeoplePerception
 from .scene import SceneExtractor
 
 PinholeCamera = _core.PinholeCamera  # K 3 x 3 [px], width, height [px], camera -> LiDAR 4 x 4
@@ -27,5 +28,6 @@ __all__ = [
     "ConfigError", "ControlConfig", "FieldsConfig", "GridConfig", "MemnavConfig", "PerceptionConfig", "RobotConfig",
     "SceneConfig", "PinholeCamera",
     "Controller", "CircleField", "FieldKind", "FieldSet", "Gpdf",
-    "Track", "pose_matrix", "GridArray", "OccupancyGrid", "Navigator", "NavCommand", "SceneExtractor", "_core",
+    "Track", "pose_matrix", "GridArray", "OccupancyGrid", "Navigator", "NavCommand", "PeoplePerception",
+    "SceneExtractor", "_core",
 ]

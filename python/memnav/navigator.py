@@ -1,14 +1,15 @@
 """memnav.Navigator: the one object a robot program scripts against.
 
-It owns the pipeline of the C++ core: the people perception (LiDAR branch, camera masks,
-cross-checks, tracker), the occupancy grid (memory), the scene extractor, the distance
-fields, the route planner and the MCBF-QP controller. Images are segmented when they
-arrive (``update_images``); perception and mapping run at the scan rate (``update_scan``),
-with the latest masks while they are recent (``perception.image_timeout``) and on the
-LiDAR alone otherwise; control runs at its own, faster rate (``control``) on the latest
-fields, with the people moved along their velocities to the control time. The route over
-the remembered grid is replanned at scans (``route.replan_period``) and whenever the goal
-changes; the controller steers to its waypoint.
+It owns the pipeline of the C++ core: the people perception (``memnav.perception``: LiDAR
+branch, camera masks, cross-checks, tracker), the occupancy grid (memory), the scene
+extractor, the distance fields, the route planner and the MCBF-QP controller. Images are
+segmented when they arrive (``update_images``); perception and mapping run at the scan
+rate (``update_scan``), with the latest masks while they are recent
+(``perception.image_timeout``) and on the LiDAR alone otherwise; control runs at its own,
+faster rate (``control``) on the latest fields, with the people moved along their
+velocities to the control time. The route over the remembered grid is replanned at scans
+(``route.replan_period``) and whenever the goal changes; the controller steers to its
+waypoint.
 
 Example::
 
@@ -25,7 +26,6 @@ With ``perception.mode: external`` the people come from your own tracker instead
 
 from __future__ import annotations
 
-import logging
 import time
 from dataclasses import dataclass, field
 
@@ -37,11 +37,10 @@ from .control import Controller
 from .field import FieldSet
 from .geometry import as_points_xyz, as_pose_matrix, as_tracks
 from .mapping import OccupancyGrid
+from .perception import PeoplePerception
 from .scene import SceneExtractor
 
 __all__ = ["Navigator", "NavCommand", "ScanUpdate", "ImageUpdate", "as_pinhole_cameras"]
-
-_log = logging.getLogger(__name__)
 
 
 @dataclass
@@ -118,26 +117,27 @@ class Navigator:
             segmenter = UltralyticsSegmenter(weights=p.segmenter_weights, classes=[p.person_class],
                                              conf=p.segmenter_conf, device=p.segmenter_device, imgsz=p.segmenter_imgsz)
         self.segmenter = segmenter
-        mode = p.mode
-        self.perception = _core.PeoplePerception(*self.config.perception.to_core()) if mode != "external" else None
-        self._masks: list = []
-        self._cameras: list = []
-        self._images_stamp = -np.inf
-        self._images_pose: np.ndarray | None = None
-        self._perception_used = mode
+        self.reset()
+
+    def reset(self) -> None:
+        """A new episode in a new place: a fresh people perception (tracks and masks), grid,
+        scene extractor, controller and route planner; no scene, fields, tracks, route goal or
+        position. The configuration and the segmenter stay."""
+        self.perception = PeoplePerception(self.config.perception) if self.config.perception.mode != "external" \
+            else None
         self.grid = OccupancyGrid(self.config.grid)
         self.extractor = SceneExtractor(self.config.scene, self.config.robot)
         self.controller = Controller(self.config)
-        self.scene = None
-        self.fields: FieldSet | None = None
-        self._fields_stamp = 0.0
-        self._tracks: list = []
-        self._tracks_stamp = 0.0
         route = self.config.route
         self.route_planner = _core.RoutePlanner(route.to_core(self.config.robot)) if route.enabled else None
-        self._route_goal: np.ndarray | None = None
-        self._route_stamp = -np.inf
-        self._position: np.ndarray | None = None
+        self.scene = None
+        self.fields: FieldSet | None = None
+        self._fields_stamp = 0.0               # [s] when the fields were built
+        self._tracks: list = []                # _core.Track in use, world frame
+        self._tracks_stamp = 0.0               # [s] when they were estimated
+        self._route_goal: np.ndarray | None = None  # (x, y) [m] the route was last planned to
+        self._route_stamp = -np.inf            # [s] of that plan
+        self._position: np.ndarray | None = None    # (x, y) [m] at the last control call
 
     def update_tracks(self, tracks, stamp: float) -> None:
         """The people (``memnav.Track`` or (id, (x, y), (vx, vy), radius) tuples, world
@@ -150,64 +150,38 @@ class Navigator:
         self._tracks_stamp = float(stamp)
 
     def update_images(self, images, cameras, stamp: float, sensor_pose=None) -> ImageUpdate:
-        """Segments one image per camera taken at ``stamp`` [s] and keeps the masks for the
-        next scans. ``cameras[k]`` (``as_pinhole_cameras``) is the camera of ``images[k]``,
-        its pose given in the LiDAR frame. ``sensor_pose``: the LiDAR's 4 x 4 pose in the
-        world when the images were taken; with it, a later scan is projected into the
-        cameras where they were, not where they are (the robot may have turned since).
-        Raises RuntimeError without a segmenter and ValueError for a count mismatch or a
-        stamp older than the last images'."""
+        """Segments one image per camera taken at ``stamp`` [s] and hands the masks to the
+        people perception for the next scans (with ``perception.mode: external`` they are
+        only returned). ``cameras[k]`` (``as_pinhole_cameras``) is the camera of
+        ``images[k]``, its pose given in the LiDAR frame. ``sensor_pose``: the LiDAR's 4 x 4
+        pose in the world when the images were taken; with it, a later scan is projected
+        into the cameras where they were, not where they are (the robot may have turned
+        since). Raises RuntimeError without a segmenter and ValueError for a count mismatch
+        or a stamp older than the last images'."""
         if self.segmenter is None:
             raise RuntimeError("Navigator.update_images() needs a segmenter: Navigator(config, segmenter=...)")
         cameras = as_pinhole_cameras(cameras)
         if len(cameras) != len(images):
             raise ValueError(f"{len(images)} images but {len(cameras)} cameras")
-        if float(stamp) < self._images_stamp:
-            raise ValueError(f"image stamp {stamp} s is older than the last one, {self._images_stamp} s")
+        if self.perception is not None:
+            self.perception.check_images_stamp(stamp)
         t0 = time.perf_counter()
         masks = self.segmenter.segment(images)
         ms = (time.perf_counter() - t0) * 1e3
-        self._masks = [m.to_core() for m in masks]
-        self._cameras = cameras
-        self._images_stamp = float(stamp)
-        self._images_pose = as_pose_matrix(sensor_pose) if sensor_pose is not None else None
+        if self.perception is not None:
+            self.perception.set_masks(masks, cameras, stamp, sensor_pose)
         return ImageUpdate(masks, ms)
-
-    def _cameras_for_scan(self, scan_pose: np.ndarray) -> list:
-        """The cameras as seen from the LiDAR at ``scan_pose``: moved by the LiDAR's motion
-        since the images, when their pose is known."""
-        if self._images_pose is None:
-            return self._cameras
-        motion = np.linalg.inv(scan_pose) @ self._images_pose  # LiDAR then, in the LiDAR now
-        return [_core.PinholeCamera(c.K, c.width, c.height, motion @ c.camera_to_sensor) for c in self._cameras]
 
     @property
     def perception_mode(self) -> str:
         """The perception the last scan ran: "fusion", "lidar" (configured, or the fallback
         while images are missing) or "external"."""
-        return self._perception_used
+        return self.perception.mode if self.perception is not None else "external"
 
     @property
     def tracks(self) -> list:
         """The people in use (``memnav.Track``, world frame) as of ``tracks_stamp``."""
         return list(self._tracks)
-
-    def _perceive(self, points, pose, stamp: float) -> str:
-        """Runs the navigator's own people perception on one scan; returns what ran."""
-        fresh = stamp - self._images_stamp <= self.config.perception.image_timeout + 1e-9
-        use_images = self.config.perception.mode == "fusion" and fresh and bool(self._cameras)
-        used = "fusion" if use_images else "lidar"
-        if used != self._perception_used and self.config.perception.mode == "fusion":
-            if used == "lidar":
-                _log.warning("no images for %.2f s: people perception falls back to the LiDAR alone",
-                             stamp - self._images_stamp if np.isfinite(self._images_stamp) else float("inf"))
-            else:
-                _log.info("images again: people perception back to fusion")
-        self._perception_used = used
-        self._tracks = self.perception.update(points, pose, self._cameras_for_scan(pose) if use_images else [],
-                                              self._masks if use_images else [], stamp)
-        self._tracks_stamp = stamp
-        return used
 
     @property
     def tracks_stamp(self) -> float:
@@ -215,6 +189,7 @@ class Navigator:
         return self._tracks_stamp
 
     def _tracks_at(self, stamp: float) -> list:
+        """The tracks moved along their velocities to ``stamp`` [s]."""
         dt = stamp - self._tracks_stamp
         return [_core.Track(t.id, t.position + dt * t.velocity, t.velocity, t.radius) for t in self._tracks]
 
@@ -225,28 +200,41 @@ class Navigator:
         t0 = time.perf_counter()
         pose = as_pose_matrix(sensor_pose)
         points = as_points_xyz(points_xyz, "points_xyz")
-        used, perception_ms = "external", 0.0
+        stamp = float(stamp)
+        perception_ms = 0.0
         if self.perception is not None:
-            used = self._perceive(points, pose, float(stamp))
+            self._tracks = self.perception.update(points, pose, stamp)
+            self._tracks_stamp = stamp
             perception_ms = (time.perf_counter() - t0) * 1e3
-        tracks = self._tracks_at(float(stamp))
+        tracks = self._tracks_at(stamp)
         stats = self.grid.integrate(points, pose, tracks=tracks)
         self.scene = self.extractor.extract(self.grid, pose[:2, 3], tracks)
         self.fields = FieldSet.from_scene(self.scene, tracks, self.config.fields, previous=self.fields)
-        self._fields_stamp = float(stamp)
-        route = None
-        if (self._route_goal is not None and
-                float(stamp) - self._route_stamp >= self.config.route.replan_period):
-            start = self._position if self._position is not None else pose[:2, 3]
-            route = self._replan(start, self._route_goal, float(stamp), tracks)
+        self._fields_stamp = stamp
+        start = self._position if self._position is not None else pose[:2, 3]
+        route = self._replan_if_due(start, self._route_goal, stamp, at_scan=True)
         s = self.fields.core.stats
         return ScanUpdate(stats, len(self.scene.environment), len(self.scene.dynamic), s.fitted, s.reused,
-                          (time.perf_counter() - t0) * 1e3, route, used, perception_ms, tracks)
+                          (time.perf_counter() - t0) * 1e3, route, self.perception_mode, perception_ms, tracks)
 
-    def _replan(self, start, goal, stamp: float, tracks) -> _core.Route:
+    def _replan_if_due(self, start, goal, stamp: float, at_scan: bool) -> _core.Route | None:
+        """The one place the route is planned, from ``start`` to ``goal`` (x, y) [m] at
+        ``stamp`` [s], over the grid with the tracks moved to ``stamp``. A scan (``at_scan``)
+        replans once ``route.replan_period`` [s] has passed since the last plan; a control
+        call plans at once for a goal other than the last one planned to. Returns the new
+        route, or None when no plan was due (or there is no goal, or no planner)."""
+        if self.route_planner is None or goal is None:
+            return None
+        if at_scan:
+            due = stamp - self._route_stamp >= self.config.route.replan_period
+        else:
+            due = self._route_goal is None or not np.array_equal(goal, self._route_goal)
+        if not due:
+            return None
         self._route_goal = np.array(goal, dtype=float)
         self._route_stamp = stamp
-        return self.route_planner.plan(self.grid.core, np.asarray(start, dtype=float), self._route_goal, tracks)
+        return self.route_planner.plan(self.grid.core, np.asarray(start, dtype=float), self._route_goal,
+                                       self._tracks_at(stamp))
 
     @property
     def route(self) -> _core.Route | None:
@@ -262,17 +250,13 @@ class Navigator:
             raise RuntimeError("Navigator.control() before the first update_scan(): there is nothing to steer by")
         t0 = time.perf_counter()
         goal = np.asarray(goal, dtype=float)
+        stamp = float(stamp)
         self._position = np.asarray(pose[:2], dtype=float)
         target = goal
         if self.route_planner is not None:
-            if self._route_goal is None or not np.array_equal(goal, self._route_goal):
-                self._replan(self._position, goal, float(stamp), self._tracks_at(float(stamp)))
+            self._replan_if_due(self._position, goal, stamp, at_scan=False)
             target = self.route_planner.waypoint(self._position, goal)
-        fields = self.fields.core.advanced(float(stamp) - self._fields_stamp)
+        fields = self.fields.core.advanced(stamp - self._fields_stamp)
         out = self.controller.step(pose, velocity, target, fields)
         ms = (time.perf_counter() - t0) * 1e3
         return NavCommand(out.command.v, out.command.omega, out.stage, out.status, out, ms, np.asarray(target))
-
-    def reset(self) -> None:
-        """A new episode in a new place: forgets the map, the fields, the tracks and the masks."""
-        self.__init__(self.config, self.segmenter)

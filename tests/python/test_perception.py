@@ -97,10 +97,28 @@ def test_masks_from_before_a_turn_are_matched_where_the_cameras_were():
         nav = memnav.Navigator(segmenter=SimSegmenter())
         nav.update_images(frames, rig.pinhole_cameras(LIDAR_HEIGHT), 0.0, then if with_pose else None)
         nav.update_scan(scan, now, 0.1)
-        return [(str(d.source).split(".")[-1], tuple(np.round(d.position, 1))) for d in nav.perception.cross_check.detections]
+        return [(str(d.source).split(".")[-1], tuple(np.round(d.position, 1))) for d in nav.perception.core.cross_check.detections]
 
     assert kept_after_turn(True) == [("FUSED", (3.0, 1.2))]
     assert ("FUSED", (3.0, 1.2)) not in kept_after_turn(False)  # the masks land beside the people
+
+
+def test_images_older_than_the_last_are_refused_before_they_are_segmented():
+    segmented = []
+
+    class CountingSegmenter(SimSegmenter):
+        def segment(self, frames):
+            segmented.append(len(frames))
+            return super().segment(frames)
+
+    world, person, rig, _ = _pillar_and_person()
+    frames = rig.render(world, [person], 0.0, 0.0, 0.0, np.random.default_rng(0))
+    cameras = rig.pinhole_cameras(LIDAR_HEIGHT)
+    nav = memnav.Navigator(segmenter=CountingSegmenter())
+    nav.update_images(frames, cameras, 1.0)
+    with pytest.raises(ValueError, match="older than the last one"):
+        nav.update_images(frames, cameras, 0.9)
+    assert segmented == [len(frames)]
 
 
 def test_detection_score_counts_hidden_people_fairly():

@@ -1,0 +1,64 @@
+"""The Navigator's own state: what reset() forgets, and when the route is planned."""
+
+import numpy as np
+import pytest
+
+import memnav
+from memnav.vision import SimSegmenter
+
+PERSON = ((1.5, -1.0), 0.3)  # a disc the LiDAR alone takes for a person: centre [m], radius [m]
+
+
+def drive(nav, scan, walls, goal, steps=8):
+    """Scans at 10 Hz, each followed by a control call, along the x axis toward ``goal``;
+    returns what each step gave (sets, fits, tracks, command, waypoint)."""
+    out = []
+    for k in range(steps):
+        t, x = 0.1 * k, 0.05 * k
+        update = nav.update_scan(scan((x, 0.0), walls, discs=[PERSON]), memnav.pose_matrix(x, 0.0, 0.5, 0.0), t)
+        cmd = nav.control((x, 0.0, 0.0), (0.3, 0.0), goal, t + 0.05)
+        out.append((update.environment_sets, update.fitted, len(update.tracks), update.perception,
+                    cmd.v, cmd.omega, *cmd.waypoint))
+    return out
+
+
+def test_reset_gives_a_fresh_navigator_with_the_same_config_and_segmenter(scan, room_walls):
+    cfg = memnav.MemnavConfig()
+    segmenter = SimSegmenter()
+    fresh = drive(memnav.Navigator(cfg, segmenter=segmenter), scan, room_walls, (2.0, 1.0))
+    assert fresh[-1][2] == 1  # the disc became a track: the perception has state to forget
+
+    nav = memnav.Navigator(cfg, segmenter=segmenter)
+    drive(nav, scan, room_walls, (-2.0, -1.0))  # an episode with another goal
+    nav.reset()
+    assert nav.config is cfg and nav.segmenter is segmenter
+    assert nav.fields is None and nav.scene is None and nav.route is None and nav.tracks == []
+    assert nav.grid.num_tiles == 0 and nav.perception_mode == "fusion"
+    with pytest.raises(RuntimeError, match="before the first update_scan"):
+        nav.control((0.0, 0.0, 0.0), (0.0, 0.0), (2.0, 1.0), 0.0)
+    again = drive(nav, scan, room_walls, (2.0, 1.0))
+    assert [row[:4] for row in again] == [row[:4] for row in fresh]
+    np.testing.assert_allclose([row[4:] for row in again], [row[4:] for row in fresh], atol=1e-9)
+
+
+def test_the_route_is_planned_for_a_new_goal_at_once_and_replanned_only_at_scans(scan, room_walls):
+    cfg = memnav.MemnavConfig.from_dict({"perception": {"mode": "external"}, "route": {"replan_period": 0.5}})
+    nav = memnav.Navigator(cfg)
+    nav.update_tracks([], 0.0)
+    here, there = (0.0, 0.0), (0.5, 0.0)
+    a, b = np.array([2.0, 1.0]), np.array([-2.0, -1.0])
+
+    def scan_at(xy, t):
+        return nav.update_scan(scan(xy, room_walls), memnav.pose_matrix(*xy, 0.5, 0.0), t).route
+
+    assert scan_at(here, 0.0) is None  # no goal yet
+    nav.control((*here, 0.0), (0.0, 0.0), a, 0.05)  # a new goal: planned from here
+    assert nav.route.path[0] == pytest.approx(here, abs=0.1) and nav.route.path[-1] == pytest.approx(a, abs=0.1)
+    assert scan_at(here, 0.3) is None  # within the replan period
+    nav.control((*there, 0.0), (0.0, 0.0), a, 0.6)  # the same goal, period over: a control call does not replan
+    assert nav.route.path[0] == pytest.approx(here, abs=0.1)
+    replanned = scan_at(there, 0.6)  # a scan does, from where the robot last was
+    assert replanned is not None and replanned.path[0] == pytest.approx(there, abs=0.1)
+    assert nav.route.path[0] == pytest.approx(there, abs=0.1)
+    nav.control((*there, 0.0), (0.0, 0.0), b, 0.65)  # a new goal at once, within the period
+    assert nav.route.path[-1] == pytest.approx(b, abs=0.1)
