@@ -86,8 +86,211 @@ def _visible_people(scan, ids: list, centres: list, cfg: MemnavConfig, position:
                     dtype=bool)
 
 
+def _world_hits(scan, position: np.ndarray, yaw: float) -> np.ndarray:
+    """The scan's returns off the floor, (M, 2) in the world frame [m], for the animation."""
+    c, s = math.cos(yaw), math.sin(yaw)
+    p = scan.points
+    return np.stack([position[0] + c * p[:, 0] - s * p[:, 1], position[1] + s * p[:, 0] + c * p[:, 1]], 1)[
+        np.asarray(scan.kind) != int(_core.HitKind.FLOOR)]
+
+
 def _median_p99(ms: list) -> dict:
     return {"median": float(np.median(ms)) if ms else None, "p99": float(np.percentile(ms, 99)) if ms else None}
+
+
+def _check_start_and_goal(world: SimWorld, sc, cfg: MemnavConfig) -> None:
+    """Raises ValueError when the scenario's start or goal is nearer an obstacle than the
+    robot radius."""
+    radius = cfg.robot.radius
+    for name, xy in (("start", sc.start[:2]), ("goal", sc.goal)):
+        c = world.clearance(xy, cfg.sim.body_height)
+        if c < radius:
+            raise ValueError(f"scenario '{sc.id}': the {name} ({xy[0]:.2f}, {xy[1]:.2f}) is {c:.2f} m from an "
+                             f"obstacle, less than the robot radius {radius} m")
+
+
+@dataclass
+class _Records:
+    """What an episode records as it runs: per control step (states and truth before the
+    step, then the command), per scan, and the snapshots."""
+
+    states: list = field(default_factory=list)      # (x, y, yaw) true
+    people: list = field(default_factory=list)      # P true centres (x, y)
+    clearance: list = field(default_factory=list)   # robot disc to static geometry [m]
+    commands: list = field(default_factory=list)    # (v, omega) applied
+    stages: list = field(default_factory=list)
+    statuses: list = field(default_factory=list)
+    temporary: list = field(default_factory=list)   # a temporary goal steered the step
+    step_ms: list = field(default_factory=list)     # the navigator's control call [ms]
+    scan_ms: list = field(default_factory=list)     # the navigator's scan update [ms]
+    plan_ms: list = field(default_factory=list)     # route plans [ms]
+    perception_ms: list = field(default_factory=list)
+    fallback_scans: int = 0                         # fusion scans that ran on the LiDAR alone
+    frames: list = field(default_factory=list)      # snapshots for the animation
+    last_hits: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))  # the last scan's, world frame
+    camera_snapshot: list | None = None             # the CameraFrames that saw the most people
+    camera_seen: int = -1                           # how many people they saw
+
+
+class _EpisodeRun:
+    """One episode in progress: the simulated robot, people, LiDAR and cameras, the
+    navigator under test, and the records. ``step(k)`` runs control period k."""
+
+    def __init__(self, world: SimWorld, sc, method: str, seed: int, cfg: MemnavConfig, people: bool,
+                 frame_every: float | None, cameras: CameraRig | None, perception: str):
+        self.world, self.sc, self.method, self.seed, self.cfg = world, sc, method, int(seed), cfg
+        self.perception, self.cameras = perception, cameras
+        sim = cfg.sim
+        self.dt = cfg.control.dt
+        self.scan_every = max(1, int(round(1.0 / (sim.sensor_rate * self.dt))))
+        self.steps = int(math.ceil(sim.timeout / self.dt))
+        self.delay_steps = int(round(sim.track_delay / self.dt))
+        self.frame_steps = max(1, int(round(frame_every / self.dt))) if frame_every else 0
+        self.rng = np.random.default_rng(seed)  # localisation, track and camera noise
+        self.lidar_rng = _core.Rng(int(seed) * 7919 + 17)
+        self.lidar = _core.Lidar(sim.lidar_config())
+        self.walkers = walkers_for(sc.humans, seed, enabled=people)
+        self.nav = Navigator(cfg, segmenter=SimSegmenter(cfg.perception.person_class) if perception == "fusion"
+                             else None)
+        self.pinholes = cameras.pinhole_cameras(sim.lidar_height) if cameras is not None else []
+        self.score = DetectionScore()
+        self.limits = cfg.robot.to_core_limits()
+        self.goal = np.asarray(sc.goal, dtype=float)
+        self.state = _core.UnicycleState(*sc.start)
+        self.last = _core.Command(0.0, 0.0)
+        self.track_history: list = []  # (stamp, true tracks) as far back as the delay reaches
+        self.reached = False
+        self.rec = _Records()
+
+    def step(self, k: int) -> bool:
+        """Control period k: record the truth, stop at the goal (returns False), else scan
+        when due, ask the navigator for a command and move the robot (returns True)."""
+        t = k * self.dt
+        pos = np.array([self.state.x, self.state.y])
+        people_now = [w.state(t) for w in self.walkers]
+        self._record_truth(pos, people_now)
+        if np.linalg.norm(pos - self.goal) < self.cfg.sim.goal_tolerance:
+            self.reached = True
+            return False
+        est = self._localise()
+        if k % self.scan_every == 0:
+            self._scan(t, pos, est, people_now)
+        cmd = self.nav.control(est, (self.last.v, self.last.omega), self.goal, t)
+        applied = self._held_to_limits(cmd)
+        self._record_command(cmd, applied)
+        if self.frame_steps and k % self.frame_steps == 0:
+            self._keep_frame(t, people_now, cmd)
+        self.last = applied
+        self.state = _core.unicycle_step(self.state, applied, self.dt)
+        return True
+
+    def _record_truth(self, pos: np.ndarray, people_now: list) -> None:
+        self.rec.states.append((self.state.x, self.state.y, self.state.theta))
+        self.rec.people.append([p for p, _ in people_now])
+        self.rec.clearance.append(self.world.clearance(pos, self.cfg.sim.body_height) - self.cfg.robot.radius)
+
+    def _localise(self) -> tuple:
+        """The pose the navigator is given: truth, or truth plus Gaussian noise (x, y [m], yaw [rad])."""
+        sim, state = self.cfg.sim, self.state
+        dx, dy = self.rng.normal(0.0, sim.localisation_noise_xy, 2) if sim.localisation_noise_xy else (0.0, 0.0)
+        dyaw = self.rng.normal(0.0, sim.localisation_noise_yaw) if sim.localisation_noise_yaw else 0.0
+        return (state.x + dx, state.y + dy, state.theta + dyaw)
+
+    def _scan(self, t: float, pos: np.ndarray, est: tuple, people_now: list) -> None:
+        """One sensor period: true tracks or camera images to the navigator, then the LiDAR
+        scan, and the perception scored against the truth."""
+        sim = self.cfg.sim
+        cylinders = [_core.Cylinder(p, w.radius, sim.person_height, w.id)
+                     for w, (p, _) in zip(self.walkers, people_now)]
+        sensor_pose = pose_matrix(est[0], est[1], sim.lidar_height, est[2])
+        if self.perception == "sim-truth":
+            self._give_true_tracks(t, people_now)
+        if self.cameras is not None:
+            self._render_cameras(t, cylinders, sensor_pose)
+        scan = self.lidar.scan(self.world.geometry, cylinders, pos, self.state.theta, self.lidar_rng)
+        update = self.nav.update_scan(scan.points, sensor_pose, t)
+        self.rec.scan_ms.append(update.ms)
+        if update.route is not None:
+            self.rec.plan_ms.append(update.route.plan_ms)
+        if self.perception != "sim-truth":
+            self._score_perception(scan, update, pos, people_now)
+        self.rec.last_hits = _world_hits(scan, pos, self.state.theta)
+
+    def _give_true_tracks(self, t: float, people_now: list) -> None:
+        """The true people, with ``sim.track_noise`` [m] and ``sim.track_delay`` [s], as the
+        navigator's tracks."""
+        sim = self.cfg.sim
+        tracks = [_core.Track(w.id, p + (self.rng.normal(0.0, sim.track_noise, 2) if sim.track_noise else 0.0), v,
+                              w.radius) for w, (p, v) in zip(self.walkers, people_now)]
+        self.track_history.append((t, tracks))
+        del self.track_history[:-(self.delay_steps // self.scan_every + 1)]
+        stamp, delayed = self.track_history[0]
+        self.nav.update_tracks(delayed, stamp)
+
+    def _render_cameras(self, t: float, cylinders: list, sensor_pose: np.ndarray) -> None:
+        """Renders the rig; the images go to the navigator in fusion, and the set that saw
+        the most people is kept."""
+        shot = self.cameras.render(self.world, cylinders, self.state.x, self.state.y, self.state.theta, self.rng)
+        if self.perception == "fusion":
+            self.nav.update_images(shot, self.pinholes, t, sensor_pose)
+        seen = sum(len(f.truth_ids) for f in shot)
+        if self.rec.camera_snapshot is None or seen > self.rec.camera_seen:
+            self.rec.camera_snapshot, self.rec.camera_seen = shot, seen
+
+    def _score_perception(self, scan, update, pos: np.ndarray, people_now: list) -> None:
+        self.rec.perception_ms.append(update.perception_ms)
+        self.rec.fallback_scans += self.perception == "fusion" and update.perception != "fusion"
+        centres = [p for p, _ in people_now]
+        visible = _visible_people(scan, [w.id for w in self.walkers], centres, self.cfg, pos)
+        self.score.add(centres, [v for _, v in people_now], visible, self.nav.tracks)
+
+    def _held_to_limits(self, cmd) -> _core.Command:
+        """The robot's response: the command held to the velocity and acceleration limits."""
+        box = _core.admissible_commands(self.limits, self.last, self.dt)
+        return _core.Command(min(max(cmd.v, box.v_lo), box.v_hi), min(max(cmd.omega, box.omega_lo), box.omega_hi))
+
+    def _record_command(self, cmd, applied: _core.Command) -> None:
+        self.rec.commands.append((applied.v, applied.omega))
+        self.rec.stages.append(cmd.stage)
+        self.rec.statuses.append(cmd.status)
+        self.rec.temporary.append(cmd.diagnostics.decision.temporary_goal)
+        self.rec.step_ms.append(cmd.step_ms)
+
+    def _keep_frame(self, t: float, people_now: list, cmd) -> None:
+        decision, route = cmd.diagnostics.decision, self.nav.route
+        self.rec.frames.append({"t": t, "state": (self.state.x, self.state.y, self.state.theta),
+                                "people": [p for p, _ in people_now], "hits": self.rec.last_hits,
+                                "fields": self.nav.fields, "stage": cmd.stage,
+                                "temporary": np.array(decision.goal) if decision.temporary_goal else None,
+                                "waypoint": cmd.waypoint, "route": route.path if route is not None else None,
+                                "tracks": self.nav.tracks})
+
+    def _metrics(self, states: np.ndarray, people_xy: np.ndarray, people_radius: np.ndarray) -> dict:
+        rec, sim = self.rec, self.cfg.sim
+        infeasible = sum(s == _core.QpStatus.INFEASIBLE for s in rec.statuses)
+        metrics = episode_metrics(reached=self.reached, dt=self.dt, steps=len(rec.commands), robot_xy=states[:, :2],
+                                  people_xy=people_xy, people_radius=people_radius, robot_radius=self.cfg.robot.radius,
+                                  clearance=np.asarray(rec.clearance), step_ms=np.asarray(rec.step_ms),
+                                  infeasible_steps=infeasible, encounter_radius=sim.encounter_radius)
+        metrics.update({"world": self.world.name, "scenario": self.sc.id, "method": self.method, "seed": self.seed,
+                        "people": len(self.walkers), "scan_ms": _median_p99(rec.scan_ms),
+                        "route_plan_ms": _median_p99(rec.plan_ms), "perception": self.perception})
+        if self.perception != "sim-truth":
+            metrics["detection"] = {**self.score.summary(), "perception_ms": _median_p99(rec.perception_ms),
+                                    "fallback_scans": int(rec.fallback_scans)}
+        return metrics
+
+    def episode(self) -> Episode:
+        """The records and the metrics of the run so far."""
+        rec = self.rec
+        states = np.asarray(rec.states)
+        people_xy = np.asarray(rec.people, dtype=float).reshape(len(states), len(self.walkers), 2)
+        people_radius = np.array([w.radius for w in self.walkers])
+        return Episode(self.world.name, self.sc.id, self.method, self.seed, self.dt, self.goal, states,
+                       np.asarray(rec.commands).reshape(-1, 2), rec.stages, rec.statuses,
+                       np.asarray(rec.temporary, dtype=bool), np.asarray(rec.step_ms), np.asarray(rec.scan_ms),
+                       people_xy, people_radius, np.asarray(rec.clearance),
+                       self._metrics(states, people_xy, people_radius), self.nav, rec.frames, rec.camera_snapshot)
 
 
 def run_episode(world: SimWorld, scenario_id: str, method: str = "mcbf", seed: int = 0,
@@ -106,122 +309,13 @@ def run_episode(world: SimWorld, scenario_id: str, method: str = "mcbf", seed: i
     cfg = _config_for(method, perception, config if config is not None else MemnavConfig())
     if perception == "fusion" and cameras is None:
         cameras = CameraRig()
-    sim = cfg.sim
     sc = world.scenario(scenario_id)
-    radius = cfg.robot.radius
-    for name, xy in (("start", sc.start[:2]), ("goal", sc.goal)):
-        c = world.clearance(xy, sim.body_height)
-        if c < radius:
-            raise ValueError(f"scenario '{sc.id}': the {name} ({xy[0]:.2f}, {xy[1]:.2f}) is {c:.2f} m from an "
-                             f"obstacle, less than the robot radius {radius} m")
-    dt = cfg.control.dt
-    scan_every = max(1, int(round(1.0 / (sim.sensor_rate * dt))))
-    rng = np.random.default_rng(seed)
-    lidar_rng = _core.Rng(int(seed) * 7919 + 17)
-    lidar = _core.Lidar(sim.lidar_config())
-    walkers = walkers_for(sc.humans, seed, enabled=people)
-    nav = Navigator(cfg, segmenter=SimSegmenter(cfg.perception.person_class) if perception == "fusion" else None)
-    pinholes = cameras.pinhole_cameras(sim.lidar_height) if cameras is not None else []
-    score = DetectionScore()
-    perception_ms, fallback_scans = [], 0
-    limits = cfg.robot.to_core_limits()
-    goal = np.asarray(sc.goal, dtype=float)
-
-    state = _core.UnicycleState(*sc.start)
-    last = _core.Command(0.0, 0.0)
-    steps = int(math.ceil(sim.timeout / dt))
-    delay_steps = int(round(sim.track_delay / dt))
-    track_history: list = []
-    rec = {k: [] for k in ("states", "commands", "stages", "statuses", "temporary", "step_ms", "people", "clear")}
-    scan_ms, plan_ms, frames = [], [], []
-    frame_steps = max(1, int(round(frame_every / dt))) if frame_every else 0
-    last_hits = np.zeros((0, 2))
-    camera_snapshot, camera_seen = None, -1
-    reached = False
-    bar = tqdm(total=steps, desc=f"{world.name} {sc.id} {method}", unit="step", disable=not progress, leave=False)
-    for k in range(steps):
-        t = k * dt
-        pos = np.array([state.x, state.y])
-        people_now = [w.state(t) for w in walkers]
-        rec["states"].append((state.x, state.y, state.theta))
-        rec["people"].append([p for p, _ in people_now])
-        rec["clear"].append(world.clearance(pos, sim.body_height) - radius)
-        if np.linalg.norm(pos - goal) < sim.goal_tolerance:
-            reached = True
+    _check_start_and_goal(world, sc, cfg)
+    run = _EpisodeRun(world, sc, method, seed, cfg, people, frame_every, cameras, perception)
+    bar = tqdm(total=run.steps, desc=f"{world.name} {sc.id} {method}", unit="step", disable=not progress, leave=False)
+    for k in range(run.steps):
+        if not run.step(k):
             break
-        # Localisation: truth, or truth plus Gaussian noise.
-        dx, dy = rng.normal(0.0, sim.localisation_noise_xy, 2) if sim.localisation_noise_xy else (0.0, 0.0)
-        dyaw = rng.normal(0.0, sim.localisation_noise_yaw) if sim.localisation_noise_yaw else 0.0
-        est = (state.x + dx, state.y + dy, state.theta + dyaw)
-        if k % scan_every == 0:
-            cylinders = [_core.Cylinder(p, w.radius, sim.person_height, w.id) for w, (p, _) in zip(walkers, people_now)]
-            sensor_pose = pose_matrix(est[0], est[1], sim.lidar_height, est[2])
-            if perception == "sim-truth":
-                tracks = [_core.Track(w.id, p + (rng.normal(0.0, sim.track_noise, 2) if sim.track_noise else 0.0), v,
-                                      w.radius) for w, (p, v) in zip(walkers, people_now)]
-                track_history.append((t, tracks))
-                del track_history[:-(delay_steps // scan_every + 1)]  # only as far back as the delay reaches
-                stamp, delayed = track_history[0]
-                nav.update_tracks(delayed, stamp)
-            if cameras is not None:
-                shot = cameras.render(world, cylinders, state.x, state.y, state.theta, rng)
-                if perception == "fusion":
-                    nav.update_images(shot, pinholes, t, sensor_pose)
-                seen = sum(len(f.truth_ids) for f in shot)
-                if camera_snapshot is None or seen > camera_seen:
-                    camera_snapshot, camera_seen = shot, seen
-            scan = lidar.scan(world.geometry, cylinders, pos, state.theta, lidar_rng)
-            update = nav.update_scan(scan.points, sensor_pose, t)
-            scan_ms.append(update.ms)
-            if update.route is not None:
-                plan_ms.append(update.route.plan_ms)
-            if perception != "sim-truth":
-                perception_ms.append(update.perception_ms)
-                fallback_scans += perception == "fusion" and update.perception != "fusion"
-                centres = [p for p, _ in people_now]
-                score.add(centres, [v for _, v in people_now],
-                          _visible_people(scan, [w.id for w in walkers], centres, cfg, pos), nav.tracks)
-            c, s = math.cos(state.theta), math.sin(state.theta)
-            p = scan.points
-            last_hits = np.stack([pos[0] + c * p[:, 0] - s * p[:, 1], pos[1] + s * p[:, 0] + c * p[:, 1]], 1)[
-                np.asarray(scan.kind) != int(_core.HitKind.FLOOR)]
-        cmd = nav.control(est, (last.v, last.omega), goal, t)
-        # The robot: the command held to the velocity and acceleration limits.
-        box = _core.admissible_commands(limits, last, dt)
-        applied = _core.Command(min(max(cmd.v, box.v_lo), box.v_hi), min(max(cmd.omega, box.omega_lo), box.omega_hi))
-        rec["commands"].append((applied.v, applied.omega))
-        rec["stages"].append(cmd.stage)
-        rec["statuses"].append(cmd.status)
-        rec["temporary"].append(cmd.diagnostics.decision.temporary_goal)
-        rec["step_ms"].append(cmd.step_ms)
-        if frame_steps and k % frame_steps == 0:
-            frames.append({"t": t, "state": (state.x, state.y, state.theta), "people": [p for p, _ in people_now],
-                           "hits": last_hits, "fields": nav.fields, "stage": cmd.stage,
-                           "temporary": np.array(cmd.diagnostics.decision.goal) if
-                           cmd.diagnostics.decision.temporary_goal else None,
-                           "waypoint": cmd.waypoint, "route": nav.route.path if nav.route is not None else None,
-                           "tracks": nav.tracks})
-        last = applied
-        state = _core.unicycle_step(state, applied, dt)
         bar.update(1)
     bar.close()
-
-    states = np.asarray(rec["states"])
-    people_xy = np.asarray(rec["people"], dtype=float).reshape(len(states), len(walkers), 2)
-    people_radius = np.array([w.radius for w in walkers])
-    step_ms = np.asarray(rec["step_ms"])
-    infeasible = sum(s == _core.QpStatus.INFEASIBLE for s in rec["statuses"])
-    metrics = episode_metrics(reached=reached, dt=dt, steps=len(rec["commands"]), robot_xy=states[:, :2],
-                              people_xy=people_xy, people_radius=people_radius, robot_radius=radius,
-                              clearance=np.asarray(rec["clear"]), step_ms=step_ms, infeasible_steps=infeasible,
-                              encounter_radius=sim.encounter_radius)
-    metrics.update({"world": world.name, "scenario": sc.id, "method": method, "seed": int(seed),
-                    "people": len(walkers), "scan_ms": _median_p99(scan_ms), "route_plan_ms": _median_p99(plan_ms),
-                    "perception": perception})
-    if perception != "sim-truth":
-        metrics["detection"] = {**score.summary(), "perception_ms": _median_p99(perception_ms),
-                                "fallback_scans": int(fallback_scans)}
-    return Episode(world.name, sc.id, method, int(seed), dt, goal, states, np.asarray(rec["commands"]).reshape(-1, 2),
-                   rec["stages"], rec["statuses"], np.asarray(rec["temporary"], dtype=bool), step_ms,
-                   np.asarray(scan_ms), people_xy, people_radius, np.asarray(rec["clear"]), metrics, nav, frames,
-                   camera_snapshot)
+    return run.episode()
