@@ -4,6 +4,7 @@ import subprocess
 import sys
 
 from memnav.cli import main
+from memnav.sim.scenarios import list_worlds, load_world
 
 
 def test_unknown_scenario_is_one_clear_line_and_nonzero_exit(tmp_path):
@@ -16,7 +17,10 @@ def test_unknown_scenario_is_one_clear_line_and_nonzero_exit(tmp_path):
 
 def test_worlds_and_config_listings(capsys):
     assert main(["worlds"]) == 0
-    text = capsys.readouterr().out
-    assert "hospital" in text and "W2" in text
+    lines = capsys.readouterr().out.splitlines()
+    expected = []
+    for name in list_worlds():
+        expected += [name] + [f"  {s.id}: {s.description}" for s in load_world(name).scenarios.values()]
+    assert lines == expected and {"hospital", "warehouse"} <= set(lines) and len(lines) == 2 + 8
     assert main(["config"]) == 0
     assert "grid.l_thr" in capsys.readouterr().out

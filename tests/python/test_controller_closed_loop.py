@@ -1,5 +1,5 @@
-"""Closed-loop checks of the MCBF-QP on GPDFs fitted to known outlines (issue 4): a
-kinematic unicycle at 20 Hz, robot radius 0.25 m, no perception."""
+"""Closed-loop checks of the MCBF-QP on GPDFs fitted to known outlines: a kinematic
+unicycle at 20 Hz, robot radius 0.25 m, no perception."""
 
 import numpy as np
 import pytest
@@ -30,12 +30,9 @@ def test_u_trap_mcbf_escapes_and_plain_cbf_does_not():
 @pytest.mark.parametrize("form", [BarrierForm.HEADING_AUGMENTED, BarrierForm.LOOK_AHEAD])
 def test_door_narrow_stage_and_pass(form):
     ep, _ = run_static("door", config(form))
-    report = f"{form}: reached={ep.reached} end={ep.states[-1].round(2)} narrow={Stage.NARROW in ep.stages}"
-    print(report)
-    if form == BarrierForm.HEADING_AUGMENTED:
-        assert ep.reached, report
-        assert Stage.NARROW in ep.stages
-        assert min_clearance(ep, STATIC_SCENARIOS["door"].polylines) >= -0.02
+    assert ep.reached, f"{form}: stopped at {ep.states[-1].round(2)}"
+    assert Stage.NARROW in ep.stages
+    assert min_clearance(ep, STATIC_SCENARIOS["door"].polylines) >= -0.02
 
 
 def test_confinement_temporary_target_exit_and_goal():
@@ -63,8 +60,8 @@ def test_goal_inside_a_room():
     assert min_clearance(ep, STATIC_SCENARIOS["goal_in_room"].polylines) >= -0.02
 
 
-# The issue's case (1.2 m/s, 0.1 m off the robot's line), the exact tie, both sides, a slow
-# and a fast walker.
+# A walker at 1.2 m/s 0.1 m off the robot's line, the exact tie, both sides, a slow and a
+# fast walker.
 @pytest.mark.parametrize("offset,speed", [(0.1, 1.2), (0.0, 1.2), (-0.3, 1.2), (0.1, 0.8), (-0.1, 1.5)])
 def test_person_head_on_in_a_corridor(offset, speed):
     ep, centre, _ = run_head_on(offset, speed, config())

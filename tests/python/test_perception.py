@@ -2,6 +2,7 @@
 fallback to the LiDAR alone, the segmenters (ultralytics offline, simulated), scoring
 against the truth, and the runner and CLI with --perception."""
 
+import json
 import os
 from types import SimpleNamespace
 
@@ -148,10 +149,12 @@ def untrained_yolo_weights(tmp_path_factory):
     """A YOLO11n segmentation model built from ultralytics' packaged yaml with random
     weights, its class scores biased high so that it reports masks: it proves the
     plumbing, not the accuracy."""
-    import torch
-
+    torch = pytest.importorskip("torch")
     folder = tmp_path_factory.mktemp("yolo")
-    YOLO = import_ultralytics(folder / "config")
+    try:  # not pytest.importorskip("ultralytics"): the offline settings must be in place before the import
+        YOLO = import_ultralytics(folder / "config")
+    except ImportError as e:
+        pytest.skip(str(e))
     torch.manual_seed(0)
     model = YOLO("yolo11n-seg.yaml", task="segment")
     for branch in model.model.model[-1].cv3:
@@ -192,23 +195,31 @@ def test_ultralytics_segmenter_never_downloads_and_checks_its_input(tmp_path, un
     assert not (tmp_path / "yolo11n-seg.pt").exists() and not os.path.exists("yolo11n-seg.pt")
 
 
+@pytest.mark.slow
 def test_a_fusion_episode_is_scored_against_the_truth(hospital):
     cfg = MemnavConfig.from_dict({"sim": {"timeout": 8.0}})
     ep = run_episode(hospital, "H2", config=cfg, perception="fusion")
     d = ep.metrics["detection"]
-    assert ep.metrics["perception"] == "fusion" and d["scans"] >= 70 and d["fallback_scans"] == 0
+    assert ep.metrics["perception"] == "fusion" and d["scans"] == len(ep.scan_ms) == 80 and d["fallback_scans"] == 0
     assert d["precision"] > 0.7 and d["recall"] > 0.7 and d["position_rmse"] < 0.2
-    assert d["perception_ms"]["median"] < 20.0
+    assert d["true_positives"] + d["missed"] >= d["visible"] > 0
+    # The perception is the first part of each scan update, so its median cannot exceed the update's.
+    assert 0.0 < d["perception_ms"]["median"] <= ep.metrics["scan_ms"]["median"]
     truth = run_episode(hospital, "H2", config=cfg, perception="sim-truth")
     assert "detection" not in truth.metrics
 
 
+@pytest.mark.slow
 def test_cli_perception_choices(tmp_path, capsys):
     from memnav.cli import main
 
     assert main(["run", "--scenario", "H6", "--perception", "lidar", "--no-cameras", "--no-animation",
                  "--timeout", "2", "--no-progress", "--out", str(tmp_path)]) == 0
-    assert "perception lidar: precision" in capsys.readouterr().out
+    m = json.loads((tmp_path / "metrics.json").read_text())
+    d = m["detection"]
+    assert m["perception"] == "lidar" and d["scans"] == 20 and d["fallback_scans"] == 0
+    assert (f"perception lidar: precision {d['precision']:.2f}, recall {d['recall']:.2f}, "
+            f"position RMSE {d['position_rmse']:.2f} m") in capsys.readouterr().out
     assert main(["run", "--scenario", "H6", "--perception", "fusion", "--no-cameras", "--timeout", "2",
                  "--no-progress", "--out", str(tmp_path)]) == 2
     assert "needs the cameras" in capsys.readouterr().err

@@ -1,16 +1,20 @@
-"""The simulator, the runner, the metrics and the navigator (issue 5)."""
+"""The simulator, the runner, the metrics, the episode outputs and the navigator."""
 
 import json
+import time
 
 import numpy as np
 import pytest
 import yaml
+from matplotlib import image
+from PIL import Image
 
 import memnav
 from memnav import _core
 from memnav.config import MemnavConfig
-from memnav.io.ros_map import RosMap, write_ros_map
+from memnav.eval.episode_outputs import write_episode
 from memnav.eval.metrics import count_people_events, robot_approach_speeds
+from memnav.io.ros_map import RosMap, write_ros_map
 from memnav.sim.people import Walker
 from memnav.sim.runner import run_episode
 from memnav.sim.world import SimWorld
@@ -93,6 +97,7 @@ def test_who_closed_in_at_a_collision():
     assert robot_approach_speeds(backing, walker[:, None, :], 0.25, np.array([0.3]), dt)[0] < 0.0
 
 
+@pytest.mark.slow
 def test_same_seed_same_trajectory(hospital):
     a = run_episode(hospital, "H6", seed=3, config=short(6.0))
     b = run_episode(hospital, "H6", seed=3, config=short(6.0))
@@ -101,6 +106,7 @@ def test_same_seed_same_trajectory(hospital):
     assert not np.array_equal(a.people_xy, c.people_xy)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("world_name,scenario", [("hospital", s) for s in ("H1", "H2", "H3", "H4", "H5", "H6")] +
                          [("warehouse", "W1"), ("warehouse", "W2")])
 def test_static_sanity_mcbf_reaches_the_goal_without_people(world_name, scenario):
@@ -122,13 +128,23 @@ def test_track_delay_and_noise_reach_the_navigator(hospital):
     assert not np.array_equal(ep.states, exact.states)  # the noise changes what the robot does
 
 
-def test_metrics_have_every_field(hospital):
-    m = run_episode(hospital, "H6", seed=0, config=short(3.0)).metrics
-    for key in ("success", "collisions", "encounters", "static_collisions", "tortuosity", "path_length",
-                "time_to_goal", "min_clearance", "control_step_ms", "infeasible_steps", "collisions_robot_approaching"):
-        assert key in m
-    assert set(m["control_step_ms"]) == {"median", "p99"}
-    json.dumps(m)
+def test_metrics_agree_with_the_episode_records(hospital):
+    ep = run_episode(hospital, "H6", seed=0, config=short(3.0))
+    m, xy = ep.metrics, ep.states[:, :2]
+    assert (m["world"], m["scenario"], m["method"], m["seed"], m["people"]) == ("hospital", "H6", "mcbf", 0, 20)
+    assert not m["success"] and m["time_to_goal"] is None  # 3 s is not enough for H6
+    assert m["steps"] == len(ep.commands) == len(ep.states) == 60
+    path = np.sum(np.hypot(*np.diff(xy, axis=0).T))
+    assert path > 0.5 and m["path_length"] == pytest.approx(path)
+    assert m["tortuosity"] == pytest.approx(path / np.linalg.norm(xy[-1] - xy[0]))
+    assert m["min_clearance"] == pytest.approx(ep.clearance.min()) and m["static_collisions"] == 0
+    distances = np.linalg.norm(ep.people_xy - xy[:, None, :], axis=2)  # (K, P) centre to centre [m]
+    assert m["encounters"] == np.count_nonzero((distances < 3.0).any(axis=0)) > 0
+    assert m["collisions"] == np.count_nonzero((distances < 0.25 + ep.people_radius).any(axis=0))
+    assert m["control_step_ms"]["median"] == pytest.approx(np.median(ep.step_ms))
+    assert m["scan_ms"]["median"] == pytest.approx(np.median(ep.scan_ms)) and len(ep.scan_ms) == 30
+    assert 0 <= m["infeasible_steps"] <= m["steps"]
+    assert json.loads(json.dumps(m)) == m
 
 
 def test_bad_scenarios_are_clear_errors(hospital, tmp_path):
@@ -147,6 +163,7 @@ def test_bad_scenarios_are_clear_errors(hospital, tmp_path):
         SimWorld.from_files(tmp_path / "room.yaml", scenarios_yaml=tmp_path / "missing.yaml")
 
 
+@pytest.mark.slow
 def test_own_map_without_polygons_runs(tmp_path):
     walled_room(tmp_path / "room.yaml", origin=(-1.0, -1.0, 0.0))
     scen = {"scenarios": [{"id": "A", "start": {"x": 1.0, "y": 2.0, "yaw": 0.0}, "goal": {"x": 6.0, "y": 3.0},
@@ -163,22 +180,49 @@ def test_navigator_needs_a_scan_and_moves_people_to_the_control_time():
         nav.control((0, 0, 0), (0, 0), (5, 0), 0.0)
     nav.update_tracks([memnav.Track(1, (3.0, 0.0), (-1.0, 0.0), 0.3)], 0.0)
     nav.update_scan(np.zeros((0, 3)), memnav.pose_matrix(0, 0, 0.5, 0), 0.0)
+    t0 = time.perf_counter()
     cmd = nav.control((0.0, 0.0, 0.0), (0.0, 0.0), (5.0, 0.0), 1.0)
+    call_ms = (time.perf_counter() - t0) * 1e3
     circles = [r for r in cmd.diagnostics.rows]
     assert circles and abs(circles[0].h - (2.0 - 0.3 - 0.25 - 0.05)) < 0.1  # the person is 2 m away at t = 1
-    assert cmd.step_ms > 0
+    # step_ms [ms] is the whole call: it holds the controller's own step [us] and fits in the caller's timing.
+    assert cmd.diagnostics.total_us * 1e-3 <= cmd.step_ms <= call_ms
 
 
-def test_memnav_run_and_demo_write_their_files(tmp_path):
+@pytest.mark.slow
+def test_episode_outputs_hold_what_the_episode_holds(hospital, tmp_path):
+    ep = run_episode(hospital, "H6", config=short(3.0), frame_every=0.5)
+    written = write_episode(ep, hospital, tmp_path)
+    assert written == ["metrics.json", "trajectory.png", "timeline.png", "memory.png", "cameras.png", "animation.gif"]
+    assert json.loads((tmp_path / "metrics.json").read_text()) == ep.metrics
+    # Pixel sizes from the figure sizes [in] and dpi of memnav.viz; memory.png has the true map beside the grid.
+    for name, (height, width) in {"trajectory.png": (880, 880), "timeline.png": (605, 1100),
+                                  "memory.png": (770, 1540), "cameras.png": (540, 4 * 360)}.items():
+        assert image.imread(tmp_path / name).shape[:2] == (height, width), name
+    with Image.open(tmp_path / "animation.gif") as gif:
+        assert gif.size == (600, 600) and gif.n_frames == len(ep.frames) == 6
+
+
+@pytest.mark.slow
+def test_memnav_run_and_demo_write_the_runs_they_were_asked_for(tmp_path):
     from memnav.cli import main
+    from memnav.sim.cameras import CameraRig
 
     assert main(["demo", "--out", str(tmp_path / "d"), "--timeout", "4", "--no-progress"]) == 0
-    for name in ("metrics.json", "trajectory.png", "timeline.png", "memory.png", "cameras.png", "animation.gif"):
-        assert (tmp_path / "d" / name).stat().st_size > 0, name
+    demo = json.loads((tmp_path / "d" / "metrics.json").read_text())
+    assert (demo["world"], demo["scenario"], demo["seed"], demo["steps"]) == ("hospital", "H6", 0, 80)
+    with Image.open(tmp_path / "d" / "animation.gif") as gif:
+        assert gif.n_frames == 8  # a frame every 0.5 s of the 4 s
     assert main(["run", "--world", "warehouse", "--scenario", "W1", "--seed", "2", "--timeout", "3",
                  "--no-animation", "--no-progress", "--out", str(tmp_path / "r")]) == 0
     m = json.loads((tmp_path / "r" / "metrics.json").read_text())
-    assert m["scenario"] == "W1" and m["seed"] == 2
+    assert not (tmp_path / "r" / "animation.gif").exists()
+    same = run_episode(SimWorld.builtin("warehouse"), "W1", seed=2, config=short(3.0), cameras=CameraRig()).metrics
+    timings = ("control_step_ms", "scan_ms", "route_plan_ms")
+    assert {k: v for k, v in m.items() if k not in timings + ("detection",)} == \
+        {k: v for k, v in same.items() if k not in timings + ("detection",)}
+    assert {k: v for k, v in m["detection"].items() if k != "perception_ms"} == \
+        {k: v for k, v in same["detection"].items() if k != "perception_ms"}
     assert main(["run", "--world", "hospital", "--scenario", "H9", "--out", str(tmp_path / "x")]) == 2
     assert main(["run", "--map", str(tmp_path / "nope.yaml"), "--scenarios", "s.yaml", "--scenario", "A"]) == 2
 
