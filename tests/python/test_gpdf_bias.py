@@ -23,7 +23,8 @@ def test_gpdf_never_overestimates_beyond_20_cm(name, n_s):
 
 
 def test_bias_follows_the_published_pattern():
-    # REFERENCE.md: two parallel 3.2 m walls, 400 points: true 0.05 -> 0.017, 0.5 -> 0.35, 5.5 -> 5.16.
+    # The paper's authors measured, for two parallel 3.2 m walls of 400 points: true 0.05 -> 0.017,
+    # 0.5 -> 0.35, 5.5 -> 5.16.
     shape = SHAPES["two parallel walls 3.2 m, 1 m apart"]
     field = memnav.Gpdf(boundary_points(shape, 400))
     for true, published in ((0.5, 0.35), (5.5, 5.16)):
