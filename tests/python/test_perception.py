@@ -164,6 +164,7 @@ def untrained_yolo_weights(tmp_path_factory):
     return path
 
 
+@pytest.mark.slow
 def test_ultralytics_segmenter_runs_offline_on_numpy_images(untrained_yolo_weights):
     seg = UltralyticsSegmenter(weights=untrained_yolo_weights, classes=[0], conf=0.25, device="cpu")
     assert os.environ["YOLO_OFFLINE"] == "1" and os.environ["YOLO_CONFIG_DIR"]
@@ -184,6 +185,7 @@ def test_ultralytics_segmenter_runs_offline_on_numpy_images(untrained_yolo_weigh
     assert nav.update_scan(np.zeros((0, 3)), memnav.pose_matrix(0, 0, LIDAR_HEIGHT, 0), 0.0).perception == "fusion"
 
 
+@pytest.mark.slow
 def test_ultralytics_segmenter_never_downloads_and_checks_its_input(tmp_path, untrained_yolo_weights):
     with pytest.raises(FileNotFoundError, match="never downloads"):
         UltralyticsSegmenter(weights="yolo11n-seg.pt")
