@@ -1,4 +1,4 @@
-"""People perception benchmark (issue 6): the C++ perception on one core, YOLO on all.
+"""People perception benchmark: the C++ perception on one core, YOLO on all.
 
     .venv/bin/python bench/bench_perception.py [--repeats 300] [--yolo-repeats 20] [--device cpu]
 
@@ -52,7 +52,8 @@ def scene(seed: int = 0):
     lidar_cfg = MemnavConfig().sim.lidar_config()
     lidar_cfg.channels = 32
     scan = _core.Lidar(lidar_cfg).scan(world.geometry, people, robot, 0.0, _core.Rng(seed))
-    rig = CameraRig(SimConfig(camera_width=640, camera_height=480, camera_p_miss=0.0, camera_p_false=0.0, camera_p_bleed=0.0))
+    rig = CameraRig(SimConfig(camera_width=640, camera_height=480, camera_p_miss=0.0, camera_p_false=0.0,
+                              camera_p_bleed=0.0))
     frames = rig.render(world, people, robot[0], robot[1], 0.0, rng)
     masks = [m.to_core() for m in SimSegmenter().segment(frames)]
     return world, robot, people, scan, rig.pinhole_cameras(LIDAR_HEIGHT), masks

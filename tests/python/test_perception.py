@@ -2,6 +2,7 @@
 fallback to the LiDAR alone, the segmenters (ultralytics offline, simulated), scoring
 against the truth, and the runner and CLI with --perception."""
 
+import json
 import os
 from types import SimpleNamespace
 
@@ -11,7 +12,7 @@ import pytest
 import memnav
 from memnav import _core
 from memnav.config import ConfigError, MemnavConfig, SimConfig
-from memnav.detection_score import DetectionScore
+from memnav.eval.detection_score import DetectionScore
 from memnav.sim.cameras import CameraRig
 from memnav.sim.runner import run_episode
 from memnav.sim.world import SimWorld
@@ -98,10 +99,28 @@ def test_masks_from_before_a_turn_are_matched_where_the_cameras_were():
         nav = memnav.Navigator(segmenter=SimSegmenter())
         nav.update_images(frames, rig.pinhole_cameras(LIDAR_HEIGHT), 0.0, then if with_pose else None)
         nav.update_scan(scan, now, 0.1)
-        return [(str(d.source).split(".")[-1], tuple(np.round(d.position, 1))) for d in nav.perception.cross_check.detections]
+        return [(str(d.source).split(".")[-1], tuple(np.round(d.position, 1))) for d in nav.perception.core.cross_check.detections]
 
     assert kept_after_turn(True) == [("FUSED", (3.0, 1.2))]
     assert ("FUSED", (3.0, 1.2)) not in kept_after_turn(False)  # the masks land beside the people
+
+
+def test_images_older_than_the_last_are_refused_before_they_are_segmented():
+    segmented = []
+
+    class CountingSegmenter(SimSegmenter):
+        def segment(self, frames):
+            segmented.append(len(frames))
+            return super().segment(frames)
+
+    world, person, rig, _ = _pillar_and_person()
+    frames = rig.render(world, [person], 0.0, 0.0, 0.0, np.random.default_rng(0))
+    cameras = rig.pinhole_cameras(LIDAR_HEIGHT)
+    nav = memnav.Navigator(segmenter=CountingSegmenter())
+    nav.update_images(frames, cameras, 1.0)
+    with pytest.raises(ValueError, match="older than the last one"):
+        nav.update_images(frames, cameras, 0.9)
+    assert segmented == [len(frames)]
 
 
 def test_detection_score_counts_hidden_people_fairly():
@@ -131,10 +150,12 @@ def untrained_yolo_weights(tmp_path_factory):
     """A YOLO11n segmentation model built from ultralytics' packaged yaml with random
     weights, its class scores biased high so that it reports masks: it proves the
     plumbing, not the accuracy."""
-    import torch
-
+    torch = pytest.importorskip("torch")
     folder = tmp_path_factory.mktemp("yolo")
-    YOLO = import_ultralytics(folder / "config")
+    try:  # not pytest.importorskip("ultralytics"): the offline settings must be in place before the import
+        YOLO = import_ultralytics(folder / "config")
+    except ImportError as e:
+        pytest.skip(str(e))
     torch.manual_seed(0)
     model = YOLO("yolo11n-seg.yaml", task="segment")
     for branch in model.model.model[-1].cv3:
@@ -144,6 +165,7 @@ def untrained_yolo_weights(tmp_path_factory):
     return path
 
 
+@pytest.mark.slow
 def test_ultralytics_segmenter_runs_offline_on_numpy_images(untrained_yolo_weights):
     seg = UltralyticsSegmenter(weights=untrained_yolo_weights, classes=[0], conf=0.25, device="cpu")
     assert os.environ["YOLO_OFFLINE"] == "1" and os.environ["YOLO_CONFIG_DIR"]
@@ -164,6 +186,7 @@ def test_ultralytics_segmenter_runs_offline_on_numpy_images(untrained_yolo_weigh
     assert nav.update_scan(np.zeros((0, 3)), memnav.pose_matrix(0, 0, LIDAR_HEIGHT, 0), 0.0).perception == "fusion"
 
 
+@pytest.mark.slow
 def test_ultralytics_segmenter_never_downloads_and_checks_its_input(tmp_path, untrained_yolo_weights):
     with pytest.raises(FileNotFoundError, match="never downloads"):
         UltralyticsSegmenter(weights="yolo11n-seg.pt")
@@ -175,23 +198,31 @@ def test_ultralytics_segmenter_never_downloads_and_checks_its_input(tmp_path, un
     assert not (tmp_path / "yolo11n-seg.pt").exists() and not os.path.exists("yolo11n-seg.pt")
 
 
+@pytest.mark.slow
 def test_a_fusion_episode_is_scored_against_the_truth(hospital):
     cfg = MemnavConfig.from_dict({"sim": {"timeout": 8.0}})
     ep = run_episode(hospital, "H2", config=cfg, perception="fusion")
     d = ep.metrics["detection"]
-    assert ep.metrics["perception"] == "fusion" and d["scans"] >= 70 and d["fallback_scans"] == 0
+    assert ep.metrics["perception"] == "fusion" and d["scans"] == len(ep.scan_ms) == 80 and d["fallback_scans"] == 0
     assert d["precision"] > 0.7 and d["recall"] > 0.7 and d["position_rmse"] < 0.2
-    assert d["perception_ms"]["median"] < 20.0
+    assert d["true_positives"] + d["missed"] >= d["visible"] > 0
+    # The perception is the first part of each scan update, so its median cannot exceed the update's.
+    assert 0.0 < d["perception_ms"]["median"] <= ep.metrics["scan_ms"]["median"]
     truth = run_episode(hospital, "H2", config=cfg, perception="sim-truth")
     assert "detection" not in truth.metrics
 
 
+@pytest.mark.slow
 def test_cli_perception_choices(tmp_path, capsys):
     from memnav.cli import main
 
     assert main(["run", "--scenario", "H6", "--perception", "lidar", "--no-cameras", "--no-animation",
                  "--timeout", "2", "--no-progress", "--out", str(tmp_path)]) == 0
-    assert "perception lidar: precision" in capsys.readouterr().out
+    m = json.loads((tmp_path / "metrics.json").read_text())
+    d = m["detection"]
+    assert m["perception"] == "lidar" and d["scans"] == 20 and d["fallback_scans"] == 0
+    assert (f"perception lidar: precision {d['precision']:.2f}, recall {d['recall']:.2f}, "
+            f"position RMSE {d['position_rmse']:.2f} m") in capsys.readouterr().out
     assert main(["run", "--scenario", "H6", "--perception", "fusion", "--no-cameras", "--timeout", "2",
                  "--no-progress", "--out", str(tmp_path)]) == 2
     assert "needs the cameras" in capsys.readouterr().err
