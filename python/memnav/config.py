@@ -41,6 +41,9 @@ class ConfigError(ValueError):
 
 
 _INF = math.inf
+# libyaml's C parser and emitter where PyYAML was built with them: six times faster.
+_YAML_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+_YAML_DUMPER = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
 
 
 @dataclass(frozen=True)
@@ -441,7 +444,7 @@ class MemnavConfig:
         if not path.is_file():
             raise ConfigError(f"config file not found: {path}")
         try:
-            values = yaml.safe_load(path.read_text(encoding="utf-8"))
+            values = yaml.load(path.read_text(encoding="utf-8"), Loader=_YAML_LOADER)
         except UnicodeDecodeError:
             raise ConfigError(f"{path}: not a text file (UTF-8 YAML expected)") from None
         except yaml.YAMLError as e:
@@ -467,7 +470,7 @@ class MemnavConfig:
         return {name: getattr(self, name).to_dict() for name in _SECTION_CLASSES}
 
     def to_yaml(self, path: str | Path) -> None:
-        Path(path).write_text(yaml.safe_dump(self.to_dict(), sort_keys=False))
+        Path(path).write_text(yaml.dump(self.to_dict(), Dumper=_YAML_DUMPER, sort_keys=False))
 
 
 def _split_key(name: str) -> tuple[str, str]:

@@ -142,12 +142,17 @@ def _other_valid_value(s, cfg):
     pytest.fail(f"no other valid value found for {s.name}")
 
 
+@pytest.fixture(scope="module")
+def yaml_dir(tmp_path_factory):
+    return tmp_path_factory.mktemp("yaml")
+
+
 @pytest.mark.parametrize("s", settings(), ids=lambda s: s.name)
-def test_every_key_round_trips_through_yaml(s, tmp_path):
+def test_every_key_round_trips_through_yaml(s, yaml_dir):
     cfg = MemnavConfig()
     changed = cfg.replace(s.name, _other_valid_value(s, cfg))
     assert changed != cfg
-    path = tmp_path / "robot.yaml"
+    path = yaml_dir / f"{s.name}.yaml"
     changed.to_yaml(path)
     assert MemnavConfig.from_yaml(path) == changed
 
