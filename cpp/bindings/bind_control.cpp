@@ -113,8 +113,8 @@ void bind_control(py::module_& m) {
   m.def("evaluate_barrier", &evaluate_barrier, py::arg("field"), py::arg("obstacle_velocity"), py::arg("state"),
         py::arg("config"), py::arg("margin"));
 
-  m.def("cbf_rows", &cbf_rows, py::arg("fields"), py::arg("state"), py::arg("config"), py::arg("environment"),
-        py::arg("dynamic"));
+  m.def("cbf_rows", &cbf_rows, py::arg("fields"), py::arg("state"), py::arg("config"), py::arg("params"),
+        "One row a u >= b per field within sensing range, every row with the gain and margin of params.");
 
   py::class_<NominalConfig>(m, "NominalConfig")
       .def(py::init<>())

@@ -43,17 +43,16 @@ BarrierValue evaluate_barrier(const DistanceField& field, const Vec2& obstacle_v
 }
 
 std::vector<CbfRow> cbf_rows(const FieldSet& fields, const UnicycleState& s, const BarrierConfig& config,
-                             const BarrierParams& environment, const BarrierParams& dynamic) {
+                             const BarrierParams& params) {
   std::vector<CbfRow> rows;
   const auto& entries = fields.entries();
   for (std::size_t i = 0; i < entries.size(); ++i) {
     const FieldEntry& e = entries[i];
-    const BarrierParams& p = e.kind == FieldKind::Dynamic ? dynamic : environment;
     // Range gate on the raw field distance at the robot: cheap, and a field out of range
     // cannot constrain the next step.
     if (e.field->distance(s.position()) > config.sensing_range) continue;
-    const BarrierValue b = evaluate_barrier(*e.field, e.velocity, s, config, p.margin);
-    rows.push_back({b.lg_h, -p.gain * b.h - b.drift, static_cast<int>(i), b.h});
+    const BarrierValue b = evaluate_barrier(*e.field, e.velocity, s, config, params.margin);
+    rows.push_back({b.lg_h, -params.gain * b.h - b.drift, static_cast<int>(i), b.h});
   }
   return rows;
 }

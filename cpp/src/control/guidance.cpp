@@ -41,10 +41,7 @@ Vec2 project_to_isoline(const DistanceField& field, Vec2 x, double level, int st
   return x;
 }
 
-Guidance::Guidance(const GuidanceConfig& config, GuidanceCost cost) : config_(config), cost_(std::move(cost)) {
-  config_.validate();
-  if (!cost_) cost_ = [](const Vec2& x, const Vec2& goal) { return (x - goal).norm(); };
-}
+Guidance::Guidance(const GuidanceConfig& config) : config_(config) { config_.validate(); }
 
 int Guidance::obstructing_field(const FieldSet& fields, const Vec2& robot, const Vec2& goal) const {
   const Vec2 segment = goal - robot;
@@ -129,7 +126,7 @@ GuidanceResult Guidance::compute(const FieldSet& fields, const Vec2& robot, cons
         n = v.gradient / std::sqrt(g2);
       }
       if (flat) break;
-      cost += out.beta * cost_(x, goal);
+      cost += out.beta * (x - goal).norm();
       paths[c].push_back(x);
     }
     out.cost[c] = cost;

@@ -161,8 +161,7 @@ ControlOutput McbfController::step(const UnicycleState& s, const Command& last, 
   out.nominal = nominal_command(s, target, config_.nominal, config_.limits);
 
   // Every row takes the active stage's class-K gain and margin.
-  const BarrierParams& params = config_.stages.params(out.stage);
-  out.rows = cbf_rows(fields, s, config_.barrier, params, params);
+  out.rows = cbf_rows(fields, s, config_.barrier, config_.stages.params(out.stage));
   out.yield_rows = yield_rows(fields, s, last, config_.barrier, config_.yielding);
 
   const CommandBox box = admissible_commands(config_.limits, last, config_.dt);

@@ -29,12 +29,6 @@ CommandBox admissible_commands(const UnicycleLimits& l, const Command& last, dou
   return {v.first, v.second, w.first, w.second};
 }
 
-Eigen::Matrix<double, 3, 2> unicycle_input_matrix(double theta) {
-  Eigen::Matrix<double, 3, 2> g;
-  g << std::cos(theta), 0.0, std::sin(theta), 0.0, 0.0, 1.0;
-  return g;
-}
-
 UnicycleState unicycle_step(const UnicycleState& s, const Command& u, double dt) {
   UnicycleState out = s;
   const double dtheta = u.omega * dt;

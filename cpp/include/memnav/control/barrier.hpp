@@ -46,7 +46,8 @@ BarrierValue evaluate_barrier(const DistanceField& field, const Vec2& obstacle_v
                               const BarrierConfig& config, double margin);
 
 /// One QP row `a u >= b` per field within sensing range; `field_index` ties it to the
-/// FieldSet entry. Environment entries use `environment`, dynamic ones `dynamic`.
+/// FieldSet entry. Every row takes `params` (the active stage's): the stage, not the
+/// field's kind, sets gain and margin.
 struct CbfRow {
   Eigen::RowVector2d a;
   double b = 0.0;
@@ -55,6 +56,6 @@ struct CbfRow {
 };
 
 std::vector<CbfRow> cbf_rows(const FieldSet& fields, const UnicycleState& s, const BarrierConfig& config,
-                             const BarrierParams& environment, const BarrierParams& dynamic);
+                             const BarrierParams& params);
 
 }  // namespace memnav

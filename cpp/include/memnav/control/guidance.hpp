@@ -5,9 +5,8 @@
 // segment to the goal; dynamic fields never shape phi. In the plane the tangent space of
 // an isoline is one line, so the candidates are its two directions. Each is rolled out N
 // steps of length beta along the isoline through the start point, accumulating
-// beta * c(x, goal); phi is the first direction of the cheaper rollout.
+// beta * |x - goal|; phi is the first direction of the cheaper rollout.
 
-#include <functional>
 #include <vector>
 
 #include "memnav/field/field_set.hpp"
@@ -24,9 +23,6 @@ struct GuidanceConfig {
   void validate() const;
 };
 
-/// c(x, goal): the cost per metre of rollout at x; by default |x - goal|.
-using GuidanceCost = std::function<double(const Vec2& x, const Vec2& goal)>;
-
 struct GuidanceResult {
   bool defined = false;
   Vec2 phi = Vec2::Zero();   ///< unit direction
@@ -42,7 +38,7 @@ Vec2 project_to_isoline(const DistanceField& field, Vec2 x, double level, int st
 
 class Guidance {
  public:
-  explicit Guidance(const GuidanceConfig& config = GuidanceConfig{}, GuidanceCost cost = {});
+  explicit Guidance(const GuidanceConfig& config = GuidanceConfig{});
 
   /// phi for this cycle; `from_zero_isoline` starts the rollouts at the robot's
   /// projection onto d = 0 (narrow stage).
@@ -56,7 +52,6 @@ class Guidance {
 
  private:
   GuidanceConfig config_;
-  GuidanceCost cost_;
   bool has_previous_ = false;
   Vec2 previous_phi_ = Vec2::Zero();
 };

@@ -2,8 +2,6 @@
 // Unicycle (differential drive) model x = (x, y, theta), u = (v, omega):
 //   x_dot = f(x) + g(x) u,  f = 0,  g = [[cos theta, 0], [sin theta, 0], [0, 1]].
 
-#include <Eigen/Core>
-
 #include "memnav/core/types.hpp"
 
 namespace memnav {
@@ -34,9 +32,6 @@ struct CommandBox {
   double v_lo, v_hi, omega_lo, omega_hi;
 };
 CommandBox admissible_commands(const UnicycleLimits& limits, const Command& last, double dt);
-
-/// g(x): the 3 x 2 input matrix at heading theta.
-Eigen::Matrix<double, 3, 2> unicycle_input_matrix(double theta);
 
 /// One step of the exact unicycle motion under constant u for dt [s] (arc of a circle),
 /// which RK4 approximates; exact is cheaper and has no step-size error.
