@@ -23,6 +23,7 @@ import proxsuite
 from scipy import sparse
 
 from memnav import _core
+from memnav.metrics import count_by_name
 
 
 def scene(rng):
@@ -106,17 +107,18 @@ def main():
     print(f"| step (stage + guidance + rows + QP) | {np.median(total):.1f} | {np.percentile(total, 99):.1f} | 100 / 300 |")
     print(f"| QP (feasibility test + presolve + ProxQP + polish) | {np.median(qp_us):.1f} | "
           f"{np.percentile(qp_us, 99):.1f} | 10 / - |")
-    reached = np.array([o.solve_us for o in outs if o.status != _core.QpStatus.INFEASIBLE])
+    # The steps whose QP went to ProxQP: all but those the command polygon found infeasible.
+    reached = np.array([o.solve_us for o in outs if o.solver_status != _core.QpStatus.PRIMAL_INFEASIBLE])
     print(f"| QP, only the steps solved by ProxQP ({len(reached)}) | {np.median(reached):.1f} | "
           f"{np.percentile(reached, 99):.1f} | |")
     stages = [str(o.stage).split(".")[-1].lower() for o in outs]
-    statuses = [str(o.status).split(".")[-1].lower() for o in outs]
     print(f"\nstages: { {s: stages.count(s) for s in sorted(set(stages))} }; "
-          f"statuses: { {s: statuses.count(s) for s in sorted(set(statuses))} }; "
+          f"outcomes: {count_by_name([o.outcome for o in outs], _core.ControlOutcome)}; "
+          f"solver statuses: {count_by_name([o.solver_status for o in outs], _core.QpStatus)}; "
           f"CBF rows per step: median {np.median([len(o.rows) for o in outs]):.0f}, "
           f"yield rows: {sum(len(o.yield_rows) for o in outs)} in all")
 
-    solved = [o.qp for o in outs if o.status == _core.QpStatus.SOLVED]
+    solved = [o.qp for o in outs if o.solver_status == _core.QpStatus.SOLVED]
     solver = _core.QpSolver()
     ours_us, ours = timed(lambda q: solver.solve(q).x, solved)
     ref_p_us, _ = timed(proxsuite_fresh, solved)

@@ -30,6 +30,11 @@ from memnav.sim.world import SimWorld
 from memnav.worlds import load_world
 
 
+def fallback_steps(metrics):
+    """Control steps of an episode that took the least-violation command or braked."""
+    return metrics["outcome_steps"]["least_violation"] + metrics["outcome_steps"]["braking"]
+
+
 def timed(fn, items):
     out = []
     for it in items:
@@ -83,7 +88,7 @@ def scenario_table(perception, seeds=5, methods=("mcbf", "cbf")):
     worlds = {w: SimWorld.builtin(w) for w in ("hospital", "warehouse")}
     print(f"\n| scenario | method | no people: reached, time | with people ({seeds} seeds): success | "
           "collisions / encounters (robot approaching) | tortuosity (mean of successes) | time to goal (mean of successes) | "
-          "min clearance to walls | infeasible steps (mean) |")
+          "min clearance to walls | least-violation + braking steps (mean) |")
     print("|---|---|---|---|---|---|---|---|---|")
     totals = {m: [0, 0, 0, 0, 0] for m in methods}  # static reached, successes, collisions, encounters, approaching
     for (w, s), method in tqdm([(c, m) for c in cases for m in methods], desc="episodes", leave=False):
@@ -98,7 +103,7 @@ def scenario_table(perception, seeds=5, methods=("mcbf", "cbf")):
         static_text = f"yes, {static['time_to_goal']:.1f} s" if static["success"] else "no"
         clearance = min(m["min_clearance"] for m in eps + [static])
         print(f"| {s} | {method} | {static_text} | {len(ok)}/{seeds} | {coll}/{enc} ({approaching}) | {tort} | {ttg} | "
-              f"{clearance:.3f} m | {np.mean([m['infeasible_steps'] for m in eps]):.0f} |", flush=True)
+              f"{clearance:.3f} m | {np.mean([fallback_steps(m) for m in eps]):.0f} |", flush=True)
         t = totals[method]
         t[0] += bool(static["success"])
         t[1] += len(ok)

@@ -11,7 +11,7 @@ import numpy as np
 from tqdm import tqdm
 
 from memnav import _core
-from memnav.control import BarrierForm, QpStatus
+from memnav.control import BarrierForm, ControlOutcome
 from memnav.control_scenarios import CORRIDOR, STATIC_SCENARIOS, min_clearance, run_head_on, run_static
 
 
@@ -23,8 +23,9 @@ def config(form, stages=True, yielding=True):
     return cfg
 
 
-def infeasible(ep):
-    return sum(s == QpStatus.INFEASIBLE for s in ep.statuses)
+def fallback_steps(ep):
+    """Steps that took the least-violation command or braked."""
+    return sum(o in (ControlOutcome.LEAST_VIOLATION, ControlOutcome.BRAKING) for o in ep.outcomes)
 
 
 def static_table():
@@ -43,14 +44,14 @@ def static_table():
 
 def head_on_table():
     print("\n| person offset [m] | speed [m/s] | yield rows | reached, time | closest centre distance [m] "
-          "(needs > 0.55) | wall clearance [m] | braking (infeasible) steps |")
+          "(needs > 0.55) | wall clearance [m] | least-violation + braking steps |")
     print("|---|---|---|---|---|---|---|")
     cases = [(o, v, y) for y in (True, False) for o in (0.0, 0.1, -0.3) for v in (0.8, 1.2, 1.5)]
     for offset, speed, yielding in tqdm(cases, desc="head-on", leave=False):
         ep, centre, _ = run_head_on(offset, speed, config(BarrierForm.HEADING_AUGMENTED, yielding=yielding))
         reached = f"yes, {ep.steps * 0.05:.1f} s" if ep.reached else "no"
         print(f"| {offset:+.1f} | {speed} | {'on' if yielding else 'off'} | {reached} | {centre:.2f} | "
-              f"{min_clearance(ep, CORRIDOR):+.2f} | {infeasible(ep)} |")
+              f"{min_clearance(ep, CORRIDOR):+.2f} | {fallback_steps(ep)} |")
 
 
 if __name__ == "__main__":

@@ -12,10 +12,29 @@ namespace py = pybind11;
 namespace memnav::bindings {
 
 void bind_control(py::module_& m) {
-  py::enum_<QpStatus>(m, "QpStatus")
-      .value("SOLVED", QpStatus::Solved)
-      .value("INFEASIBLE", QpStatus::Infeasible)
-      .value("MAX_ITERATIONS", QpStatus::MaxIterations);
+  py::enum_<QpStatus>(m, "QpStatus",
+                      "What a QP solve achieved (qp_solver.hpp); the controller's decision is a ControlOutcome.")
+      .value("SOLVED", QpStatus::Solved,
+             "x is the optimum (exact KKT solution or ProxQP at eps_abs), within feasibility_tol of every row and "
+             "bound")
+      .value("SOLVED_INACCURATE", QpStatus::SolvedInaccurate,
+             "x is optimal only to eps_coarse (ProxQP stopped short of eps_abs); max_violation says whether it is "
+             "feasible within feasibility_tol")
+      .value("PRIMAL_INFEASIBLE", QpStatus::PrimalInfeasible,
+             "proven: no x in the box meets every row within feasibility_tol (empty box, or a Farkas certificate "
+             "from the solver's iterate)")
+      .value("MAX_ITERATIONS", QpStatus::MaxIterations,
+             "ProxQP reached max_iterations, x neither accurate nor proven infeasible: x means nothing");
+
+  py::enum_<ControlOutcome>(m, "ControlOutcome", "What the controller made of a step's QP (mcbf_controller.hpp).")
+      .value("NOMINAL", ControlOutcome::Nominal,
+             "accepted QP answer, no row tight: the nominal command held to the admissible box")
+      .value("CONSTRAINED", ControlOutcome::Constrained,
+             "accepted QP answer with a CBF, guidance or yield row tight")
+      .value("LEAST_VIOLATION", ControlOutcome::LeastViolation,
+             "safety rows infeasible over the admissible box: the admissible command of least violation")
+      .value("BRAKING", ControlOutcome::Braking,
+             "no acceptable command (a QP did not converge to one): the brake within the acceleration limits");
 
   py::class_<QpProblem>(m, "QpProblem")
       .def(py::init<>())
@@ -212,7 +231,10 @@ void bind_control(py::module_& m) {
   py::class_<ControlOutput>(m, "ControlOutput")
       .def_readonly("command", &ControlOutput::command)
       .def_readonly("nominal", &ControlOutput::nominal)
-      .def_readonly("status", &ControlOutput::status)
+      .def_readonly("outcome", &ControlOutput::outcome, "ControlOutcome: what the controller did with the QP")
+      .def_readonly("solver_status", &ControlOutput::solver_status,
+                    "QpStatus of the MCBF QP (PRIMAL_INFEASIBLE also when the command polygon was empty and "
+                    "ProxQP did not run)")
       .def_readonly("stage", &ControlOutput::stage)
       .def_readonly("guidance_relaxed", &ControlOutput::guidance_relaxed)
       .def_readonly("yield_relaxed", &ControlOutput::yield_relaxed)
@@ -221,7 +243,8 @@ void bind_control(py::module_& m) {
       .def_readonly("decision", &ControlOutput::decision)
       .def_readonly("rows", &ControlOutput::rows)
       .def_readonly("active_rows", &ControlOutput::active_rows)
-      .def_readonly("conflicting_rows", &ControlOutput::conflicting_rows)
+      .def_readonly("conflicting_rows", &ControlOutput::conflicting_rows,
+                    "LEAST_VIOLATION, BRAKING: indices into rows that the command violates")
       .def_readonly("qp", &ControlOutput::qp)
       .def_readonly("solve_us", &ControlOutput::solve_us)
       .def_readonly("total_us", &ControlOutput::total_us);

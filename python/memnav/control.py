@@ -9,14 +9,15 @@ import numpy as np
 
 from . import _core
 
-__all__ = ["Controller", "McbfController", "ControllerConfig", "BarrierForm", "Stage", "QpStatus", "Episode",
-           "run_kinematic"]
+__all__ = ["Controller", "McbfController", "ControllerConfig", "BarrierForm", "Stage", "QpStatus", "ControlOutcome",
+           "Episode", "run_kinematic"]
 
 McbfController = _core.McbfController
 ControllerConfig = _core.ControllerConfig
 BarrierForm = _core.BarrierForm
 Stage = _core.Stage
 QpStatus = _core.QpStatus
+ControlOutcome = _core.ControlOutcome
 
 
 class Controller:
@@ -25,8 +26,19 @@ class Controller:
     ``step(state, last, goal, fields)`` takes the state (x [m], y [m], theta [rad]), the
     command applied during the last period (v [m/s], omega [rad/s]), the goal (x, y) [m]
     and the cycle's FieldSet (``memnav.FieldSet`` or ``_core.FieldSet``), and returns a
-    ``ControlOutput``: ``command``, ``status``, ``stage``, ``guidance.phi``, the rows, the
-    active and conflicting rows, and ``solve_us`` / ``total_us``.
+    ``ControlOutput``: ``command``, ``outcome``, ``solver_status``, ``stage``,
+    ``guidance.phi``, the rows, the active and conflicting rows, and ``solve_us`` /
+    ``total_us`` [us].
+
+    ``outcome`` (a :class:`ControlOutcome`) is what the controller decided: NOMINAL (the QP's
+    answer with no row tight: the nominal command held to the admissible box), CONSTRAINED
+    (the QP's answer with a CBF, guidance or yield row tight), LEAST_VIOLATION (the safety
+    rows are infeasible: the admissible command that violates them least) or BRAKING (no
+    acceptable command: the brake within the acceleration limits). ``solver_status`` (a
+    :class:`QpStatus`) is what the solver achieved on the step's QP: SOLVED,
+    SOLVED_INACCURATE (used only if it meets every row within ``qp.feasibility_tol``, else
+    BRAKING), PRIMAL_INFEASIBLE (proven, also by the command polygon before the solver:
+    LEAST_VIOLATION) or MAX_ITERATIONS (BRAKING).
     """
 
     def __init__(self, config=None):
@@ -55,12 +67,14 @@ class Controller:
 @dataclass
 class Episode:
     """One closed-loop run: states (K, 3) [m, m, rad], commands (K, 2) [m/s, rad/s],
-    stages, QP statuses, temporary goals and per-step diagnostics."""
+    stages, control outcomes (``ControlOutcome``) and solver statuses (``QpStatus``) per
+    step, temporary goals and per-step diagnostics."""
 
     states: np.ndarray
     commands: np.ndarray
     stages: list
-    statuses: list
+    outcomes: list
+    solver_statuses: list
     temporary_goal: np.ndarray
     reached: bool
     steps: int
@@ -80,7 +94,7 @@ def run_kinematic(controller: Controller | McbfController, start, goal, fields_a
     state = _core.UnicycleState(*start)
     last = _core.Command(0.0, 0.0)
     goal = np.asarray(goal, dtype=float)
-    states, commands, stages, statuses, temporary, outputs = [], [], [], [], [], []
+    states, commands, stages, outcomes, solver_statuses, temporary, outputs = [], [], [], [], [], [], []
     reached = False
     steps = int(round(duration / dt))
     for k in range(steps):
@@ -91,11 +105,12 @@ def run_kinematic(controller: Controller | McbfController, start, goal, fields_a
         out = controller.step(state, last, goal, fields_at(k * dt))
         commands.append((out.command.v, out.command.omega))
         stages.append(out.stage)
-        statuses.append(out.status)
+        outcomes.append(out.outcome)
+        solver_statuses.append(out.solver_status)
         temporary.append(out.decision.temporary_goal)
         if keep_outputs:
             outputs.append(out)
         last = out.command
         state = _core.unicycle_step(state, out.command, dt)
-    return Episode(np.asarray(states), np.asarray(commands).reshape(-1, 2), stages, statuses,
+    return Episode(np.asarray(states), np.asarray(commands).reshape(-1, 2), stages, outcomes, solver_statuses,
                    np.asarray(temporary, dtype=bool), reached, len(commands), outputs)

@@ -16,14 +16,20 @@
   below its body height, counted once per entry.
 - min_clearance: smallest signed distance from the robot's disc to that geometry [m].
 - time_to_goal [s] (None on failure), path_length [m], control_step_ms (median, p99 of the
-  navigator's control call), infeasible_steps (steps that braked with status Infeasible).
+  navigator's control call).
+- outcome_steps, outcome_fraction: control steps, and their fraction of all steps, per
+  controller outcome (nominal, constrained, least_violation, braking; every key present);
+  solver_status_steps: control steps per solver status of the step's QP (solved,
+  solved_inaccurate, primal_infeasible, max_iterations).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["episode_metrics", "count_people_events", "robot_approach_speeds"]
+from . import _core
+
+__all__ = ["episode_metrics", "count_people_events", "robot_approach_speeds", "count_by_name"]
 
 APPROACHING = 0.05  # m/s, a robot closing faster than this at first contact ran into the person
 
@@ -61,15 +67,23 @@ def robot_approach_speeds(robot_xy: np.ndarray, people_xy: np.ndarray, robot_rad
     return np.asarray(speeds)
 
 
+def count_by_name(values, enum) -> dict:
+    """Occurrences of each member of the pybind11 ``enum`` among ``values``, keyed by the
+    member's lower-case name, every member present."""
+    return {name.lower(): sum(v == member for v in values) for name, member in enum.__members__.items()}
+
+
 def episode_metrics(*, reached: bool, dt: float, steps: int, robot_xy: np.ndarray, people_xy: np.ndarray,
                     people_radius: np.ndarray, robot_radius: float, clearance: np.ndarray, step_ms: np.ndarray,
-                    infeasible_steps: int, encounter_radius: float) -> dict:
-    """The metrics of one episode from its records (true positions)."""
+                    outcomes: list, solver_statuses: list, encounter_radius: float) -> dict:
+    """The metrics of one episode from its records (true positions); ``outcomes`` and
+    ``solver_statuses`` hold each control step's ``ControlOutcome`` and ``QpStatus``."""
     encounters, collisions = count_people_events(robot_xy, people_xy, robot_radius, people_radius, encounter_radius)
     path = float(np.sum(np.linalg.norm(np.diff(robot_xy, axis=0), axis=1))) if len(robot_xy) > 1 else 0.0
     straight = float(np.linalg.norm(robot_xy[-1] - robot_xy[0])) if len(robot_xy) else 0.0
     inside = clearance < 0.0
     entries = int(inside[0]) + int(np.sum(inside[1:] & ~inside[:-1])) if len(inside) else 0
+    outcome_steps = count_by_name(outcomes, _core.ControlOutcome)
     return {
         "success": bool(reached),
         "encounters": encounters,
@@ -84,6 +98,8 @@ def episode_metrics(*, reached: bool, dt: float, steps: int, robot_xy: np.ndarra
         "min_clearance": float(clearance.min()) if len(clearance) else None,
         "control_step_ms": {"median": float(np.median(step_ms)) if len(step_ms) else None,
                             "p99": float(np.percentile(step_ms, 99)) if len(step_ms) else None},
-        "infeasible_steps": int(infeasible_steps),
+        "outcome_steps": outcome_steps,
+        "outcome_fraction": {k: n / len(outcomes) if outcomes else 0.0 for k, n in outcome_steps.items()},
+        "solver_status_steps": count_by_name(solver_statuses, _core.QpStatus),
         "steps": int(steps),
     }

@@ -17,7 +17,7 @@ Example::
     nav.update_images(rgb_images, cameras, stamp, lidar_pose_4x4)   # one per camera: PinholeCamera
     nav.update_scan(points_xyz, lidar_pose_4x4, stamp)     # sensor frame [m], sensor -> world
     cmd = nav.control((x, y, yaw), (v, omega), goal_xy, stamp)
-    cmd.v, cmd.omega, cmd.stage, cmd.status
+    cmd.v, cmd.omega, cmd.stage, cmd.outcome, cmd.solver_status
 
 With ``perception.mode: external`` the people come from your own tracker instead:
 ``nav.update_tracks(tracks, stamp)`` before each scan.
@@ -46,15 +46,19 @@ _log = logging.getLogger(__name__)
 
 @dataclass
 class NavCommand:
-    """One control step's answer: v [m/s], omega [rad/s], the stage and the QP status,
-    and the controller's full ``ControlOutput`` as ``diagnostics``; ``step_ms`` is the
-    wall time of the whole ``control`` call [ms]; ``waypoint`` the point on the route the
-    controller steered to (x, y) [m] (the goal itself with ``route.enabled: false``)."""
+    """One control step's answer: v [m/s], omega [rad/s], the stage, what the controller
+    decided (``outcome``: NOMINAL, CONSTRAINED, LEAST_VIOLATION or BRAKING, see
+    :class:`memnav.control.Controller`) and what the solver achieved on the step's QP
+    (``solver_status``: SOLVED, SOLVED_INACCURATE, PRIMAL_INFEASIBLE or MAX_ITERATIONS), and
+    the controller's full ``ControlOutput`` as ``diagnostics``; ``step_ms`` is the wall time
+    of the whole ``control`` call [ms]; ``waypoint`` the point on the route the controller
+    steered to (x, y) [m] (the goal itself with ``route.enabled: false``)."""
 
     v: float
     omega: float
     stage: _core.Stage
-    status: _core.QpStatus
+    outcome: _core.ControlOutcome
+    solver_status: _core.QpStatus
     diagnostics: _core.ControlOutput
     step_ms: float
     waypoint: np.ndarray | None = None
@@ -271,7 +275,8 @@ class Navigator:
         fields = self.fields.core.advanced(float(stamp) - self._fields_stamp)
         out = self.controller.step(pose, velocity, target, fields)
         ms = (time.perf_counter() - t0) * 1e3
-        return NavCommand(out.command.v, out.command.omega, out.stage, out.status, out, ms, np.asarray(target))
+        return NavCommand(out.command.v, out.command.omega, out.stage, out.outcome, out.solver_status, out, ms,
+                          np.asarray(target))
 
     def reset(self) -> None:
         """A new episode in a new place: forgets the map, the fields, the tracks and the masks."""

@@ -39,7 +39,7 @@ TEST(QpSolver, ProjectionOntoAHalfPlaneMatchesTheClosedForm) {
   EXPECT_TRUE(free.active_rows.empty());
 }
 
-TEST(QpSolver, BoxBoundsClipAndConflictsAreInfeasible) {
+TEST(QpSolver, BoxBoundsClipAndConflictsArePrimalInfeasible) {
   QpProblem p = two_var_problem({3.0, -4.0});
   p.x_lower << -1.0, -2.0;
   p.x_upper << 1.0, 2.0;
@@ -51,9 +51,9 @@ TEST(QpSolver, BoxBoundsClipAndConflictsAreInfeasible) {
   p.rows = Eigen::RowVector2d(1.0, 0.0);
   p.row_lower = Eigen::VectorXd::Constant(1, 1.5);
   const QpSolution bad = solve_qp(p);
-  EXPECT_EQ(bad.status, QpStatus::Infeasible);
+  EXPECT_EQ(bad.status, QpStatus::PrimalInfeasible);
   EXPECT_GT(bad.max_violation, 1e-3);
-  EXPECT_STREQ(to_string(bad.status), "infeasible");
+  EXPECT_STREQ(to_string(bad.status), "primal_infeasible");
 }
 
 TEST(Unicycle, ExactStepAndAdmissibleBox) {

@@ -1,5 +1,5 @@
 // The reusable ProxQP wrapper: presolve, scaling and polish leave the optimum unchanged,
-// and a reused solver answers like a fresh one.
+// a reused solver answers like a fresh one, and each status says what the solve achieved.
 #include <gtest/gtest.h>
 
 #include <Eigen/LU>
@@ -111,6 +111,74 @@ TEST(QpSolver, RowsThatHoldOverTheWholeBoxDoNotReachProxQp) {
   EXPECT_NEAR(s.x[1], 0.0, 1e-12);
   ASSERT_EQ(s.active_rows.size(), 1u);
   EXPECT_EQ(s.active_rows[0], 1);
+}
+
+TEST(QpSolver, AnEmptyBoxIsPrimalInfeasibleBeforeTheSolver) {
+  QpProblem p;
+  p.hessian = Eigen::Matrix2d::Identity();
+  p.linear = Eigen::Vector2d::Zero();
+  p.rows = Eigen::MatrixXd(0, 2);
+  p.row_lower = Eigen::VectorXd(0);
+  p.x_lower = Eigen::Vector2d(0.0, 1.0);
+  p.x_upper = Eigen::Vector2d(1.0, 0.5);  // omega in [1, 0.5]
+  const QpSolution s = solve_qp(p);
+  EXPECT_EQ(s.status, QpStatus::PrimalInfeasible);
+  EXPECT_EQ(s.iterations, 0);
+  EXPECT_EQ(s.rows_to_solver, 0);
+  EXPECT_NEAR(s.max_violation, 0.5, 1e-12);
+}
+
+TEST(QpSolver, RowsThatContradictEachOtherAreProvenInfeasible) {
+  // v >= 0.5 and v <= -0.5: either row alone holds somewhere in the box, the two together
+  // nowhere. ProxQP runs to its iteration limit without saying so; the certificate built
+  // from its iterate proves it.
+  QpProblem p;
+  p.hessian = Eigen::Matrix2d::Identity();
+  p.linear = Eigen::Vector2d(-0.2, 0.1);
+  p.x_lower = Eigen::Vector2d(-1.0, -1.0);
+  p.x_upper = Eigen::Vector2d(1.0, 1.0);
+  p.rows = Eigen::MatrixXd(2, 2);
+  p.rows << 1.0, 0.0, -1.0, 0.0;
+  p.row_lower = Eigen::Vector2d(0.5, 0.5);
+  const QpSolution s = solve_qp(p);
+  EXPECT_EQ(s.status, QpStatus::PrimalInfeasible);
+  EXPECT_EQ(s.rows_to_solver, 2);
+  EXPECT_GT(s.iterations, 0);
+  EXPECT_GT(s.max_violation, 0.4);
+}
+
+TEST(QpSolver, AnIterationLimitIsReportedAndNeverPassedOffAsSolved) {
+  // One outer and one inner iteration of ProxQP: polishing still finds the optimum of the
+  // easy problems. Of the others, those ProxQP left within eps_coarse are inaccurate but
+  // near the optimum; the rest are reported as the iteration limit, and none is called
+  // infeasible (every problem here is feasible).
+  QpSettings settings;
+  settings.max_iterations = 1;
+  settings.max_inner_iterations = 1;
+  std::mt19937 rng(11);
+  int solved = 0, inaccurate = 0, max_iterations = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const QpProblem p = random_controller_qp(rng, 4 + trial % 8);
+    const QpSolution s = solve_qp(p, settings);
+    const double excess = 0.5 * s.x.dot(p.hessian * s.x) + p.linear.dot(s.x) - brute_force_cost(p);
+    switch (s.status) {
+      case QpStatus::Solved:
+        EXPECT_NEAR(excess, 0.0, 1e-9) << "trial " << trial;
+        EXPECT_LE(s.max_violation, settings.feasibility_tol) << "trial " << trial;
+        ++solved;
+        break;
+      case QpStatus::SolvedInaccurate:
+        EXPECT_NEAR(excess, 0.0, 1e-3) << "trial " << trial;
+        EXPECT_LE(s.max_violation, 1e-3) << "trial " << trial;
+        ++inaccurate;
+        break;
+      case QpStatus::MaxIterations: ++max_iterations; break;
+      case QpStatus::PrimalInfeasible: ADD_FAILURE() << "trial " << trial << ": a feasible problem called infeasible";
+    }
+  }
+  EXPECT_GT(solved, 0);
+  EXPECT_GT(inaccurate, 0);
+  EXPECT_GT(max_iterations, 0);
 }
 
 TEST(QpSolver, RejectsBadProblemsAndSettings) {

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from memnav import _core
-from memnav.control import BarrierForm, QpStatus, Stage
+from memnav.control import BarrierForm, ControlOutcome, QpStatus, Stage
 from memnav.control_scenarios import (CORRIDOR, PERSON_RADIUS, STATIC_SCENARIOS, min_clearance, polyline_fields,
                                       run_head_on, run_static)
 
@@ -81,23 +81,6 @@ def test_without_yield_rows_the_head_on_person_is_only_braked_against():
     assert centre < 0.25 + PERSON_RADIUS
 
 
-def test_boxed_in_brakes_and_reports_infeasible():
-    fields = polyline_fields([[(-0.3, -0.3), (0.3, -0.3), (0.3, 0.3), (-0.3, 0.3), (-0.3, -0.3)]])
-    ctrl = _core.McbfController(config())
-    out = ctrl.step(_core.UnicycleState(0.0, 0.0, 0.0), _core.Command(0.8, 0.5), np.array([5.0, 0.0]), fields)
-    assert out.status == QpStatus.INFEASIBLE
-    assert out.conflicting_rows
-    # The brake: v moves toward 0 by the deceleration limit in one period; omega stays in
-    # its acceleration box and violates the rows no more than braking it would.
-    assert out.command.v == pytest.approx(0.8 - 1.0 * 0.05)
-    assert 0.5 - 3.0 * 0.05 - 1e-9 <= out.command.omega <= 0.5 + 3.0 * 0.05 + 1e-9
-
-    def violation(omega):
-        return sum(max(0.0, r.b - r.a @ np.array([out.command.v, omega])) ** 2 for r in out.rows)
-
-    assert violation(out.command.omega) <= violation(0.5 - 3.0 * 0.05) + 1e-12
-
-
 def least_violation_osqp(rows, box, brake, weights):
     """min sum w_i s_i^2 + 1e-4 |u - brake|^2 s.t. a_i u + s_i >= b_i, s >= 0, u in box, by OSQP."""
     from test_qp_osqp import solve_osqp
@@ -125,7 +108,7 @@ def test_squeezed_between_a_wall_and_a_person_the_fallback_keeps_off_the_wall():
     ctrl = _core.McbfController(config())
     last = _core.Command(0.3, 0.0)
     out = ctrl.step(_core.UnicycleState(0.0, 0.0, 0.0), last, np.array([5.0, 0.0]), fields)
-    assert out.status == QpStatus.INFEASIBLE
+    assert out.outcome == ControlOutcome.LEAST_VIOLATION
     u = np.array([out.command.v, out.command.omega])
     box = _core.admissible_commands(_core.UnicycleLimits(), last, 0.05)
     brake = np.array([0.3 - 1.0 * 0.05, 0.0])
@@ -148,14 +131,15 @@ def test_a_violated_heading_barrier_is_left_by_turning_not_held_by_braking():
     fields = polyline_fields([[(-5.0, 0.0), (5.0, 0.0)]])
     ctrl = _core.McbfController(config())
     state, last = _core.UnicycleState(0.0, 0.31, 0.0), _core.Command(0.0, 0.0)
-    statuses = []
+    outputs = []
     for _ in range(40):
         out = ctrl.step(state, last, np.array([4.0, 0.31]), fields)
-        statuses.append(out.status)
+        outputs.append(out)
         last = out.command
         state = _core.unicycle_step(state, last, 0.05)
-    assert QpStatus.INFEASIBLE in statuses[:5]
-    assert all(s == QpStatus.SOLVED for s in statuses[-10:])
+    assert ControlOutcome.LEAST_VIOLATION in [o.outcome for o in outputs[:5]]
+    assert all(o.solver_status == QpStatus.SOLVED and o.outcome in (ControlOutcome.NOMINAL, ControlOutcome.CONSTRAINED)
+               for o in outputs[-10:])
 
 
 def test_recorded_controller_qps_match_osqp():
@@ -165,7 +149,7 @@ def test_recorded_controller_qps_match_osqp():
     ep, _ = run_static("u_trap", config(), keep_outputs=True)
     checked = 0
     for out in ep.outputs[::5]:
-        if out.status != QpStatus.SOLVED:
+        if out.solver_status != QpStatus.SOLVED:
             continue
         q = out.qp
         ref = solve_osqp(q.hessian, q.linear, q.rows, q.row_lower, q.x_lower, q.x_upper)

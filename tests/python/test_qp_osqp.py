@@ -55,5 +55,6 @@ def test_infeasible_is_reported_by_both(seed):
     problem = random_problem(np.random.default_rng(100 + seed), 2, 4, feasible=False)
     ours = _core.solve_qp(core_problem(*problem))
     ref = solve_osqp(*problem)
-    assert ours.status == _core.QpStatus.INFEASIBLE
+    assert ours.status == _core.QpStatus.PRIMAL_INFEASIBLE
+    assert ours.max_violation > 1e-3
     assert "infeasible" in ref.info.status

@@ -125,9 +125,14 @@ def test_track_delay_and_noise_reach_the_navigator(hospital):
 def test_metrics_have_every_field(hospital):
     m = run_episode(hospital, "H6", seed=0, config=short(3.0)).metrics
     for key in ("success", "collisions", "encounters", "static_collisions", "tortuosity", "path_length",
-                "time_to_goal", "min_clearance", "control_step_ms", "infeasible_steps", "collisions_robot_approaching"):
+                "time_to_goal", "min_clearance", "control_step_ms", "outcome_steps", "outcome_fraction",
+                "solver_status_steps", "collisions_robot_approaching"):
         assert key in m
     assert set(m["control_step_ms"]) == {"median", "p99"}
+    # Every control step has exactly one outcome and one solver status.
+    assert set(m["outcome_steps"]) == {"nominal", "constrained", "least_violation", "braking"}
+    assert sum(m["outcome_steps"].values()) == m["steps"] == sum(m["solver_status_steps"].values())
+    assert sum(m["outcome_fraction"].values()) == pytest.approx(1.0)
     json.dumps(m)
 
 

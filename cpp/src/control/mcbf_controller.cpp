@@ -30,6 +30,16 @@ double micros_since(std::chrono::steady_clock::time_point t0) {
 
 }  // namespace
 
+const char* to_string(ControlOutcome outcome) {
+  switch (outcome) {
+    case ControlOutcome::Nominal: return "nominal";
+    case ControlOutcome::Constrained: return "constrained";
+    case ControlOutcome::LeastViolation: return "least_violation";
+    case ControlOutcome::Braking: return "braking";
+  }
+  return "unknown";
+}
+
 void ControllerConfig::validate() const {
   limits.validate();
   barrier.validate();
@@ -94,7 +104,6 @@ QpProblem McbfController::build_qp(const UnicycleState& s, const CommandBox& box
 
 void McbfController::least_violation(const CommandBox& box, const Command& last, const FieldSet& fields,
                                      ControlOutput& out) {
-  out.status = QpStatus::Infeasible;
   const Command stop = braking_command(config_.limits, last, config_.dt);
   // No admissible command satisfies every safety row. Take the admissible command that
   // violates them least (weighted sum of squared shortfalls), nearest the brake among
@@ -125,11 +134,48 @@ void McbfController::least_violation(const CommandBox& box, const Command& last,
   }
   set_command_bounds(q, 2 + m, box);
   const QpSolution least = solver_.solve(q);
-  out.command = least.status == QpStatus::Infeasible ? stop : Command{least.x[0], least.x[1]};
-  const Eigen::Vector2d u(out.command.v, out.command.omega);
+  if (acceptable(least)) {
+    fall_back({least.x[0], least.x[1]}, ControlOutcome::LeastViolation, out);
+  } else {
+    fall_back(stop, ControlOutcome::Braking, out);
+  }
+}
+
+bool McbfController::acceptable(const QpSolution& sol) const {
+  return sol.status == QpStatus::Solved ||
+         (sol.status == QpStatus::SolvedInaccurate && sol.max_violation <= config_.qp.feasibility_tol);
+}
+
+void McbfController::fall_back(const Command& command, ControlOutcome outcome, ControlOutput& out) const {
+  out.outcome = outcome;
+  out.command = command;
+  const Eigen::Vector2d u(command.v, command.omega);
   out.conflicting_rows.clear();
   for (std::size_t i = 0; i < out.rows.size(); ++i) {
     if (out.rows[i].a.dot(u) < out.rows[i].b) out.conflicting_rows.push_back(static_cast<int>(i));
+  }
+}
+
+void McbfController::act_on(const QpSolution& sol, const CommandBox& box, const Command& last, const FieldSet& fields,
+                            bool with_guidance, ControlOutput& out) {
+  out.solver_status = sol.status;
+  if (!acceptable(sol)) {
+    // Only a proof of infeasibility sends the step to the least-violation command; an
+    // unconverged solve says nothing about the rows, and its iterate is no command.
+    if (sol.status == QpStatus::PrimalInfeasible) {
+      least_violation(box, last, fields, out);
+    } else {
+      fall_back(braking_command(config_.limits, last, config_.dt), ControlOutcome::Braking, out);
+    }
+    return;
+  }
+  out.command = {sol.x[0], sol.x[1]};
+  out.outcome = sol.active_rows.empty() ? ControlOutcome::Nominal : ControlOutcome::Constrained;
+  Eigen::Index slack = 2;
+  if (with_guidance) out.guidance_relaxed = sol.x[slack++] > kRelaxedSlack;
+  if (!out.yield_rows.empty()) out.yield_relaxed = sol.x[slack] > kRelaxedSlack;
+  for (const int r : sol.active_rows) {
+    if (r < static_cast<int>(out.rows.size())) out.active_rows.push_back(r);
   }
 }
 
@@ -171,26 +217,16 @@ ControlOutput McbfController::step(const UnicycleState& s, const Command& last, 
   // hard solve first would cost a whole second solve.
   out.qp = build_qp(s, box, out, with_guidance);
   const auto ts = std::chrono::steady_clock::now();
-  if (feasible_commands(box, out.rows).empty()) {
-    out.solve_us = micros_since(ts);
-    least_violation(box, last, fields, out);
-    out.total_us = micros_since(t0);
-    return out;
-  }
-  const QpSolution sol = solver_.solve(out.qp);
+  // Decided exactly first: when no admissible command satisfies the safety rows, no
+  // solution of the QP that holds them exists, and ProxQP would spend its iterations on it.
+  const bool infeasible = feasible_commands(box, out.rows).empty();
+  const QpSolution sol = infeasible ? QpSolution{} : solver_.solve(out.qp);
   out.solve_us = micros_since(ts);
-
-  if (sol.status == QpStatus::Solved || sol.status == QpStatus::MaxIterations) {
-    out.status = sol.status;
-    out.command = {sol.x[0], sol.x[1]};
-    Eigen::Index slack = 2;
-    if (with_guidance) out.guidance_relaxed = sol.x[slack++] > kRelaxedSlack;
-    if (!out.yield_rows.empty()) out.yield_relaxed = sol.x[slack] > kRelaxedSlack;
-    for (const int r : sol.active_rows) {
-      if (r < static_cast<int>(out.rows.size())) out.active_rows.push_back(r);
-    }
-  } else {
+  if (infeasible) {
+    out.solver_status = QpStatus::PrimalInfeasible;
     least_violation(box, last, fields, out);
+  } else {
+    act_on(sol, box, last, fields, with_guidance, out);
   }
   out.total_us = micros_since(t0);
   return out;

@@ -49,7 +49,8 @@ class Episode:
     states: np.ndarray           # (K, 3) x, y, yaw
     commands: np.ndarray         # (K, 2) v, omega
     stages: list                 # K of _core.Stage
-    statuses: list               # K of _core.QpStatus
+    outcomes: list               # K of _core.ControlOutcome, what the controller decided
+    solver_statuses: list        # K of _core.QpStatus, what the solver achieved on the step's QP
     temporary_goal: np.ndarray   # (K,) bool
     step_ms: np.ndarray          # (K,) control call [ms]
     scan_ms: np.ndarray          # per scan [ms]
@@ -132,7 +133,8 @@ def run_episode(world: SimWorld, scenario_id: str, method: str = "mcbf", seed: i
     steps = int(math.ceil(sim.timeout / dt))
     delay_steps = int(round(sim.track_delay / dt))
     track_history: list = []
-    rec = {k: [] for k in ("states", "commands", "stages", "statuses", "temporary", "step_ms", "people", "clear")}
+    rec = {k: [] for k in ("states", "commands", "stages", "outcomes", "solver_statuses", "temporary", "step_ms",
+                           "people", "clear")}
     scan_ms, plan_ms, frames = [], [], []
     frame_steps = max(1, int(round(frame_every / dt))) if frame_every else 0
     last_hits = np.zeros((0, 2))
@@ -191,7 +193,8 @@ def run_episode(world: SimWorld, scenario_id: str, method: str = "mcbf", seed: i
         applied = _core.Command(min(max(cmd.v, box.v_lo), box.v_hi), min(max(cmd.omega, box.omega_lo), box.omega_hi))
         rec["commands"].append((applied.v, applied.omega))
         rec["stages"].append(cmd.stage)
-        rec["statuses"].append(cmd.status)
+        rec["outcomes"].append(cmd.outcome)
+        rec["solver_statuses"].append(cmd.solver_status)
         rec["temporary"].append(cmd.diagnostics.decision.temporary_goal)
         rec["step_ms"].append(cmd.step_ms)
         if frame_steps and k % frame_steps == 0:
@@ -210,11 +213,10 @@ def run_episode(world: SimWorld, scenario_id: str, method: str = "mcbf", seed: i
     people_xy = np.asarray(rec["people"], dtype=float).reshape(len(states), len(walkers), 2)
     people_radius = np.array([w.radius for w in walkers])
     step_ms = np.asarray(rec["step_ms"])
-    infeasible = sum(s == _core.QpStatus.INFEASIBLE for s in rec["statuses"])
     metrics = episode_metrics(reached=reached, dt=dt, steps=len(rec["commands"]), robot_xy=states[:, :2],
                               people_xy=people_xy, people_radius=people_radius, robot_radius=radius,
-                              clearance=np.asarray(rec["clear"]), step_ms=step_ms, infeasible_steps=infeasible,
-                              encounter_radius=sim.encounter_radius)
+                              clearance=np.asarray(rec["clear"]), step_ms=step_ms, outcomes=rec["outcomes"],
+                              solver_statuses=rec["solver_statuses"], encounter_radius=sim.encounter_radius)
     metrics.update({"world": world.name, "scenario": sc.id, "method": method, "seed": int(seed),
                     "people": len(walkers), "scan_ms": _median_p99(scan_ms), "route_plan_ms": _median_p99(plan_ms),
                     "perception": perception})
@@ -222,6 +224,6 @@ def run_episode(world: SimWorld, scenario_id: str, method: str = "mcbf", seed: i
         metrics["detection"] = {**score.summary(), "perception_ms": _median_p99(perception_ms),
                                 "fallback_scans": int(fallback_scans)}
     return Episode(world.name, sc.id, method, int(seed), dt, goal, states, np.asarray(rec["commands"]).reshape(-1, 2),
-                   rec["stages"], rec["statuses"], np.asarray(rec["temporary"], dtype=bool), step_ms,
-                   np.asarray(scan_ms), people_xy, people_radius, np.asarray(rec["clear"]), metrics, nav, frames,
-                   camera_snapshot)
+                   rec["stages"], rec["outcomes"], rec["solver_statuses"], np.asarray(rec["temporary"], dtype=bool),
+                   step_ms, np.asarray(scan_ms), people_xy, people_radius, np.asarray(rec["clear"]), metrics, nav,
+                   frames, camera_snapshot)

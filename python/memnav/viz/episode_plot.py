@@ -17,9 +17,11 @@ from .. import _core  # noqa: E402
 from ..raster import dilate  # noqa: E402
 from .grid_plot import draw_truth  # noqa: E402
 
-__all__ = ["plot_trajectory", "plot_timeline", "plot_cameras", "animate_episode", "STAGE_COLOURS"]
+__all__ = ["plot_trajectory", "plot_timeline", "plot_cameras", "animate_episode", "STAGE_COLOURS", "OUTCOME_COLOURS"]
 
 STAGE_COLOURS = {_core.Stage.NORMAL: "tab:green", _core.Stage.NARROW: "tab:orange", _core.Stage.DYNAMIC: "tab:red"}
+OUTCOME_COLOURS = {_core.ControlOutcome.NOMINAL: "tab:green", _core.ControlOutcome.CONSTRAINED: "tab:blue",
+                   _core.ControlOutcome.LEAST_VIOLATION: "tab:orange", _core.ControlOutcome.BRAKING: "tab:red"}
 
 
 def _truth_image(ax, truth):
@@ -72,12 +74,32 @@ def plot_trajectory(episode, world, path: str | Path) -> Path:
     return path
 
 
+def _outcome_panel(ax, t, episode):
+    """One row per controller outcome, a dot per step; a cross where the solver stopped
+    short of eps_abs (solved inaccurate, max iterations), whatever the controller made of it."""
+    order = list(OUTCOME_COLOURS)
+    outcomes = episode.outcomes[: len(t)]
+    ax.scatter(t, [order.index(o) for o in outcomes], c=[OUTCOME_COLOURS[o] for o in outcomes], s=4)
+    short = np.array([s in (_core.QpStatus.SOLVED_INACCURATE, _core.QpStatus.MAX_ITERATIONS)
+                      for s in episode.solver_statuses[: len(t)]], dtype=bool)
+    if short.any():
+        ax.plot(t[short], [order.index(o) for o, s in zip(outcomes, short) if s], "kx", ms=4,
+                label="solver stopped short of eps_abs")
+        ax.legend(loc="upper right", fontsize=8)
+    counts = {o: sum(x == o for x in outcomes) for o in order}
+    ax.set_yticks(range(len(order)), [f"{str(o).split('.')[-1].lower().replace('_', ' ')} ({counts[o]})"
+                                      for o in order])
+    ax.set_ylim(-0.5, len(order) - 0.5)
+    ax.set_title("control outcome (steps)")
+
+
 def plot_timeline(episode, path: str | Path) -> Path:
-    """Stage (with the temporary target), v and omega (with the infeasible steps) and the
-    control time over the episode."""
+    """Stage (with the temporary target), the controller's outcome per step (nominal,
+    constrained, least violation, braking, with the steps where the solver stopped short),
+    v and omega, and the control time over the episode."""
     path = Path(path)
     t = np.arange(len(episode.stages)) * episode.dt
-    fig, axes = plt.subplots(3, 1, figsize=(10, 5.5), sharex=True)
+    fig, axes = plt.subplots(4, 1, figsize=(10, 7.5), sharex=True)
     order = [_core.Stage.NORMAL, _core.Stage.NARROW, _core.Stage.DYNAMIC]
     level = np.array([order.index(s) for s in episode.stages])
     axes[0].scatter(t, level, c=[STAGE_COLOURS[s] for s in episode.stages], s=4)
@@ -87,15 +109,13 @@ def plot_timeline(episode, path: str | Path) -> Path:
         axes[0].fill_between(t, -0.4, 2.4, where=temp, color="tab:orange", alpha=0.15, label="temporary target")
         axes[0].legend(loc="upper right", fontsize=8)
     axes[0].set_title("stage")
-    axes[1].plot(t, episode.commands[:, 0], lw=1, label="v [m/s]")
-    axes[1].plot(t, episode.commands[:, 1], lw=1, label="omega [rad/s]")
-    bad = np.array([s == _core.QpStatus.INFEASIBLE for s in episode.statuses])
-    if bad.any():
-        axes[1].plot(t[bad], episode.commands[bad, 0], "k.", ms=3, label="infeasible: least-violation command")
-    axes[1].legend(loc="upper right", fontsize=8)
-    axes[2].plot(t, episode.step_ms, lw=0.8)
-    axes[2].set_ylabel("control [ms]")
-    axes[2].set_xlabel("t [s]")
+    _outcome_panel(axes[1], t, episode)
+    axes[2].plot(t, episode.commands[:, 0], lw=1, label="v [m/s]")
+    axes[2].plot(t, episode.commands[:, 1], lw=1, label="omega [rad/s]")
+    axes[2].legend(loc="upper right", fontsize=8)
+    axes[3].plot(t, episode.step_ms, lw=0.8)
+    axes[3].set_ylabel("control [ms]")
+    axes[3].set_xlabel("t [s]")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)

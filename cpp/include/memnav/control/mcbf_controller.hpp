@@ -7,12 +7,22 @@
 //        u inside the velocity limits and the acceleration box around the last command.
 //
 // The guidance row and the yield rows (yield.hpp) carry slacks of large penalty, so they
-// give way only when the safety rows leave no room for them; the safety rows never do. If
-// no admissible command satisfies the safety rows (decided exactly on the command polygon,
-// command_polygon.hpp) the controller takes the admissible command that violates them
-// least, the static rows first (decelerating at the limit toward a wall, moving away
-// from a person closing in as far as the walls allow), and reports Infeasible with the
-// rows it still violates.
+// give way only when the safety rows leave no room for them; the safety rows never do.
+//
+// Each step reports what the solver achieved on this QP (ControlOutput::solver_status, a
+// QpStatus) apart from what the controller made of it (ControlOutput::outcome):
+//  - Solved: the QP's answer is the command (Nominal or Constrained).
+//  - SolvedInaccurate: the answer is the command only if it violates no row or bound by
+//    more than qp.feasibility_tol (a safe command, if not quite the optimal one);
+//    otherwise Braking.
+//  - PrimalInfeasible: no admissible command satisfies the safety rows. The controller
+//    decides this exactly on the command polygon (command_polygon.hpp) before ProxQP, or
+//    ProxQP's answer proves it; it takes the admissible command that violates them least,
+//    the static rows first (decelerating at the limit toward a wall, moving away from a
+//    person closing in as far as the walls allow): LeastViolation, or Braking if that
+//    second QP has no acceptable answer.
+//  - MaxIterations: a safe command exists but ProxQP did not find the optimum, and its
+//    iterate is no command to vouch for: Braking.
 
 #include <optional>
 #include <vector>
@@ -25,6 +35,24 @@
 #include "memnav/control/yield.hpp"
 
 namespace memnav {
+
+/// What the controller made of a step's QP (its solver status is reported beside it).
+enum class ControlOutcome {
+  /// An accepted QP answer with no row of the QP tight (no CBF, guidance or yield row): the
+  /// nominal command, held only to the admissible box (velocity and acceleration limits).
+  Nominal,
+  /// An accepted QP answer with at least one row tight: the rows bent the nominal command.
+  Constrained,
+  /// The safety rows are infeasible over the admissible box: the admissible command of
+  /// least (static-first weighted) violation; `conflicting_rows` lists what it violates.
+  LeastViolation,
+  /// No acceptable command (the QP, or the least-violation QP after it, did not converge
+  /// to an answer that meets its rows): the brake, the admissible command nearest to
+  /// (0, 0), i.e. decelerating at the limits; `conflicting_rows` lists what it violates.
+  Braking,
+};
+
+const char* to_string(ControlOutcome outcome);
 
 struct ControllerConfig {
   UnicycleLimits limits;
@@ -46,7 +74,10 @@ struct ControllerConfig {
 struct ControlOutput {
   Command command;
   Command nominal;
-  QpStatus status = QpStatus::Solved;
+  ControlOutcome outcome = ControlOutcome::Nominal;
+  /// The MCBF QP's status; PrimalInfeasible also when the command polygon found the safety
+  /// rows infeasible and ProxQP was not run.
+  QpStatus solver_status = QpStatus::Solved;
   Stage stage = Stage::Normal;
   bool guidance_relaxed = false;
   bool yield_relaxed = false;          ///< a yield row gave way to the safety rows
@@ -55,8 +86,8 @@ struct ControlOutput {
   std::vector<CbfRow> rows;            ///< the CBF rows of this step
   std::vector<CbfRow> yield_rows;      ///< the soft rows of moving obstacles (yield.hpp)
   std::vector<int> active_rows;        ///< indices into `rows` tight at the command
-  std::vector<int> conflicting_rows;   ///< Infeasible: rows the fallback command still violates
-  QpProblem qp;                        ///< the QP that was solved, for logs and cross-checks
+  std::vector<int> conflicting_rows;   ///< LeastViolation, Braking: indices into `rows` the command violates
+  QpProblem qp;                        ///< the MCBF QP of this step (solved unless the polygon was empty)
   double solve_us = 0.0;               ///< QP time: feasibility test, presolve and ProxQP
   double total_us = 0.0;               ///< whole step
 };
@@ -74,10 +105,18 @@ class McbfController {
 
  private:
   QpProblem build_qp(const UnicycleState& s, const CommandBox& box, const ControlOutput& out, bool with_guidance) const;
+  /// The command from the MCBF QP's solution, by its status (see the top of this file).
+  void act_on(const QpSolution& sol, const CommandBox& box, const Command& last, const FieldSet& fields,
+              bool with_guidance, ControlOutput& out);
+  /// Whether a solution may be used as a command: Solved, or SolvedInaccurate within
+  /// qp.feasibility_tol of every row and bound.
+  bool acceptable(const QpSolution& sol) const;
   /// The fallback when no admissible command is safe: the admissible command of least
-  /// violation, static rows weighted first (nearest the brake among equals), status
-  /// Infeasible and the rows it violates.
+  /// violation, static rows weighted first (nearest the brake among equals); Braking when
+  /// its QP has no acceptable answer.
   void least_violation(const CommandBox& box, const Command& last, const FieldSet& fields, ControlOutput& out);
+  /// `command` with `outcome` (LeastViolation or Braking) and the rows it violates.
+  void fall_back(const Command& command, ControlOutcome outcome, ControlOutput& out) const;
 
   ControllerConfig config_;
   Guidance guidance_;

@@ -3,8 +3,10 @@
 //
 //   minimise 1/2 x^T H x + g^T x   subject to   C x >= l,   x_lower <= x <= x_upper.
 //
-// Every solve returns a status and the tight rows; an infeasible problem is reported as
-// such and never silently replaced by some default answer.
+// Every solve returns a status that says what the solver achieved (QpStatus), the largest
+// violation and the tight rows. The status never hides a failure behind some default
+// answer: what to do with an unconverged or infeasible solve is the caller's decision (the
+// controller's is in mcbf_controller.hpp).
 //
 // QpSolver keeps one ProxQP workspace per problem size and reuses it across calls (the
 // controller solves a problem of the same shape every cycle), and hands ProxQP only the
@@ -33,7 +35,29 @@ struct QpProblem {
   Eigen::VectorXd x_upper;    ///< n
 };
 
-enum class QpStatus { Solved, Infeasible, MaxIterations };
+/// What the solve achieved.
+enum class QpStatus {
+  /// x is the optimum: the exact KKT solution on ProxQP's active set (`polished`), or
+  /// ProxQP's answer at eps_abs; it violates no row or bound by more than feasibility_tol.
+  Solved,
+  /// ProxQP stopped short of eps_abs but x is optimal to the coarse tolerance eps_coarse:
+  /// at the iteration limit with primal and dual residuals (of the scaled problem) within
+  /// eps_coarse, or converged by its own measure while x misses a row or bound by more
+  /// than feasibility_tol. `max_violation` says whether x is feasible within that tolerance.
+  SolvedInaccurate,
+  /// Proven: no x in the box satisfies every row within feasibility_tol. Either the box is
+  /// empty (x_lower_j > x_upper_j, found before the solver: `iterations` 0, x the larger
+  /// bound), or ProxQP certified it, or the shortfalls y = (l - C x)_+ of its last iterate
+  /// (on the unit-scaled rows) are a Farkas certificate: y^T l exceeds the largest y^T C x
+  /// over the box by more than shortfalls of feasibility_tol could make up. ProxQP's
+  /// proximal iterates settle near the least-violation point of an infeasible problem,
+  /// whose shortfalls are such a certificate, while its own detection rarely fires within
+  /// the iteration limits used here.
+  PrimalInfeasible,
+  /// ProxQP reached max_iterations with x neither accurate to eps_coarse nor proven
+  /// infeasible: x is its last iterate and means nothing.
+  MaxIterations,
+};
 
 const char* to_string(QpStatus status);
 
@@ -50,7 +74,7 @@ struct QpSettings {
 };
 
 struct QpSolution {
-  QpStatus status = QpStatus::Infeasible;
+  QpStatus status = QpStatus::MaxIterations;
   Eigen::VectorXd x;
   std::vector<int> active_rows;  ///< rows with C_i x within active_tol of l_i
   double max_violation = 0.0;    ///< of rows and bounds at x
