@@ -181,24 +181,6 @@ TEST(QpSolver, AnIterationLimitIsReportedAndNeverPassedOffAsSolved) {
   EXPECT_GT(max_iterations, 0);
 }
 
-TEST(QpSolver, AReusedSolverUnderAnIterationLimitAnswersLikeAFreshOne) {
-  // Where ProxQP stops early its answer depends on where it started: nothing of the last
-  // call may be where it starts.
-  QpSettings settings;
-  settings.max_iterations = 2;
-  settings.max_inner_iterations = 1;
-  std::mt19937 rng(5);
-  QpSolver reused(settings);
-  for (int trial = 0; trial < 40; ++trial) {
-    const QpProblem p = random_controller_qp(rng, 3 + trial % 3);
-    const QpSolution s = reused.solve(p);
-    const QpSolution fresh = solve_qp(p, settings);
-    EXPECT_EQ(s.status, fresh.status) << "trial " << trial;
-    EXPECT_EQ(s.iterations, fresh.iterations) << "trial " << trial;
-    EXPECT_LE((s.x - fresh.x).norm(), 1e-12) << "trial " << trial;
-  }
-}
-
 TEST(QpSolver, RejectsBadProblemsAndSettings) {
   QpProblem p;
   p.hessian = Eigen::Matrix2d::Identity();

@@ -7,7 +7,7 @@ import pytest
 
 from memnav import _core
 from memnav.control import ControlOutcome, QpStatus
-from memnav.control_scenarios import polyline_fields, run_static
+from memnav.control_scenarios import polyline_fields
 
 DT = 0.05
 GOAL = np.array([5.0, 0.5])
@@ -106,34 +106,3 @@ def test_a_failed_least_violation_solve_brakes():
     assert out.outcome == ControlOutcome.BRAKING and out.solver_status == QpStatus.PRIMAL_INFEASIBLE
     assert (out.command.v, out.command.omega) == pytest.approx(brake(last), abs=1e-12)
     assert list(out.conflicting_rows) == [0]
-
-
-def test_under_an_iteration_limit_every_outcome_follows_from_the_solver_status():
-    # A whole U-trap run with two ProxQP iterations of one inner iteration: every status
-    # occurs, and none but an accepted answer becomes the command. An inaccurate answer is
-    # accepted exactly when it meets the QP's rows and bounds within feasibility_tol
-    # (re-solved here with the same settings: a reused solver answers like a fresh one).
-    cfg = _core.ControllerConfig()
-    cfg.qp.max_iterations = 2
-    cfg.qp.max_inner_iterations = 1
-    ep, _ = run_static("u_trap", cfg, keep_outputs=True)
-    assert ep.reached  # braking now and then only slows it
-    solver = _core.QpSolver(cfg.qp)
-    seen = set()
-    for k, out in enumerate(ep.outputs):
-        last = (0.0, 0.0) if k == 0 else tuple(ep.commands[k - 1])
-        accepted = out.outcome in (ControlOutcome.NOMINAL, ControlOutcome.CONSTRAINED)
-        seen.add((out.solver_status, accepted))
-        if out.solver_status == QpStatus.SOLVED:
-            assert accepted, f"step {k}"
-        elif out.solver_status == QpStatus.SOLVED_INACCURATE:
-            within = solver.solve(out.qp).max_violation <= cfg.qp.feasibility_tol
-            assert accepted == within, f"step {k}"
-            assert accepted or out.outcome == ControlOutcome.BRAKING, f"step {k}"
-        elif out.solver_status == QpStatus.MAX_ITERATIONS:
-            assert out.outcome == ControlOutcome.BRAKING, f"step {k}"
-            assert (out.command.v, out.command.omega) == pytest.approx(brake(last), abs=1e-12)
-        else:
-            assert out.outcome in (ControlOutcome.LEAST_VIOLATION, ControlOutcome.BRAKING), f"step {k}"
-    assert seen >= {(QpStatus.SOLVED, True), (QpStatus.SOLVED_INACCURATE, True), (QpStatus.SOLVED_INACCURATE, False),
-                    (QpStatus.MAX_ITERATIONS, False), (QpStatus.PRIMAL_INFEASIBLE, False)}

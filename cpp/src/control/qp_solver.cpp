@@ -227,10 +227,6 @@ void QpSolver::Workspace::scale(const QpProblem& p, const std::vector<Eigen::Ind
 void QpSolver::Workspace::load(const QpProblem& p, const std::vector<Eigen::Index>& binding, const QpSettings& s) {
   scale(p, binding);
   if (initialised) {
-    // update() clears ProxQP's iterate and resets its penalties only under the initial
-    // guess set at that moment; the last call may have left it at warm start, which would
-    // carry that problem's iterate and shrunken penalties into this one.
-    qp.settings.initial_guess = proxsuite::proxqp::InitialGuessStatus::NO_INITIAL_GUESS;
     qp.update(hessian, linear, proxsuite::nullopt, proxsuite::nullopt, rows, lower, upper, x_lower, x_upper,
               /*update_preconditioner=*/false);
     return;
