@@ -36,9 +36,10 @@ class Controller:
     rows are infeasible: the admissible command that violates them least) or BRAKING (no
     acceptable command: the brake within the acceleration limits). ``solver_status`` (a
     :class:`QpStatus`) is what the solver achieved on the step's QP: SOLVED,
-    SOLVED_INACCURATE (used only if it meets every row within ``qp.feasibility_tol``, else
-    BRAKING), PRIMAL_INFEASIBLE (proven, also by the command polygon before the solver:
-    LEAST_VIOLATION) or MAX_ITERATIONS (BRAKING).
+    SOLVED_INACCURATE (used only if it meets every row and bound within
+    ``qp.feasibility_tol``, else BRAKING), PRIMAL_INFEASIBLE (proven, by the command polygon
+    before ProxQP or from its iterate: LEAST_VIOLATION, or BRAKING when the least-violation
+    QP has no acceptable answer either) or MAX_ITERATIONS (BRAKING).
     """
 
     def __init__(self, config=None):

@@ -7,7 +7,7 @@ import pytest
 
 from memnav import _core
 from memnav.control import ControlOutcome, QpStatus
-from memnav.control_scenarios import polyline_fields
+from memnav.control_scenarios import polyline_fields, run_static
 
 DT = 0.05
 GOAL = np.array([5.0, 0.5])
@@ -106,3 +106,35 @@ def test_a_failed_least_violation_solve_brakes():
     assert out.outcome == ControlOutcome.BRAKING and out.solver_status == QpStatus.PRIMAL_INFEASIBLE
     assert (out.command.v, out.command.omega) == pytest.approx(brake(last), abs=1e-12)
     assert list(out.conflicting_rows) == [0]
+
+
+def test_under_an_iteration_limit_every_outcome_follows_from_the_solver_status():
+    # A whole U-trap run with two ProxQP iterations of one inner iteration: solved,
+    # inaccurate and unconverged solves all occur, and none but an accepted answer becomes
+    # the command. An accepted inaccurate answer keeps every safety row within
+    # feasibility_tol and stays in the admissible box; every other one brakes.
+    cfg = _core.ControllerConfig()
+    cfg.qp.max_iterations = 2
+    cfg.qp.max_inner_iterations = 1
+    tol = cfg.qp.feasibility_tol
+    ep, _ = run_static("u_trap", cfg, keep_outputs=True)
+    assert ep.reached  # braking now and then only slows it
+    seen = set()
+    for k, out in enumerate(ep.outputs):
+        last = (0.0, 0.0) if k == 0 else tuple(ep.commands[k - 1])
+        u = np.array([out.command.v, out.command.omega])
+        accepted = out.outcome in (ControlOutcome.NOMINAL, ControlOutcome.CONSTRAINED)
+        seen.add((out.solver_status, accepted))
+        if out.solver_status == QpStatus.SOLVED:
+            assert accepted, f"step {k}"
+        elif out.solver_status == QpStatus.SOLVED_INACCURATE and accepted:
+            assert all(r.a @ u >= r.b - tol for r in out.rows), f"step {k}"
+            b = box_of(last)
+            assert b.v_lo - tol <= u[0] <= b.v_hi + tol and b.omega_lo - tol <= u[1] <= b.omega_hi + tol
+        elif out.solver_status in (QpStatus.SOLVED_INACCURATE, QpStatus.MAX_ITERATIONS):
+            assert out.outcome == ControlOutcome.BRAKING, f"step {k}"
+            assert tuple(u) == pytest.approx(brake(last), abs=1e-12), f"step {k}"
+        else:
+            assert out.outcome in (ControlOutcome.LEAST_VIOLATION, ControlOutcome.BRAKING), f"step {k}"
+    assert seen >= {(QpStatus.SOLVED, True), (QpStatus.SOLVED_INACCURATE, True), (QpStatus.SOLVED_INACCURATE, False),
+                    (QpStatus.MAX_ITERATIONS, False)}

@@ -58,3 +58,14 @@ def test_infeasible_is_reported_by_both(seed):
     assert ours.status == _core.QpStatus.PRIMAL_INFEASIBLE
     assert ours.max_violation > 1e-3
     assert "infeasible" in ref.info.status
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_infeasibility_is_proven_after_one_iteration(seed):
+    # ProxQP's first iterate already lies near the least-violation point, whose shortfalls
+    # certify infeasibility: one iteration decides it.
+    settings = _core.QpSettings()
+    settings.max_iterations = 1
+    settings.max_inner_iterations = 1
+    problem = random_problem(np.random.default_rng(100 + seed), 3, 6, feasible=False)
+    assert _core.solve_qp(core_problem(*problem), settings).status == _core.QpStatus.PRIMAL_INFEASIBLE
