@@ -8,13 +8,14 @@ import numpy as np
 
 from . import _core
 
-__all__ = ["Controller", "McbfController", "ControllerConfig", "BarrierForm", "Stage", "QpStatus"]
+__all__ = ["Controller", "McbfController", "ControllerConfig", "BarrierForm", "Stage", "QpStatus", "ControlOutcome"]
 
 McbfController = _core.McbfController
 ControllerConfig = _core.ControllerConfig
 BarrierForm = _core.BarrierForm
 Stage = _core.Stage
 QpStatus = _core.QpStatus
+ControlOutcome = _core.ControlOutcome
 
 
 class Controller:
@@ -23,8 +24,20 @@ class Controller:
     ``step(state, last, goal, fields)`` takes the state (x [m], y [m], theta [rad]), the
     command applied during the last period (v [m/s], omega [rad/s]), the goal (x, y) [m]
     and the cycle's FieldSet (``memnav.FieldSet`` or ``_core.FieldSet``), and returns a
-    ``ControlOutput``: ``command``, ``status``, ``stage``, ``guidance.phi``, the rows, the
-    active and conflicting rows, and ``solve_us`` / ``total_us``.
+    ``ControlOutput``: ``command``, ``outcome``, ``solver_status``, ``stage``,
+    ``guidance.phi``, the rows, the active and conflicting rows, and ``solve_us`` /
+    ``total_us`` [us].
+
+    ``outcome`` (a :class:`ControlOutcome`) is what the controller decided: NOMINAL (the QP's
+    answer with no row tight: the nominal command held to the admissible box), CONSTRAINED
+    (the QP's answer with a CBF, guidance or yield row tight), LEAST_VIOLATION (the safety
+    rows are infeasible: the admissible command that violates them least) or BRAKING (no
+    acceptable command: the brake within the acceleration limits). ``solver_status`` (a
+    :class:`QpStatus`) is what the solver achieved on the step's QP: SOLVED,
+    SOLVED_INACCURATE (used only if it meets every row and bound within
+    ``qp.feasibility_tol``, else BRAKING), PRIMAL_INFEASIBLE (proven, by the command polygon
+    before ProxQP or from its iterate: LEAST_VIOLATION, or BRAKING when the least-violation
+    QP has no acceptable answer either) or MAX_ITERATIONS (BRAKING).
     """
 
     def __init__(self, config=None):

@@ -17,12 +17,14 @@ __all__ = ["KinematicEpisode", "run_kinematic"]
 @dataclass
 class KinematicEpisode:
     """One closed-loop run: states (K, 3) [m, m, rad], commands (K, 2) [m/s, rad/s],
-    stages, QP statuses, temporary goals and per-step diagnostics."""
+    stages, control outcomes (``ControlOutcome``) and solver statuses (``QpStatus``) per
+    step, temporary goals and per-step diagnostics."""
 
     states: np.ndarray
     commands: np.ndarray
     stages: list
-    statuses: list
+    outcomes: list
+    solver_statuses: list
     temporary_goal: np.ndarray
     reached: bool
     steps: int
@@ -42,7 +44,7 @@ def run_kinematic(controller: Controller | _core.McbfController, start, goal, fi
     state = _core.UnicycleState(*start)
     last = _core.Command(0.0, 0.0)
     goal = np.asarray(goal, dtype=float)
-    states, commands, stages, statuses, temporary, outputs = [], [], [], [], [], []
+    states, commands, stages, outcomes, solver_statuses, temporary, outputs = [], [], [], [], [], [], []
     reached = False
     steps = int(round(duration / dt))
     for k in range(steps):
@@ -53,11 +55,12 @@ def run_kinematic(controller: Controller | _core.McbfController, start, goal, fi
         out = controller.step(state, last, goal, fields_at(k * dt))
         commands.append((out.command.v, out.command.omega))
         stages.append(out.stage)
-        statuses.append(out.status)
+        outcomes.append(out.outcome)
+        solver_statuses.append(out.solver_status)
         temporary.append(out.decision.temporary_goal)
         if keep_outputs:
             outputs.append(out)
         last = out.command
         state = _core.unicycle_step(state, out.command, dt)
-    return KinematicEpisode(np.asarray(states), np.asarray(commands).reshape(-1, 2), stages, statuses,
+    return KinematicEpisode(np.asarray(states), np.asarray(commands).reshape(-1, 2), stages, outcomes, solver_statuses,
                             np.asarray(temporary, dtype=bool), reached, len(commands), outputs)

@@ -49,7 +49,8 @@ class Episode:
     states: np.ndarray           # (K, 3) x, y, yaw
     commands: np.ndarray         # (K, 2) v, omega
     stages: list                 # K of _core.Stage
-    statuses: list               # K of _core.QpStatus
+    outcomes: list               # K of _core.ControlOutcome, what the controller decided
+    solver_statuses: list        # K of _core.QpStatus, what the solver achieved on the step's QP
     temporary_goal: np.ndarray   # (K,) bool
     step_ms: np.ndarray          # (K,) control call [ms]
     scan_ms: np.ndarray          # per scan [ms]
@@ -119,7 +120,8 @@ class _Records:
     clearance: list = field(default_factory=list)   # robot disc to static geometry [m]
     commands: list = field(default_factory=list)    # (v, omega) applied
     stages: list = field(default_factory=list)
-    statuses: list = field(default_factory=list)
+    outcomes: list = field(default_factory=list)         # ControlOutcome per step
+    solver_statuses: list = field(default_factory=list)  # QpStatus per step
     temporary: list = field(default_factory=list)   # a temporary goal steered the step
     step_ms: list = field(default_factory=list)     # the navigator's control call [ms]
     scan_ms: list = field(default_factory=list)     # the navigator's scan update [ms]
@@ -252,7 +254,8 @@ class _EpisodeRun:
     def _record_command(self, cmd, applied: _core.Command) -> None:
         self.rec.commands.append((applied.v, applied.omega))
         self.rec.stages.append(cmd.stage)
-        self.rec.statuses.append(cmd.status)
+        self.rec.outcomes.append(cmd.outcome)
+        self.rec.solver_statuses.append(cmd.solver_status)
         self.rec.temporary.append(cmd.diagnostics.decision.temporary_goal)
         self.rec.step_ms.append(cmd.step_ms)
 
@@ -267,11 +270,11 @@ class _EpisodeRun:
 
     def _metrics(self, states: np.ndarray, people_xy: np.ndarray, people_radius: np.ndarray) -> dict:
         rec, sim = self.rec, self.cfg.sim
-        infeasible = sum(s == _core.QpStatus.INFEASIBLE for s in rec.statuses)
         metrics = episode_metrics(reached=self.reached, dt=self.dt, steps=len(rec.commands), robot_xy=states[:, :2],
                                   people_xy=people_xy, people_radius=people_radius, robot_radius=self.cfg.robot.radius,
                                   clearance=np.asarray(rec.clearance), step_ms=np.asarray(rec.step_ms),
-                                  infeasible_steps=infeasible, encounter_radius=sim.encounter_radius)
+                                  outcomes=rec.outcomes, solver_statuses=rec.solver_statuses,
+                                  encounter_radius=sim.encounter_radius)
         metrics.update({"world": self.world.name, "scenario": self.sc.id, "method": self.method, "seed": self.seed,
                         "people": len(self.walkers), "scan_ms": _median_p99(rec.scan_ms),
                         "route_plan_ms": _median_p99(rec.plan_ms), "perception": self.perception})
@@ -287,7 +290,7 @@ class _EpisodeRun:
         people_xy = np.asarray(rec.people, dtype=float).reshape(len(states), len(self.walkers), 2)
         people_radius = np.array([w.radius for w in self.walkers])
         return Episode(self.world.name, self.sc.id, self.method, self.seed, self.dt, self.goal, states,
-                       np.asarray(rec.commands).reshape(-1, 2), rec.stages, rec.statuses,
+                       np.asarray(rec.commands).reshape(-1, 2), rec.stages, rec.outcomes, rec.solver_statuses,
                        np.asarray(rec.temporary, dtype=bool), np.asarray(rec.step_ms), np.asarray(rec.scan_ms),
                        people_xy, people_radius, np.asarray(rec.clearance),
                        self._metrics(states, people_xy, people_radius), self.nav, rec.frames, rec.camera_snapshot)
