@@ -23,7 +23,7 @@ import proxsuite
 from scipy import sparse
 
 from memnav import _core
-from memnav.metrics import count_by_name
+from memnav.eval.metrics import count_by_name
 
 
 def scene(rng):

@@ -7,7 +7,7 @@ import pytest
 
 from memnav import _core
 from memnav.control import ControlOutcome, QpStatus
-from memnav.control_scenarios import polyline_fields, run_static
+from memnav.eval.control_scenarios import polyline_fields, run_static
 
 DT = 0.05
 GOAL = np.array([5.0, 0.5])
