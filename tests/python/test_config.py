@@ -82,32 +82,20 @@ def test_python_only_keys_reject_values_outside_their_range(s):
         assert ok == _in_range(s, value), f"{s.name} = {value!r}: {why}"
 
 
-def test_the_drifts_found_before_are_closed():
+@pytest.mark.parametrize("owner, member, value, message", [
     # Values the C++ side once accepted while Python refused them, and keys its errors named wrongly.
-    stages = _core.StageConfig()
-    stages.opening_depth = -5.0
-    with pytest.raises(ValueError, match=r"^stages.opening_depth = -5 is out of range"):
-        stages.validate()
-    stages = _core.StageConfig()
-    stages.goal_near = -1.0
-    with pytest.raises(ValueError, match=r"^stages.goal_near = -1"):
-        stages.validate()
-    qp = _core.QpSettings()
-    qp.eps_coarse = 0.5
-    with pytest.raises(ValueError, match=r"^qp.eps_coarse = 0.5 is out of range: allowed \(0, 0.1\]"):
-        qp.validate()
-    yielding = _core.YieldConfig()
-    yielding.horizon = 0.0
-    with pytest.raises(ValueError, match=r"^yielding.horizon = 0 "):
-        yielding.validate()
-    gpdf = _core.GpdfConfig()
-    gpdf.length_scale = -1.0
-    with pytest.raises(ValueError, match=r"^fields.length_scale = -1 "):
-        gpdf.validate()
-    stages = _core.StageConfig()
-    stages.dynamic_gain = 5.0
-    with pytest.raises(ValueError, match=r"^stages.normal_gain = 1 is out of range: allowed stages.dynamic_gain <="):
-        stages.validate()
+    ("StageConfig", "opening_depth", -5.0, r"^stages.opening_depth = -5 is out of range"),
+    ("StageConfig", "goal_near", -1.0, r"^stages.goal_near = -1 "),
+    ("QpSettings", "eps_coarse", 0.5, r"^qp.eps_coarse = 0.5 is out of range: allowed \(0, 0.1\]"),
+    ("YieldConfig", "horizon", 0.0, r"^yielding.horizon = 0 "),
+    ("GpdfConfig", "length_scale", -1.0, r"^fields.length_scale = -1 "),
+    ("StageConfig", "dynamic_gain", 5.0, r"^stages.normal_gain = 1 is out of range: allowed stages.dynamic_gain <="),
+])
+def test_the_drifts_found_before_are_closed(owner, member, value, message):
+    core = getattr(_core, owner)()
+    setattr(core, member, value)
+    with pytest.raises(ValueError, match=message):
+        core.validate()
 
 
 def test_every_member_of_the_schema_is_bound_and_every_key_is_unique():

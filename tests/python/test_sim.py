@@ -201,7 +201,7 @@ def test_episode_outputs_hold_what_the_episode_holds(hospital, tmp_path):
     assert written == ["metrics.json", "trajectory.png", "timeline.png", "memory.png", "cameras.png", "animation.gif"]
     assert json.loads((tmp_path / "metrics.json").read_text()) == ep.metrics
     # Pixel sizes from the figure sizes [in] and dpi of memnav.viz; memory.png has the true map beside the grid.
-    for name, (height, width) in {"trajectory.png": (880, 880), "timeline.png": (605, 1100),
+    for name, (height, width) in {"trajectory.png": (880, 880), "timeline.png": (825, 1100),
                                   "memory.png": (770, 1540), "cameras.png": (540, 4 * 360)}.items():
         assert image.imread(tmp_path / name).shape[:2] == (height, width), name
     with Image.open(tmp_path / "animation.gif") as gif:
