@@ -131,6 +131,9 @@ IntegrateStats OccupancyGrid::integrate(const Eigen::Ref<const PointsXYZ>& point
 // The scratch window around the sensor: `side` x `side` cells from (x0, y0).
 struct OccupancyGrid::ScanWindow {
   int x0 = 0, y0 = 0, side = 0;
+  std::size_t cells() const { return static_cast<std::size_t>(side) * side; }
+  // The row-major slot of the window cell (lx, ly), both in [0, side).
+  std::size_t slot(int lx, int ly) const { return static_cast<std::size_t>(ly) * side + lx; }
 };
 
 template <class Scalar>
@@ -156,9 +159,7 @@ OccupancyGrid::ScanWindow OccupancyGrid::scan_window(const Eigen::Vector2i& sens
   win.side = 2 * half + 1;
   win.x0 = sensor_cell.x() - half;
   win.y0 = sensor_cell.y() - half;
-  if (marks_.size() != static_cast<std::size_t>(win.side) * win.side) {
-    marks_.assign(static_cast<std::size_t>(win.side) * win.side, kUntouched);
-  }
+  if (marks_.size() != win.cells()) marks_.assign(win.cells(), kUntouched);
   touched_.clear();
   return win;
 }
@@ -168,7 +169,7 @@ void OccupancyGrid::trace_beams(const BeamScan& scan, const Eigen::Vector2i& sen
   auto mark = [&](int cx, int cy, Mark value) {
     const int lx = cx - win.x0;
     const int ly = cy - win.y0;
-    std::uint8_t& m = marks_[static_cast<std::size_t>(ly) * win.side + lx];
+    std::uint8_t& m = marks_[win.slot(lx, ly)];
     if (m == kUntouched) touched_.push_back((static_cast<std::uint32_t>(ly) << 16) | static_cast<std::uint32_t>(lx));
     // A return wins over a pass-through from another beam of the same scan.
     if (value > m) m = value;
@@ -210,7 +211,7 @@ void OccupancyGrid::apply_marks(ScanWindow win, IntegrateStats& stats) {
   for (const std::uint32_t packed : touched_) {
     const int lx = static_cast<int>(packed & 0xffffu);
     const int ly = static_cast<int>(packed >> 16);
-    std::uint8_t& m = marks_[static_cast<std::size_t>(ly) * win.side + lx];
+    std::uint8_t& m = marks_[win.slot(lx, ly)];
     const int cx = win.x0 + lx;
     const int cy = win.y0 + ly;
     Tile*& tile = window_tiles[static_cast<std::size_t>((floor_div_tile(cy) - ty_min) * tiles_x +
@@ -244,8 +245,7 @@ template IntegrateStats OccupancyGrid::integrate_raw<float>(const float*, std::s
 
 void OccupancyGrid::read_region(const CellBox& box, float* out, float unknown) const {
   if (box.empty()) return;
-  const int w = box.width();
-  std::fill(out, out + static_cast<std::size_t>(w) * box.height(), unknown);
+  std::fill(out, out + box.area(), unknown);
   for (int ty = floor_div_tile(box.y_min); ty <= floor_div_tile(box.y_max); ++ty) {
     for (int tx = floor_div_tile(box.x_min); tx <= floor_div_tile(box.x_max); ++tx) {
       const Tile* tile = find_tile(tx, ty);
@@ -256,18 +256,16 @@ void OccupancyGrid::read_region(const CellBox& box, float* out, float unknown) c
       const int cx1 = std::min(box.x_max, tx * kTileSize + kTileSize - 1);
       for (int cy = cy0; cy <= cy1; ++cy) {
         const float* src = tile->data() + cell_index(cx0, cy);
-        std::copy(src, src + (cx1 - cx0 + 1),
-                  out + static_cast<std::size_t>(cy - box.y_min) * w + (cx0 - box.x_min));
+        std::copy(src, src + (cx1 - cx0 + 1), out + box.offset(cx0, cy));
       }
     }
   }
 }
 
 void OccupancyGrid::write_region(const CellBox& box, const float* values) {
-  const int w = box.width();
   for (int cy = box.y_min; cy <= box.y_max; ++cy) {
     for (int cx = box.x_min; cx <= box.x_max; ++cx) {
-      const float v = values[static_cast<std::size_t>(cy - box.y_min) * w + (cx - box.x_min)];
+      const float v = values[box.offset(cx, cy)];
       if (!std::isnan(v)) set_logodds(cx, cy, v);
     }
   }

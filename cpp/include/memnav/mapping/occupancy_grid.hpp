@@ -89,6 +89,10 @@ struct CellBox {
   bool empty() const { return x_max < x_min || y_max < y_min; }
   int width() const { return empty() ? 0 : x_max - x_min + 1; }
   int height() const { return empty() ? 0 : y_max - y_min + 1; }
+  /// Cells in the box: the size of a row-major buffer laid over it (read_region's).
+  std::size_t area() const { return static_cast<std::size_t>(width()) * height(); }
+  /// Offset in that buffer of the cell (cx, cy), which lies in the box.
+  std::size_t offset(int cx, int cy) const { return static_cast<std::size_t>(cy - y_min) * width() + (cx - x_min); }
 };
 
 class OccupancyGrid {
