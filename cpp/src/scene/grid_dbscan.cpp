@@ -10,21 +10,25 @@ namespace memnav {
 
 namespace {
 
+// The entry of `v` for `id`. The union-find ids are positions in core_cells_, ints because
+// core_span and nearest_core_cell work them out in signed arithmetic; they are never negative.
+int& at_id(std::vector<int>& v, int id) { return v[static_cast<std::size_t>(id)]; }
+
 int find_root(std::vector<int>& parent, int a) {
-  while (parent[static_cast<std::size_t>(a)] != a) {
-    parent[static_cast<std::size_t>(a)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(a)])];
-    a = parent[static_cast<std::size_t>(a)];
+  while (at_id(parent, a) != a) {
+    at_id(parent, a) = at_id(parent, at_id(parent, a));
+    a = at_id(parent, a);
   }
   return a;
 }
 
 void unite(std::vector<int>& parent, int a, int b) {
   // Cheap exit for the common case of two cells already hanging off the same node.
-  if (parent[static_cast<std::size_t>(a)] == parent[static_cast<std::size_t>(b)]) return;
+  if (at_id(parent, a) == at_id(parent, b)) return;
   a = find_root(parent, a);
   b = find_root(parent, b);
   // The smaller id becomes the root, so a set's root is its first member.
-  if (a != b) parent[static_cast<std::size_t>(std::max(a, b))] = std::min(a, b);
+  if (a != b) at_id(parent, std::max(a, b)) = std::min(a, b);
 }
 
 }  // namespace
@@ -35,10 +39,10 @@ struct GridDbscan::Window {
   int x_min = 0, x_max = 0, y_min = 0, width = 0, height = 0;
 
   int prefix_width() const { return width + 1; }
-  std::size_t at(int x, int y) const { return static_cast<std::size_t>(y - y_min) * width + (x - x_min); }
-  std::size_t prefix_at(int x, int y) const {
-    return static_cast<std::size_t>(y - y_min) * prefix_width() + (x - x_min);
-  }
+  // The window row of y, which is at or above y_min.
+  std::size_t row(int y) const { return static_cast<std::size_t>(y - y_min); }
+  std::size_t at(int x, int y) const { return row(y) * width + (x - x_min); }
+  std::size_t prefix_at(int x, int y) const { return row(y) * prefix_width() + (x - x_min); }
   bool has_row(int y) const { return y >= y_min && y < y_min + height; }
   bool contains(int x, int y) const { return x >= x_min && x <= x_max && has_row(y); }
   // Clips the columns [lo, hi] of row y to the window; false when nothing is left.
@@ -101,10 +105,9 @@ GridDbscan::Window GridDbscan::window_of(const std::vector<Eigen::Vector2i>& cel
 
 GridDbscan::Disc GridDbscan::disc_of(double eps_cells) {
   const int reach = static_cast<int>(std::floor(eps_cells));
-  disc_half_width_.resize(static_cast<std::size_t>(reach) + 1);
+  disc_half_width_.clear();
   for (int dy = 0; dy <= reach; ++dy) {
-    disc_half_width_[static_cast<std::size_t>(dy)] =
-        static_cast<int>(std::floor(std::sqrt(eps_cells * eps_cells - dy * dy) + 1e-9));
+    disc_half_width_.push_back(static_cast<int>(std::floor(std::sqrt(eps_cells * eps_cells - dy * dy) + 1e-9)));
   }
   return {reach, disc_half_width_.data()};
 }
@@ -118,13 +121,15 @@ void GridDbscan::rasterise(const std::vector<Eigen::Vector2i>& cells, const Wind
 // Per-row prefix counts: prefix[row][k] = cells of that row in the first k columns whose
 // state is at least `level`.
 void GridDbscan::build_prefix(const Window& win, std::uint8_t level, std::vector<int>& prefix) const {
-  const int pw = win.prefix_width();
-  prefix.resize(static_cast<std::size_t>(pw) * win.height);
-  for (int r = 0; r < win.height; ++r) {
-    const std::uint8_t* s = &state_[static_cast<std::size_t>(r) * win.width];
-    int* p = &prefix[static_cast<std::size_t>(r) * pw];
+  const auto width = static_cast<std::size_t>(win.width);
+  const auto height = static_cast<std::size_t>(win.height);
+  const std::size_t pw = width + 1;
+  prefix.resize(pw * height);
+  for (std::size_t r = 0; r < height; ++r) {
+    const std::uint8_t* s = &state_[r * width];
+    int* p = &prefix[r * pw];
     p[0] = 0;
-    for (int x = 0; x < win.width; ++x) p[x + 1] = p[x] + (s[x] >= level ? 1 : 0);
+    for (std::size_t x = 0; x < width; ++x) p[x + 1] = p[x] + (s[x] >= level ? 1 : 0);
   }
 }
 
@@ -144,7 +149,7 @@ void GridDbscan::find_core_cells(const std::vector<Eigen::Vector2i>& cells, cons
     if (found >= min_pts) {
       result_.core[i] = 1;
       state_[win.at(x, y)] = 2;
-      core_cells_.push_back(static_cast<int>(i));
+      core_cells_.push_back(i);
     }
   }
 }
@@ -154,13 +159,13 @@ void GridDbscan::find_core_cells(const std::vector<Eigen::Vector2i>& cells, cons
 void GridDbscan::index_core_cells(const std::vector<Eigen::Vector2i>& cells, const Window& win) {
   build_prefix(win, 2, core_prefix_);
   row_core_begin_.assign(static_cast<std::size_t>(win.height) + 1, 0);
-  for (const int i : core_cells_) ++row_core_begin_[static_cast<std::size_t>(cells[i].y() - win.y_min) + 1];
+  for (const std::size_t i : core_cells_) ++row_core_begin_[win.row(cells[i].y()) + 1];
   std::partial_sum(row_core_begin_.begin(), row_core_begin_.end(), row_core_begin_.begin());
 }
 
 inline std::pair<int, int> GridDbscan::core_span(const Window& win, int y, int lo, int hi) const {
   if (!win.clip(y, lo, hi)) return {0, 0};
-  const int base = row_core_begin_[static_cast<std::size_t>(y - win.y_min)];
+  const int base = row_core_begin_[win.row(y)];
   return {base + core_prefix_[win.prefix_at(lo, y)], base + core_prefix_[win.prefix_at(hi + 1, y)]};
 }
 
@@ -189,10 +194,10 @@ void GridDbscan::join_core_cells(const std::vector<Eigen::Vector2i>& cells, cons
   parent_.resize(core_cells_.size());
   std::iota(parent_.begin(), parent_.end(), 0);
   for (std::size_t c = 0; c < core_cells_.size(); ++c) {
-    const Eigen::Vector2i& p = cells[static_cast<std::size_t>(core_cells_[c])];
+    const Eigen::Vector2i& p = cells[core_cells_[c]];
     const int self = static_cast<int>(c);
     if (c + 1 < core_cells_.size()) {
-      const Eigen::Vector2i& q = cells[static_cast<std::size_t>(core_cells_[c + 1])];
+      const Eigen::Vector2i& q = cells[core_cells_[c + 1]];
       if (q.y() == p.y() && q.x() - p.x() <= disc.reach) unite(parent_, self, self + 1);
     }
     if (is_core(win, p.x(), p.y() + 1)) {
@@ -222,9 +227,9 @@ void GridDbscan::join_core_cells(const std::vector<Eigen::Vector2i>& cells, cons
 void GridDbscan::number_clusters() {
   cluster_of_root_.assign(core_cells_.size(), -1);
   for (std::size_t c = 0; c < core_cells_.size(); ++c) {
-    int& id = cluster_of_root_[static_cast<std::size_t>(find_root(parent_, static_cast<int>(c)))];
+    int& id = at_id(cluster_of_root_, find_root(parent_, static_cast<int>(c)));
     if (id < 0) id = result_.num_clusters++;
-    result_.labels[static_cast<std::size_t>(core_cells_[c])] = id;
+    result_.labels[core_cells_[c]] = id;
   }
 }
 
@@ -248,12 +253,12 @@ int GridDbscan::nearest_core_cell(const std::vector<Eigen::Vector2i>& cells, con
     const int right = core_span(win, y + dy, x, x + w).first;
     for (const int pos : {right - 1, right}) {
       if (pos < span.first || pos >= span.second) continue;
-      const int cell = core_cells_[static_cast<std::size_t>(pos)];
-      const int cx = cells[static_cast<std::size_t>(cell)].x();
+      const std::size_t cell = core_cells_[static_cast<std::size_t>(pos)];
+      const int cx = cells[cell].x();
       const long d2 = static_cast<long>(cx - x) * (cx - x) + static_cast<long>(dy) * dy;
       if (d2 < best_d2) {
         best_d2 = d2;
-        best = cell;
+        best = static_cast<int>(cell);
       }
     }
   }
@@ -270,15 +275,17 @@ GridDbscanResult grid_dbscan(const std::uint8_t* occupied, int width, int height
   if (width < 0 || height < 0) throw std::invalid_argument("grid_dbscan: negative image size");
   std::vector<Eigen::Vector2i> cells;
   for (int y = 0; y < height; ++y) {
+    const std::uint8_t* row = occupied + static_cast<std::size_t>(y) * width;
     for (int x = 0; x < width; ++x) {
-      if (occupied[static_cast<std::size_t>(y) * width + x]) cells.emplace_back(x, y);
+      if (row[x]) cells.emplace_back(x, y);
     }
   }
   const GridDbscanResult on_cells = grid_dbscan(cells, eps_cells, min_pts);
   GridDbscanResult image;
   image.num_clusters = on_cells.num_clusters;
-  image.labels.assign(static_cast<std::size_t>(width) * height, GridDbscanResult::kEmpty);
-  image.core.assign(static_cast<std::size_t>(width) * height, 0);
+  const std::size_t area = static_cast<std::size_t>(width) * height;
+  image.labels.assign(area, GridDbscanResult::kEmpty);
+  image.core.assign(area, 0);
   for (std::size_t i = 0; i < cells.size(); ++i) {
     const std::size_t at = static_cast<std::size_t>(cells[i].y()) * width + cells[i].x();
     image.labels[at] = on_cells.labels[i];

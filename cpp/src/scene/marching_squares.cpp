@@ -41,7 +41,8 @@ std::vector<Contour> marching_squares(const std::uint8_t* mask, int width, int h
   // Padded copy with a ring of unset cells, so every boundary closes inside the image.
   const int pw = width + 2;
   const int ph = height + 2;
-  std::vector<std::uint8_t> padded(static_cast<std::size_t>(pw) * ph, 0);
+  const std::size_t padded_cells = static_cast<std::size_t>(pw) * ph;
+  std::vector<std::uint8_t> padded(padded_cells, 0);
   for (int y = 0; y < height; ++y) {
     for (int x = 0; x < width; ++x) {
       padded[static_cast<std::size_t>(y + 1) * pw + x + 1] = mask[static_cast<std::size_t>(y) * width + x] != 0;
@@ -58,7 +59,9 @@ std::vector<Contour> marching_squares(const std::uint8_t* mask, int width, int h
       default: return 2 * (j * pw + i + 1) + 1;  // kR
     }
   };
-  std::vector<int> next(static_cast<std::size_t>(2) * pw * ph, -1);
+  // The vertex each vertex leads to along its loop, -1 for none (yet, or any more).
+  std::vector<int> next(2 * padded_cells, -1);
+  auto next_of = [&next](int id) -> int& { return next[static_cast<std::size_t>(id)]; };
   std::vector<int> starts;
   for (int j = 0; j + 1 < ph; ++j) {
     const std::uint8_t* row0 = &padded[static_cast<std::size_t>(j) * pw];
@@ -68,7 +71,7 @@ std::vector<Contour> marching_squares(const std::uint8_t* mask, int width, int h
       if (code == 0 || code == 15) continue;
       for (int s = 0; s < 4 && kSegments[code][s] != kNone; s += 2) {
         const int from = edge_id(i, j, kSegments[code][s]);
-        next[static_cast<std::size_t>(from)] = edge_id(i, j, kSegments[code][s + 1]);
+        next_of(from) = edge_id(i, j, kSegments[code][s + 1]);
         starts.push_back(from);
       }
     }
@@ -82,13 +85,13 @@ std::vector<Contour> marching_squares(const std::uint8_t* mask, int width, int h
     return (id % 2 == 0) ? Vec2(i + 0.5 - 1.0, j - 1.0) : Vec2(i - 1.0, j + 0.5 - 1.0);
   };
   for (const int start : starts) {
-    if (next[static_cast<std::size_t>(start)] < 0) continue;  // already part of a loop
+    if (next_of(start) < 0) continue;  // already part of a loop
     Contour loop;
     int id = start;
-    while (id >= 0 && next[static_cast<std::size_t>(id)] >= 0) {
+    while (id >= 0 && next_of(id) >= 0) {
       loop.push_back(vertex(id));
-      const int following = next[static_cast<std::size_t>(id)];
-      next[static_cast<std::size_t>(id)] = -1;
+      const int following = next_of(id);
+      next_of(id) = -1;
       id = following;
     }
     loops.push_back(std::move(loop));

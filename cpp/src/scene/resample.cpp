@@ -22,9 +22,10 @@ PointsXY resample_points(const Eigen::Ref<const PointsXY>& points, int n_s, doub
     // Partial Fisher-Yates: the first n_s slots end up a uniform sample without replacement.
     std::vector<Eigen::Index> index(static_cast<std::size_t>(m));
     std::iota(index.begin(), index.end(), 0);
-    for (int k = 0; k < n_s; ++k) {
-      const auto pick = static_cast<std::size_t>(k) + rng.below(static_cast<std::uint64_t>(m - k));
-      std::swap(index[static_cast<std::size_t>(k)], index[pick]);
+    const auto n = static_cast<std::size_t>(n_s);
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::size_t pick = k + rng.below(static_cast<std::uint64_t>(m) - k);
+      std::swap(index[k], index[pick]);
     }
     std::sort(index.begin(), index.begin() + n_s);
     for (int k = 0; k < n_s; ++k) out.row(k) = points.row(index[static_cast<std::size_t>(k)]);

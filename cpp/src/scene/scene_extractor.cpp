@@ -38,26 +38,27 @@ struct ClusterSplit {
 // The bounding box (window coordinates) and the cells of each cluster.
 struct ClusterCells {
   std::vector<CellBox> bounds;
-  std::vector<std::vector<int>> members;  // indices into the clustered cells
+  std::vector<std::vector<std::size_t>> members;  // indices into the clustered cells
 };
 
 ClusterCells group_by_cluster(const std::vector<Eigen::Vector2i>& cells, const GridDbscanResult& clusters,
                               SceneStats& stats) {
   const auto k = static_cast<std::size_t>(clusters.num_clusters);
   ClusterCells out{std::vector<CellBox>(k, CellBox{INT32_MAX, INT32_MAX, INT32_MIN, INT32_MIN}),
-                   std::vector<std::vector<int>>(k)};
+                   std::vector<std::vector<std::size_t>>(k)};
   for (std::size_t i = 0; i < cells.size(); ++i) {
     const int label = clusters.labels[i];
     if (label == GridDbscanResult::kNoise) {
       ++stats.noise_cells;
       continue;
     }
-    CellBox& b = out.bounds[static_cast<std::size_t>(label)];
+    const auto c = static_cast<std::size_t>(label);
+    CellBox& b = out.bounds[c];
     b.x_min = std::min(b.x_min, cells[i].x());
     b.y_min = std::min(b.y_min, cells[i].y());
     b.x_max = std::max(b.x_max, cells[i].x());
     b.y_max = std::max(b.y_max, cells[i].y());
-    out.members[static_cast<std::size_t>(label)].push_back(static_cast<int>(i));
+    out.members[c].push_back(i);
   }
   return out;
 }
@@ -133,8 +134,9 @@ Scene SceneExtractor::extract(const OccupancyGrid& grid, const Vec2& robot_xy, c
   scene.stats.clusters = static_cast<std::size_t>(clusters.num_clusters);
   const ClusterCells groups = group_by_cluster(cells_, clusters, scene.stats);
   for (int label = 0; label < clusters.num_clusters; ++label) {
-    const CellBox& b = groups.bounds[static_cast<std::size_t>(label)];
-    const std::vector<Contour> loops = boundary_loops(b, groups.members[static_cast<std::size_t>(label)]);
+    const auto c = static_cast<std::size_t>(label);
+    const CellBox& b = groups.bounds[c];
+    const std::vector<Contour> loops = boundary_loops(b, groups.members[c]);
     const Eigen::Vector2i origin(box.x_min + b.x_min, box.y_min + b.y_min);
     ClusterSplit split;
     for (const Contour& loop : loops) {
@@ -161,7 +163,7 @@ CellBox SceneExtractor::gather_occupied_cells(const OccupancyGrid& grid, const V
   const CellBox box{centre.x() - reach, centre.y() - reach, centre.x() + reach, centre.y() + reach};
   const int w = box.width();
   const int h = box.height();
-  logodds_.resize(static_cast<std::size_t>(w) * h);
+  logodds_.resize(box.area());
   grid.read_region(box, logodds_.data(), static_cast<float>(grid.config().l_init));
   const float thr = static_cast<float>(grid.config().l_thr);
   const double r2 = config_.r_proc * config_.r_proc;
@@ -179,14 +181,10 @@ CellBox SceneExtractor::gather_occupied_cells(const OccupancyGrid& grid, const V
 }
 
 // The boundary loops of one cluster alone, traced on its bounding box `b`.
-std::vector<Contour> SceneExtractor::boundary_loops(const CellBox& b, const std::vector<int>& members) {
-  const int bw = b.width();
-  const int bh = b.height();
-  cluster_mask_.assign(static_cast<std::size_t>(bw) * bh, 0);
-  for (const int i : members) {
-    cluster_mask_[static_cast<std::size_t>(cells_[i].y() - b.y_min) * bw + (cells_[i].x() - b.x_min)] = 1;
-  }
-  return marching_squares(cluster_mask_.data(), bw, bh);
+std::vector<Contour> SceneExtractor::boundary_loops(const CellBox& b, const std::vector<std::size_t>& members) {
+  cluster_mask_.assign(b.area(), 0);
+  for (const std::size_t i : members) cluster_mask_[b.offset(cells_[i].x(), cells_[i].y())] = 1;
+  return marching_squares(cluster_mask_.data(), b.width(), b.height());
 }
 
 }  // namespace memnav

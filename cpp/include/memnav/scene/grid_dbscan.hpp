@@ -50,7 +50,8 @@ class GridDbscan {
 
   GridDbscanResult result_;
   std::vector<std::uint8_t> state_;  // dense window: 0 empty, 1 occupied, 2 core
-  std::vector<int> occupied_prefix_, core_prefix_, row_core_begin_, core_cells_, parent_, cluster_of_root_;
+  std::vector<int> occupied_prefix_, core_prefix_, row_core_begin_, parent_, cluster_of_root_;
+  std::vector<std::size_t> core_cells_;  // indices in `cells` of the core cells, row-major
   std::vector<int> disc_half_width_;
 };
 

@@ -82,7 +82,7 @@ class SceneExtractor {
 
  private:
   CellBox gather_occupied_cells(const OccupancyGrid& grid, const Vec2& robot_xy);
-  std::vector<Contour> boundary_loops(const CellBox& b, const std::vector<int>& members);
+  std::vector<Contour> boundary_loops(const CellBox& b, const std::vector<std::size_t>& members);
 
   SceneConfig config_;
   std::vector<float> logodds_;
