@@ -28,21 +28,23 @@ using BandPoints = Eigen::Matrix<double, Eigen::Dynamic, 3>;
 
 // Per camera, its masks of the person class; throws for a mask naming a missing camera or
 // of a size other than its camera's image.
-std::vector<std::vector<int>> person_masks_of_cameras(const std::vector<PinholeCamera>& cameras,
-                                                      const std::vector<InstanceMask>& masks, int person_class) {
-  std::vector<std::vector<int>> masks_of_camera(cameras.size());
+std::vector<std::vector<std::size_t>> person_masks_of_cameras(const std::vector<PinholeCamera>& cameras,
+                                                              const std::vector<InstanceMask>& masks,
+                                                              int person_class) {
+  std::vector<std::vector<std::size_t>> masks_of_camera(cameras.size());
   for (std::size_t m = 0; m < masks.size(); ++m) {
     const InstanceMask& mask = masks[m];
     if (mask.camera() >= static_cast<int>(cameras.size()))
       throw std::invalid_argument("mask " + std::to_string(m) + " names camera " + std::to_string(mask.camera()) +
                                   " of " + std::to_string(cameras.size()));
-    const PinholeCamera& cam = cameras[static_cast<std::size_t>(mask.camera())];
+    const auto camera = static_cast<std::size_t>(mask.camera());
+    const PinholeCamera& cam = cameras[camera];
     if (mask.pixels().cols() != cam.width() || mask.pixels().rows() != cam.height())
       throw std::invalid_argument("mask " + std::to_string(m) + " is " + std::to_string(mask.pixels().cols()) + " x " +
                                   std::to_string(mask.pixels().rows()) + ", its camera's image " +
                                   std::to_string(cam.width()) + " x " + std::to_string(cam.height()));
     if (mask.class_id() == person_class && mask.area() > 0)
-      masks_of_camera[static_cast<std::size_t>(mask.camera())].push_back(static_cast<int>(m));
+      masks_of_camera[camera].push_back(m);
   }
   return masks_of_camera;
 }
@@ -50,21 +52,22 @@ std::vector<std::vector<int>> person_masks_of_cameras(const std::vector<PinholeC
 // The band points (sensor frame) in one contiguous block, so that each camera's transform
 // of all of them is one vectorised product: that loop is most of the time.
 BandPoints gather_band(const PointsXYZ& points, const LidarDetections& lidar) {
-  const auto n_band = static_cast<Eigen::Index>(lidar.band_points.size());
-  BandPoints band(n_band, 3);
-  for (Eigen::Index b = 0; b < n_band; ++b) band.row(b) = points.row(lidar.band_points[static_cast<std::size_t>(b)]);
+  BandPoints band(static_cast<Eigen::Index>(lidar.band_points.size()), 3);
+  Eigen::Index b = 0;
+  for (const int i : lidar.band_points) band.row(b++) = points.row(i);
   return band;
 }
 
 // What projecting the band points into the cameras gave.
 struct Projection {
-  std::vector<int> seen, in_mask;             // per cluster: points some camera sees, and inside a person mask
-  std::vector<int> best_point;                // per mask: band point nearest its centroid in pixels, -1 none
-  std::vector<std::vector<int>> mask_points;  // per mask: band points inside it
+  std::vector<int> seen, in_mask;                      // per cluster: points some camera sees, and inside a person mask
+  std::vector<Eigen::Index> best_point;                // per mask: band point nearest its centroid in pixels, -1 none
+  std::vector<std::vector<Eigen::Index>> mask_points;  // per mask: band points inside it
 };
 
 Projection project(const BandPoints& band, const LidarDetections& lidar, const std::vector<PinholeCamera>& cameras,
-                   const std::vector<InstanceMask>& masks, const std::vector<std::vector<int>>& masks_of_camera,
+                   const std::vector<InstanceMask>& masks,
+                   const std::vector<std::vector<std::size_t>>& masks_of_camera,
                    CrossCheckResult& out) {
   Projection pr;
   pr.seen.assign(lidar.clusters.size(), 0);
@@ -73,34 +76,36 @@ Projection project(const BandPoints& band, const LidarDetections& lidar, const s
   pr.mask_points.resize(masks.size());
   std::vector<double> best(masks.size(), std::numeric_limits<double>::infinity());
   const Eigen::Index n = band.rows();
-  std::vector<std::uint8_t> any_camera(static_cast<std::size_t>(n), 0), any_mask(static_cast<std::size_t>(n), 0);
+  const auto n_points = static_cast<std::size_t>(n);
+  std::vector<std::uint8_t> any_camera(n_points, 0), any_mask(n_points, 0);
   Eigen::Matrix<double, Eigen::Dynamic, 2> uvs;
   std::vector<std::uint8_t> inside;
   for (std::size_t k = 0; k < cameras.size(); ++k) {
     cameras[k].project(band, uvs, inside);
     for (Eigen::Index b = 0; b < n; ++b) {
-      if (!inside[static_cast<std::size_t>(b)]) continue;
+      const auto i = static_cast<std::size_t>(b);
+      if (!inside[i]) continue;
       const Vec2 uv = uvs.row(b).transpose();
-      any_camera[static_cast<std::size_t>(b)] = 1;
+      any_camera[i] = 1;
       ++out.projected;
-      for (int m : masks_of_camera[k]) {
-        const auto mi = static_cast<std::size_t>(m);
-        if (!masks[mi].contains(uv)) continue;
-        any_mask[static_cast<std::size_t>(b)] = 1;
-        pr.mask_points[mi].push_back(static_cast<int>(b));
-        const double d = (uv - masks[mi].centroid()).squaredNorm();
-        if (d < best[mi]) {
-          best[mi] = d;
-          pr.best_point[mi] = static_cast<int>(b);
+      for (const std::size_t m : masks_of_camera[k]) {
+        if (!masks[m].contains(uv)) continue;
+        any_mask[i] = 1;
+        pr.mask_points[m].push_back(b);
+        const double d = (uv - masks[m].centroid()).squaredNorm();
+        if (d < best[m]) {
+          best[m] = d;
+          pr.best_point[m] = b;
         }
       }
     }
   }
-  for (Eigen::Index b = 0; b < n; ++b) {
-    const int cluster = lidar.point_cluster[static_cast<std::size_t>(b)];
+  for (std::size_t i = 0; i < n_points; ++i) {
+    const int cluster = lidar.point_cluster[i];
     if (cluster < 0) continue;
-    pr.seen[static_cast<std::size_t>(cluster)] += any_camera[static_cast<std::size_t>(b)];
-    pr.in_mask[static_cast<std::size_t>(cluster)] += any_mask[static_cast<std::size_t>(b)];
+    const auto c = static_cast<std::size_t>(cluster);
+    pr.seen[c] += any_camera[i];
+    pr.in_mask[c] += any_mask[i];
   }
   for (std::size_t m = 0; m < masks.size(); ++m) out.masks[m].points = static_cast<int>(pr.mask_points[m].size());
   return pr;
@@ -135,13 +140,14 @@ struct Evidence {
 // False-positive suppression. Returns the detection kept for each cluster, -1 for none.
 std::vector<int> suppress_false_positives(const CrossCheckConfig& c, const Evidence& e, CrossCheckResult& out) {
   std::vector<int> detection_of_cluster(e.lidar.clusters.size(), -1);
-  for (int k : e.lidar.candidates()) {
-    const LidarCluster& cl = e.lidar.clusters[static_cast<std::size_t>(k)];
+  for (const int k : e.lidar.candidates()) {
+    const auto cluster = static_cast<std::size_t>(k);
+    const LidarCluster& cl = e.lidar.clusters[cluster];
     Detection d;
     d.position = cl.circle.center;
     d.radius = cl.circle.radius;
     d.cluster = k;
-    const int seen = e.projection.seen[static_cast<std::size_t>(k)];
+    const int seen = e.projection.seen[cluster];
     if (e.cameras.empty() || seen < c.min_seen_points) {
       if (!c.keep_unverified && !e.cameras.empty()) {
         ++out.suppressed;
@@ -149,14 +155,14 @@ std::vector<int> suppress_false_positives(const CrossCheckConfig& c, const Evide
       }
       d.source = DetectionSource::Unverified;
     } else {
-      d.mask_fraction = static_cast<double>(e.projection.in_mask[static_cast<std::size_t>(k)]) / seen;
+      d.mask_fraction = static_cast<double>(e.projection.in_mask[cluster]) / seen;
       if (d.mask_fraction < c.tau) {
         ++out.suppressed;
         continue;
       }
       d.source = DetectionSource::Fused;
     }
-    detection_of_cluster[static_cast<std::size_t>(k)] = static_cast<int>(out.detections.size());
+    detection_of_cluster[cluster] = static_cast<int>(out.detections.size());
     out.detections.push_back(d);
   }
   return detection_of_cluster;
@@ -167,7 +173,7 @@ struct BandInWorld {
   const BandPoints& band;
   Eigen::Matrix3d R;
   Vec3 t;
-  Vec3 operator()(int b) const { return R * band.row(b).transpose() + t; }
+  Vec3 operator()(Eigen::Index b) const { return R * band.row(b).transpose() + t; }
 };
 
 // Of the first `count` detections, the one nearest p within max_distance (the last of
@@ -195,10 +201,10 @@ bool implausible_width(const CrossCheckConfig& c, const InstanceMask& mask, cons
 }
 
 // The mask's band points within `reach` of p, world xy.
-std::vector<Vec2> arc_near(const Vec2& p, const std::vector<int>& mask_points, const BandInWorld& world,
+std::vector<Vec2> arc_near(const Vec2& p, const std::vector<Eigen::Index>& mask_points, const BandInWorld& world,
                            double reach) {
   std::vector<Vec2> arc;
-  for (int i : mask_points) {
+  for (const Eigen::Index i : mask_points) {
     const Vec2 w = world(i).head<2>();
     if ((w - p).norm() <= reach) arc.push_back(w);
   }
@@ -235,15 +241,14 @@ void recover_false_negatives(const CrossCheckConfig& c, const Evidence& e, const
   std::vector<int> merged_count;  // per recovered detection: masks merged into it
   for (std::size_t m = 0; m < e.masks.size(); ++m) {
     MaskOutcome& mo = out.masks[m];
-    const int b = e.projection.best_point[m];
+    const Eigen::Index b = e.projection.best_point[m];
     if (b < 0 || mo.points < c.min_mask_points) continue;
     mo.has_p_image = true;
     mo.p_image = world(b);
     const Vec2 p = mo.p_image.head<2>();
     const int cluster = e.lidar.point_cluster[static_cast<std::size_t>(b)];
-    mo.detection = cluster >= 0 && detection_of_cluster[static_cast<std::size_t>(cluster)] >= 0
-                       ? detection_of_cluster[static_cast<std::size_t>(cluster)]
-                       : nearest_detection(out.detections, kept_candidates, p, c.match_distance);
+    const int kept = cluster >= 0 ? detection_of_cluster[static_cast<std::size_t>(cluster)] : -1;
+    mo.detection = kept >= 0 ? kept : nearest_detection(out.detections, kept_candidates, p, c.match_distance);
     if (mo.detection >= 0) continue;
     const InstanceMask& mask = e.masks[m];
     if (implausible_width(c, mask, e.cameras[static_cast<std::size_t>(mask.camera())], e.band.row(b).transpose())) {
@@ -263,7 +268,8 @@ CrossCheckResult CrossValidator::run(const PointsXYZ& points, const Eigen::Matri
                                      const LidarDetections& lidar, const std::vector<PinholeCamera>& cameras,
                                      const std::vector<InstanceMask>& masks) const {
   CrossCheckResult out;
-  const std::vector<std::vector<int>> masks_of_camera = person_masks_of_cameras(cameras, masks, config_.person_class);
+  const std::vector<std::vector<std::size_t>> masks_of_camera =
+      person_masks_of_cameras(cameras, masks, config_.person_class);
   out.masks.resize(masks.size());
   const BandPoints band = gather_band(points, lidar);
   const Projection projection = project(band, lidar, cameras, masks, masks_of_camera, out);

@@ -6,6 +6,13 @@
 
 namespace memnav {
 
+namespace {
+
+// The slot of the window cell (cx, cy), both in [0, side), in the row-major window.
+std::size_t window_slot(int cx, int cy, int side) { return static_cast<std::size_t>(cy) * side + cx; }
+
+}  // namespace
+
 void LidarDetectorConfig::validate() const {
   const auto& table = settings();
   table.check(*this);
@@ -29,19 +36,19 @@ const LidarDetections& LidarDetector::detect(const PointsXYZ& points, const Eige
   out_.clusters.clear();
   out_.dropped_non_finite = 0;
   bin_band_points(points, sensor_to_world);
-  const std::vector<std::vector<int>> groups = cells_by_cluster(cluster_cells());
+  const std::vector<std::vector<std::size_t>> groups = cells_by_cluster(cluster_cells());
   // Fit each group big enough; number the kept groups 0..K-1.
   const Vec2 sensor_xy = sensor_to_world.topRightCorner<2, 1>();
   std::vector<int> label_of_cell(cells_.size(), -1);
-  for (const std::vector<int>& group : groups) {
+  for (const std::vector<std::size_t>& group : groups) {
     if (static_cast<int>(group.size()) < config_.min_cluster_cells) continue;
     const int id = static_cast<int>(out_.clusters.size());
-    for (int cell : group) label_of_cell[static_cast<std::size_t>(cell)] = id;
+    for (const std::size_t cell : group) label_of_cell[cell] = id;
     out_.clusters.push_back(fit_cluster(group, sensor_xy));
   }
   out_.point_cluster.resize(point_cell_.size());
   for (std::size_t i = 0; i < point_cell_.size(); ++i)
-    out_.point_cluster[i] = label_of_cell[static_cast<std::size_t>(point_cell_[i])];
+    out_.point_cluster[i] = label_of_cell[point_cell_[i]];
   return out_;
 }
 
@@ -53,8 +60,8 @@ void LidarDetector::bin_band_points(const PointsXYZ& points, const Eigen::Matrix
   const Vec2 origin = t.head<2>();
   const int half = static_cast<int>(std::ceil(c.max_range / c.cell)) + 1;
   const int side = 2 * half;
-  if (cell_of_window_.size() != static_cast<std::size_t>(side) * side)
-    cell_of_window_.assign(static_cast<std::size_t>(side) * side, -1);
+  const std::size_t window_cells = static_cast<std::size_t>(side) * side;
+  if (cell_of_window_.size() != window_cells) cell_of_window_.assign(window_cells, -1);
   cells_.clear();
   cell_sum_.clear();
   cell_count_.clear();
@@ -77,20 +84,21 @@ void LidarDetector::bin_band_points(const PointsXYZ& points, const Eigen::Matrix
     add_to_cell(cx, cy, side, w.head<2>());
     out_.band_points.push_back(static_cast<int>(i));
   }
-  for (const Eigen::Vector2i& cell : cells_) cell_of_window_[static_cast<std::size_t>(cell.y()) * side + cell.x()] = -1;
+  for (const Eigen::Vector2i& cell : cells_) cell_of_window_[window_slot(cell.x(), cell.y(), side)] = -1;
 }
 
 inline void LidarDetector::add_to_cell(int cx, int cy, int side, const Vec2& xy) {
-  int& slot = cell_of_window_[static_cast<std::size_t>(cy) * side + cx];
+  int& slot = cell_of_window_[window_slot(cx, cy, side)];
   if (slot < 0) {
     slot = static_cast<int>(cells_.size());
     cells_.emplace_back(cx, cy);
     cell_sum_.push_back(Vec2::Zero());
     cell_count_.push_back(0);
   }
-  cell_sum_[static_cast<std::size_t>(slot)] += xy;
-  ++cell_count_[static_cast<std::size_t>(slot)];
-  point_cell_.push_back(slot);
+  const auto cell = static_cast<std::size_t>(slot);
+  cell_sum_[cell] += xy;
+  ++cell_count_[cell];
+  point_cell_.push_back(cell);
 }
 
 // GridDbscan wants the cells sorted by row, then column; min_pts = 1 makes it plain
@@ -98,21 +106,21 @@ inline void LidarDetector::add_to_cell(int cx, int cy, int side, const Vec2& xy)
 const GridDbscanResult& LidarDetector::cluster_cells() {
   const std::size_t n_cells = cells_.size();
   cell_order_.resize(n_cells);
-  for (std::size_t k = 0; k < n_cells; ++k) cell_order_[k] = static_cast<int>(k);
-  std::sort(cell_order_.begin(), cell_order_.end(), [&](int a, int b) {
-    const auto& A = cells_[static_cast<std::size_t>(a)];
-    const auto& B = cells_[static_cast<std::size_t>(b)];
+  for (std::size_t k = 0; k < n_cells; ++k) cell_order_[k] = k;
+  std::sort(cell_order_.begin(), cell_order_.end(), [&](std::size_t a, std::size_t b) {
+    const auto& A = cells_[a];
+    const auto& B = cells_[b];
     return A.y() != B.y() ? A.y() < B.y() : A.x() < B.x();
   });
   std::vector<Eigen::Vector2i> sorted(n_cells);
-  for (std::size_t k = 0; k < n_cells; ++k) sorted[k] = cells_[static_cast<std::size_t>(cell_order_[k])];
+  for (std::size_t k = 0; k < n_cells; ++k) sorted[k] = cells_[cell_order_[k]];
   const double inv_cell = 1.0 / config_.cell;
   return dbscan_.run(sorted, config_.cluster_tolerance * inv_cell, 1);
 }
 
 // The cells of each cluster (cells_ indices), in the clusters' order.
-std::vector<std::vector<int>> LidarDetector::cells_by_cluster(const GridDbscanResult& db) const {
-  std::vector<std::vector<int>> members(static_cast<std::size_t>(db.num_clusters));
+std::vector<std::vector<std::size_t>> LidarDetector::cells_by_cluster(const GridDbscanResult& db) const {
+  std::vector<std::vector<std::size_t>> members(static_cast<std::size_t>(db.num_clusters));
   for (std::size_t k = 0; k < cells_.size(); ++k) {
     const int label = db.labels[k];
     if (label < 0) continue;
@@ -122,14 +130,13 @@ std::vector<std::vector<int>> LidarDetector::cells_by_cluster(const GridDbscanRe
 }
 
 // A line and, for a group no longer than a person, a circle through the group's cell means.
-LidarCluster LidarDetector::fit_cluster(const std::vector<int>& group, const Vec2& sensor_xy) {
+LidarCluster LidarDetector::fit_cluster(const std::vector<std::size_t>& group, const Vec2& sensor_xy) {
   const LidarDetectorConfig& c = config_;
   cluster_points_.clear();
   LidarCluster cl;
-  for (int cell : group) {
-    const auto idx = static_cast<std::size_t>(cell);
-    cluster_points_.push_back(cell_sum_[idx] / cell_count_[idx]);
-    cl.points += cell_count_[idx];
+  for (const std::size_t cell : group) {
+    cluster_points_.push_back(cell_sum_[cell] / cell_count_[cell]);
+    cl.points += cell_count_[cell];
   }
   cl.cells = static_cast<int>(group.size());
   cl.line = fit_line(cluster_points_);

@@ -95,14 +95,15 @@ class LidarDetector {
   /// Adds a band point at `xy` to the window cell (cx, cy), numbering the cell on its first point.
   void add_to_cell(int cx, int cy, int side, const Vec2& xy);
   const GridDbscanResult& cluster_cells();
-  std::vector<std::vector<int>> cells_by_cluster(const GridDbscanResult& db) const;
-  LidarCluster fit_cluster(const std::vector<int>& group, const Vec2& sensor_xy);
+  std::vector<std::vector<std::size_t>> cells_by_cluster(const GridDbscanResult& db) const;
+  LidarCluster fit_cluster(const std::vector<std::size_t>& group, const Vec2& sensor_xy);
 
   LidarDetectorConfig config_;
   LidarDetections out_;
   GridDbscan dbscan_;
   // Work buffers kept between scans.
-  std::vector<int> cell_of_window_, point_cell_, cell_order_;
+  std::vector<int> cell_of_window_;  // per window cell: its index in cells_, -1 none
+  std::vector<std::size_t> point_cell_, cell_order_;
   std::vector<Eigen::Vector2i> cells_;
   std::vector<Vec2> cell_sum_, cluster_points_;
   std::vector<int> cell_count_;
