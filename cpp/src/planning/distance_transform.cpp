@@ -12,11 +12,12 @@ constexpr float kInf = std::numeric_limits<float>::infinity();
 
 // In place 1-D transform of f (n samples, `stride` apart): out[q] = min_p (q - p)^2 + f[p].
 // v holds the parabola apexes of the lower envelope, z the boundaries between them.
-void transform_line(float* f, int n, int stride, std::vector<float>& line, std::vector<int>& v, std::vector<float>& z) {
+void transform_line(float* f, int n, std::size_t stride, std::vector<float>& line, std::vector<int>& v,
+                    std::vector<float>& z) {
   line.resize(n);
   v.resize(n);
   z.resize(n + 1);
-  for (int i = 0; i < n; ++i) line[i] = f[static_cast<std::size_t>(i) * stride];
+  for (int i = 0; i < n; ++i) line[i] = f[i * stride];
   int k = -1;
   for (int q = 0; q < n; ++q) {
     if (line[q] == kInf) continue;  // no parabola: inf + q^2 never wins
@@ -43,7 +44,7 @@ void transform_line(float* f, int n, int stride, std::vector<float>& line, std::
   for (int q = 0; q < n; ++q) {
     while (z[j + 1] < q) ++j;
     const float d = float(q - v[j]);
-    f[static_cast<std::size_t>(q) * stride] = d * d + line[v[j]];
+    f[q * stride] = d * d + line[v[j]];
   }
 }
 
@@ -59,8 +60,9 @@ std::vector<float> squared_distance_transform(const std::vector<std::uint8_t>& s
   std::vector<float> line;
   std::vector<int> v;
   std::vector<float> z;
-  for (int x = 0; x < width; ++x) transform_line(d.data() + x, height, width, line, v, z);
-  for (int y = 0; y < height; ++y) transform_line(d.data() + static_cast<std::size_t>(y) * width, width, 1, line, v, z);
+  const auto row = static_cast<std::size_t>(width);  // the stride of a column
+  for (int x = 0; x < width; ++x) transform_line(d.data() + x, height, row, line, v, z);
+  for (int y = 0; y < height; ++y) transform_line(d.data() + y * row, width, 1, line, v, z);
   return d;
 }
 

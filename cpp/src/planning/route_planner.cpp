@@ -31,7 +31,7 @@ Vec2 RoutePlanner::center_of(int ix, int iy) const {
 double RoutePlanner::clearance(const Vec2& xy) const {
   const Eigen::Vector2i c = cell_of(xy);
   if (!in_raster(c.x(), c.y())) return std::numeric_limits<double>::infinity();
-  return clearance_[static_cast<std::size_t>(c.y()) * width_ + c.x()];
+  return clearance_[index_of(c.x(), c.y())];
 }
 
 bool RoutePlanner::segment_clear(const Vec2& a, const Vec2& b, double floor) const {
@@ -48,7 +48,7 @@ void RoutePlanner::block_shadows(std::vector<std::uint8_t>& occupied) const {
   std::vector<std::uint8_t> visited(occupied.size(), 0);
   for (const Vec2& p : visited_) {
     const Eigen::Vector2i c = cell_of(p);
-    if (in_raster(c.x(), c.y())) visited[static_cast<std::size_t>(c.y()) * width_ + c.x()] = 1;
+    if (in_raster(c.x(), c.y())) visited[index_of(c.x(), c.y())] = 1;
   }
   const std::vector<float> d2 = squared_distance_transform(visited, width_, height_);
   const double reach = config_.probe_radius / config_.resolution;
@@ -88,7 +88,7 @@ std::vector<std::uint8_t> RoutePlanner::build_raster(const OccupancyGrid& grid, 
     box.y_min = std::max(explored.y_min, grid.cell_of(origin_).y());
     box.x_max = std::min(explored.x_max, grid.cell_of(origin_ + res * Vec2(width_, height_)).x());
     box.y_max = std::min(explored.y_max, grid.cell_of(origin_ + res * Vec2(width_, height_)).y());
-    std::vector<float> logodds(static_cast<std::size_t>(box.width()) * box.height());
+    std::vector<float> logodds(box.area());
     grid.read_region(box, logodds.data(), std::numeric_limits<float>::quiet_NaN());
     const float l_init = static_cast<float>(grid.config().l_init);
     const float l_thr = static_cast<float>(grid.config().l_thr);
@@ -101,7 +101,7 @@ std::vector<std::uint8_t> RoutePlanner::build_raster(const OccupancyGrid& grid, 
       const float* l = logodds.data() + static_cast<std::size_t>(j) * box.width();
       for (int i = 0; i < box.width(); ++i) {
         if (std::isnan(l[i]) || l[i] == l_init) continue;
-        const std::size_t k = static_cast<std::size_t>(row) * width_ + column[i];
+        const std::size_t k = index_of(column[i], row);
         known_[k] = 1;
         if (l[i] <= l_thr || occupied[k]) continue;
         const Vec2 c = grid.cell_center(box.x_min + i, box.y_min + j);
@@ -139,8 +139,8 @@ void RoutePlanner::search(std::vector<std::uint8_t>& occupied, const Vec2& start
     return known_[k] ? f : f * config_.unknown_cost;
   };
   const Eigen::Vector2i s = cell_of(start), g = cell_of(goal);
-  const std::size_t s_k = static_cast<std::size_t>(s.y()) * width_ + s.x();
-  const std::size_t g_k = static_cast<std::size_t>(g.y()) * width_ + g.x();
+  const std::size_t s_k = index_of(s.x(), s.y());
+  const std::size_t g_k = index_of(g.x(), g.y());
   if (occupied[g_k]) return;
   occupied[s_k] = 0;  // a robot never stands in a wall; the grid may say so near one
   g_.assign(cells, std::numeric_limits<double>::infinity());
@@ -168,13 +168,10 @@ void RoutePlanner::search(std::vector<std::uint8_t>& occupied, const Vec2& start
     for (int n = 0; n < 8; ++n) {
       const int jx = ix + kDx[n], jy = iy + kDy[n];
       if (!in_raster(jx, jy)) continue;
-      const std::size_t j = static_cast<std::size_t>(jy) * width_ + jx;
+      const std::size_t j = index_of(jx, jy);
       if (occupied[j] || closed_[j]) continue;
       const bool diagonal = n >= 4;
-      if (diagonal && (occupied[static_cast<std::size_t>(iy) * width_ + jx] ||
-                       occupied[static_cast<std::size_t>(jy) * width_ + ix])) {
-        continue;
-      }
+      if (diagonal && (occupied[index_of(jx, iy)] || occupied[index_of(ix, jy)])) continue;
       const double step = (diagonal ? std::sqrt(2.0) : 1.0) * res * 0.5 * (f_k + factor(j));
       if (g_[k] + step < g_[j]) {
         g_[j] = g_[k] + step;
