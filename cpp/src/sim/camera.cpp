@@ -28,7 +28,7 @@ CameraImage Camera::render(const PolygonWorld& world, const std::vector<Cylinder
   img.object.resize(H, W);
   img.depth.resize(H, W);
   const double axis = robot_yaw + config_.yaw_offset;
-  std::vector<double> tan_e(static_cast<std::size_t>(H)), horizontal_max(static_cast<std::size_t>(H));
+  std::vector<double> tan_e(row_y_.size()), horizontal_max(row_y_.size());  // per image row
   std::vector<FanHit> hits;
   for (int u = 0; u < W; ++u) {
     const double x = column_x_[static_cast<std::size_t>(u)];
@@ -36,9 +36,9 @@ CameraImage Camera::render(const PolygonWorld& world, const std::vector<Cylinder
     // u grows to the right, which is clockwise seen from above.
     const double bearing = axis - std::atan(x);
     const Vec2 dir(std::cos(bearing), std::sin(bearing));
-    for (int v = 0; v < H; ++v) {
-      tan_e[static_cast<std::size_t>(v)] = -row_y_[static_cast<std::size_t>(v)] / norm;
-      horizontal_max[static_cast<std::size_t>(v)] = config_.max_range;
+    for (std::size_t v = 0; v < row_y_.size(); ++v) {
+      tan_e[v] = -row_y_[v] / norm;
+      horizontal_max[v] = config_.max_range;
     }
     cast_fan(world, people, position, config_.mount_height, dir, tan_e, horizontal_max, hits);
     for (int v = 0; v < H; ++v) {

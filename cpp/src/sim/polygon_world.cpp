@@ -46,13 +46,13 @@ PolygonWorld::PolygonWorld(std::vector<Prism> prisms, double cell) : prisms_(std
   // Each edge goes into every cell its bounding box touches, grown by a hair so that a
   // crossing on a cell boundary is found from either side (a superset of the cells it
   // crosses; trace() filters by the crossing point).
-  std::vector<std::vector<int>> per_cell(static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_));
+  std::vector<std::vector<int>> per_cell(static_cast<std::size_t>(nx_) * ny_);
   for (std::size_t e = 0; e < edges_.size(); ++e) {
     const Vec2 lo = (edges_[e].a.cwiseMin(edges_[e].b).array() - kBoundarySlack - origin_.array()) / cell_;
     const Vec2 hi = (edges_[e].a.cwiseMax(edges_[e].b).array() + kBoundarySlack - origin_.array()) / cell_;
     for (int iy = static_cast<int>(lo.y()); iy <= static_cast<int>(hi.y()); ++iy) {
       for (int ix = static_cast<int>(lo.x()); ix <= static_cast<int>(hi.x()); ++ix) {
-        per_cell[static_cast<std::size_t>(cell_index(ix, iy))].push_back(static_cast<int>(e));
+        per_cell[cell_index(ix, iy)].push_back(static_cast<int>(e));
       }
     }
   }
@@ -60,12 +60,12 @@ PolygonWorld::PolygonWorld(std::vector<Prism> prisms, double cell) : prisms_(std
   cell_start_.push_back(0);
   for (const auto& c : per_cell) {
     cell_edges_.insert(cell_edges_.end(), c.begin(), c.end());
-    cell_start_.push_back(static_cast<int>(cell_edges_.size()));
+    cell_start_.push_back(cell_edges_.size());
   }
 }
 
-bool PolygonWorld::inside(int prism, const Vec2& p) const {
-  const auto& ring = prisms_[static_cast<std::size_t>(prism)].ring;
+bool PolygonWorld::inside(std::size_t prism, const Vec2& p) const {
+  const auto& ring = prisms_[prism].ring;
   bool in = false;
   for (std::size_t i = 0, j = ring.size() - 1; i < ring.size(); j = i++) {
     if ((ring[i].y() > p.y()) != (ring[j].y() > p.y()) &&
@@ -82,7 +82,7 @@ double PolygonWorld::clearance(const Vec2& p, double z_lo, double z_hi, double m
     return q.z_min <= z_hi && q.z_max >= z_lo;
   };
   for (std::size_t k = 0; k < prisms_.size(); ++k) {
-    if (boxes_[k].contains(p) && in_band(static_cast<int>(k)) && inside(static_cast<int>(k), p)) {
+    if (boxes_[k].contains(p) && in_band(static_cast<int>(k)) && inside(k, p)) {
       // Inside: minus the distance to this prism's boundary.
       double d = std::numeric_limits<double>::infinity();
       for (const Edge& e : edges_) {
@@ -102,9 +102,9 @@ double PolygonWorld::clearance(const Vec2& p, double z_lo, double z_hi, double m
   const int y0 = std::max(0, static_cast<int>(std::floor(lo.y()))), y1 = std::min(ny_ - 1, static_cast<int>(hi.y()));
   for (int iy = y0; iy <= y1; ++iy) {
     for (int ix = x0; ix <= x1; ++ix) {
-      const int k = cell_index(ix, iy);
-      for (int i = cell_start_[static_cast<std::size_t>(k)]; i < cell_start_[static_cast<std::size_t>(k) + 1]; ++i) {
-        const Edge& e = edges_[static_cast<std::size_t>(cell_edges_[static_cast<std::size_t>(i)])];
+      const std::size_t k = cell_index(ix, iy);
+      for (std::size_t i = cell_start_[k]; i < cell_start_[k + 1]; ++i) {
+        const Edge& e = edges_[static_cast<std::size_t>(cell_edges_[i])];
         if (!in_band(e.prism)) continue;
         const Vec2 ab = e.b - e.a;
         const double t = std::clamp((p - e.a).dot(ab) / std::max(ab.squaredNorm(), 1e-300), 0.0, 1.0);

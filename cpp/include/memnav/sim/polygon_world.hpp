@@ -49,8 +49,9 @@ class PolygonWorld {
   void trace(const Vec2& origin, const Vec2& dir, double t_max, Visit&& visit) const;
 
  private:
-  bool inside(int prism, const Vec2& p) const;
-  int cell_index(int ix, int iy) const { return iy * nx_ + ix; }
+  bool inside(std::size_t prism, const Vec2& p) const;
+  /// The index of the grid cell (ix, iy), which is in the grid.
+  std::size_t cell_index(int ix, int iy) const { return static_cast<std::size_t>(iy * nx_ + ix); }
 
   std::vector<Prism> prisms_;
   std::vector<Edge> edges_;
@@ -58,7 +59,7 @@ class PolygonWorld {
   double cell_;
   Vec2 origin_;
   int nx_ = 0, ny_ = 0;
-  std::vector<int> cell_start_;  // CSR: edges of cell k are cell_edges_[cell_start_[k] .. cell_start_[k+1])
+  std::vector<std::size_t> cell_start_;  // CSR: edges of cell k are cell_edges_[cell_start_[k] .. cell_start_[k+1])
   std::vector<int> cell_edges_;
 };
 
@@ -86,11 +87,11 @@ void PolygonWorld::trace(const Vec2& origin, const Vec2& dir, double t_max, Visi
     const double t_out = std::min({next_x, next_y, t_max});
     if (ix >= 0 && iy >= 0 && ix < nx_ && iy < ny_) {
       scratch_.clear();
-      const int k = cell_index(ix, iy);
-      for (int e = cell_start_[static_cast<std::size_t>(k)]; e < cell_start_[static_cast<std::size_t>(k) + 1]; ++e) {
-        const int edge = cell_edges_[static_cast<std::size_t>(e)];
-        const double t = segment_crossing(origin, dir, edges_[static_cast<std::size_t>(edge)].a,
-                                          edges_[static_cast<std::size_t>(edge)].b);
+      const std::size_t k = cell_index(ix, iy);
+      for (std::size_t e = cell_start_[k]; e < cell_start_[k + 1]; ++e) {
+        const int edge = cell_edges_[e];
+        const Edge& segment = edges_[static_cast<std::size_t>(edge)];
+        const double t = segment_crossing(origin, dir, segment.a, segment.b);
         if (t >= t_in && t < t_out) scratch_.emplace_back(t, edge);
       }
       std::sort(scratch_.begin(), scratch_.end());
