@@ -131,9 +131,9 @@ IntegrateStats OccupancyGrid::integrate(const Eigen::Ref<const PointsXYZ>& point
 // The scratch window around the sensor: `side` x `side` cells from (x0, y0).
 struct OccupancyGrid::ScanWindow {
   int x0 = 0, y0 = 0, side = 0;
-  std::size_t cells() const { return static_cast<std::size_t>(side) * side; }
+  std::size_t cells() const { return raster_size(side, side); }
   // The row-major slot of the window cell (lx, ly), both in [0, side).
-  std::size_t slot(int lx, int ly) const { return static_cast<std::size_t>(ly) * side + lx; }
+  std::size_t slot(int lx, int ly) const { return raster_offset(lx, ly, side); }
 };
 
 template <class Scalar>
@@ -204,7 +204,7 @@ void OccupancyGrid::apply_marks(ScanWindow win, IntegrateStats& stats) {
   const int ty_min = floor_div_tile(win.y0);
   const int tiles_x = floor_div_tile(win.x0 + win.side - 1) - tx_min + 1;
   const int tiles_y = floor_div_tile(win.y0 + win.side - 1) - ty_min + 1;
-  std::vector<Tile*> window_tiles(static_cast<std::size_t>(tiles_x) * tiles_y, nullptr);
+  std::vector<Tile*> window_tiles(raster_size(tiles_x, tiles_y), nullptr);
   const float l_free = static_cast<float>(config_.l_free);
   const float l_occ = static_cast<float>(config_.l_occ);
   const float l_init = static_cast<float>(config_.l_init);
@@ -214,8 +214,7 @@ void OccupancyGrid::apply_marks(ScanWindow win, IntegrateStats& stats) {
     std::uint8_t& m = marks_[win.slot(lx, ly)];
     const int cx = win.x0 + lx;
     const int cy = win.y0 + ly;
-    Tile*& tile = window_tiles[static_cast<std::size_t>((floor_div_tile(cy) - ty_min) * tiles_x +
-                                                        (floor_div_tile(cx) - tx_min))];
+    Tile*& tile = window_tiles[raster_offset(floor_div_tile(cx) - tx_min, floor_div_tile(cy) - ty_min, tiles_x)];
     if (!tile) tile = &tile_for_cell(cx, cy, &stats.tiles_allocated);
     float& l = (*tile)[cell_index(cx, cy)];
     if (m == kHit) {

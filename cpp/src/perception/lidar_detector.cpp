@@ -3,15 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "memnav/core/raster.hpp"
 
 namespace memnav {
-
-namespace {
-
-// The slot of the window cell (cx, cy), both in [0, side), in the row-major window.
-std::size_t window_slot(int cx, int cy, int side) { return static_cast<std::size_t>(cy) * side + cx; }
-
-}  // namespace
 
 void LidarDetectorConfig::validate() const {
   const auto& table = settings();
@@ -60,8 +54,7 @@ void LidarDetector::bin_band_points(const PointsXYZ& points, const Eigen::Matrix
   const Vec2 origin = t.head<2>();
   const int half = static_cast<int>(std::ceil(c.max_range / c.cell)) + 1;
   const int side = 2 * half;
-  const std::size_t window_cells = static_cast<std::size_t>(side) * side;
-  if (cell_of_window_.size() != window_cells) cell_of_window_.assign(window_cells, -1);
+  if (cell_of_window_.size() != raster_size(side, side)) cell_of_window_.assign(raster_size(side, side), -1);
   cells_.clear();
   cell_sum_.clear();
   cell_count_.clear();
@@ -84,11 +77,11 @@ void LidarDetector::bin_band_points(const PointsXYZ& points, const Eigen::Matrix
     add_to_cell(cx, cy, side, w.head<2>());
     out_.band_points.push_back(static_cast<int>(i));
   }
-  for (const Eigen::Vector2i& cell : cells_) cell_of_window_[window_slot(cell.x(), cell.y(), side)] = -1;
+  for (const Eigen::Vector2i& cell : cells_) cell_of_window_[raster_offset(cell.x(), cell.y(), side)] = -1;
 }
 
 inline void LidarDetector::add_to_cell(int cx, int cy, int side, const Vec2& xy) {
-  int& slot = cell_of_window_[window_slot(cx, cy, side)];
+  int& slot = cell_of_window_[raster_offset(cx, cy, side)];
   if (slot < 0) {
     slot = static_cast<int>(cells_.size());
     cells_.emplace_back(cx, cy);

@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "memnav/core/raster.hpp"
+
 namespace memnav {
 namespace {
 
@@ -51,7 +53,7 @@ void transform_line(float* f, int n, std::size_t stride, std::vector<float>& lin
 }  // namespace
 
 std::vector<float> squared_distance_transform(const std::vector<std::uint8_t>& source, int width, int height) {
-  if (width < 0 || height < 0 || source.size() != static_cast<std::size_t>(width) * height) {
+  if (width < 0 || height < 0 || source.size() != raster_size(width, height)) {
     throw std::invalid_argument("squared_distance_transform: source has " + std::to_string(source.size()) +
                                 " cells, expected width * height = " + std::to_string(std::max(width, 0) * std::max(height, 0)));
   }
@@ -60,9 +62,9 @@ std::vector<float> squared_distance_transform(const std::vector<std::uint8_t>& s
   std::vector<float> line;
   std::vector<int> v;
   std::vector<float> z;
-  const auto row = static_cast<std::size_t>(width);  // the stride of a column
-  for (int x = 0; x < width; ++x) transform_line(d.data() + x, height, row, line, v, z);
-  for (int y = 0; y < height; ++y) transform_line(d.data() + y * row, width, 1, line, v, z);
+  const auto column_stride = static_cast<std::size_t>(width);
+  for (int x = 0; x < width; ++x) transform_line(d.data() + x, height, column_stride, line, v, z);
+  for (int y = 0; y < height; ++y) transform_line(d.data() + raster_offset(0, y, width), width, 1, line, v, z);
   return d;
 }
 

@@ -77,7 +77,7 @@ std::vector<std::uint8_t> RoutePlanner::build_raster(const OccupancyGrid& grid, 
   origin_ = res * Vec2(std::floor(lo.x() / res), std::floor(lo.y() / res));
   width_ = std::max(1, static_cast<int>(std::ceil((hi.x() - origin_.x()) / res)));
   height_ = std::max(1, static_cast<int>(std::ceil((hi.y() - origin_.y()) / res)));
-  const std::size_t cells = static_cast<std::size_t>(width_) * height_;
+  const std::size_t cells = raster_size(width_, height_);
 
   // Grid cells -> planning cells: occupied (not a person) and observed.
   std::vector<std::uint8_t> occupied(cells, 0);
@@ -98,7 +98,7 @@ std::vector<std::uint8_t> RoutePlanner::build_raster(const OccupancyGrid& grid, 
     }
     for (int j = 0; j < box.height(); ++j) {
       const int row = std::clamp(cell_of(grid.cell_center(0, box.y_min + j)).y(), 0, height_ - 1);
-      const float* l = logodds.data() + static_cast<std::size_t>(j) * box.width();
+      const float* l = logodds.data() + raster_offset(0, j, box.width());
       for (int i = 0; i < box.width(); ++i) {
         if (std::isnan(l[i]) || l[i] == l_init) continue;
         const std::size_t k = index_of(column[i], row);

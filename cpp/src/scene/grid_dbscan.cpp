@@ -6,6 +6,8 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "memnav/core/raster.hpp"
+
 namespace memnav {
 
 namespace {
@@ -41,8 +43,8 @@ struct GridDbscan::Window {
   int prefix_width() const { return width + 1; }
   // The window row of y, which is at or above y_min.
   std::size_t row(int y) const { return static_cast<std::size_t>(y - y_min); }
-  std::size_t at(int x, int y) const { return row(y) * width + (x - x_min); }
-  std::size_t prefix_at(int x, int y) const { return row(y) * prefix_width() + (x - x_min); }
+  std::size_t at(int x, int y) const { return raster_offset(x - x_min, y - y_min, width); }
+  std::size_t prefix_at(int x, int y) const { return raster_offset(x - x_min, y - y_min, prefix_width()); }
   bool has_row(int y) const { return y >= y_min && y < y_min + height; }
   bool contains(int x, int y) const { return x >= x_min && x <= x_max && has_row(y); }
   // Clips the columns [lo, hi] of row y to the window; false when nothing is left.
@@ -113,7 +115,7 @@ GridDbscan::Disc GridDbscan::disc_of(double eps_cells) {
 }
 
 void GridDbscan::rasterise(const std::vector<Eigen::Vector2i>& cells, const Window& win) {
-  state_.assign(static_cast<std::size_t>(win.width) * win.height, 0);
+  state_.assign(raster_size(win.width, win.height), 0);
   for (const Eigen::Vector2i& c : cells) state_[win.at(c.x(), c.y())] = 1;
   build_prefix(win, 1, occupied_prefix_);
 }
@@ -121,15 +123,13 @@ void GridDbscan::rasterise(const std::vector<Eigen::Vector2i>& cells, const Wind
 // Per-row prefix counts: prefix[row][k] = cells of that row in the first k columns whose
 // state is at least `level`.
 void GridDbscan::build_prefix(const Window& win, std::uint8_t level, std::vector<int>& prefix) const {
-  const auto width = static_cast<std::size_t>(win.width);
-  const auto height = static_cast<std::size_t>(win.height);
-  const std::size_t pw = width + 1;
-  prefix.resize(pw * height);
-  for (std::size_t r = 0; r < height; ++r) {
-    const std::uint8_t* s = &state_[r * width];
-    int* p = &prefix[r * pw];
+  const int pw = win.prefix_width();
+  prefix.resize(raster_size(pw, win.height));
+  for (int r = 0; r < win.height; ++r) {
+    const std::uint8_t* s = &state_[raster_offset(0, r, win.width)];
+    int* p = &prefix[raster_offset(0, r, pw)];
     p[0] = 0;
-    for (std::size_t x = 0; x < width; ++x) p[x + 1] = p[x] + (s[x] >= level ? 1 : 0);
+    for (int x = 0; x < win.width; ++x) p[x + 1] = p[x] + (s[x] >= level ? 1 : 0);
   }
 }
 
@@ -275,19 +275,17 @@ GridDbscanResult grid_dbscan(const std::uint8_t* occupied, int width, int height
   if (width < 0 || height < 0) throw std::invalid_argument("grid_dbscan: negative image size");
   std::vector<Eigen::Vector2i> cells;
   for (int y = 0; y < height; ++y) {
-    const std::uint8_t* row = occupied + static_cast<std::size_t>(y) * width;
     for (int x = 0; x < width; ++x) {
-      if (row[x]) cells.emplace_back(x, y);
+      if (occupied[raster_offset(x, y, width)]) cells.emplace_back(x, y);
     }
   }
   const GridDbscanResult on_cells = grid_dbscan(cells, eps_cells, min_pts);
   GridDbscanResult image;
   image.num_clusters = on_cells.num_clusters;
-  const std::size_t area = static_cast<std::size_t>(width) * height;
-  image.labels.assign(area, GridDbscanResult::kEmpty);
-  image.core.assign(area, 0);
+  image.labels.assign(raster_size(width, height), GridDbscanResult::kEmpty);
+  image.core.assign(raster_size(width, height), 0);
   for (std::size_t i = 0; i < cells.size(); ++i) {
-    const std::size_t at = static_cast<std::size_t>(cells[i].y()) * width + cells[i].x();
+    const std::size_t at = raster_offset(cells[i].x(), cells[i].y(), width);
     image.labels[at] = on_cells.labels[i];
     image.core[at] = on_cells.core[i];
   }

@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "memnav/core/raster.hpp"
+
 namespace memnav {
 
 namespace {
@@ -41,11 +43,10 @@ std::vector<Contour> marching_squares(const std::uint8_t* mask, int width, int h
   // Padded copy with a ring of unset cells, so every boundary closes inside the image.
   const int pw = width + 2;
   const int ph = height + 2;
-  const std::size_t padded_cells = static_cast<std::size_t>(pw) * ph;
-  std::vector<std::uint8_t> padded(padded_cells, 0);
+  std::vector<std::uint8_t> padded(raster_size(pw, ph), 0);
   for (int y = 0; y < height; ++y) {
     for (int x = 0; x < width; ++x) {
-      padded[static_cast<std::size_t>(y + 1) * pw + x + 1] = mask[static_cast<std::size_t>(y) * width + x] != 0;
+      padded[raster_offset(x + 1, y + 1, pw)] = mask[raster_offset(x, y, width)] != 0;
     }
   }
 
@@ -60,11 +61,11 @@ std::vector<Contour> marching_squares(const std::uint8_t* mask, int width, int h
     }
   };
   // The vertex each vertex leads to along its loop, -1 for none (yet, or any more).
-  std::vector<int> next(2 * padded_cells, -1);
+  std::vector<int> next(2 * padded.size(), -1);
   auto next_of = [&next](int id) -> int& { return next[static_cast<std::size_t>(id)]; };
   std::vector<int> starts;
   for (int j = 0; j + 1 < ph; ++j) {
-    const std::uint8_t* row0 = &padded[static_cast<std::size_t>(j) * pw];
+    const std::uint8_t* row0 = &padded[raster_offset(0, j, pw)];
     const std::uint8_t* row1 = row0 + pw;
     for (int i = 0; i + 1 < pw; ++i) {
       const int code = row0[i] | (row0[i + 1] << 1) | (row1[i + 1] << 2) | (row1[i] << 3);

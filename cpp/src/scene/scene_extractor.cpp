@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "memnav/core/random.hpp"
+#include "memnav/core/raster.hpp"
 #include "memnav/scene/grid_dbscan.hpp"
 #include "memnav/core/point_sets.hpp"
 #include "memnav/scene/resample.hpp"
@@ -170,7 +171,7 @@ CellBox SceneExtractor::gather_occupied_cells(const OccupancyGrid& grid, const V
   cells_.clear();
   for (int y = 0; y < h; ++y) {
     const double dy = (box.y_min + y + 0.5) * res - robot_xy.y();
-    const float* row = &logodds_[static_cast<std::size_t>(y) * w];
+    const float* row = &logodds_[raster_offset(0, y, w)];
     for (int x = 0; x < w; ++x) {
       if (row[x] <= thr) continue;
       const double dx = (box.x_min + x + 0.5) * res - robot_xy.x();

@@ -46,7 +46,7 @@ PolygonWorld::PolygonWorld(std::vector<Prism> prisms, double cell) : prisms_(std
   // Each edge goes into every cell its bounding box touches, grown by a hair so that a
   // crossing on a cell boundary is found from either side (a superset of the cells it
   // crosses; trace() filters by the crossing point).
-  std::vector<std::vector<int>> per_cell(static_cast<std::size_t>(nx_) * ny_);
+  std::vector<std::vector<int>> per_cell(raster_size(nx_, ny_));
   for (std::size_t e = 0; e < edges_.size(); ++e) {
     const Vec2 lo = (edges_[e].a.cwiseMin(edges_[e].b).array() - kBoundarySlack - origin_.array()) / cell_;
     const Vec2 hi = (edges_[e].a.cwiseMax(edges_[e].b).array() + kBoundarySlack - origin_.array()) / cell_;

@@ -14,6 +14,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "memnav/core/raster.hpp"
 #include "memnav/core/settings.hpp"
 #include "memnav/core/types.hpp"
 #include "memnav/mapping/beam_scan.hpp"
@@ -90,9 +91,9 @@ struct CellBox {
   int width() const { return empty() ? 0 : x_max - x_min + 1; }
   int height() const { return empty() ? 0 : y_max - y_min + 1; }
   /// Cells in the box: the size of a row-major buffer laid over it (read_region's).
-  std::size_t area() const { return static_cast<std::size_t>(width()) * height(); }
+  std::size_t area() const { return raster_size(width(), height()); }
   /// Offset in that buffer of the cell (cx, cy), which lies in the box.
-  std::size_t offset(int cx, int cy) const { return static_cast<std::size_t>(cy - y_min) * width() + (cx - x_min); }
+  std::size_t offset(int cx, int cy) const { return raster_offset(cx - x_min, cy - y_min, width()); }
 };
 
 class OccupancyGrid {

@@ -22,6 +22,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "memnav/core/raster.hpp"
 #include "memnav/core/types.hpp"
 #include "memnav/mapping/occupancy_grid.hpp"
 
@@ -100,7 +101,7 @@ class RoutePlanner {
  private:
   bool in_raster(int ix, int iy) const { return ix >= 0 && iy >= 0 && ix < width_ && iy < height_; }
   /// Row-major index of the cell (ix, iy), which is in the raster.
-  std::size_t index_of(int ix, int iy) const { return static_cast<std::size_t>(iy) * width_ + ix; }
+  std::size_t index_of(int ix, int iy) const { return raster_offset(ix, iy, width_); }
   Eigen::Vector2i cell_of(const Vec2& xy) const;
   Vec2 center_of(int ix, int iy) const;
   /// Clearance from which a cell is free of the tight cost [m].

@@ -11,6 +11,7 @@
 
 #include <Eigen/Geometry>
 
+#include "memnav/core/raster.hpp"
 #include "memnav/core/types.hpp"
 
 namespace memnav {
@@ -51,7 +52,7 @@ class PolygonWorld {
  private:
   bool inside(std::size_t prism, const Vec2& p) const;
   /// The index of the grid cell (ix, iy), which is in the grid.
-  std::size_t cell_index(int ix, int iy) const { return static_cast<std::size_t>(iy * nx_ + ix); }
+  std::size_t cell_index(int ix, int iy) const { return raster_offset(ix, iy, nx_); }
 
   std::vector<Prism> prisms_;
   std::vector<Edge> edges_;
