@@ -2,6 +2,7 @@
 
 #include <set>
 
+#include "memnav/core/raster.hpp"
 #include "memnav/scene/grid_dbscan.hpp"
 
 namespace memnav {
@@ -10,8 +11,8 @@ namespace {
 struct Image {
   int width, height;
   std::vector<std::uint8_t> cells;
-  Image(int w, int h) : width(w), height(h), cells(static_cast<std::size_t>(w) * h, 0) {}
-  void set(int x, int y) { cells[static_cast<std::size_t>(y) * width + x] = 1; }
+  Image(int w, int h) : width(w), height(h), cells(raster_size(w, h), 0) {}
+  void set(int x, int y) { cells[raster_offset(x, y, width)] = 1; }
   void rect(int x0, int y0, int x1, int y1) {
     for (int y = y0; y <= y1; ++y)
       for (int x = x0; x <= x1; ++x) set(x, y);
@@ -19,7 +20,7 @@ struct Image {
 };
 
 // Images in these tests are 60 cells wide at most; the image overload returns label images.
-int label_at(const GridDbscanResult& r, int width, int x, int y) { return r.labels[static_cast<std::size_t>(y) * width + x]; }
+int label_at(const GridDbscanResult& r, int width, int x, int y) { return r.labels[raster_offset(x, y, width)]; }
 
 TEST(GridDbscan, SeparatesShapesFartherApartThanEps) {
   Image img(60, 40);
@@ -87,7 +88,7 @@ TEST(GridDbscan, CellListMatchesImageAndRejectsUnsortedInput) {
   std::vector<Eigen::Vector2i> cells;
   for (int y = 0; y < 20; ++y)
     for (int x = 0; x < 20; ++x)
-      if (img.cells[static_cast<std::size_t>(y) * 20 + x]) cells.emplace_back(x + 100, y - 50);
+      if (img.cells[raster_offset(x, y, 20)]) cells.emplace_back(x + 100, y - 50);
   GridDbscan dbscan;
   const GridDbscanResult& r = dbscan.run(cells, 3.0, 3);
   EXPECT_EQ(r.num_clusters, 2);

@@ -16,7 +16,7 @@ constexpr double kForbidden = 1e9;
 // Best (most pairs, then least cost) over all partial injective maps rows -> cols.
 std::pair<int, double> brute_force(const Eigen::MatrixXd& c) {
   std::pair<int, double> best{0, 0.0};
-  std::vector<char> used(static_cast<std::size_t>(c.cols()), 0);
+  Eigen::ArrayXi used = Eigen::ArrayXi::Zero(c.cols());  // per column
   std::function<void(int, int, double)> rec = [&](int i, int pairs, double cost) {
     if (i == c.rows()) {
       if (pairs > best.first || (pairs == best.first && cost < best.second)) best = {pairs, cost};
@@ -24,10 +24,10 @@ std::pair<int, double> brute_force(const Eigen::MatrixXd& c) {
     }
     rec(i + 1, pairs, cost);
     for (int j = 0; j < c.cols(); ++j) {
-      if (used[static_cast<std::size_t>(j)] || c(i, j) >= kForbidden) continue;
-      used[static_cast<std::size_t>(j)] = 1;
+      if (used(j) || c(i, j) >= kForbidden) continue;
+      used(j) = 1;
       rec(i + 1, pairs + 1, cost + c(i, j));
-      used[static_cast<std::size_t>(j)] = 0;
+      used(j) = 0;
     }
   };
   rec(0, 0, 0.0);
@@ -45,13 +45,13 @@ TEST(Hungarian, MatchesBruteForceOnRandomRectangularMatricesWithForbiddenPairs) 
     const std::vector<int> a = optimal_assignment(c, kForbidden);
     int pairs = 0;
     double cost = 0.0;
-    std::vector<char> used(static_cast<std::size_t>(m), 0);
+    Eigen::ArrayXi used = Eigen::ArrayXi::Zero(m);  // per column
     for (int i = 0; i < n; ++i) {
       const int j = a[static_cast<std::size_t>(i)];
       if (j < 0) continue;
       ASSERT_LT(c(i, j), kForbidden);
-      ASSERT_FALSE(used[static_cast<std::size_t>(j)]) << "column used twice";
-      used[static_cast<std::size_t>(j)] = 1;
+      ASSERT_FALSE(used(j)) << "column used twice";
+      used(j) = 1;
       ++pairs;
       cost += c(i, j);
     }

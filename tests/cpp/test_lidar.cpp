@@ -78,11 +78,12 @@ TEST(Lidar, PersonCylinderAndALowTable) {
   const LidarScan s = lidar.scan(world, people, Vec2(0.0, 0.0), 0.0, rng);
   int person = 0, table_level = 0, table_up = 0;
   for (Eigen::Index i = 0; i < s.points.rows(); ++i) {
-    const auto kind = s.kind[static_cast<std::size_t>(i)];
+    const auto k = static_cast<std::size_t>(i);
+    const auto kind = s.kind[k];
     const bool level = std::abs(s.points(i, 2)) < 1e-9;
     const Vec2 xy = s.points.row(i).head<2>().transpose();
     if (kind == HitKind::Person) {
-      EXPECT_EQ(s.object[static_cast<std::size_t>(i)], 7);
+      EXPECT_EQ(s.object[k], 7);
       EXPECT_NEAR((xy - Vec2(4.0, 0.0)).norm(), 0.3, 1e-9);  // on the cylinder's surface
       ++person;
     }

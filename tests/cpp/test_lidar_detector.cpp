@@ -99,12 +99,12 @@ TEST(LidarDetector, ClustersEqualPclEuclideanClusterExtraction) {
     ec.extract(theirs);
     ASSERT_EQ(ours.clusters.size(), theirs.size()) << "trial " << trial;
     // Same partition: every PCL cluster maps onto one of ours, of the same size.
-    std::vector<int> ours_of_point(pts.size());
+    Eigen::VectorXi ours_of_point = Eigen::VectorXi::Zero(P.rows());  // per row of P
     for (std::size_t b = 0; b < ours.band_points.size(); ++b)
-      ours_of_point[static_cast<std::size_t>(ours.band_points[b])] = ours.point_cluster[b];
+      ours_of_point(ours.band_points[b]) = ours.point_cluster[b];
     for (const pcl::PointIndices& group : theirs) {
-      const int label = ours_of_point[static_cast<std::size_t>(group.indices[0])];
-      for (int i : group.indices) ASSERT_EQ(ours_of_point[static_cast<std::size_t>(i)], label);
+      const int label = ours_of_point(group.indices[0]);
+      for (int i : group.indices) ASSERT_EQ(ours_of_point(i), label);
       EXPECT_EQ(ours.clusters[static_cast<std::size_t>(label)].points, static_cast<int>(group.indices.size()));
     }
   }

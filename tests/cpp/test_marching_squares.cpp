@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "memnav/core/raster.hpp"
 #include "memnav/scene/marching_squares.hpp"
 
 namespace memnav {
@@ -21,15 +22,15 @@ std::vector<std::uint8_t> mask_from(const std::vector<std::string>& rows) {
   // rows[0] is the top row (highest y), as drawn.
   const int h = static_cast<int>(rows.size());
   const int w = static_cast<int>(rows[0].size());
-  std::vector<std::uint8_t> m(static_cast<std::size_t>(w) * h);
+  std::vector<std::uint8_t> m(raster_size(w, h));
   for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) m[static_cast<std::size_t>(y) * w + x] = rows[h - 1 - y][x] == '#';
+    for (int x = 0; x < w; ++x) m[raster_offset(x, y, w)] = rows[h - 1 - y][x] == '#';
   return m;
 }
 
 // Every vertex sits half a cell from a set cell centre and half a cell from an unset one.
 void expect_on_boundary(const Contour& loop, const std::vector<std::uint8_t>& m, int w, int h) {
-  auto at = [&](int x, int y) { return x >= 0 && y >= 0 && x < w && y < h && m[static_cast<std::size_t>(y) * w + x]; };
+  auto at = [&](int x, int y) { return x >= 0 && y >= 0 && x < w && y < h && m[raster_offset(x, y, w)]; };
   for (const Vec2& v : loop) {
     const bool horizontal = std::abs(v.x() - std::round(v.x())) > 0.25;
     int ax, ay, bx, by;
@@ -64,7 +65,7 @@ TEST(MarchingSquares, LShapeAndInteriorCellsExcluded) {
   // A solid 5 x 5 block has 25 cells but only boundary vertices: 4 per side.
   std::vector<std::uint8_t> block(49, 0);
   for (int y = 1; y <= 5; ++y)
-    for (int x = 1; x <= 5; ++x) block[static_cast<std::size_t>(y) * 7 + x] = 1;
+    for (int x = 1; x <= 5; ++x) block[raster_offset(x, y, 7)] = 1;
   const auto block_loops = marching_squares(block.data(), 7, 7);
   ASSERT_EQ(block_loops.size(), 1u);
   EXPECT_EQ(block_loops[0].size(), 20u);

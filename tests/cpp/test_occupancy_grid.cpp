@@ -177,9 +177,9 @@ TEST(OccupancyGrid, RegionRoundTripAndUnknownFill) {
   grid.set_logodds(-3, 5, 2.0f);
   grid.set_logodds(70, -1, -1.0f);
   const CellBox box{-5, -2, 72, 6};
-  std::vector<float> values(static_cast<std::size_t>(box.width()) * box.height());
+  std::vector<float> values(box.area());
   grid.read_region(box, values.data(), -99.0f);
-  auto at = [&](int cx, int cy) { return values[static_cast<std::size_t>(cy - box.y_min) * box.width() + (cx - box.x_min)]; };
+  auto at = [&](int cx, int cy) { return values[box.offset(cx, cy)]; };
   EXPECT_FLOAT_EQ(at(-3, 5), 2.0f);
   EXPECT_FLOAT_EQ(at(70, -1), -1.0f);
   EXPECT_FLOAT_EQ(at(-4, 5), 0.0f);    // allocated tile, untouched cell
