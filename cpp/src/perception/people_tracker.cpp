@@ -65,10 +65,10 @@ Tracks PeopleTracker::update(const std::vector<Detection>& detections, double st
   const std::vector<int> assigned = optimal_assignment(gated_costs(detections, stamp), kForbidden);
   std::vector<char> used(detections.size(), 0);
   for (std::size_t i = 0; i < tracks_.size(); ++i) {
-    const int j = assigned[i];
-    if (j < 0) continue;
-    used[static_cast<std::size_t>(j)] = 1;
-    add_detection(tracks_[i], detections[static_cast<std::size_t>(j)], stamp);
+    if (assigned[i] < 0) continue;
+    const auto j = static_cast<std::size_t>(assigned[i]);
+    used[j] = 1;
+    add_detection(tracks_[i], detections[j], stamp);
   }
   drop_lost_tracks(stamp);
   for (std::size_t j = 0; j < detections.size(); ++j)

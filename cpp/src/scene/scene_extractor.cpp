@@ -42,9 +42,11 @@ struct ClusterCells {
   std::vector<std::vector<std::size_t>> members;  // indices into the clustered cells
 };
 
+// Counts the clusters and the noise cells into `stats`.
 ClusterCells group_by_cluster(const std::vector<Eigen::Vector2i>& cells, const GridDbscanResult& clusters,
                               SceneStats& stats) {
   const auto k = static_cast<std::size_t>(clusters.num_clusters);
+  stats.clusters = k;
   ClusterCells out{std::vector<CellBox>(k, CellBox{INT32_MAX, INT32_MAX, INT32_MIN, INT32_MIN}),
                    std::vector<std::vector<std::size_t>>(k)};
   for (std::size_t i = 0; i < cells.size(); ++i) {
@@ -132,7 +134,6 @@ Scene SceneExtractor::extract(const OccupancyGrid& grid, const Vec2& robot_xy, c
   scene.stats.occupied_cells = cells_.size();
   // eps in cells is at least one cell so 4-neighbours always connect.
   const GridDbscanResult& clusters = dbscan_.run(cells_, std::max(1.0, config_.eps / res), config_.min_pts);
-  scene.stats.clusters = static_cast<std::size_t>(clusters.num_clusters);
   const ClusterCells groups = group_by_cluster(cells_, clusters, scene.stats);
   for (int label = 0; label < clusters.num_clusters; ++label) {
     const auto c = static_cast<std::size_t>(label);

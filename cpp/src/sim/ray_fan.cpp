@@ -59,6 +59,10 @@ void cast_fan(const PolygonWorld& world, const std::vector<Cylinder>& people, co
   open.clear();
   const std::vector<Prism>& prisms = world.prisms();
   const std::vector<Edge>& edges = world.edges();
+  auto offer_prism = [&](double a, double b, int k) {  // prism k, entered at a and left at b
+    const Prism& q = prisms[static_cast<std::size_t>(k)];
+    offer(a, b, q.z_min, q.z_max, HitKind::Static, k);
+  };
   double reached = farthest;
   world.trace(origin, dir, farthest, [&](int edge, double t) {
     const int k = edges[static_cast<std::size_t>(edge)].prism;
@@ -73,16 +77,12 @@ void cast_fan(const PolygonWorld& world, const std::vector<Cylinder>& people, co
       }
       open.emplace_back(k, t);
     } else {
-      const Prism& q = prisms[static_cast<std::size_t>(k)];
-      offer(it->second, t, q.z_min, q.z_max, HitKind::Static, k);
+      offer_prism(it->second, t, k);
       open.erase(it);
     }
     return true;
   });
-  for (const auto& [k, r_in] : open) {  // still inside when the walk stopped
-    const Prism& q = prisms[static_cast<std::size_t>(k)];
-    offer(r_in, reached, q.z_min, q.z_max, HitKind::Static, k);
-  }
+  for (const auto& [k, r_in] : open) offer_prism(r_in, reached, k);  // still inside when the walk stopped
 }
 
 }  // namespace memnav
