@@ -60,7 +60,7 @@ std::vector<Contour> marching_squares(const std::uint8_t* mask, int width, int h
       default: return 2 * (j * pw + i + 1) + 1;  // kR
     }
   };
-  // The vertex each vertex leads to along its loop, -1 for none (yet, or any more).
+  // Per vertex id, the next vertex along its loop: -1 for none, and once traced.
   std::vector<int> next(2 * padded.size(), -1);
   auto next_of = [&next](int id) -> int& { return next[static_cast<std::size_t>(id)]; };
   std::vector<int> starts;

@@ -77,12 +77,9 @@ bool PolygonWorld::inside(std::size_t prism, const Vec2& p) const {
 }
 
 double PolygonWorld::clearance(const Vec2& p, double z_lo, double z_hi, double max_distance) const {
-  auto in_band = [&](int prism) {
-    const Prism& q = prisms_[static_cast<std::size_t>(prism)];
-    return q.z_min <= z_hi && q.z_max >= z_lo;
-  };
+  auto in_band = [&](const Prism& q) { return q.z_min <= z_hi && q.z_max >= z_lo; };
   for (std::size_t k = 0; k < prisms_.size(); ++k) {
-    if (boxes_[k].contains(p) && in_band(static_cast<int>(k)) && inside(k, p)) {
+    if (boxes_[k].contains(p) && in_band(prisms_[k]) && inside(k, p)) {
       // Inside: minus the distance to this prism's boundary.
       double d = std::numeric_limits<double>::infinity();
       for (const Edge& e : edges_) {
@@ -105,7 +102,7 @@ double PolygonWorld::clearance(const Vec2& p, double z_lo, double z_hi, double m
       const std::size_t k = cell_index(ix, iy);
       for (std::size_t i = cell_start_[k]; i < cell_start_[k + 1]; ++i) {
         const Edge& e = edges_[static_cast<std::size_t>(cell_edges_[i])];
-        if (!in_band(e.prism)) continue;
+        if (!in_band(prisms_[static_cast<std::size_t>(e.prism)])) continue;
         const Vec2 ab = e.b - e.a;
         const double t = std::clamp((p - e.a).dot(ab) / std::max(ab.squaredNorm(), 1e-300), 0.0, 1.0);
         best2 = std::min(best2, (p - (e.a + t * ab)).squaredNorm());
