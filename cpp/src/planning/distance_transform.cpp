@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "memnav/core/raster.hpp"
+
 namespace memnav {
 namespace {
 
@@ -12,11 +14,12 @@ constexpr float kInf = std::numeric_limits<float>::infinity();
 
 // In place 1-D transform of f (n samples, `stride` apart): out[q] = min_p (q - p)^2 + f[p].
 // v holds the parabola apexes of the lower envelope, z the boundaries between them.
-void transform_line(float* f, int n, int stride, std::vector<float>& line, std::vector<int>& v, std::vector<float>& z) {
+void transform_line(float* f, int n, std::size_t stride, std::vector<float>& line, std::vector<int>& v,
+                    std::vector<float>& z) {
   line.resize(n);
   v.resize(n);
   z.resize(n + 1);
-  for (int i = 0; i < n; ++i) line[i] = f[static_cast<std::size_t>(i) * stride];
+  for (int i = 0; i < n; ++i) line[i] = f[i * stride];
   int k = -1;
   for (int q = 0; q < n; ++q) {
     if (line[q] == kInf) continue;  // no parabola: inf + q^2 never wins
@@ -43,14 +46,14 @@ void transform_line(float* f, int n, int stride, std::vector<float>& line, std::
   for (int q = 0; q < n; ++q) {
     while (z[j + 1] < q) ++j;
     const float d = float(q - v[j]);
-    f[static_cast<std::size_t>(q) * stride] = d * d + line[v[j]];
+    f[q * stride] = d * d + line[v[j]];
   }
 }
 
 }  // namespace
 
 std::vector<float> squared_distance_transform(const std::vector<std::uint8_t>& source, int width, int height) {
-  if (width < 0 || height < 0 || source.size() != static_cast<std::size_t>(width) * height) {
+  if (width < 0 || height < 0 || source.size() != raster_size(width, height)) {
     throw std::invalid_argument("squared_distance_transform: source has " + std::to_string(source.size()) +
                                 " cells, expected width * height = " + std::to_string(std::max(width, 0) * std::max(height, 0)));
   }
@@ -59,8 +62,9 @@ std::vector<float> squared_distance_transform(const std::vector<std::uint8_t>& s
   std::vector<float> line;
   std::vector<int> v;
   std::vector<float> z;
-  for (int x = 0; x < width; ++x) transform_line(d.data() + x, height, width, line, v, z);
-  for (int y = 0; y < height; ++y) transform_line(d.data() + static_cast<std::size_t>(y) * width, width, 1, line, v, z);
+  const auto column_stride = static_cast<std::size_t>(width);
+  for (int x = 0; x < width; ++x) transform_line(d.data() + x, height, column_stride, line, v, z);
+  for (int y = 0; y < height; ++y) transform_line(d.data() + raster_offset(0, y, width), width, 1, line, v, z);
   return d;
 }
 

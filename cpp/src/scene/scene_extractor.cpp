@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "memnav/core/random.hpp"
+#include "memnav/core/raster.hpp"
 #include "memnav/scene/grid_dbscan.hpp"
 #include "memnav/core/point_sets.hpp"
 #include "memnav/scene/resample.hpp"
@@ -38,26 +39,29 @@ struct ClusterSplit {
 // The bounding box (window coordinates) and the cells of each cluster.
 struct ClusterCells {
   std::vector<CellBox> bounds;
-  std::vector<std::vector<int>> members;  // indices into the clustered cells
+  std::vector<std::vector<std::size_t>> members;  // indices into the clustered cells
 };
 
+// Counts the clusters and the noise cells into `stats`.
 ClusterCells group_by_cluster(const std::vector<Eigen::Vector2i>& cells, const GridDbscanResult& clusters,
                               SceneStats& stats) {
   const auto k = static_cast<std::size_t>(clusters.num_clusters);
+  stats.clusters = k;
   ClusterCells out{std::vector<CellBox>(k, CellBox{INT32_MAX, INT32_MAX, INT32_MIN, INT32_MIN}),
-                   std::vector<std::vector<int>>(k)};
+                   std::vector<std::vector<std::size_t>>(k)};
   for (std::size_t i = 0; i < cells.size(); ++i) {
     const int label = clusters.labels[i];
     if (label == GridDbscanResult::kNoise) {
       ++stats.noise_cells;
       continue;
     }
-    CellBox& b = out.bounds[static_cast<std::size_t>(label)];
+    const auto c = static_cast<std::size_t>(label);
+    CellBox& b = out.bounds[c];
     b.x_min = std::min(b.x_min, cells[i].x());
     b.y_min = std::min(b.y_min, cells[i].y());
     b.x_max = std::max(b.x_max, cells[i].x());
     b.y_max = std::max(b.y_max, cells[i].y());
-    out.members[static_cast<std::size_t>(label)].push_back(static_cast<int>(i));
+    out.members[c].push_back(i);
   }
   return out;
 }
@@ -130,11 +134,11 @@ Scene SceneExtractor::extract(const OccupancyGrid& grid, const Vec2& robot_xy, c
   scene.stats.occupied_cells = cells_.size();
   // eps in cells is at least one cell so 4-neighbours always connect.
   const GridDbscanResult& clusters = dbscan_.run(cells_, std::max(1.0, config_.eps / res), config_.min_pts);
-  scene.stats.clusters = static_cast<std::size_t>(clusters.num_clusters);
   const ClusterCells groups = group_by_cluster(cells_, clusters, scene.stats);
   for (int label = 0; label < clusters.num_clusters; ++label) {
-    const CellBox& b = groups.bounds[static_cast<std::size_t>(label)];
-    const std::vector<Contour> loops = boundary_loops(b, groups.members[static_cast<std::size_t>(label)]);
+    const auto c = static_cast<std::size_t>(label);
+    const CellBox& b = groups.bounds[c];
+    const std::vector<Contour> loops = boundary_loops(b, groups.members[c]);
     const Eigen::Vector2i origin(box.x_min + b.x_min, box.y_min + b.y_min);
     ClusterSplit split;
     for (const Contour& loop : loops) {
@@ -161,14 +165,14 @@ CellBox SceneExtractor::gather_occupied_cells(const OccupancyGrid& grid, const V
   const CellBox box{centre.x() - reach, centre.y() - reach, centre.x() + reach, centre.y() + reach};
   const int w = box.width();
   const int h = box.height();
-  logodds_.resize(static_cast<std::size_t>(w) * h);
+  logodds_.resize(box.area());
   grid.read_region(box, logodds_.data(), static_cast<float>(grid.config().l_init));
   const float thr = static_cast<float>(grid.config().l_thr);
   const double r2 = config_.r_proc * config_.r_proc;
   cells_.clear();
   for (int y = 0; y < h; ++y) {
     const double dy = (box.y_min + y + 0.5) * res - robot_xy.y();
-    const float* row = &logodds_[static_cast<std::size_t>(y) * w];
+    const float* row = &logodds_[raster_offset(0, y, w)];
     for (int x = 0; x < w; ++x) {
       if (row[x] <= thr) continue;
       const double dx = (box.x_min + x + 0.5) * res - robot_xy.x();
@@ -179,14 +183,10 @@ CellBox SceneExtractor::gather_occupied_cells(const OccupancyGrid& grid, const V
 }
 
 // The boundary loops of one cluster alone, traced on its bounding box `b`.
-std::vector<Contour> SceneExtractor::boundary_loops(const CellBox& b, const std::vector<int>& members) {
-  const int bw = b.width();
-  const int bh = b.height();
-  cluster_mask_.assign(static_cast<std::size_t>(bw) * bh, 0);
-  for (const int i : members) {
-    cluster_mask_[static_cast<std::size_t>(cells_[i].y() - b.y_min) * bw + (cells_[i].x() - b.x_min)] = 1;
-  }
-  return marching_squares(cluster_mask_.data(), bw, bh);
+std::vector<Contour> SceneExtractor::boundary_loops(const CellBox& b, const std::vector<std::size_t>& members) {
+  cluster_mask_.assign(b.area(), 0);
+  for (const std::size_t i : members) cluster_mask_[b.offset(cells_[i].x(), cells_[i].y())] = 1;
+  return marching_squares(cluster_mask_.data(), b.width(), b.height());
 }
 
 }  // namespace memnav
