@@ -54,9 +54,9 @@ double brute_force_cost(const QpProblem& p) {
   const int c = static_cast<int>(all.size());
   for (int mask = 0; mask < (1 << c); ++mask) {
     if (__builtin_popcount(static_cast<unsigned>(mask)) > n) continue;
-    std::vector<int> act;
+    std::vector<std::size_t> act;
     for (int k = 0; k < c; ++k) {
-      if (mask & (1 << k)) act.push_back(k);
+      if (mask & (1 << k)) act.push_back(static_cast<std::size_t>(k));
     }
     const auto a = static_cast<Eigen::Index>(act.size());
     Eigen::MatrixXd kkt = Eigen::MatrixXd::Zero(n + a, n + a);
@@ -64,9 +64,10 @@ double brute_force_cost(const QpProblem& p) {
     kkt.topLeftCorner(n, n) = p.hessian;
     rhs.head(n) = -p.linear;
     for (Eigen::Index i = 0; i < a; ++i) {
-      kkt.block(n + i, 0, 1, n) = all[static_cast<std::size_t>(act[static_cast<std::size_t>(i)])].first;
-      kkt.block(0, n + i, n, 1) = -all[static_cast<std::size_t>(act[static_cast<std::size_t>(i)])].first.transpose();
-      rhs[n + i] = all[static_cast<std::size_t>(act[static_cast<std::size_t>(i)])].second;
+      const auto& [row, bound] = all[act[static_cast<std::size_t>(i)]];
+      kkt.block(n + i, 0, 1, n) = row;
+      kkt.block(0, n + i, n, 1) = -row.transpose();
+      rhs[n + i] = bound;
     }
     const Eigen::FullPivLU<Eigen::MatrixXd> lu(kkt);
     if (lu.rank() < n + a) continue;

@@ -120,11 +120,11 @@ void McbfController::least_violation(const CommandBox& box, const Command& last,
   q.rows = Eigen::MatrixXd::Zero(m, 2 + m);
   q.row_lower = Eigen::VectorXd(m);
   for (Eigen::Index i = 0; i < m; ++i) {
-    q.rows.row(i).head<2>() = out.rows[static_cast<std::size_t>(i)].a;
+    const CbfRow& row = out.rows[static_cast<std::size_t>(i)];
+    q.rows.row(i).head<2>() = row.a;
     q.rows(i, 2 + i) = 1.0;
-    q.row_lower[i] = out.rows[static_cast<std::size_t>(i)].b;
-    const int field = out.rows[static_cast<std::size_t>(i)].field_index;
-    if (fields.entries()[static_cast<std::size_t>(field)].kind == FieldKind::Environment) {
+    q.row_lower[i] = row.b;
+    if (fields.entries()[static_cast<std::size_t>(row.field_index)].kind == FieldKind::Environment) {
       q.hessian(2 + i, 2 + i) = 2.0 * kStaticPriority;
     }
   }

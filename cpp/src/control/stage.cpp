@@ -54,9 +54,10 @@ bool Confinement::hides(const Vec2& at, const Vec2& target) const {
 
 Confinement confinement(const FieldSet& fields, const Vec2& at, const StageConfig& config) {
   const int n = config.bins;
+  const auto bins = static_cast<std::size_t>(n);
   const double inf = std::numeric_limits<double>::infinity();
   Confinement out;
-  out.d_bin.assign(static_cast<std::size_t>(n), inf);
+  out.d_bin.assign(bins, inf);
   std::vector<double>& d_bin = out.d_bin;
   for (const FieldEntry& e : fields.entries()) {
     if (e.kind != FieldKind::Environment) continue;
@@ -78,23 +79,23 @@ Confinement confinement(const FieldSet& fields, const Vec2& at, const StageConfi
   // opening_depth beyond the nearer of its two edges (the door jambs).
   std::vector<double> sorted(d_bin);
   std::nth_element(sorted.begin(), sorted.begin() + n / 2, sorted.end());
-  const double typical = sorted[static_cast<std::size_t>(n / 2)];
-  std::vector<bool> far(static_cast<std::size_t>(n));
-  for (int k = 0; k < n; ++k) {
-    const double d = d_bin[static_cast<std::size_t>(k)];
-    far[static_cast<std::size_t>(k)] = !(d < config.d_confined) || d > typical + config.opening_jump;
+  const double typical = sorted[bins / 2];
+  std::vector<bool> far(bins);
+  for (std::size_t k = 0; k < bins; ++k) {
+    far[k] = !(d_bin[k] < config.d_confined) || d_bin[k] > typical + config.opening_jump;
   }
   double farthest = -1.0;
-  for (int k = 0; k < n; ++k) {
+  for (std::size_t k = 0; k < bins; ++k) {
     // Start of a run: far bin whose predecessor is not far.
-    if (!far[static_cast<std::size_t>(k)] || far[static_cast<std::size_t>((k + n - 1) % n)]) continue;
-    int length = 0;
-    while (length < n && far[static_cast<std::size_t>((k + length) % n)]) ++length;
-    const double before = d_bin[static_cast<std::size_t>((k + n - 1) % n)];
-    const double after = d_bin[static_cast<std::size_t>((k + length) % n)];
+    const std::size_t previous = (k + bins - 1) % bins;
+    if (!far[k] || far[previous]) continue;
+    std::size_t length = 0;
+    while (length < bins && far[(k + length) % bins]) ++length;
+    const double before = d_bin[previous];
+    const double after = d_bin[(k + length) % bins];
     const double jamb = std::min(before, after);
     if (!std::isfinite(jamb)) continue;
-    const double bearing = -M_PI + (k + 0.5 * length) * 2.0 * M_PI / n;
+    const double bearing = -M_PI + (static_cast<double>(k) + 0.5 * static_cast<double>(length)) * 2.0 * M_PI / n;
     const Vec2 target = at + (jamb + config.opening_depth) * Vec2(std::cos(bearing), std::sin(bearing));
     const double reach = (target - at).norm();
     if (reach > farthest) {
