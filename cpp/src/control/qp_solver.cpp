@@ -160,7 +160,7 @@ const char* to_string(QpStatus status) {
 
 void QpSettings::validate() const {
   settings().check(*this);
-  if (!(eps_coarse >= eps_abs)) settings().fail(&QpSettings::eps_coarse, *this, ">= qp.eps_abs");
+  if (!(eps_coarse >= eps_abs)) settings().fail(&QpSettings::eps_coarse, *this);
 }
 
 // One ProxQP problem of a fixed size and the scaled copy of the data it was given.

@@ -20,12 +20,9 @@ const char* to_string(Stage stage) {
 
 void StageConfig::validate() const {
   settings().check(*this);
-  if (!(dynamic_gain <= normal_gain && normal_gain <= narrow_gain)) {
-    settings().fail(&StageConfig::normal_gain, *this, "stages.dynamic_gain <= stages.normal_gain <= stages.narrow_gain");
-  }
+  if (!(dynamic_gain <= normal_gain && normal_gain <= narrow_gain)) settings().fail(&StageConfig::normal_gain, *this);
   if (!(narrow_margin <= normal_margin && normal_margin <= dynamic_margin)) {
-    settings().fail(&StageConfig::normal_margin, *this,
-                    "stages.narrow_margin <= stages.normal_margin <= stages.dynamic_margin");
+    settings().fail(&StageConfig::normal_margin, *this);
   }
 }
 

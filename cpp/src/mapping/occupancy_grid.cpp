@@ -18,15 +18,13 @@ int floor_div_tile(int c) { return c >> OccupancyGrid::kTileBits; }  // arithmet
 void GridConfig::validate() const {
   const auto& table = settings();
   table.check(*this);
-  if (!(l_min < l_max)) table.fail(&GridConfig::l_min, *this, "< grid.l_max");
-  if (!(l_init >= l_min && l_init <= l_max)) table.fail(&GridConfig::l_init, *this, "[grid.l_min, grid.l_max]");
-  if (!(l_thr > l_min && l_thr < l_max)) table.fail(&GridConfig::l_thr, *this, "(grid.l_min, grid.l_max)");
-  if (!(z_min < z_max)) table.fail(&GridConfig::z_min, *this, "< grid.z_max");
-  if (!(min_range < max_range)) table.fail(&GridConfig::min_range, *this, "< grid.max_range");
+  if (!(l_min < l_max)) table.fail(&GridConfig::l_min, *this);
+  if (!(l_init >= l_min && l_init <= l_max)) table.fail(&GridConfig::l_init, *this);
+  if (!(l_thr > l_min && l_thr < l_max)) table.fail(&GridConfig::l_thr, *this);
+  if (!(z_min < z_max)) table.fail(&GridConfig::z_min, *this);
+  if (!(min_range < max_range)) table.fail(&GridConfig::min_range, *this);
   // The per-scan window spans 2 * max_range; its cells are addressed with 16 bits a side.
-  if (!(max_range / resolution <= kMaxRangeCells)) {
-    table.fail(&GridConfig::max_range, *this, "<= 4000 cells (grid.resolution * 4000 m)");
-  }
+  if (!(max_range / resolution <= kMaxRangeCells)) table.fail(&GridConfig::max_range, *this);
 }
 
 OccupancyGrid::OccupancyGrid(const GridConfig& config) : config_(config) {

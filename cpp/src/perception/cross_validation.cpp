@@ -15,9 +15,7 @@ constexpr double kArcTolerance = 0.1;  // [m] a point this far off the fitted ci
 
 void CrossCheckConfig::validate() const {
   settings().check(*this);
-  if (!(min_person_width < max_person_width)) {
-    settings().fail(&CrossCheckConfig::min_person_width, *this, "< perception.max_person_width");
-  }
+  if (!(min_person_width < max_person_width)) settings().fail(&CrossCheckConfig::min_person_width, *this);
 }
 
 CrossValidator::CrossValidator(const CrossCheckConfig& config) : config_(config) { config_.validate(); }

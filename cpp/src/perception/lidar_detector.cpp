@@ -10,9 +10,9 @@ namespace memnav {
 void LidarDetectorConfig::validate() const {
   const auto& table = settings();
   table.check(*this);
-  if (!(z_min < z_max)) table.fail(&LidarDetectorConfig::z_min, *this, "< perception.z_max");
-  if (!(cluster_tolerance >= cell)) table.fail(&LidarDetectorConfig::cluster_tolerance, *this, ">= perception.cell");
-  if (!(radius_min < radius_max)) table.fail(&LidarDetectorConfig::radius_min, *this, "< perception.radius_max");
+  if (!(z_min < z_max)) table.fail(&LidarDetectorConfig::z_min, *this);
+  if (!(cluster_tolerance >= cell)) table.fail(&LidarDetectorConfig::cluster_tolerance, *this);
+  if (!(radius_min < radius_max)) table.fail(&LidarDetectorConfig::radius_min, *this);
 }
 
 std::vector<int> LidarDetections::candidates() const {

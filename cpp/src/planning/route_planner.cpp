@@ -14,7 +14,7 @@ void RouteConfig::validate() const {
   settings().check(*this);
   // robot_radius is robot.radius, whose range BarrierConfig's settings give.
   if (!(robot_radius > 0.0 && robot_radius <= 5.0)) throw_bad_setting("robot.radius", robot_radius, "(0, 5] m");
-  if (!(tolerance <= robot_radius)) settings().fail(&RouteConfig::tolerance, *this, "<= robot.radius");
+  if (!(tolerance <= robot_radius)) settings().fail(&RouteConfig::tolerance, *this);
 }
 
 RoutePlanner::RoutePlanner(const RouteConfig& config) : config_(config) { config_.validate(); }

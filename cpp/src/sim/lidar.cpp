@@ -7,10 +7,8 @@ namespace memnav {
 
 void LidarConfig::validate() const {
   settings().check(*this);
-  if (!(elevation_min <= elevation_max)) {
-    settings().fail(&LidarConfig::elevation_min, *this, "<= sim.lidar_elevation_max");
-  }
-  if (!(min_range < max_range)) settings().fail(&LidarConfig::min_range, *this, "< sim.lidar_max_range");
+  if (!(elevation_min <= elevation_max)) settings().fail(&LidarConfig::elevation_min, *this);
+  if (!(min_range < max_range)) settings().fail(&LidarConfig::min_range, *this);
 }
 
 Lidar::Lidar(const LidarConfig& config) : config_(config) {

@@ -71,11 +71,11 @@ inline const Settings<StageConfig>& StageConfig::settings() {
       .real(MEMNAV_MEMBER(StageConfig, opening_clearance), "m", Range().ge(0.0).le(5.0),
             "the straight way to a temporary target keeps this far from the environment, else it is dropped")
       .real(MEMNAV_MEMBER(StageConfig, normal_gain), "1/s", Range().gt(0.0).le(100.0), "class-K gain, normal stage",
-            "dynamic_gain <= normal_gain <= narrow_gain")
+            "stages.dynamic_gain <= stages.normal_gain <= stages.narrow_gain")
       .real(MEMNAV_MEMBER(StageConfig, narrow_gain), "1/s", Range().gt(0.0).le(100.0), "class-K gain, narrow stage")
       .real(MEMNAV_MEMBER(StageConfig, dynamic_gain), "1/s", Range().gt(0.0).le(100.0), "class-K gain, dynamic stage")
       .real(MEMNAV_MEMBER(StageConfig, normal_margin), "m", Range().ge(0.0).le(5.0), "delta, normal stage",
-            "narrow_margin <= normal_margin <= dynamic_margin")
+            "stages.narrow_margin <= stages.normal_margin <= stages.dynamic_margin")
       .real(MEMNAV_MEMBER(StageConfig, narrow_margin), "m", Range().ge(0.0).le(5.0), "delta, narrow stage")
       .real(MEMNAV_MEMBER(StageConfig, dynamic_margin), "m", Range().ge(0.0).le(5.0), "delta, dynamic stage");
   return table;

@@ -164,10 +164,13 @@ class Settings {
     }
   }
 
-  /// Throws for a constraint between keys, naming `m`'s key as the table has it.
+  /// Throws for the constraint between keys that `m`'s entry states as its rule, naming
+  /// its key and that rule as the table has them.
   template <class T>
-  [[noreturn]] void fail(T Config::*m, const Config& c, const std::string& rule) const {
-    throw_bad_setting(entry(m).info.name(), static_cast<double>(c.*m), rule);
+  [[noreturn]] void fail(T Config::*m, const Config& c) const {
+    const SettingInfo& info = entry(m).info;
+    if (info.rule.empty()) throw std::logic_error(info.name() + ": a failed rule that its entry does not state");
+    throw_bad_setting(info.name(), static_cast<double>(c.*m), info.rule);
   }
   /// The key of member `m`: "grid.l_min".
   template <class T>

@@ -51,13 +51,13 @@ inline const Settings<GridConfig>& GridConfig::settings() {
   static const auto table = Settings<GridConfig>("grid", "GridConfig")
       .real(MEMNAV_MEMBER(GridConfig, resolution), "m", Range().gt(0.0).le(1.0), "cell side")
       .real(MEMNAV_MEMBER(GridConfig, l_init), "log-odds", Range(), "value of a cell never observed",
-            "in [grid.l_min, grid.l_max]")
+            "[grid.l_min, grid.l_max]")
       .real(MEMNAV_MEMBER(GridConfig, l_free), "log-odds", Range().lt(0.0), "update of a cell a beam passes through")
       .real(MEMNAV_MEMBER(GridConfig, l_occ), "log-odds", Range().gt(0.0), "update of the cell of a return")
       .real(MEMNAV_MEMBER(GridConfig, l_min), "log-odds", Range(), "clamp floor; value of a vacated cell", "< grid.l_max")
       .real(MEMNAV_MEMBER(GridConfig, l_max), "log-odds", Range(), "clamp ceiling")
       .real(MEMNAV_MEMBER(GridConfig, l_thr), "log-odds", Range(), "a cell is occupied when its value exceeds this",
-            "in (grid.l_min, grid.l_max)")
+            "(grid.l_min, grid.l_max)")
       .integer(MEMNAV_MEMBER(GridConfig, num_beams), "", Range().ge(8).le(65536),
                "beams over 360 degrees; the nearest return per beam is kept")
       .real(MEMNAV_MEMBER(GridConfig, z_min), "m", Range(), "lowest kept point, world frame (drops the floor)",
@@ -68,7 +68,7 @@ inline const Settings<GridConfig>& GridConfig::settings() {
       .real(MEMNAV_MEMBER(GridConfig, min_range), "m", Range().ge(0.0),
             "planar returns nearer than this are the robot itself", "< grid.max_range")
       .real(MEMNAV_MEMBER(GridConfig, max_range), "m", Range().gt(0.0).le(100.0),
-            "returns beyond this only clear space", "<= 4000 x grid.resolution")
+            "returns beyond this only clear space", "<= 4000 cells (4000 x grid.resolution)")
       .integer(MEMNAV_MEMBER(GridConfig, min_scan_points), "", Range().ge(0).le(1e7),
                "a scan with fewer returns (any height, beyond min_range) is a blinded sensor and clears nothing "
                "(a person covering the LiDAR)");
