@@ -71,7 +71,7 @@ def _run(args: argparse.Namespace) -> int:
 def _config(args: argparse.Namespace) -> int:
     from .config import MemnavConfig, describe
 
-    print(MemnavConfig.defaults_yaml() if args.yaml else describe(), end="\n" if not args.yaml else "")
+    sys.stdout.write(MemnavConfig.defaults_yaml() if args.yaml else describe() + "\n")
     return 0
 
 

@@ -3,7 +3,10 @@
 import subprocess
 import sys
 
+import yaml
+
 from memnav.cli import main
+from memnav.config import MemnavConfig, describe
 from memnav.sim.scenarios import list_worlds, load_world
 
 
@@ -23,4 +26,6 @@ def test_worlds_and_config_listings(capsys):
         expected += [name] + [f"  {s.id}: {s.description}" for s in load_world(name).scenarios.values()]
     assert lines == expected and {"hospital", "warehouse"} <= set(lines) and len(lines) == 2 + 8
     assert main(["config"]) == 0
-    assert "grid.l_thr" in capsys.readouterr().out
+    assert capsys.readouterr().out == describe() + "\n"
+    assert main(["config", "--yaml"]) == 0
+    assert yaml.safe_load(capsys.readouterr().out) == MemnavConfig().to_dict()
