@@ -166,8 +166,12 @@ _PYTHON_SETTINGS = (
 # Optional C++ keys: null in the config means the value derived here from the others.
 _DERIVED_DEFAULTS: dict[str, tuple[str, Callable[["MemnavConfig"], Any]]] = {
     "scene.eps": ("null means 2 x robot.radius, so gaps the robot cannot pass join clusters",
-                  lambda cfg: 2.0 * cfg.robot.radius),
+                  lambda cfg: _robot_diameter(cfg.robot)),
 }
+
+
+def _robot_diameter(robot) -> float:
+    return 2.0 * robot.radius
 # C++ members that are no key of their own: they repeat another key.
 _COPIED_MEMBERS: dict[tuple[str, str], str] = {("RouteConfig", "robot_radius"): "robot.radius"}
 
@@ -299,7 +303,7 @@ class GridConfig(_Section):
 class SceneConfig(_Section):
     def to_core(self, robot: RobotConfig) -> _core.SceneConfig:
         out = self._core("SceneConfig")
-        out.eps = self.eps if self.eps is not None else 2.0 * robot.radius
+        out.eps = self.eps if self.eps is not None else _robot_diameter(robot)
         return out
 
 
@@ -362,8 +366,6 @@ class SimConfig(_Section):
     def camera_config(self) -> _core.CameraConfig:
         """One camera of the rig, looking along the robot's heading (``yaw_offset`` 0)."""
         return self._core("CameraConfig")
-
-
 
 
 @dataclass(frozen=True)
