@@ -13,7 +13,7 @@ import memnav
 from memnav import _core
 from memnav.config import MemnavConfig
 from memnav.eval.episode_outputs import write_episode
-from memnav.eval.metrics import count_people_events, robot_approach_speeds
+from memnav.eval.metrics import count_people_events, encounters_of, episode_metrics, robot_approach_speeds
 from memnav.io.ros_map import RosMap, write_ros_map
 from memnav.sim.people import Walker
 from memnav.sim.runner import run_episode
@@ -79,8 +79,58 @@ def test_a_crossing_person_is_one_encounter_and_an_overlap_one_collision():
     crossing = np.stack([np.full(200, 4.0), -5.0 + 0.05 * k], 1)  # crosses x = 4 when the robot is 2 m short
     through = np.stack([0.02 * k, np.full(200, 0.3)], 1)  # walks beside the robot, overlapping for 200 steps
     people = np.stack([crossing, through], 1)
-    enc, coll = count_people_events(robot, people, 0.25, np.array([0.3, 0.3]), 3.0)
-    assert enc == 2 and coll == 1
+    events = encounters_of(robot, people, 0.25, np.array([0.3, 0.3]), 3.0, 0.5)
+    assert count_people_events(events) == (2, 1)
+    # The crossing person: at step 70 hypot(4 - 1.4, -5 + 3.5) = 3.002 m, at step 71 hypot(2.58, -1.45) = 2.960 m.
+    assert [(e.person, e.start, e.first_contact) for e in events] == [(0, 71, None), (1, 0, 0)]
+
+
+def _distance_profile(d):
+    """A robot at the origin and one person at the centre distances ``d`` [m] along x."""
+    d = np.asarray(d, dtype=float)
+    return np.zeros((len(d), 2)), np.stack([d, np.zeros(len(d))], 1)[:, None, :]
+
+
+def test_encounters_are_events_with_hysteresis_and_collisions_at_most_one_each():
+    radius = np.array([0.3])
+    # 4 -> 2.9 (starts) -> 3.4 (still on: not beyond 3.5) -> 2.5 -> 3.6 (ends) -> 2.0 (a second one) -> 5.
+    robot, person = _distance_profile([4.0, 2.9, 3.4, 2.5, 3.6, 2.0, 5.0])
+    events = encounters_of(robot, person, 0.25, radius, 3.0, 0.5)
+    assert [(e.start, e.end) for e in events] == [(1, 4), (5, 6)]
+    assert count_people_events(events) == (2, 0)
+    # Touching twice (0.5 m < 0.25 + 0.3) inside one encounter is one collision, at its first contact.
+    robot, person = _distance_profile([2.0, 0.5, 1.0, 0.4, 2.0])
+    events = encounters_of(robot, person, 0.25, radius, 3.0, 0.5)
+    assert count_people_events(events) == (1, 1) and events[0].first_contact == 1
+    # An encounter still open at the end of the episode counts.
+    robot, person = _distance_profile([5.0, 2.0, 1.0])
+    assert [(e.start, e.end) for e in encounters_of(robot, person, 0.25, radius, 3.0, 0.5)] == [(1, 3)]
+
+
+def test_episode_metrics_on_a_hand_made_run():
+    # The robot drives 4 m along x, 1 m per step of 0.1 s; a person stands at (2, 0.7).
+    robot = np.stack([np.linspace(0.0, 4.0, 5), np.zeros(5)], 1)
+    person = np.tile([2.0, 0.7], (5, 1))[:, None, :]
+    m = episode_metrics(reached=True, dt=0.1, steps=4, robot_xy=robot, people_xy=person, people_radius=np.array([0.3]),
+                        robot_radius=0.25, clearance=np.array([1.0, 0.5, -0.1, -0.2, 0.3]), step_ms=np.ones(4),
+                        outcomes=[], solver_statuses=[], encounter_radius=3.0, encounter_hysteresis=0.5)
+    # Centre distances: hypot(2, 0.7) = 2.12, hypot(1, 0.7) = 1.22, 0.7, 1.22, 2.12: one encounter, never touching
+    # (0.7 > 0.55); the discs' gap is 0.7 - 0.55 = 0.15 m at the closest, under 0.2 m on one step of five.
+    assert (m["encounters"], m["collisions"], m["person_collision"]) == (1, 0, False)
+    assert m["collisions_per_encounter"] == 0.0
+    assert m["min_person_distance"] == pytest.approx(0.15) and m["close_fraction"] == pytest.approx(0.2)
+    assert m["path_length"] == pytest.approx(4.0) and m["tortuosity"] == pytest.approx(1.0)
+    assert m["static_collisions"] == 1 and m["min_clearance"] == pytest.approx(-0.2)
+    assert m["success"] and not m["timeout"] and m["time_to_goal"] == pytest.approx(0.4)
+    # The same run with the person at (2.5, 0): centre distances 2.5, 1.5, 0.5, 0.5, 1.5, so the discs touch on
+    # two steps of one encounter; a failed run reports a timeout and no time.
+    touching = np.tile([2.5, 0.0], (5, 1))[:, None, :]
+    m = episode_metrics(reached=False, dt=0.1, steps=4, robot_xy=robot, people_xy=touching,
+                        people_radius=np.array([0.3]), robot_radius=0.25, clearance=np.ones(5), step_ms=np.ones(4),
+                        outcomes=[], solver_statuses=[], encounter_radius=3.0, encounter_hysteresis=0.5)
+    assert (m["encounters"], m["collisions"], m["collisions_per_encounter"], m["person_collision"]) == (1, 1, 1.0, True)
+    assert m["collisions_robot_approaching"] == 1  # at the first contact it drove at 10 m/s toward the person
+    assert m["timeout"] and m["time_to_goal"] is None
 
 
 def test_who_closed_in_at_a_collision():
@@ -88,13 +138,17 @@ def test_who_closed_in_at_a_collision():
     k = np.arange(100)
     driving = np.stack([0.05 * k, np.zeros(100)], 1)          # 1 m/s along x
     standing = np.tile([3.0, 0.0], (100, 1))                   # in the robot's way
-    speeds = robot_approach_speeds(driving, standing[:, None, :], 0.25, np.array([0.3]), dt)
-    assert speeds == pytest.approx([1.0])
+
+    def speeds(robot, person):
+        events = encounters_of(robot, person[:, None, :], 0.25, np.array([0.3]), 3.0, 0.5)
+        return robot_approach_speeds(robot, person[:, None, :], events, dt)
+
+    assert speeds(driving, standing) == pytest.approx([1.0])
     parked = np.zeros((100, 2))
     walker = np.stack([3.0 - 0.05 * k, np.zeros(100)], 1)     # walks into the parked robot
-    assert robot_approach_speeds(parked, walker[:, None, :], 0.25, np.array([0.3]), dt) == pytest.approx([0.0])
+    assert speeds(parked, walker) == pytest.approx([0.0])
     backing = np.stack([-0.02 * k, np.zeros(100)], 1)          # backs away at 0.4 m/s, caught
-    assert robot_approach_speeds(backing, walker[:, None, :], 0.25, np.array([0.3]), dt)[0] < 0.0
+    assert speeds(backing, walker)[0] < 0.0
 
 
 @pytest.mark.slow
@@ -139,8 +193,13 @@ def test_metrics_agree_with_the_episode_records(hospital):
     assert m["tortuosity"] == pytest.approx(path / np.linalg.norm(xy[-1] - xy[0]))
     assert m["min_clearance"] == pytest.approx(ep.clearance.min()) and m["static_collisions"] == 0
     distances = np.linalg.norm(ep.people_xy - xy[:, None, :], axis=2)  # (K, P) centre to centre [m]
-    assert m["encounters"] == np.count_nonzero((distances < 3.0).any(axis=0)) > 0
-    assert m["collisions"] == np.count_nonzero((distances < 0.25 + ep.people_radius).any(axis=0))
+    # Every person who came within 3 m gave at least one encounter; everyone touched, at least one collision.
+    assert m["encounters"] >= np.count_nonzero((distances < 3.0).any(axis=0)) > 0
+    touched = np.count_nonzero((distances < 0.25 + ep.people_radius).any(axis=0))
+    assert touched <= m["collisions"] <= m["encounters"]
+    gaps = distances - 0.25 - ep.people_radius
+    assert m["min_person_distance"] == pytest.approx(gaps.min())
+    assert m["close_fraction"] == pytest.approx(np.mean(gaps.min(axis=1) < 0.2))
     assert m["control_step_ms"]["median"] == pytest.approx(np.median(ep.step_ms))
     assert m["scan_ms"]["median"] == pytest.approx(np.median(ep.scan_ms)) and len(ep.scan_ms) == 30
     # Every control step has exactly one outcome and one solver status.

@@ -1,22 +1,29 @@
 """The paper's navigation metrics (Sec. IV-A), defined exactly, plus a few more.
 
 - success: the robot came within ``goal_tolerance`` of the goal before the timeout.
-- encounters: people whose true centre came within ``encounter_radius`` (3 m) of the
-  robot's true centre at some step; each person counts once per episode.
-- collisions: people whose disc overlapped the robot's disc at some step (centre distance
-  below the sum of the radii); each person counts once per episode.
-- human collision rate: collisions / encounters (0 when there was no encounter).
+- encounters: events. One starts at the step a person's true centre comes within
+  ``encounter_radius`` (3 m) of the robot's true centre, and ends at the first step they
+  are more than ``encounter_radius + encounter_hysteresis`` (3.5 m) apart; one person can
+  give many encounters in an episode.
+- collisions: encounters during which the discs touched (centre distance below the sum of
+  the radii); at most one collision per encounter.
+- collisions_per_encounter: collisions / encounters, the paper's human collision rate (0
+  when there was no encounter); person_collision: at least one collision (its share over
+  episodes is CrowdNav's collision rate).
 - collisions_robot_approaching (beyond the paper): collisions at whose first contact the
   robot was moving toward the person faster than 0.05 m/s (its velocity over the step
   before, projected on the direction to the person's centre). The simulated people do not
   react, so the rest are people walking into a robot that stood or moved away.
+- min_person_distance: smallest distance between the robot's disc and a person's [m]
+  (negative while they overlap; None without people); close_fraction: the fraction of
+  steps with a person's disc nearer than 0.2 m to the robot's (CrowdNav's discomfort).
 - tortuosity: path length over the straight-line distance from the initial to the final
   position (so a failed run that stopped early is measured on what it drove).
 - static_collisions: steps at which the robot's disc entered static geometry that reaches
   below its body height, counted once per entry.
 - min_clearance: smallest signed distance from the robot's disc to that geometry [m].
-- time_to_goal [s] (None on failure), path_length [m], control_step_ms (median, p99 of the
-  navigator's control call).
+- timeout: the goal was not reached in the episode's time; time_to_goal [s] (None on
+  failure), path_length [m], control_step_ms (median, p99 of the navigator's control call).
 - outcome_steps, outcome_fraction: control steps, and their fraction of all steps, per
   controller outcome (nominal, constrained, least_violation, braking; every key present);
   solver_status_steps: control steps per solver status of the step's QP (solved,
@@ -25,13 +32,28 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from .. import _core
 
-__all__ = ["episode_metrics", "count_people_events", "robot_approach_speeds", "count_by_name"]
+__all__ = ["episode_metrics", "Encounter", "encounters_of", "count_people_events", "robot_approach_speeds",
+           "count_by_name"]
 
 APPROACHING = 0.05  # m/s, a robot closing faster than this at first contact ran into the person
+CLOSE = 0.2  # m, disc to disc: nearer is uncomfortably close
+
+
+@dataclass(frozen=True)
+class Encounter:
+    """One encounter: ``person`` (column of people_xy), the steps [start, end) it lasted,
+    and the step of its first contact (None: no collision)."""
+
+    person: int
+    start: int
+    end: int
+    first_contact: int | None
 
 
 def _distances_and_contacts(robot_xy, people_xy, robot_radius, people_radius):
@@ -40,31 +62,50 @@ def _distances_and_contacts(robot_xy, people_xy, robot_radius, people_radius):
     return d, d < robot_radius + people_radius[None, :]
 
 
-def count_people_events(robot_xy: np.ndarray, people_xy: np.ndarray, robot_radius: float, people_radius: np.ndarray,
-                        encounter_radius: float) -> tuple[int, int]:
-    """(encounters, collisions) over an episode: ``robot_xy`` (K, 2), ``people_xy``
-    (K, P, 2) true positions per step, ``people_radius`` (P,). Each person counts at most
-    once for each."""
+def encounters_of(robot_xy: np.ndarray, people_xy: np.ndarray, robot_radius: float, people_radius: np.ndarray,
+                  encounter_radius: float, hysteresis: float) -> list[Encounter]:
+    """The encounters of an episode, person by person in time order: ``robot_xy`` (K, 2) and
+    ``people_xy`` (K, P, 2) true centres per step [m], ``people_radius`` (P,) [m]."""
     if people_xy.size == 0:
-        return 0, 0
+        return []
     d, contact = _distances_and_contacts(robot_xy, people_xy, robot_radius, people_radius)
-    return int((d < encounter_radius).any(axis=0).sum()), int(contact.any(axis=0).sum())
+    out = []
+    for j in range(d.shape[1]):
+        start = None
+        for k in range(d.shape[0] + 1):
+            if start is None and k < d.shape[0] and d[k, j] < encounter_radius:
+                start = k
+            elif start is not None and (k == d.shape[0] or d[k, j] > encounter_radius + hysteresis):
+                touched = np.flatnonzero(contact[start:k, j])
+                out.append(Encounter(j, start, k, start + int(touched[0]) if len(touched) else None))
+                start = None
+    return out
 
 
-def robot_approach_speeds(robot_xy: np.ndarray, people_xy: np.ndarray, robot_radius: float,
-                          people_radius: np.ndarray, dt: float) -> np.ndarray:
-    """For each person the robot collided with, the robot's speed toward that person's centre
-    at the first contact [m/s] (positive: closing), from the step before it."""
-    if people_xy.size == 0 or len(robot_xy) < 2:
-        return np.zeros(0)
-    _, contact = _distances_and_contacts(robot_xy, people_xy, robot_radius, people_radius)
+def count_people_events(encounters: list[Encounter]) -> tuple[int, int]:
+    """(encounters, collisions): a collision is an encounter with a contact."""
+    return len(encounters), sum(e.first_contact is not None for e in encounters)
+
+
+def robot_approach_speeds(robot_xy: np.ndarray, people_xy: np.ndarray, encounters: list[Encounter],
+                          dt: float) -> np.ndarray:
+    """For each collision, the robot's speed toward that person's centre at the first contact
+    [m/s] (positive: closing), over the step before it."""
     speeds = []
-    for j in np.flatnonzero(contact.any(axis=0)):
-        k = max(1, int(np.argmax(contact[:, j])))
-        towards = people_xy[k, j] - robot_xy[k]
+    for e in encounters:
+        if e.first_contact is None:
+            continue
+        k = max(1, e.first_contact)
+        towards = people_xy[k, e.person] - robot_xy[k]
         towards /= max(np.linalg.norm(towards), 1e-12)
         speeds.append(float((robot_xy[k] - robot_xy[k - 1]) @ towards / dt))
     return np.asarray(speeds)
+
+
+def _disc_distances(robot_xy, people_xy, robot_radius, people_radius) -> np.ndarray:
+    """Per step, the smallest distance between the robot's disc and a person's (K,) [m]."""
+    d, _ = _distances_and_contacts(robot_xy, people_xy, robot_radius, people_radius)
+    return (d - robot_radius - people_radius[None, :]).min(axis=1)
 
 
 def count_by_name(values, enum) -> dict:
@@ -73,29 +114,50 @@ def count_by_name(values, enum) -> dict:
     return {name.lower(): sum(v == member for v in values) for name, member in enum.__members__.items()}
 
 
-def episode_metrics(*, reached: bool, dt: float, steps: int, robot_xy: np.ndarray, people_xy: np.ndarray,
-                    people_radius: np.ndarray, robot_radius: float, clearance: np.ndarray, step_ms: np.ndarray,
-                    outcomes: list, solver_statuses: list, encounter_radius: float) -> dict:
-    """The metrics of one episode from its records (true positions); ``outcomes`` and
-    ``solver_statuses`` hold each control step's ``ControlOutcome`` and ``QpStatus``."""
-    encounters, collisions = count_people_events(robot_xy, people_xy, robot_radius, people_radius, encounter_radius)
+def _people_metrics(robot_xy, people_xy, people_radius, robot_radius, dt, encounter_radius, hysteresis) -> dict:
+    events = encounters_of(robot_xy, people_xy, robot_radius, people_radius, encounter_radius, hysteresis)
+    encounters, collisions = count_people_events(events)
+    nearest = _disc_distances(robot_xy, people_xy, robot_radius, people_radius) if people_xy.size else np.zeros(0)
+    return {
+        "encounters": encounters,
+        "collisions": collisions,
+        "collisions_per_encounter": collisions / encounters if encounters else 0.0,
+        "person_collision": collisions > 0,
+        "collisions_robot_approaching": int(np.sum(robot_approach_speeds(robot_xy, people_xy, events, dt)
+                                                   > APPROACHING)),
+        "min_person_distance": float(nearest.min()) if len(nearest) else None,
+        "close_fraction": float(np.mean(nearest < CLOSE)) if len(nearest) else 0.0,
+    }
+
+
+def _path_metrics(robot_xy: np.ndarray, clearance: np.ndarray) -> dict:
     path = float(np.sum(np.linalg.norm(np.diff(robot_xy, axis=0), axis=1))) if len(robot_xy) > 1 else 0.0
     straight = float(np.linalg.norm(robot_xy[-1] - robot_xy[0])) if len(robot_xy) else 0.0
     inside = clearance < 0.0
-    entries = int(inside[0]) + int(np.sum(inside[1:] & ~inside[:-1])) if len(inside) else 0
+    return {
+        "static_collisions": int(inside[0]) + int(np.sum(inside[1:] & ~inside[:-1])) if len(inside) else 0,
+        "tortuosity": path / straight if straight > 1e-9 else float("inf"),
+        "path_length": path,
+        "min_clearance": float(clearance.min()) if len(clearance) else None,
+    }
+
+
+def episode_metrics(*, reached: bool, dt: float, steps: int, robot_xy: np.ndarray, people_xy: np.ndarray,
+                    people_radius: np.ndarray, robot_radius: float, clearance: np.ndarray, step_ms: np.ndarray,
+                    outcomes: list, solver_statuses: list, encounter_radius: float,
+                    encounter_hysteresis: float) -> dict:
+    """The metrics of one episode from its records (true positions): ``robot_xy`` (K, 2),
+    ``people_xy`` (K, P, 2) and ``people_radius`` (P,) [m], ``clearance`` (K,) [m],
+    ``step_ms`` [ms]; ``outcomes`` and ``solver_statuses`` hold each control step's
+    ``ControlOutcome`` and ``QpStatus``."""
     outcome_steps = count_by_name(outcomes, _core.ControlOutcome)
     return {
         "success": bool(reached),
-        "encounters": encounters,
-        "collisions": collisions,
-        "collision_rate": collisions / encounters if encounters else 0.0,
-        "collisions_robot_approaching": int(np.sum(robot_approach_speeds(robot_xy, people_xy, robot_radius,
-                                                                         people_radius, dt) > APPROACHING)),
-        "static_collisions": entries,
-        "tortuosity": path / straight if straight > 1e-9 else float("inf"),
-        "path_length": path,
+        "timeout": not reached,
+        **_people_metrics(robot_xy, people_xy, people_radius, robot_radius, dt, encounter_radius,
+                          encounter_hysteresis),
+        **_path_metrics(robot_xy, clearance),
         "time_to_goal": steps * dt if reached else None,
-        "min_clearance": float(clearance.min()) if len(clearance) else None,
         "control_step_ms": {"median": float(np.median(step_ms)) if len(step_ms) else None,
                             "p99": float(np.percentile(step_ms, 99)) if len(step_ms) else None},
         "outcome_steps": outcome_steps,

@@ -274,7 +274,8 @@ class _EpisodeRun:
                                   people_xy=people_xy, people_radius=people_radius, robot_radius=self.cfg.robot.radius,
                                   clearance=np.asarray(rec.clearance), step_ms=np.asarray(rec.step_ms),
                                   outcomes=rec.outcomes, solver_statuses=rec.solver_statuses,
-                                  encounter_radius=sim.encounter_radius)
+                                  encounter_radius=sim.encounter_radius,
+                                  encounter_hysteresis=sim.encounter_hysteresis)
         metrics.update({"world": self.world.name, "scenario": self.sc.id, "method": self.method, "seed": self.seed,
                         "people": len(self.walkers), "scan_ms": _median_p99(rec.scan_ms),
                         "route_plan_ms": _median_p99(rec.plan_ms), "perception": self.perception})
