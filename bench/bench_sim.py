@@ -25,6 +25,7 @@ from memnav.io.ros_map import read_ros_map
 from memnav.geometry import sample_path
 from memnav.sim.people import walkers_for
 from memnav.sim.raster_lidar import RasterLidar
+from memnav.eval.metrics import summarize
 from memnav.sim.runner import run_episode
 from memnav.sim.world import SimWorld
 from memnav.sim.scenarios import load_world
@@ -87,32 +88,29 @@ def scenario_table(perception, seeds=5, methods=("mcbf", "cbf")):
     cases = [(w, s) for w in ("hospital", "warehouse") for s in SimWorld.builtin(w).scenarios]
     worlds = {w: SimWorld.builtin(w) for w in ("hospital", "warehouse")}
     print(f"\n| scenario | method | no people: reached, time | with people ({seeds} seeds): success | "
-          "collisions / encounters (robot approaching) | tortuosity (mean of successes) | time to goal (mean of successes) | "
-          "min clearance to walls | least-violation + braking steps (mean) |")
+          "collisions / encounters (robot approaching) | tortuosity, all runs (successes) | "
+          "time to goal (mean of successes) | min clearance to walls | least-violation + braking steps (mean) |")
     print("|---|---|---|---|---|---|---|---|---|")
-    totals = {m: [0, 0, 0, 0, 0] for m in methods}  # static reached, successes, collisions, encounters, approaching
+    everything = {m: [] for m in methods}
     for (w, s), method in tqdm([(c, m) for c in cases for m in methods], desc="episodes", leave=False):
         static = run_episode(worlds[w], s, method, seed=0, people=False, perception=perception).metrics
         eps = [run_episode(worlds[w], s, method, seed=k, perception=perception).metrics for k in range(seeds)]
-        ok = [m for m in eps if m["success"]]
-        coll = sum(m["collisions"] for m in eps)
+        everything[method] += [(static, eps)]
+        t = summarize(eps)
         approaching = sum(m["collisions_robot_approaching"] for m in eps)
-        enc = sum(m["encounters"] for m in eps)
-        tort = f"{np.mean([m['tortuosity'] for m in ok]):.2f}" if ok else "-"
-        ttg = f"{np.mean([m['time_to_goal'] for m in ok]):.1f} s" if ok else "-"
+        successes = f" ({t['tortuosity_of_successes']:.2f})" if t["successes"] else ""
+        ttg = f"{t['time_to_goal_of_successes']:.1f} s" if t["successes"] else "-"
         static_text = f"yes, {static['time_to_goal']:.1f} s" if static["success"] else "no"
         clearance = min(m["min_clearance"] for m in eps + [static])
-        print(f"| {s} | {method} | {static_text} | {len(ok)}/{seeds} | {coll}/{enc} ({approaching}) | {tort} | {ttg} | "
-              f"{clearance:.3f} m | {np.mean([fallback_steps(m) for m in eps]):.0f} |", flush=True)
-        t = totals[method]
-        t[0] += bool(static["success"])
-        t[1] += len(ok)
-        t[2] += coll
-        t[3] += enc
-        t[4] += approaching
-    for method, (reached, successes, coll, enc, approaching) in totals.items():
-        print(f"| all | {method} | {reached}/{len(cases)} | {successes}/{seeds * len(cases)} | {coll}/{enc} = "
-              f"{coll / max(enc, 1):.3f} ({approaching}) | | | | |")
+        print(f"| {s} | {method} | {static_text} | {t['successes']}/{seeds} | {t['collisions']}/{t['encounters']} "
+              f"({approaching}) | {t['tortuosity']:.2f}{successes} | {ttg} | {clearance:.3f} m | "
+              f"{np.mean([fallback_steps(m) for m in eps]):.0f} |", flush=True)
+    for method, rows in everything.items():
+        t = summarize([m for _, eps in rows for m in eps])
+        reached = sum(static["success"] for static, _ in rows)
+        approaching = sum(m["collisions_robot_approaching"] for _, eps in rows for m in eps)
+        print(f"| all | {method} | {reached}/{len(cases)} | {t['successes']}/{t['runs']} | {t['collisions']}/"
+              f"{t['encounters']} = {t['collisions_per_encounter']:.3f} ({approaching}) | {t['tortuosity']:.2f} | | | |")
 
 
 if __name__ == "__main__":

@@ -13,7 +13,8 @@ import memnav
 from memnav import _core
 from memnav.config import MemnavConfig
 from memnav.eval.episode_outputs import write_episode
-from memnav.eval.metrics import count_people_events, encounters_of, episode_metrics, robot_approach_speeds
+from memnav.eval.metrics import (count_people_events, encounters_of, episode_metrics, robot_approach_speeds,
+                                 summarize)
 from memnav.io.ros_map import RosMap, write_ros_map
 from memnav.sim.people import Walker
 from memnav.sim.runner import run_episode
@@ -131,6 +132,29 @@ def test_episode_metrics_on_a_hand_made_run():
     assert (m["encounters"], m["collisions"], m["collisions_per_encounter"], m["person_collision"]) == (1, 1, 1.0, True)
     assert m["collisions_robot_approaching"] == 1  # at the first contact it drove at 10 m/s toward the person
     assert m["timeout"] and m["time_to_goal"] is None
+    parked = episode_metrics(reached=False, dt=0.1, steps=4, robot_xy=np.zeros((5, 2)), people_xy=np.zeros((5, 0, 2)),
+                             people_radius=np.zeros(0), robot_radius=0.25, clearance=np.ones(5), step_ms=np.ones(4),
+                             outcomes=[], solver_statuses=[], encounter_radius=3.0, encounter_hysteresis=0.5)
+    assert parked["tortuosity"] == 1.0 and parked["encounters"] == 0 and parked["min_person_distance"] is None
+
+
+def test_summaries_count_failures_and_pool_encounters():
+    def run(success, enc, coll, tort, ttg=None, near=None):
+        return {"success": success, "timeout": not success, "encounters": enc, "collisions": coll,
+                "person_collision": coll > 0, "static_collisions": 0, "tortuosity": tort, "time_to_goal": ttg,
+                "min_person_distance": near, "close_fraction": 0.1 if near is not None else 0.0}
+
+    runs = [run(True, 10, 1, 1.5, 40.0, 0.1), run(True, 4, 0, 2.5, 60.0, 0.5), run(False, 6, 2, 8.0, near=-0.05)]
+    t = summarize(runs)
+    assert (t["runs"], t["successes"], t["timeouts"]) == (3, 2, 1) and t["success_rate"] == pytest.approx(2 / 3)
+    assert (t["collisions"], t["encounters"]) == (3, 20) and t["collisions_per_encounter"] == pytest.approx(0.15)
+    assert t["collision_rate"] == pytest.approx(2 / 3)  # two of the three runs touched someone
+    assert t["tortuosity"] == pytest.approx(4.0) and t["tortuosity_of_successes"] == pytest.approx(2.0)
+    assert t["time_to_goal_of_successes"] == pytest.approx(50.0) and t["min_person_distance"] == pytest.approx(-0.05)
+    failed = summarize([run(False, 0, 0, 3.0)])
+    assert failed["tortuosity_of_successes"] is None and failed["collisions_per_encounter"] == 0.0
+    with pytest.raises(ValueError):
+        summarize([])
 
 
 def test_who_closed_in_at_a_collision():

@@ -24,6 +24,12 @@
 - min_clearance: smallest signed distance from the robot's disc to that geometry [m].
 - timeout: the goal was not reached in the episode's time; time_to_goal [s] (None on
   failure), path_length [m], control_step_ms (median, p99 of the navigator's control call).
+Over a set of episodes (``summarize``, one cell of the paper's Table I): success rate;
+collisions per encounter as the ratio of the summed collisions and encounters (Table I's
+"18/215"); CrowdNav's collision rate, the share of episodes with a person collision;
+tortuosity averaged over all runs, failures included, as Table I does, with the mean over
+the successful runs beside it; time to goal over the successful runs.
+
 - outcome_steps, outcome_fraction: control steps, and their fraction of all steps, per
   controller outcome (nominal, constrained, least_violation, braking; every key present);
   solver_status_steps: control steps per solver status of the step's QP (solved,
@@ -38,8 +44,8 @@ import numpy as np
 
 from .. import _core
 
-__all__ = ["episode_metrics", "Encounter", "encounters_of", "count_people_events", "robot_approach_speeds",
-           "count_by_name"]
+__all__ = ["episode_metrics", "summarize", "Encounter", "encounters_of", "count_people_events",
+           "robot_approach_speeds", "count_by_name"]
 
 APPROACHING = 0.05  # m/s, a robot closing faster than this at first contact ran into the person
 CLOSE = 0.2  # m, disc to disc: nearer is uncomfortably close
@@ -136,7 +142,8 @@ def _path_metrics(robot_xy: np.ndarray, clearance: np.ndarray) -> dict:
     inside = clearance < 0.0
     return {
         "static_collisions": int(inside[0]) + int(np.sum(inside[1:] & ~inside[:-1])) if len(inside) else 0,
-        "tortuosity": path / straight if straight > 1e-9 else float("inf"),
+        # A robot that never moved made no detour; one that came back to its start, an endless one.
+        "tortuosity": 1.0 if path == 0.0 else path / straight if straight > 1e-9 else float("inf"),
         "path_length": path,
         "min_clearance": float(clearance.min()) if len(clearance) else None,
     }
@@ -164,4 +171,29 @@ def episode_metrics(*, reached: bool, dt: float, steps: int, robot_xy: np.ndarra
         "outcome_fraction": {k: n / len(outcomes) if outcomes else 0.0 for k, n in outcome_steps.items()},
         "solver_status_steps": count_by_name(solver_statuses, _core.QpStatus),
         "steps": int(steps),
+    }
+
+
+def summarize(runs: list[dict]) -> dict:
+    """The metrics of a set of episodes (``episode_metrics`` dicts), failures included."""
+    if not runs:
+        raise ValueError("summarize needs at least one episode")
+    ok = [m for m in runs if m["success"]]
+    encounters, collisions = sum(m["encounters"] for m in runs), sum(m["collisions"] for m in runs)
+    nearest = [m["min_person_distance"] for m in runs if m["min_person_distance"] is not None]
+    return {
+        "runs": len(runs),
+        "successes": len(ok),
+        "success_rate": len(ok) / len(runs),
+        "timeouts": sum(m["timeout"] for m in runs),
+        "encounters": encounters,
+        "collisions": collisions,
+        "collisions_per_encounter": collisions / encounters if encounters else 0.0,
+        "collision_rate": sum(m["person_collision"] for m in runs) / len(runs),
+        "static_collisions": sum(m["static_collisions"] for m in runs),
+        "tortuosity": float(np.mean([m["tortuosity"] for m in runs])),
+        "tortuosity_of_successes": float(np.mean([m["tortuosity"] for m in ok])) if ok else None,
+        "time_to_goal_of_successes": float(np.mean([m["time_to_goal"] for m in ok])) if ok else None,
+        "min_person_distance": min(nearest) if nearest else None,
+        "close_fraction": float(np.mean([m["close_fraction"] for m in runs])),
     }
