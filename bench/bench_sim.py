@@ -84,7 +84,7 @@ def loop_table(perception):
     print(f"| simulated / wall time | {sim_time:.1f} s / {wall:.1f} s = {sim_time / wall:.1f}x real time (target >= 5x) |")
 
 
-def scenario_table(perception, seeds=5, methods=("mcbf", "cbf")):
+def scenario_table(perception, seeds=5, methods=("memnav", "mcbf", "cbf")):
     cases = [(w, s) for w in ("hospital", "warehouse") for s in SimWorld.builtin(w).scenarios]
     worlds = {w: SimWorld.builtin(w) for w in ("hospital", "warehouse")}
     print(f"\n| scenario | method | no people: reached, time | with people ({seeds} seeds): success | "

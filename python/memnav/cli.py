@@ -6,6 +6,7 @@ import argparse
 import sys
 
 from . import __version__
+from .sim.methods import METHODS
 
 
 def _load_world(args: argparse.Namespace):
@@ -93,8 +94,9 @@ def main(argv: list[str] | None = None) -> int:
 
     def episode_options(p, out_default):
         p.add_argument("--out", default=out_default, help="output folder (default: %(default)s)")
-        p.add_argument("--method", default="mcbf", choices=["mcbf", "cbf"],
-                       help="mcbf, or cbf: the same pipeline without the guidance row (default: %(default)s)")
+        p.add_argument("--method", default="memnav", choices=list(METHODS),
+                       help="; ".join(f"{name}: {text}" for name, (text, _) in METHODS.items())
+                       + " (default: %(default)s)")
         p.add_argument("--perception", default="fusion", choices=["fusion", "lidar", "sim-truth"],
                        help="how the robot finds people: LiDAR + camera masks, LiDAR alone, or ground truth "
                             "(default: %(default)s)")

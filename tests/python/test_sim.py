@@ -12,6 +12,7 @@ from PIL import Image
 import memnav
 from memnav import _core
 from memnav.config import MemnavConfig
+from memnav.sim.methods import method_config
 from memnav.eval.episode_outputs import write_episode
 from memnav.eval.metrics import (count_people_events, encounters_of, episode_metrics, robot_approach_speeds,
                                  summarize)
@@ -187,7 +188,7 @@ def test_same_seed_same_trajectory(hospital):
 @pytest.mark.slow
 @pytest.mark.parametrize("world_name,scenario", [("hospital", s) for s in ("H1", "H2", "H3", "H4", "H5", "H6")] +
                          [("warehouse", "W1"), ("warehouse", "W2")])
-def test_static_sanity_mcbf_reaches_the_goal_without_people(world_name, scenario):
+def test_static_sanity_memnav_reaches_the_goal_without_people(world_name, scenario):
     ep = run_episode(SimWorld.builtin(world_name), scenario, people=False, config=short(120.0))
     m = ep.metrics
     assert m["success"], f"stopped at {ep.states[-1].round(2)}"
@@ -209,7 +210,7 @@ def test_track_delay_and_noise_reach_the_navigator(hospital):
 def test_metrics_agree_with_the_episode_records(hospital):
     ep = run_episode(hospital, "H6", seed=0, config=short(3.0))
     m, xy = ep.metrics, ep.states[:, :2]
-    assert (m["world"], m["scenario"], m["method"], m["seed"], m["people"]) == ("hospital", "H6", "mcbf", 0, 20)
+    assert (m["world"], m["scenario"], m["method"], m["seed"], m["people"]) == ("hospital", "H6", "memnav", 0, 20)
     assert not m["success"] and m["time_to_goal"] is None  # 3 s is not enough for H6
     assert m["steps"] == len(ep.commands) == len(ep.states) == 60
     path = np.sum(np.hypot(*np.diff(xy, axis=0).T))
@@ -233,6 +234,17 @@ def test_metrics_agree_with_the_episode_records(hospital):
                                   for k, v in _core.ControlOutcome.__members__.items()}
     assert sum(m["outcome_fraction"].values()) == pytest.approx(1.0)
     assert json.loads(json.dumps(m)) == m
+
+
+def test_each_method_is_its_settings_over_the_configuration():
+    base = MemnavConfig().replace("robot.radius", 0.3)
+    full, paper, ablation = (method_config(m, base) for m in ("memnav", "mcbf", "cbf"))
+    assert full == base and full.route.enabled and full.yielding.enabled and full.control.use_modulation
+    assert not paper.route.enabled and not paper.yielding.enabled and paper.control.use_modulation
+    assert ablation == paper.replace("control.use_modulation", False)
+    assert paper.robot.radius == 0.3  # the user's settings stay
+    with pytest.raises(ValueError, match=r"unknown method 'dwa' \(known: memnav, mcbf, cbf\)"):
+        method_config("dwa", base)
 
 
 def test_bad_scenarios_are_clear_errors(hospital, tmp_path):

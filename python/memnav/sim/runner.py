@@ -23,6 +23,7 @@ from .. import _core
 from ..config import MemnavConfig
 from ..eval.detection_score import DetectionScore
 from ..eval.metrics import episode_metrics
+from .methods import method_config
 from ..geometry import pose_matrix
 from ..navigator import Navigator
 from ..vision.sim_segmenter import SimSegmenter
@@ -30,9 +31,8 @@ from .cameras import CameraRig
 from .people import walkers_for
 from .world import SimWorld
 
-__all__ = ["Episode", "run_episode", "METHODS", "PERCEPTIONS"]
+__all__ = ["Episode", "run_episode", "PERCEPTIONS"]
 
-METHODS = ("mcbf", "cbf")
 PERCEPTIONS = ("fusion", "lidar", "sim-truth")
 
 
@@ -64,15 +64,10 @@ class Episode:
 
 
 def _config_for(method: str, perception: str, config: MemnavConfig) -> MemnavConfig:
-    if method not in METHODS:
-        raise ValueError(f"unknown method '{method}' (known: {', '.join(METHODS)})")
     if perception not in PERCEPTIONS:
         raise ValueError(f"unknown perception '{perception}' (known: {', '.join(PERCEPTIONS)})")
-    values = config.to_dict()
-    if method == "cbf":  # the paper's ablation: the same pipeline without the guidance row
-        values["control"] = {**values["control"], "use_modulation": False}
-    values["perception"] = {**values["perception"], "mode": "external" if perception == "sim-truth" else perception}
-    return MemnavConfig.from_dict(values)
+    return method_config(method, config).replace("perception.mode",
+                                                 "external" if perception == "sim-truth" else perception)
 
 
 def _visible_people(scan, ids: list, centres: list, cfg: MemnavConfig, position: np.ndarray) -> np.ndarray:
@@ -297,7 +292,7 @@ class _EpisodeRun:
                        self._metrics(states, people_xy, people_radius), self.nav, rec.frames, rec.camera_snapshot)
 
 
-def run_episode(world: SimWorld, scenario_id: str, method: str = "mcbf", seed: int = 0,
+def run_episode(world: SimWorld, scenario_id: str, method: str = "memnav", seed: int = 0,
                 config: MemnavConfig | None = None, people: bool = True, progress: bool = False,
                 frame_every: float | None = None, cameras: CameraRig | None = None,
                 perception: str = "fusion") -> Episode:

@@ -1,0 +1,25 @@
+"""The navigation methods an episode can run, each a row of the paper's Table I: what it
+is, and the settings that make it from the configuration given (dotted keys of
+``memnav.MemnavConfig``)."""
+
+from __future__ import annotations
+
+from ..config import MemnavConfig
+
+__all__ = ["METHODS", "method_config"]
+
+METHODS = {
+    "memnav": ("memnav's full stack: the MCBF-QP steering to the waypoint of the route over the remembered grid, "
+               "with yield rows against moving people", {}),
+    "mcbf": ("the paper's stage-adaptive MCBF-QP as written: no route, no yield rows",
+             {"route.enabled": False, "yielding.enabled": False}),
+    "cbf": ("the paper's Adaptive CBF ablation: mcbf without the guidance row",
+            {"route.enabled": False, "yielding.enabled": False, "control.use_modulation": False}),
+}
+
+
+def method_config(method: str, config: MemnavConfig) -> MemnavConfig:
+    """``config`` with ``method``'s settings; ValueError for a method not in METHODS."""
+    if method not in METHODS:
+        raise ValueError(f"unknown method '{method}' (known: {', '.join(METHODS)})")
+    return config.with_overrides(METHODS[method][1])
