@@ -1,5 +1,5 @@
 """End-to-end check of the people perception: every hospital scenario, 5 seeds,
-the MCBF controller with --perception fusion, lidar and sim-truth.
+the memnav method (run_episode's default) with --perception fusion, lidar and sim-truth.
 
     .venv/bin/python bench/eval_perception.py [--seeds 5] [--jobs 2]
 
