@@ -101,10 +101,10 @@ struct SettingInfo {
 template <class Config>
 class Settings {
  public:
-  /// Members reached by name through an index into `names`: enumerations.
+  /// An enumeration, read as the index of its name in the entry's choices (bindings keep
+  /// the enum type itself).
   struct Choice {
     std::function<int(const Config&)> get;
-    std::function<void(Config&, int)> set;
   };
   using Member = std::variant<bool Config::*, int Config::*, std::uint64_t Config::*, double Config::*, Choice>;
 
@@ -133,8 +133,7 @@ class Settings {
   }
   template <class Enum>
   Settings&& choice(Enum Config::*m, const char* name, std::vector<std::string> names, const char* doc) && {
-    Choice access{[m](const Config& c) { return static_cast<int>(c.*m); },
-                  [m](Config& c, int i) { c.*m = static_cast<Enum>(i); }};
+    Choice access{[m](const Config& c) { return static_cast<int>(c.*m); }};
     std::move(*this).add(Member(access), name, "choice", "", Range(), doc, "");
     entries_.back().info.choices = std::move(names);
     entries_.back().info.default_value = entries_.back().info.choices.at(access.get(Config{}));
