@@ -153,7 +153,9 @@ void bind_control(py::module_& m) {
       .def_readonly("field_index", &GuidanceResult::field_index)
       .def_readonly("start", &GuidanceResult::start)
       .def_readonly("beta", &GuidanceResult::beta)
-      .def_readonly("rollout", &GuidanceResult::rollout);
+      .def_readonly("rollout", &GuidanceResult::rollout)
+      .def_property_readonly("cost", [](const GuidanceResult& g) { return std::vector<double>{g.cost[0], g.cost[1]}; },
+                             "accumulated cost of the two candidate rollouts");
 
   py::class_<StageDecision>(m, "StageDecision")
       .def_readonly("stage", &StageDecision::stage)

@@ -169,3 +169,23 @@ def test_static_barriers_stay_non_negative_along_trajectories(name):
     # With margin 0 (the narrow stage's) every static barrier stays non-negative; 5 mm allow
     # for the 20 Hz sampling between QP solves.
     assert worst >= -0.005, f"worst barrier value {worst:.4f} m"
+
+
+def test_rollouts_follow_their_isoline_round_a_large_cluster():
+    # East of an L-shaped office (outline 25 m) with the goal west of it: the rollouts keep
+    # to the robot's isoline in steps of at most max_step; steps of a 40th of the boundary
+    # would cut across the office.
+    office = [[(-2.4, 0.0), (0.0, 0.0), (0.0, -7.0), (-2.5, -7.0), (-2.5, -2.0), (-3.5, -2.0), (-3.5, 0.0),
+               (-3.3, 0.0)]]
+    cfg = config()
+    fields = polyline_fields(office)
+    out = _core.McbfController(cfg).step(_core.UnicycleState(1.0, -3.5, np.pi), _core.Command(0.0, 0.0),
+                                         np.array([-6.0, -3.5]), fields)
+    g = out.guidance
+    assert g.defined and g.field_index == 0
+    path = np.array(g.rollout)
+    field = fields.entries[0].field
+    level = field.distance(np.array([1.0, -3.5]))
+    assert len(path) > 100
+    assert np.all(np.linalg.norm(np.diff(path, axis=0), axis=1) <= 1.05 * cfg.guidance.max_step)  # corrections lengthen a step a little
+    assert np.max(np.abs([field.distance(x) - level for x in path])) < 0.05

@@ -12,6 +12,7 @@ namespace {
 constexpr double kSampleSpacing = 0.1;  // along the straight segment [m]
 constexpr double kReach = 0.3;          // GPDF distance error allowance near a cluster [m]
 constexpr int kCorrections = 2;         // Newton steps back onto the isoline per rollout step
+constexpr double kMinStep = 0.02;       // rollout step on the shortest boundaries [m]
 
 }  // namespace
 
@@ -80,8 +81,11 @@ GuidanceResult Guidance::compute(const FieldSet& fields, const Vec2& robot, cons
   out.start = from_zero_isoline ? project_to_isoline(f, robot, 0.0, config_.projection_steps) : robot;
   const double level = f.distance(out.start);
   // The whole boundary per candidate, so either rollout can round the obstacle and reach
-  // an opening on its far side.
-  out.beta = std::max(0.02, entry.boundary_length / config_.steps);
+  // an opening on its far side: N steps, or more of max_step on a long boundary. A longer
+  // first-order step leaves the isoline by more than the Newton corrections bring back,
+  // and lands on another branch of it (across a room, through a wall).
+  out.beta = std::clamp(entry.boundary_length / config_.steps, kMinStep, config_.max_step);
+  const int steps = std::max(config_.steps, static_cast<int>(std::ceil(entry.boundary_length / out.beta)));
 
   Vec2 first[2];
   std::vector<Vec2> paths[2];
@@ -95,7 +99,7 @@ GuidanceResult Guidance::compute(const FieldSet& fields, const Vec2& robot, cons
     first[c] = e;
     double cost = 0.0;
     paths[c].push_back(x);
-    for (int i = 0; i < config_.steps; ++i) {
+    for (int i = 0; i < steps; ++i) {
       const Vec2 t(-n.y(), n.x());
       const Vec2 p = t.dot(e) * t;  // e projected on the tangent line
       const double norm = p.norm();

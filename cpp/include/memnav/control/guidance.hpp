@@ -3,8 +3,9 @@
 //
 // h^phi is the environment field nearest the robot among those that obstruct the straight
 // segment to the goal; dynamic fields never shape phi. In the plane the tangent space of
-// an isoline is one line, so the candidates are its two directions. Each is rolled out N
-// steps of length beta along the isoline through the start point, accumulating
+// an isoline is one line, so the candidates are its two directions. Each is rolled out
+// along the isoline through the start point over the cluster's boundary length, in N steps
+// of length beta or in steps of max_step where those would be longer, accumulating
 // beta * |x - goal|; phi is the first direction of the cheaper rollout.
 
 #include <vector>
@@ -16,6 +17,7 @@ namespace memnav {
 
 struct GuidanceConfig {
   int steps = 40;
+  double max_step = 0.2;
   double activation_range = 3.0;
   double clearance = 0.35;
   double nu_phi = 0.3;
@@ -27,7 +29,10 @@ struct GuidanceConfig {
 
 inline const Settings<GuidanceConfig>& GuidanceConfig::settings() {
   static const auto table = Settings<GuidanceConfig>("guidance", "GuidanceConfig")
-      .integer(MEMNAV_MEMBER(GuidanceConfig, steps), "", Range().ge(1).le(1000), "N: rollout steps per candidate direction")
+      .integer(MEMNAV_MEMBER(GuidanceConfig, steps), "", Range().ge(1).le(1000),
+               "N: rollout steps per candidate direction (more on boundaries longer than N max_step)")
+      .real(MEMNAV_MEMBER(GuidanceConfig, max_step), "m", Range().gt(0.0).le(5.0),
+            "beta at most this: the rollouts follow isoline features of about this size (the GPDF length scale)")
       .real(MEMNAV_MEMBER(GuidanceConfig, activation_range), "m", Range().gt(0.0).le(50.0),
             "h^phi is only taken from clusters this close")
       .real(MEMNAV_MEMBER(GuidanceConfig, clearance), "m", Range().ge(0.0).le(5.0),
