@@ -138,6 +138,26 @@ void bind_control(py::module_& m) {
 
   m.def("way_blocked", &way_blocked, py::arg("fields"), py::arg("from"), py::arg("to"), py::arg("clearance"));
 
+  py::class_<Opening>(m, "Opening")
+      .def_readonly("jamb", &Opening::jamb)
+      .def_readonly("across", &Opening::across)
+      .def_readonly("centre", &Opening::centre)
+      .def_readonly("target", &Opening::target)
+      .def_readonly("width", &Opening::width);
+
+  py::class_<Confinement>(m, "Confinement")
+      .def_readonly("confined", &Confinement::confined)
+      .def_readonly("blocked_fraction", &Confinement::blocked_fraction)
+      .def_readonly("enclosing", &Confinement::enclosing)
+      .def_readonly("openings", &Confinement::openings)
+      .def_readonly("d_bin", &Confinement::d_bin)
+      .def_readonly("nearest", &Confinement::nearest)
+      .def_readonly("owner", &Confinement::owner)
+      .def("hides", &Confinement::hides, py::arg("at"), py::arg("target"));
+
+  m.def("confinement", &confinement, py::arg("fields"), py::arg("at"), py::arg("config"),
+        "The bearing-bin confinement test of `at` and, when confined, its openings.");
+
   bind_settings<ControllerConfig>(m, "ControllerConfig")
       .def_readwrite("limits", &ControllerConfig::limits)
       .def_readwrite("barrier", &ControllerConfig::barrier)

@@ -49,57 +49,112 @@ bool Confinement::hides(const Vec2& at, const Vec2& target) const {
   return d_bin[static_cast<std::size_t>(bearing_bin(d, static_cast<int>(d_bin.size())))] < d.norm();
 }
 
-Confinement confinement(const FieldSet& fields, const Vec2& at, const StageConfig& config) {
-  const int n = config.bins;
-  const auto bins = static_cast<std::size_t>(n);
-  const double inf = std::numeric_limits<double>::infinity();
-  Confinement out;
-  out.d_bin.assign(bins, inf);
-  std::vector<double>& d_bin = out.d_bin;
-  for (const FieldEntry& e : fields.entries()) {
-    if (e.kind != FieldKind::Environment) continue;
-    for (Eigen::Index i = 0; i < e.points.rows(); ++i) {
-      const Vec2 p = e.points.row(i).transpose();
-      const Vec2 d = p - at;
-      const auto bin = static_cast<std::size_t>(bearing_bin(d, n));
-      d_bin[bin] = std::min(d_bin[bin], d.norm());
+namespace {
+
+// d_bin, the point giving it and that point's FieldSet entry, for each of the bearing
+// bins around `at`, and the share of the bins with a point nearer than d_confined.
+void bin_points(const FieldSet& fields, const Vec2& at, const StageConfig& config, Confinement& out) {
+  const auto bins = static_cast<std::size_t>(config.bins);
+  out.d_bin.assign(bins, std::numeric_limits<double>::infinity());
+  out.nearest.assign(bins, Vec2::Zero());
+  out.owner.assign(bins, -1);
+  const auto& entries = fields.entries();
+  for (std::size_t k = 0; k < entries.size(); ++k) {
+    if (entries[k].kind != FieldKind::Environment) continue;
+    for (Eigen::Index i = 0; i < entries[k].points.rows(); ++i) {
+      const Vec2 p = entries[k].points.row(i).transpose();
+      const double d = (p - at).norm();
+      const auto bin = static_cast<std::size_t>(bearing_bin(p - at, config.bins));
+      if (d < out.d_bin[bin]) {
+        out.d_bin[bin] = d;
+        out.nearest[bin] = p;
+        out.owner[bin] = static_cast<int>(k);
+      }
     }
   }
-  int blocked = 0;
-  for (const double d : d_bin) blocked += d < config.d_confined;
-  out.blocked_fraction = static_cast<double>(blocked) / n;
+  const auto blocked = std::count_if(out.d_bin.begin(), out.d_bin.end(), [&](double d) { return d < config.d_confined; });
+  out.blocked_fraction = static_cast<double>(blocked) / static_cast<double>(bins);
+}
+
+// The entry nearest in the most blocked bins: the cluster enclosing the point (-1: none).
+int enclosing_entry(const Confinement& c, double d_confined) {
+  std::vector<int> count;
+  for (std::size_t k = 0; k < c.d_bin.size(); ++k) {
+    if (!(c.d_bin[k] < d_confined)) continue;
+    const auto owner = static_cast<std::size_t>(c.owner[k]);
+    if (owner >= count.size()) count.resize(owner + 1, 0);
+    ++count[owner];
+  }
+  if (count.empty()) return -1;
+  return static_cast<int>(std::max_element(count.begin(), count.end()) - count.begin());
+}
+
+// The other side of the gap beyond the jump from bin `near` (the jamb) stepping by `step`
+// (+1 or -1 bins): of the bins that lie more than `jump` beyond the jamb, and the first bin
+// that does not (where the enclosure closes again), the point nearest the jamb. False when
+// those bins hold no point.
+bool other_side(const Confinement& c, std::size_t near, int step, double jump, Vec2& across) {
+  const std::size_t n = c.d_bin.size();
+  const Vec2& jamb = c.nearest[near];
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 1; i < n; ++i) {
+    const std::size_t j = step > 0 ? (near + i) % n : (near + n - i) % n;
+    if (std::isfinite(c.d_bin[j]) && (c.nearest[j] - jamb).norm() < best) {
+      best = (c.nearest[j] - jamb).norm();
+      across = c.nearest[j];
+    }
+    if (c.d_bin[j] <= c.d_bin[near] + jump) break;
+  }
+  return std::isfinite(best);
+}
+
+// The gap from `jamb` to `across`, its target `depth` beyond the centre along the gap's
+// normal, on the far side from `at`: through a door, or round the corner that hid it.
+Opening make_opening(const Vec2& at, const Vec2& jamb, const Vec2& across, double depth) {
+  Opening o;
+  o.jamb = jamb;
+  o.across = across;
+  o.centre = 0.5 * (jamb + across);
+  o.width = (across - jamb).norm();
+  Vec2 normal = o.width > 1e-9 ? Vec2(jamb.y() - across.y(), across.x() - jamb.x()) / o.width
+                               : (o.centre - at).normalized();
+  if (normal.dot(o.centre - at) < 0.0) normal = -normal;
+  o.target = o.centre + depth * normal;
+  return o;
+}
+
+// The openings in the enclosing cluster: one per jump of more than opening_jump between
+// neighbouring bins (a bin with no point is infinitely far) whose nearer side belongs to
+// that cluster, the farthest centre first. A jump from something standing in the room
+// (the edge of a desk) to the wall behind it is no way out.
+std::vector<Opening> find_openings(const Confinement& c, const Vec2& at, const StageConfig& config) {
+  std::vector<Opening> out;
+  const std::size_t n = c.d_bin.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t next = (k + 1) % n;
+    const double a = c.d_bin[k], b = c.d_bin[next];
+    if (!(std::isfinite(a) || std::isfinite(b)) || !(std::abs(b - a) > config.opening_jump)) continue;
+    const std::size_t near = a < b ? k : next;
+    if (c.owner[near] != c.enclosing) continue;
+    Vec2 across;
+    if (!other_side(c, near, a < b ? 1 : -1, config.opening_jump, across)) continue;
+    out.push_back(make_opening(at, c.nearest[near], across, config.opening_depth));
+  }
+  std::sort(out.begin(), out.end(), [&at](const Opening& l, const Opening& r) {
+    return (l.centre - at).squaredNorm() > (r.centre - at).squaredNorm();
+  });
+  return out;
+}
+
+}  // namespace
+
+Confinement confinement(const FieldSet& fields, const Vec2& at, const StageConfig& config) {
+  Confinement out;
+  bin_points(fields, at, config, out);
   out.confined = out.blocked_fraction >= config.confined_fraction;
   if (!out.confined) return out;
-  // Openings: runs of bins that see much farther than the enclosure around them (a
-  // door shows the room beyond), or see nothing at all. A run is delimited by jumps of
-  // more than opening_jump between neighbours; its target lies on its middle bearing,
-  // opening_depth beyond the nearer of its two edges (the door jambs).
-  std::vector<double> sorted(d_bin);
-  std::nth_element(sorted.begin(), sorted.begin() + n / 2, sorted.end());
-  const double typical = sorted[bins / 2];
-  std::vector<bool> far(bins);
-  for (std::size_t k = 0; k < bins; ++k) {
-    far[k] = !(d_bin[k] < config.d_confined) || d_bin[k] > typical + config.opening_jump;
-  }
-  double farthest = -1.0;
-  for (std::size_t k = 0; k < bins; ++k) {
-    // Start of a run: far bin whose predecessor is not far.
-    const std::size_t previous = (k + bins - 1) % bins;
-    if (!far[k] || far[previous]) continue;
-    std::size_t length = 0;
-    while (length < bins && far[(k + length) % bins]) ++length;
-    const double before = d_bin[previous];
-    const double after = d_bin[(k + length) % bins];
-    const double jamb = std::min(before, after);
-    if (!std::isfinite(jamb)) continue;
-    const double bearing = -M_PI + (static_cast<double>(k) + 0.5 * static_cast<double>(length)) * 2.0 * M_PI / n;
-    const Vec2 target = at + (jamb + config.opening_depth) * Vec2(std::cos(bearing), std::sin(bearing));
-    const double reach = (target - at).norm();
-    if (reach > farthest) {
-      farthest = reach;
-      out.opening = target;
-    }
-  }
+  out.enclosing = enclosing_entry(out, config.d_confined);
+  out.openings = find_openings(out, at, config);
   return out;
 }
 
@@ -107,11 +162,13 @@ bool way_blocked(const FieldSet& fields, const Vec2& from, const Vec2& to, doubl
   const Vec2 d = to - from;
   const double len2 = std::max(d.squaredNorm(), 1e-12);
   const double c2 = clearance * clearance;
+  // From `clearance` ahead of `from` on: the wall beside the robot is the CBF's business.
+  const double t0 = std::min(1.0, clearance / std::sqrt(len2));
   for (const FieldEntry& e : fields.entries()) {
     if (e.kind != FieldKind::Environment) continue;
     for (Eigen::Index i = 0; i < e.points.rows(); ++i) {
       const Vec2 q = e.points.row(i).transpose();
-      const double t = std::clamp((q - from).dot(d) / len2, 0.0, 1.0);
+      const double t = std::clamp((q - from).dot(d) / len2, t0, 1.0);
       if ((q - (from + t * d)).squaredNorm() < c2) return true;
     }
   }
@@ -144,6 +201,36 @@ double passage_width(const FieldSet& fields, const Vec2& at, const Vec2& directi
 
 StageSelector::StageSelector(const StageConfig& config) : config_(config) { config_.validate(); }
 
+void StageSelector::update_temporary(const FieldSet& fields, const Vec2& p, const Vec2& goal,
+                                     const Confinement& robot_box) {
+  // The temporary target lives until the robot reaches it: near the door, still inside,
+  // the robot is no longer confined (the door's bins open up), and dropping the target
+  // there leaves it facing the wall between it and the real goal.
+  // Once the goal is in view the direct way to it is open, and the target has done its job.
+  const bool goal_hidden = robot_box.hides(p, goal);
+  if (temporary_ && ((temporary_->target - p).norm() < config_.temporary_reached || !goal_hidden ||
+                     way_blocked(fields, p, temporary_->centre, config_.opening_clearance))) {
+    temporary_.reset();
+  }
+  if (temporary_ || !robot_box.confined || !goal_hidden) return;
+  // The farthest opening the robot can take (paper: the target at the detected opening
+  // farthest from the robot).
+  for (const Opening& o : robot_box.openings) {
+    if (passable(fields, p, o)) {
+      temporary_ = o;
+      return;
+    }
+  }
+}
+
+bool StageSelector::passable(const FieldSet& fields, const Vec2& p, const Opening& o) const {
+  // The way to its middle in view (the way to a gap seen round a corner may pass that
+  // corner, the way to its middle does not), and the target beyond the middle not behind
+  // a wall (a jump where a wall is seen edge-on has its "target" there).
+  return !way_blocked(fields, p, o.centre, config_.opening_clearance) &&
+         !way_blocked(fields, o.centre, o.target, config_.opening_clearance);
+}
+
 StageDecision StageSelector::select(const FieldSet& fields, const UnicycleState& robot, const Vec2& goal,
                                     const std::optional<Vec2>& phi) {
   StageDecision out;
@@ -163,21 +250,9 @@ StageDecision StageSelector::select(const FieldSet& fields, const UnicycleState&
 
   const Confinement robot_box = confinement(fields, p, config_);
   out.robot_confined = robot_box.confined;
-  // The temporary target lives until the robot reaches it: near the door, still inside,
-  // the robot is no longer confined (the door's bins open up), and dropping the target
-  // there leaves it facing the wall between it and the real goal.
-  // Once the goal is in view the direct way to it is open, and the target has done its job.
-  const bool goal_hidden = robot_box.hides(p, goal);
-  if (temporary_ && ((*temporary_ - p).norm() < config_.temporary_reached || !goal_hidden ||
-                     way_blocked(fields, p, *temporary_, config_.opening_clearance))) {
-    temporary_.reset();
-  }
-  if (robot_box.confined && goal_hidden && !temporary_ && robot_box.opening &&
-      !way_blocked(fields, p, *robot_box.opening, config_.opening_clearance)) {
-    temporary_ = robot_box.opening;
-  }
+  update_temporary(fields, p, goal, robot_box);
   if (temporary_) {
-    out.goal = *temporary_;
+    out.goal = temporary_->target;
     out.temporary_goal = true;
   }
   out.goal_confined = !robot_box.confined && confinement(fields, goal, config_).confined;

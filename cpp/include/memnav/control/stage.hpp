@@ -5,9 +5,9 @@
 //  - Narrow: environment clusters closer than r_narrow to each other inside an L x W
 //    rectangle around the robot along phi (or the heading); or the robot confined by one
 //    cluster (at least 90 % of N_bin bearing bins blocked within d_confined), which also
-//    places a temporary target at the farthest opening when the goal lies outside the
-//    enclosure, kept until the robot reaches it, sees the goal, or finds the way to it
-//    blocked;
+//    places a temporary target through the farthest opening of that cluster (a jump of
+//    d_bin between neighbouring bins) when the goal lies outside the enclosure, kept
+//    until the robot reaches it, sees the goal, or finds the way to the opening blocked;
 //    or the goal confined and the robot near it.
 //  - Normal otherwise.
 
@@ -61,15 +61,15 @@ inline const Settings<StageConfig>& StageConfig::settings() {
       .real(MEMNAV_MEMBER(StageConfig, confined_fraction), "", Range().gt(0.0).le(1.0),
             "confined when this share of the bins is blocked")
       .real(MEMNAV_MEMBER(StageConfig, opening_jump), "m", Range().gt(0.0).le(50.0),
-            "a d_bin change this large between neighbours marks an opening")
+            "a d_bin change this large between neighbouring bins marks an opening")
       .real(MEMNAV_MEMBER(StageConfig, opening_depth), "m", Range().ge(0.0).le(50.0),
-            "the temporary target lies this far out through the opening")
+            "the temporary target lies this far beyond the middle of the opening, across it")
       .real(MEMNAV_MEMBER(StageConfig, goal_near), "m", Range().ge(0.0).le(50.0),
             "a confined goal switches to the narrow stage within this")
       .real(MEMNAV_MEMBER(StageConfig, temporary_reached), "m", Range().gt(0.0).le(50.0),
             "the temporary target is dropped this close to it")
       .real(MEMNAV_MEMBER(StageConfig, opening_clearance), "m", Range().ge(0.0).le(5.0),
-            "the straight way to a temporary target keeps this far from the environment, else it is dropped")
+            "the straight way to a temporary target's opening keeps this far from the environment, else it is dropped")
       .real(MEMNAV_MEMBER(StageConfig, normal_gain), "1/s", Range().gt(0.0).le(100.0), "class-K gain, normal stage",
             "stages.dynamic_gain <= stages.normal_gain <= stages.narrow_gain")
       .real(MEMNAV_MEMBER(StageConfig, narrow_gain), "1/s", Range().gt(0.0).le(100.0), "class-K gain, narrow stage")
@@ -81,11 +81,27 @@ inline const Settings<StageConfig>& StageConfig::settings() {
   return table;
 }
 
+/// An opening in the cluster enclosing a query point: a jump of more than opening_jump
+/// between the d_bin of neighbouring bearing bins whose nearer side (the jamb) belongs to
+/// that cluster (paper Sec. III-E.2). The gap runs from the jamb to the environment point
+/// beyond the jump nearest it (the other side: a door's other jamb, or the wall a corner
+/// hides).
+struct Opening {
+  Vec2 jamb = Vec2::Zero();    ///< the nearer side of the jump [m, world]
+  Vec2 across = Vec2::Zero();  ///< the other side of the gap [m, world]
+  Vec2 centre = Vec2::Zero();  ///< the middle of the gap [m, world]
+  Vec2 target = Vec2::Zero();  ///< opening_depth beyond the centre, across the gap away from the query point
+  double width = 0.0;          ///< |across - jamb| [m]
+};
+
 struct Confinement {
-  bool confined = false;
-  double blocked_fraction = 0.0;
-  std::optional<Vec2> opening;  ///< farthest opening from the query point, if any
-  std::vector<double> d_bin;    ///< nearest environment point per bearing bin [m] (+inf: none)
+  bool confined = false;          ///< at least confined_fraction of the bins blocked
+  double blocked_fraction = 0.0;  ///< the share of the bins with an environment point nearer than d_confined
+  int enclosing = -1;             ///< when confined: the FieldSet entry nearest in the most blocked bins
+  std::vector<Opening> openings;  ///< when confined: the openings in `enclosing`, the farthest centre first
+  std::vector<double> d_bin;      ///< nearest environment point per bearing bin [m] (+inf: none)
+  std::vector<Vec2> nearest;      ///< that point per bin [m, world] (unset where d_bin is +inf)
+  std::vector<int> owner;         ///< its FieldSet entry per bin (-1: none)
 
   /// Whether `target` is hidden behind the enclosure seen from `at`: an environment point
   /// nearer than it in its bearing bin. A goal in the same room is not.
@@ -95,9 +111,10 @@ struct Confinement {
 /// Bearing-bin confinement test of `at` against the environment points of `fields`.
 Confinement confinement(const FieldSet& fields, const Vec2& at, const StageConfig& config);
 
-/// Whether the straight way from `from` to `to` passes within `clearance` of an
-/// environment point: an "opening" seen through a part of a wall not yet observed closes
-/// once the robot sees that part.
+/// Whether the straight way from `from` to `to`, from `clearance` ahead of `from` on,
+/// passes within `clearance` of an environment point: an "opening" seen through a part of
+/// a wall not yet observed closes once the robot sees that part. The wall beside the robot
+/// does not block its way (keeping off it is the CBF's business).
 bool way_blocked(const FieldSet& fields, const Vec2& from, const Vec2& to, double clearance);
 
 /// Smallest distance between points of distinct environment entries inside the L x W
@@ -125,8 +142,15 @@ class StageSelector {
   void reset() { temporary_.reset(); }
 
  private:
+  /// Drops the temporary target once reached, once the goal is in view, or once the way to
+  /// its gap is blocked; places one at the farthest opening the robot can take when it is
+  /// confined and the goal hidden.
+  void update_temporary(const FieldSet& fields, const Vec2& p, const Vec2& goal, const Confinement& robot_box);
+  /// Whether the robot at `p` can take opening `o` (see update_temporary).
+  bool passable(const FieldSet& fields, const Vec2& p, const Opening& o) const;
+
   StageConfig config_;
-  std::optional<Vec2> temporary_;
+  std::optional<Opening> temporary_;  ///< the opening the temporary target goes through
 };
 
 }  // namespace memnav

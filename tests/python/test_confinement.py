@@ -1,0 +1,50 @@
+"""The confinement stage on known outlines (paper Sec. III-E.2): openings at jumps of
+d_bin, and the temporary target through them."""
+
+import numpy as np
+
+from memnav import _core
+from memnav.eval.control_scenarios import polyline_fields
+
+# An L-shaped office (the hospital's west office): the only door, 0.9 m at x in [-3.3, -2.4]
+# on y = 0, is in the north wall of an alcove that the start (-1.6, -4.6) cannot see into.
+OFFICE = [[(-2.4, 0.0), (0.0, 0.0), (0.0, -7.0), (-2.5, -7.0), (-2.5, -2.0), (-3.5, -2.0), (-3.5, 0.0), (-3.3, 0.0)]]
+
+
+def first_decision(polylines, at, goal, stages=None):
+    """The stage decision of a fresh controller's first step at `at` (x, y, theta)."""
+    cfg = _core.ControllerConfig()
+    for key, value in (stages or {}).items():
+        setattr(cfg.stages, key, value)
+    ctrl = _core.McbfController(cfg)
+    out = ctrl.step(_core.UnicycleState(*at), _core.Command(0.0, 0.0), np.asarray(goal, float),
+                    polyline_fields(polylines))
+    return out.decision
+
+
+def test_the_first_temporary_target_leads_round_the_corner_that_hides_the_door():
+    # From the start the door is hidden behind the alcove's corner (-2.5, -2): the jump of
+    # d_bin at that corner is the opening, and the target lies in the alcove, not in the
+    # part of the room the robot stands in (the far, unblocked bins of the room's north
+    # end are no opening: no jump between neighbouring bins leads into them).
+    d = first_decision(OFFICE, (-1.6, -4.6, -np.pi / 2), (3.0, -9.0))
+    assert d.robot_confined and d.temporary_goal
+    assert d.goal[0] < -2.5 and -2.0 < d.goal[1] < 0.0, d.goal
+
+
+def test_the_far_end_of_a_long_room_is_no_opening():
+    # A 3 x 6 m room with a 1.2 m door low in its west wall; from its south end the north
+    # end lies beyond d_confined. Far bins alone are no opening (no jump of d_bin leads into
+    # them); jumps where the side walls are seen edge-on do not lead out (their targets lie
+    # behind the walls); the target goes through the door.
+    room = [[(0.0, 2.8), (0.0, 6.0), (3.0, 6.0), (3.0, 0.0), (0.0, 0.0), (0.0, 1.6)]]
+    d = first_decision(room, (1.5, 0.6, np.pi / 2), (-4.0, 8.0), {"confined_fraction": 0.85})
+    assert d.robot_confined and d.temporary_goal
+    assert d.goal[0] < 0.0 and 1.6 < d.goal[1] < 2.8, d.goal
+
+
+def test_the_way_is_not_blocked_by_the_wall_beside_its_start():
+    fields = polyline_fields([[(-5.0, 0.0), (5.0, 0.0)]])
+    beside = np.array([0.0, 0.15])  # 0.15 m from the wall, less than the clearance
+    assert not _core.way_blocked(fields, beside, np.array([2.0, 1.5]), 0.25)
+    assert _core.way_blocked(fields, beside, np.array([2.0, -1.5]), 0.25)  # through it
