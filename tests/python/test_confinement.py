@@ -1,5 +1,5 @@
-"""The confinement stage on known outlines (paper Sec. III-E.2): openings at jumps of
-d_bin, and the temporary target through them."""
+"""The confinement stage on known outlines (paper Sec. III-E.2): the single-cluster
+indicator, openings at jumps of d_bin, and the temporary target through them."""
 
 import numpy as np
 
@@ -48,3 +48,15 @@ def test_the_way_is_not_blocked_by_the_wall_beside_its_start():
     beside = np.array([0.0, 0.15])  # 0.15 m from the wall, less than the clearance
     assert not _core.way_blocked(fields, beside, np.array([2.0, 1.5]), 0.25)
     assert _core.way_blocked(fields, beside, np.array([2.0, -1.5]), 0.25)  # through it
+
+
+def test_several_clusters_that_block_the_bins_between_them_enclose_nothing():
+    # A ring of radius 2 m cut into four arcs with 0.1 m gaps: the bins are all blocked,
+    # but by four clusters; the same ring as one cluster with a 1 m door encloses.
+    arcs = [np.stack([2.0 * np.cos(a), 2.0 * np.sin(a)], 1)
+            for a in [np.linspace(k * np.pi / 2 + 0.025, (k + 1) * np.pi / 2 - 0.025, 30) for k in range(4)]]
+    split = _core.confinement(polyline_fields(arcs), np.zeros(2), _core.StageConfig())
+    assert max(split.d_bin) < 2.1 and not split.confined
+    one = [np.stack([2.0 * np.cos(a), 2.0 * np.sin(a)], 1) for a in [np.linspace(0.26, 2 * np.pi - 0.26, 120)]]
+    ring = _core.confinement(polyline_fields(one), np.zeros(2), _core.StageConfig())
+    assert ring.confined and ring.enclosing == 0

@@ -52,41 +52,37 @@ bool Confinement::hides(const Vec2& at, const Vec2& target) const {
 namespace {
 
 // d_bin, the point giving it and that point's FieldSet entry, for each of the bearing
-// bins around `at`, and the share of the bins with a point nearer than d_confined.
+// bins around `at`; and the entry that blocks the most bins on its own (a point nearer
+// than d_confined in the bin), with the share of the bins it blocks.
 void bin_points(const FieldSet& fields, const Vec2& at, const StageConfig& config, Confinement& out) {
   const auto bins = static_cast<std::size_t>(config.bins);
   out.d_bin.assign(bins, std::numeric_limits<double>::infinity());
   out.nearest.assign(bins, Vec2::Zero());
   out.owner.assign(bins, -1);
+  std::size_t most = 0;
   const auto& entries = fields.entries();
+  std::vector<char> blocks(bins);
   for (std::size_t k = 0; k < entries.size(); ++k) {
     if (entries[k].kind != FieldKind::Environment) continue;
+    std::fill(blocks.begin(), blocks.end(), 0);
     for (Eigen::Index i = 0; i < entries[k].points.rows(); ++i) {
       const Vec2 p = entries[k].points.row(i).transpose();
       const double d = (p - at).norm();
       const auto bin = static_cast<std::size_t>(bearing_bin(p - at, config.bins));
+      blocks[bin] |= d < config.d_confined;
       if (d < out.d_bin[bin]) {
         out.d_bin[bin] = d;
         out.nearest[bin] = p;
         out.owner[bin] = static_cast<int>(k);
       }
     }
+    const auto count = static_cast<std::size_t>(std::count(blocks.begin(), blocks.end(), 1));
+    if (count > most) {
+      most = count;
+      out.enclosing = static_cast<int>(k);
+    }
   }
-  const auto blocked = std::count_if(out.d_bin.begin(), out.d_bin.end(), [&](double d) { return d < config.d_confined; });
-  out.blocked_fraction = static_cast<double>(blocked) / static_cast<double>(bins);
-}
-
-// The entry nearest in the most blocked bins: the cluster enclosing the point (-1: none).
-int enclosing_entry(const Confinement& c, double d_confined) {
-  std::vector<int> count;
-  for (std::size_t k = 0; k < c.d_bin.size(); ++k) {
-    if (!(c.d_bin[k] < d_confined)) continue;
-    const auto owner = static_cast<std::size_t>(c.owner[k]);
-    if (owner >= count.size()) count.resize(owner + 1, 0);
-    ++count[owner];
-  }
-  if (count.empty()) return -1;
-  return static_cast<int>(std::max_element(count.begin(), count.end()) - count.begin());
+  out.blocked_fraction = static_cast<double>(most) / static_cast<double>(bins);
 }
 
 // The other side of the gap beyond the jump from bin `near` (the jamb) stepping by `step`
@@ -152,9 +148,7 @@ Confinement confinement(const FieldSet& fields, const Vec2& at, const StageConfi
   Confinement out;
   bin_points(fields, at, config, out);
   out.confined = out.blocked_fraction >= config.confined_fraction;
-  if (!out.confined) return out;
-  out.enclosing = enclosing_entry(out, config.d_confined);
-  out.openings = find_openings(out, at, config);
+  if (out.confined) out.openings = find_openings(out, at, config);
   return out;
 }
 

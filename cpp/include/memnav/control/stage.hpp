@@ -4,7 +4,7 @@
 //  - Dynamic: a dynamic field closer than r_close that approaches faster than v_close.
 //  - Narrow: environment clusters closer than r_narrow to each other inside an L x W
 //    rectangle around the robot along phi (or the heading); or the robot confined by one
-//    cluster (at least 90 % of N_bin bearing bins blocked within d_confined), which also
+//    cluster (which alone blocks 90 % of N_bin bearing bins within d_confined), which also
 //    places a temporary target through the farthest opening of that cluster (a jump of
 //    d_bin between neighbouring bins) when the goal lies outside the enclosure, kept
 //    until the robot reaches it, sees the goal, or finds the way to the opening blocked;
@@ -94,10 +94,14 @@ struct Opening {
   double width = 0.0;          ///< |across - jamb| [m]
 };
 
+/// The paper's confinement indicator: the point is enclosed by a single environment
+/// cluster, which alone blocks (has a point nearer than d_confined in) at least
+/// confined_fraction of the N_bin bearing bins. Several clusters that block the bins
+/// between them (the legs of a row of shelves, the two walls of a corridor) enclose nothing.
 struct Confinement {
-  bool confined = false;          ///< at least confined_fraction of the bins blocked
-  double blocked_fraction = 0.0;  ///< the share of the bins with an environment point nearer than d_confined
-  int enclosing = -1;             ///< when confined: the FieldSet entry nearest in the most blocked bins
+  bool confined = false;          ///< `enclosing` blocks at least confined_fraction of the bins
+  double blocked_fraction = 0.0;  ///< the share of the bins `enclosing` blocks
+  int enclosing = -1;             ///< the FieldSet entry that blocks the most bins (-1: none)
   std::vector<Opening> openings;  ///< when confined: the openings in `enclosing`, the farthest centre first
   std::vector<double> d_bin;      ///< nearest environment point per bearing bin [m] (+inf: none)
   std::vector<Vec2> nearest;      ///< that point per bin [m, world] (unset where d_bin is +inf)
@@ -108,7 +112,7 @@ struct Confinement {
   bool hides(const Vec2& at, const Vec2& target) const;
 };
 
-/// Bearing-bin confinement test of `at` against the environment points of `fields`.
+/// Bearing-bin confinement test of `at` against the environment clusters of `fields`.
 Confinement confinement(const FieldSet& fields, const Vec2& at, const StageConfig& config);
 
 /// Whether the straight way from `from` to `to`, from `clearance` ahead of `from` on,
