@@ -60,3 +60,26 @@ def test_several_clusters_that_block_the_bins_between_them_enclose_nothing():
     one = [np.stack([2.0 * np.cos(a), 2.0 * np.sin(a)], 1) for a in [np.linspace(0.26, 2 * np.pi - 0.26, 120)]]
     ring = _core.confinement(polyline_fields(one), np.zeros(2), _core.StageConfig())
     assert ring.confined and ring.enclosing == 0
+
+
+def test_a_confined_robot_stays_confined_near_the_door():
+    # In the alcove, beside the door, the door's bins are open: a fresh test there finds no
+    # confinement, but a robot that was confined stays so until confined_release.
+    fields = polyline_fields(OFFICE)
+    cfg = _core.StageConfig()
+    alcove = np.array([-2.8, -0.9])
+    c = _core.confinement(fields, alcove, cfg)
+    assert not c.confined and c.blocked_fraction >= cfg.confined_release
+    ctrl = _core.McbfController(_core.ControllerConfig())
+    goal = np.array([3.0, -9.0])
+    ctrl.step(_core.UnicycleState(-1.6, -4.6, 0.0), _core.Command(0.0, 0.0), goal, fields)
+    out = ctrl.step(_core.UnicycleState(*alcove, np.pi / 2), _core.Command(0.0, 0.0), goal, fields)
+    assert out.decision.robot_confined
+    assert not first_decision(OFFICE, (*alcove, np.pi / 2), goal).robot_confined
+
+
+def test_the_target_is_the_opening_that_leads_out_not_the_farthest():
+    # From the alcove the farthest opening the robot can take is the gap back into the room
+    # behind the corner; the door's target is the least enclosed.
+    d = first_decision(OFFICE, (-2.8, -0.9, np.pi / 2), (3.0, -9.0), {"confined_fraction": 0.8})
+    assert d.temporary_goal and d.goal[1] > 0.0, d.goal

@@ -20,6 +20,7 @@ const char* to_string(Stage stage) {
 
 void StageConfig::validate() const {
   settings().check(*this);
+  if (!(confined_release <= confined_fraction)) settings().fail(&StageConfig::confined_release, *this);
   if (!(dynamic_gain <= normal_gain && normal_gain <= narrow_gain)) settings().fail(&StageConfig::normal_gain, *this);
   if (!(narrow_margin <= normal_margin && normal_margin <= dynamic_margin)) {
     settings().fail(&StageConfig::normal_margin, *this);
@@ -148,7 +149,7 @@ Confinement confinement(const FieldSet& fields, const Vec2& at, const StageConfi
   Confinement out;
   bin_points(fields, at, config, out);
   out.confined = out.blocked_fraction >= config.confined_fraction;
-  if (out.confined) out.openings = find_openings(out, at, config);
+  if (out.blocked_fraction >= config.confined_release) out.openings = find_openings(out, at, config);
   return out;
 }
 
@@ -206,13 +207,18 @@ void StageSelector::update_temporary(const FieldSet& fields, const Vec2& p, cons
                      way_blocked(fields, p, temporary_->centre, config_.opening_clearance))) {
     temporary_.reset();
   }
-  if (temporary_ || !robot_box.confined || !goal_hidden) return;
-  // The farthest opening the robot can take (paper: the target at the detected opening
-  // farthest from the robot).
+  if (temporary_ || !confined_ || !goal_hidden) return;
+  // Of the openings the robot can drive straight to and through, the one that leads out of
+  // the enclosure: its target the least enclosed (the paper's purpose for the target:
+  // departure), the farthest among equals (the paper's rule). The farthest alone is often
+  // a gap between the furniture and the far end of the room the robot stands in.
+  double least = 2.0;
   for (const Opening& o : robot_box.openings) {
-    if (passable(fields, p, o)) {
+    if (!passable(fields, p, o)) continue;
+    const double enclosed = confinement(fields, o.target, config_).blocked_fraction;
+    if (enclosed < least) {
+      least = enclosed;
       temporary_ = o;
-      return;
     }
   }
 }
@@ -243,17 +249,18 @@ StageDecision StageSelector::select(const FieldSet& fields, const UnicycleState&
   }
 
   const Confinement robot_box = confinement(fields, p, config_);
-  out.robot_confined = robot_box.confined;
+  confined_ = robot_box.confined || (confined_ && robot_box.blocked_fraction >= config_.confined_release);
+  out.robot_confined = confined_;
   update_temporary(fields, p, goal, robot_box);
   if (temporary_) {
     out.goal = temporary_->target;
     out.temporary_goal = true;
   }
-  out.goal_confined = !robot_box.confined && confinement(fields, goal, config_).confined;
+  out.goal_confined = !confined_ && confinement(fields, goal, config_).confined;
   const Vec2 along = phi ? *phi : Vec2(std::cos(robot.theta), std::sin(robot.theta));
   out.passage = passage_width(fields, p, along, config_);
   if (out.stage == Stage::Dynamic) return out;
-  const bool narrow = out.passage < config_.r_narrow || robot_box.confined ||
+  const bool narrow = out.passage < config_.r_narrow || confined_ ||
                       (out.goal_confined && (goal - p).norm() < config_.goal_near);
   out.stage = narrow ? Stage::Narrow : Stage::Normal;
   return out;

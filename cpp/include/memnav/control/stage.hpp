@@ -5,9 +5,11 @@
 //  - Narrow: environment clusters closer than r_narrow to each other inside an L x W
 //    rectangle around the robot along phi (or the heading); or the robot confined by one
 //    cluster (which alone blocks 90 % of N_bin bearing bins within d_confined), which also
-//    places a temporary target through the farthest opening of that cluster (a jump of
-//    d_bin between neighbouring bins) when the goal lies outside the enclosure, kept
-//    until the robot reaches it, sees the goal, or finds the way to the opening blocked;
+//    places a temporary target through an opening of that cluster (a jump of d_bin
+//    between neighbouring bins: the one whose target is least enclosed, the farthest among
+//    equals) when the goal lies outside the enclosure, kept until the robot reaches it,
+//    sees the goal, or finds the way to the opening blocked; a confined robot stays
+//    confined until fewer than confined_release of the bins are blocked;
 //    or the goal confined and the robot near it.
 //  - Normal otherwise.
 
@@ -30,6 +32,7 @@ struct StageConfig {
   int bins = 36;
   double d_confined = 4.0;
   double confined_fraction = 0.9;
+  double confined_release = 0.75;
   double opening_jump = 1.0;
   double opening_depth = 0.8;
   double goal_near = 2.5;
@@ -60,6 +63,9 @@ inline const Settings<StageConfig>& StageConfig::settings() {
             "a bin is blocked by a point nearer than this")
       .real(MEMNAV_MEMBER(StageConfig, confined_fraction), "", Range().gt(0.0).le(1.0),
             "confined when this share of the bins is blocked")
+      .real(MEMNAV_MEMBER(StageConfig, confined_release), "", Range().gt(0.0).le(1.0),
+            "a confined robot stays confined until fewer than this share of the bins is blocked",
+            "stages.confined_release <= stages.confined_fraction")
       .real(MEMNAV_MEMBER(StageConfig, opening_jump), "m", Range().gt(0.0).le(50.0),
             "a d_bin change this large between neighbouring bins marks an opening")
       .real(MEMNAV_MEMBER(StageConfig, opening_depth), "m", Range().ge(0.0).le(50.0),
@@ -102,7 +108,7 @@ struct Confinement {
   bool confined = false;          ///< `enclosing` blocks at least confined_fraction of the bins
   double blocked_fraction = 0.0;  ///< the share of the bins `enclosing` blocks
   int enclosing = -1;             ///< the FieldSet entry that blocks the most bins (-1: none)
-  std::vector<Opening> openings;  ///< when confined: the openings in `enclosing`, the farthest centre first
+  std::vector<Opening> openings;  ///< from confined_release on: the openings in `enclosing`, the farthest centre first
   std::vector<double> d_bin;      ///< nearest environment point per bearing bin [m] (+inf: none)
   std::vector<Vec2> nearest;      ///< that point per bin [m, world] (unset where d_bin is +inf)
   std::vector<int> owner;         ///< its FieldSet entry per bin (-1: none)
@@ -143,18 +149,22 @@ class StageSelector {
   StageDecision select(const FieldSet& fields, const UnicycleState& robot, const Vec2& goal,
                        const std::optional<Vec2>& phi);
   const StageConfig& config() const { return config_; }
-  void reset() { temporary_.reset(); }
+  void reset() {
+    temporary_.reset();
+    confined_ = false;
+  }
 
  private:
   /// Drops the temporary target once reached, once the goal is in view, or once the way to
-  /// its gap is blocked; places one at the farthest opening the robot can take when it is
-  /// confined and the goal hidden.
+  /// its gap is blocked; places one at the reachable opening that leads out most when the
+  /// robot is confined and the goal hidden.
   void update_temporary(const FieldSet& fields, const Vec2& p, const Vec2& goal, const Confinement& robot_box);
   /// Whether the robot at `p` can take opening `o` (see update_temporary).
   bool passable(const FieldSet& fields, const Vec2& p, const Opening& o) const;
 
   StageConfig config_;
   std::optional<Opening> temporary_;  ///< the opening the temporary target goes through
+  bool confined_ = false;               ///< the robot's confinement, with its release threshold
 };
 
 }  // namespace memnav
