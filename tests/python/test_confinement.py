@@ -4,11 +4,11 @@ indicator, openings at jumps of d_bin, and the temporary target through them."""
 import numpy as np
 
 from memnav import _core
-from memnav.eval.control_scenarios import polyline_fields
+from memnav.eval.control_scenarios import TRAP_SCENARIOS, polyline_fields
 
-# An L-shaped office (the hospital's west office): the only door, 0.9 m at x in [-3.3, -2.4]
-# on y = 0, is in the north wall of an alcove that the start (-1.6, -4.6) cannot see into.
-OFFICE = [[(-2.4, 0.0), (0.0, 0.0), (0.0, -7.0), (-2.5, -7.0), (-2.5, -2.0), (-3.5, -2.0), (-3.5, 0.0), (-3.3, 0.0)]]
+# The only door, 0.9 m at x in [-3.3, -2.4] on y = 0, is in the north wall of an alcove that
+# the start (-1.6, -4.6) cannot see into.
+OFFICE = TRAP_SCENARIOS["office"].polylines
 
 
 def first_decision(polylines, at, goal, stages=None):

@@ -6,7 +6,7 @@ import pytest
 
 from memnav import _core
 from memnav.control import BarrierForm, ControlOutcome, QpStatus, Stage
-from memnav.eval.control_scenarios import (CORRIDOR, PERSON_RADIUS, STATIC_SCENARIOS, min_clearance,
+from memnav.eval.control_scenarios import (CORRIDOR, PERSON_RADIUS, STATIC_SCENARIOS, TRAP_SCENARIOS, min_clearance,
                                            polyline_fields, run_head_on, run_static)
 
 
@@ -172,11 +172,10 @@ def test_static_barriers_stay_non_negative_along_trajectories(name):
 
 
 def test_rollouts_follow_their_isoline_round_a_large_cluster():
-    # East of an L-shaped office (outline 25 m) with the goal west of it: the rollouts keep
+    # East of the L-shaped office (contour 50 m) with the goal west of it: the rollouts keep
     # to the robot's isoline in steps of at most max_step; steps of a 40th of the boundary
     # would cut across the office.
-    office = [[(-2.4, 0.0), (0.0, 0.0), (0.0, -7.0), (-2.5, -7.0), (-2.5, -2.0), (-3.5, -2.0), (-3.5, 0.0),
-               (-3.3, 0.0)]]
+    office = TRAP_SCENARIOS["office"].polylines
     cfg = config()
     fields = polyline_fields(office)
     out = _core.McbfController(cfg).step(_core.UnicycleState(1.0, -3.5, np.pi), _core.Command(0.0, 0.0),
@@ -189,3 +188,21 @@ def test_rollouts_follow_their_isoline_round_a_large_cluster():
     assert len(path) > 100
     assert np.all(np.linalg.norm(np.diff(path, axis=0), axis=1) <= 1.05 * cfg.guidance.max_step)  # corrections lengthen a step a little
     assert np.max(np.abs([field.distance(x) - level for x in path])) < 0.05
+
+
+# The local traps of the hospital runs, on known outlines: an L-shaped office whose door the
+# start cannot see, a room across the way with its door on the near side, a long wall with
+# its door at the far end, a C open toward the robot.
+@pytest.mark.parametrize("name", TRAP_SCENARIOS)
+def test_local_traps_are_left_and_the_goal_reached(name):
+    ep, _ = run_static(name, config())
+    assert ep.reached, f"{name}: stopped at {ep.states[-1].round(2)}"
+    assert min_clearance(ep, TRAP_SCENARIOS[name].polylines) >= -0.02
+    if name == "office":
+        assert ep.temporary_goal.any()
+
+
+def test_polyline_boundary_length_is_that_of_the_contour_round_it():
+    # As the scene extractor measures a cluster: both sides of an open outline.
+    fields = polyline_fields([[(0.0, 0.0), (4.0, 0.0)], [(0.0, 1.0), (1.0, 1.0), (1.0, 2.0), (0.0, 2.0), (0.0, 1.0)]])
+    assert [e.boundary_length for e in fields.entries] == pytest.approx([8.0, 4.0])

@@ -15,19 +15,22 @@ from .. import _core
 from ..reference.shapes import boundary_points, true_distance
 from ..sim.kinematic import KinematicEpisode, run_kinematic
 
-__all__ = ["Scenario", "STATIC_SCENARIOS", "CORRIDOR", "PERSON_RADIUS", "polyline_fields", "min_clearance",
+__all__ = ["Scenario", "STATIC_SCENARIOS", "TRAP_SCENARIOS", "CORRIDOR", "PERSON_RADIUS", "polyline_fields", "min_clearance",
            "room", "run_static", "run_head_on"]
 
 
 def polyline_fields(polylines, spacing: float = 0.05, n_max: int = 400) -> _core.FieldSet:
-    """One environment GPDF per polyline, fitted to points every ``spacing`` along it."""
+    """One environment GPDF per polyline, fitted to points every ``spacing`` along it. Its
+    boundary length is that of the contour round it, as the scene extractor measures it:
+    twice an open polyline's length (both sides), a closed one's once."""
     fields = _core.FieldSet()
     cfg = _core.GpdfConfig()
     for k, line in enumerate(polylines):
         line = np.asarray(line, float)
         length = float(np.sum(np.linalg.norm(np.diff(line, axis=0), axis=1)))
         n = int(min(n_max, max(8, length / spacing)))
-        fields.add_gpdf(_core.FieldKind.ENVIRONMENT, k, boundary_points([line], n), length, np.zeros(2), cfg)
+        contour = length if np.allclose(line[0], line[-1]) else 2.0 * length
+        fields.add_gpdf(_core.FieldKind.ENVIRONMENT, k, boundary_points([line], n), contour, np.zeros(2), cfg)
     return fields
 
 
@@ -63,13 +66,31 @@ STATIC_SCENARIOS: dict[str, Scenario] = {
     "goal_in_room": Scenario(_ROOM, (5.0, 3.0, np.pi), (-0.5, 0.5), 90.0),
 }
 
+# The local traps of the hospital runs, drawn as outlines (the perception's fragmentation and
+# cropping left out).
+TRAP_SCENARIOS: dict[str, Scenario] = {
+    # An L-shaped office (the hospital's west office): its only door, 0.9 m, is in the north
+    # wall of an alcove the start cannot see into; the goal is outside, south-east.
+    "office": Scenario([[(-2.4, 0.0), (0.0, 0.0), (0.0, -7.0), (-2.5, -7.0), (-2.5, -2.0), (-3.5, -2.0), (-3.5, 0.0),
+                         (-3.3, 0.0)]], (-1.6, -4.6, -np.pi / 2), (3.0, -9.0), 120.0),
+    # A room across the way, with a door at the near end of its near wall; the goal behind it.
+    "room_behind": Scenario([[(-7.2, 12.0), (-12.5, 12.0), (-12.5, 17.0), (-6.0, 17.0), (-6.0, 12.0), (-6.2, 12.0)]],
+                            (-3.5, 8.0, np.pi / 2), (-10.5, 18.5), 120.0),
+    # A 12 m wall with a 1.4 m door at its far end, met head-on; the goal behind it.
+    "long_wall": Scenario([[(6.5, -10.0), (6.5, -21.6)], [(6.5, -23.0), (6.5, -26.0)], [(6.5, -10.0), (11.0, -10.0)]],
+                          (5.5, -12.0, -np.pi / 2), (8.4, -17.0), 120.0),
+    # A C (the nurses' station) open toward the robot, the goal behind it.
+    "c_trap": Scenario([np.stack([3.5 * np.cos(a), 2.8 + 3.5 * np.sin(a)], 1) for a in [np.linspace(0.0, np.pi, 60)]],
+                       (0.0, 1.4, np.pi / 2), (0.0, 12.5), 120.0),
+}
+
 CORRIDOR = [[(-2.0, -1.5), (14.0, -1.5)], [(-2.0, 1.5), (14.0, 1.5)]]  # 3 m wide
 PERSON_RADIUS = 0.3
 
 
 def run_static(name: str, config: _core.ControllerConfig | None = None, keep_outputs: bool = False):
-    """Runs one of STATIC_SCENARIOS; returns (episode, fields)."""
-    sc = STATIC_SCENARIOS[name]
+    """Runs one of STATIC_SCENARIOS or TRAP_SCENARIOS; returns (episode, fields)."""
+    sc = STATIC_SCENARIOS[name] if name in STATIC_SCENARIOS else TRAP_SCENARIOS[name]
     fields = polyline_fields(sc.polylines)
     ctrl = _core.McbfController(config if config is not None else _core.ControllerConfig())
     return run_kinematic(ctrl, sc.start, sc.goal, lambda t: fields, sc.duration, keep_outputs=keep_outputs), fields
