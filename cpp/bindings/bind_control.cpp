@@ -155,8 +155,18 @@ void bind_control(py::module_& m) {
       .def_readonly("owner", &Confinement::owner)
       .def("hides", &Confinement::hides, py::arg("at"), py::arg("target"));
 
-  m.def("confinement", &confinement, py::arg("fields"), py::arg("at"), py::arg("config"),
-        "The bearing-bin confinement test of `at` and, when confined, its openings.");
+  m.def(
+      "confinement",
+      [](const FieldSet& fields, const Vec2& at, const StageConfig& config, double robot_radius) {
+        return confinement(fields, group_barriers(fields, impassable_gap(robot_radius, config)), at, config);
+      },
+      py::arg("fields"), py::arg("at"), py::arg("config"), py::arg("robot_radius") = 0.25,
+      "The bearing-bin confinement test of `at` against the barriers a robot of radius `robot_radius` [m] "
+      "cannot pass between and, when confined, its openings.");
+  m.def(
+      "barrier_of_entry",
+      [](const FieldSet& fields, double gap) { return group_barriers(fields, gap).of_entry; }, py::arg("fields"),
+      py::arg("gap"), "The barrier (its lowest entry index, -1: not environment) of each FieldSet entry.");
 
   bind_settings<ControllerConfig>(m, "ControllerConfig")
       .def_readwrite("limits", &ControllerConfig::limits)

@@ -1,4 +1,4 @@
-"""The confinement stage on known outlines (paper Sec. III-E.2): the single-cluster
+"""The confinement stage on known outlines (paper Sec. III-E.2): the single-barrier
 indicator, openings at jumps of d_bin, and the temporary target through them."""
 
 import numpy as np
@@ -50,16 +50,26 @@ def test_the_way_is_not_blocked_by_the_wall_beside_its_start():
     assert _core.way_blocked(fields, beside, np.array([2.0, -1.5]), 0.25)  # through it
 
 
-def test_several_clusters_that_block_the_bins_between_them_enclose_nothing():
-    # A ring of radius 2 m cut into four arcs with 0.1 m gaps: the bins are all blocked,
-    # but by four clusters; the same ring as one cluster with a 1 m door encloses.
-    arcs = [np.stack([2.0 * np.cos(a), 2.0 * np.sin(a)], 1)
-            for a in [np.linspace(k * np.pi / 2 + 0.025, (k + 1) * np.pi / 2 - 0.025, 30) for k in range(4)]]
-    split = _core.confinement(polyline_fields(arcs), np.zeros(2), _core.StageConfig())
-    assert max(split.d_bin) < 2.1 and not split.confined
-    one = [np.stack([2.0 * np.cos(a), 2.0 * np.sin(a)], 1) for a in [np.linspace(0.26, 2 * np.pi - 0.26, 120)]]
-    ring = _core.confinement(polyline_fields(one), np.zeros(2), _core.StageConfig())
-    assert ring.confined and ring.enclosing == 0
+def test_clusters_the_robot_can_pass_between_enclose_nothing():
+    # A 1 m corridor, 20 m long: its two walls block every bin between them, but the robot
+    # (0.6 m impassable gap) drives along it; each wall alone blocks half the bins.
+    corridor = [[(-10.0, -0.5), (10.0, -0.5)], [(-10.0, 0.5), (10.0, 0.5)]]
+    c = _core.confinement(polyline_fields(corridor), np.zeros(2), _core.StageConfig())
+    assert max(c.d_bin) < 4.0 and not c.confined and c.blocked_fraction == 0.5
+
+
+def test_a_wall_cut_into_pieces_too_close_to_pass_between_is_one_barrier():
+    # A ring of radius 2 m cut into four arcs with 0.1 m gaps (as the grid cuts a wall at
+    # grazing rays) encloses like the whole ring; pieces 1 m apart are barriers of their own.
+    def ring(gap):
+        half = 0.5 * gap / 2.0  # half the gap's angle on the 2 m ring [rad]
+        return [np.stack([2.0 * np.cos(a), 2.0 * np.sin(a)], 1)
+                for a in [np.linspace(k * np.pi / 2 + half, (k + 1) * np.pi / 2 - half, 30) for k in range(4)]]
+    fields = polyline_fields(ring(0.1))
+    assert list(_core.barrier_of_entry(fields, 0.6)) == [0, 0, 0, 0]
+    split = _core.confinement(fields, np.zeros(2), _core.StageConfig())
+    assert split.confined and split.enclosing == 0 and not split.openings
+    assert list(_core.barrier_of_entry(polyline_fields(ring(1.0)), 0.6)) == [0, 1, 2, 3]
 
 
 def test_a_confined_robot_stays_confined_near_the_door():

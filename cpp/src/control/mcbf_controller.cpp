@@ -51,7 +51,7 @@ void ControllerConfig::validate() const {
 }
 
 McbfController::McbfController(const ControllerConfig& config)
-    : config_(config), guidance_(config.guidance), stages_(config.stages), solver_(config.qp) {
+    : config_(config), guidance_(config.guidance), stages_(config.stages, config.barrier.robot_radius), solver_(config.qp) {
   config_.validate();
 }
 

@@ -53,34 +53,41 @@ bool Confinement::hides(const Vec2& at, const Vec2& target) const {
 namespace {
 
 // d_bin, the point giving it and that point's FieldSet entry, for each of the bearing
-// bins around `at`; and the entry that blocks the most bins on its own (a point nearer
+// bins around `at`; and the barrier that blocks the most bins on its own (a point nearer
 // than d_confined in the bin), with the share of the bins it blocks.
-void bin_points(const FieldSet& fields, const Vec2& at, const StageConfig& config, Confinement& out) {
+void bin_points(const FieldSet& fields, const Barriers& barriers, const Vec2& at, const StageConfig& config,
+                Confinement& out) {
   const auto bins = static_cast<std::size_t>(config.bins);
   out.d_bin.assign(bins, std::numeric_limits<double>::infinity());
   out.nearest.assign(bins, Vec2::Zero());
   out.owner.assign(bins, -1);
-  std::size_t most = 0;
   const auto& entries = fields.entries();
-  std::vector<char> blocks(bins);
+  // blocks[b * bins + bin]: barrier b (its lowest entry index) has a point nearer than
+  // d_confined in that bin.
+  std::vector<char> blocks(entries.size() * bins, 0);
   for (std::size_t k = 0; k < entries.size(); ++k) {
-    if (entries[k].kind != FieldKind::Environment) continue;
-    std::fill(blocks.begin(), blocks.end(), 0);
+    const int barrier = barriers.of_entry[k];
+    if (barrier < 0) continue;
+    char* row = blocks.data() + static_cast<std::size_t>(barrier) * bins;
     for (Eigen::Index i = 0; i < entries[k].points.rows(); ++i) {
       const Vec2 p = entries[k].points.row(i).transpose();
       const double d = (p - at).norm();
       const auto bin = static_cast<std::size_t>(bearing_bin(p - at, config.bins));
-      blocks[bin] |= d < config.d_confined;
+      row[bin] |= d < config.d_confined;
       if (d < out.d_bin[bin]) {
         out.d_bin[bin] = d;
         out.nearest[bin] = p;
         out.owner[bin] = static_cast<int>(k);
       }
     }
-    const auto count = static_cast<std::size_t>(std::count(blocks.begin(), blocks.end(), 1));
+  }
+  std::size_t most = 0;
+  for (std::size_t b = 0; b < entries.size(); ++b) {
+    const auto row = blocks.begin() + static_cast<std::ptrdiff_t>(b * bins);
+    const auto count = static_cast<std::size_t>(std::count(row, row + static_cast<std::ptrdiff_t>(bins), 1));
     if (count > most) {
       most = count;
-      out.enclosing = static_cast<int>(k);
+      out.enclosing = static_cast<int>(b);
     }
   }
   out.blocked_fraction = static_cast<double>(most) / static_cast<double>(bins);
@@ -122,9 +129,10 @@ Opening make_opening(const Vec2& at, const Vec2& jamb, const Vec2& across, doubl
 
 // The openings in the enclosing cluster: one per jump of more than opening_jump between
 // neighbouring bins (a bin with no point is infinitely far) whose nearer side belongs to
-// that cluster, the farthest centre first. A jump from something standing in the room
+// that barrier, the farthest centre first. A jump from something standing in the room
 // (the edge of a desk) to the wall behind it is no way out.
-std::vector<Opening> find_openings(const Confinement& c, const Vec2& at, const StageConfig& config) {
+std::vector<Opening> find_openings(const Confinement& c, const Barriers& barriers, const Vec2& at,
+                                   const StageConfig& config) {
   std::vector<Opening> out;
   const std::size_t n = c.d_bin.size();
   for (std::size_t k = 0; k < n; ++k) {
@@ -132,7 +140,7 @@ std::vector<Opening> find_openings(const Confinement& c, const Vec2& at, const S
     const double a = c.d_bin[k], b = c.d_bin[next];
     if (!(std::isfinite(a) || std::isfinite(b)) || !(std::abs(b - a) > config.opening_jump)) continue;
     const std::size_t near = a < b ? k : next;
-    if (c.owner[near] != c.enclosing) continue;
+    if (c.owner[near] < 0 || barriers.of_entry[static_cast<std::size_t>(c.owner[near])] != c.enclosing) continue;
     Vec2 across;
     if (!other_side(c, near, a < b ? 1 : -1, config.opening_jump, across)) continue;
     out.push_back(make_opening(at, c.nearest[near], across, config.opening_depth));
@@ -145,11 +153,65 @@ std::vector<Opening> find_openings(const Confinement& c, const Vec2& at, const S
 
 }  // namespace
 
-Confinement confinement(const FieldSet& fields, const Vec2& at, const StageConfig& config) {
+namespace {
+
+// Whether two point sets come closer than `gap`: their boxes first, then the points.
+bool closer_than(const PointsXY& a, const PointsXY& b, double gap) {
+  if (a.rows() == 0 || b.rows() == 0) return false;
+  const Eigen::RowVector2d lo_a = a.colwise().minCoeff(), hi_a = a.colwise().maxCoeff();
+  const Eigen::RowVector2d lo_b = b.colwise().minCoeff(), hi_b = b.colwise().maxCoeff();
+  if ((lo_a.array() - gap > hi_b.array()).any() || (lo_b.array() - gap > hi_a.array()).any()) return false;
+  const double gap2 = gap * gap;
+  for (Eigen::Index i = 0; i < a.rows(); ++i) {
+    if (((b.rowwise() - a.row(i)).rowwise().squaredNorm().array() < gap2).any()) return true;
+  }
+  return false;
+}
+
+int find_root(std::vector<int>& parent, int i) {
+  while (parent[static_cast<std::size_t>(i)] != i) {
+    parent[static_cast<std::size_t>(i)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(i)])];
+    i = parent[static_cast<std::size_t>(i)];
+  }
+  return i;
+}
+
+}  // namespace
+
+Barriers group_barriers(const FieldSet& fields, double gap) {
+  const auto& entries = fields.entries();
+  const auto n = static_cast<int>(entries.size());
+  std::vector<int> parent(entries.size());
+  for (int i = 0; i < n; ++i) parent[static_cast<std::size_t>(i)] = i;
+  const auto environment = [&entries](int i) { return entries[static_cast<std::size_t>(i)].kind == FieldKind::Environment; };
+  for (int i = 0; i < n; ++i) {
+    if (!environment(i)) continue;
+    for (int j = i + 1; j < n; ++j) {
+      if (!environment(j) || find_root(parent, i) == find_root(parent, j)) continue;
+      if (closer_than(entries[static_cast<std::size_t>(i)].points, entries[static_cast<std::size_t>(j)].points, gap)) {
+        // The lower index as root keeps each barrier named by its lowest entry.
+        const int a = find_root(parent, i), b = find_root(parent, j);
+        parent[static_cast<std::size_t>(std::max(a, b))] = std::min(a, b);
+      }
+    }
+  }
+  Barriers out;
+  out.of_entry.assign(entries.size(), -1);
+  for (int i = 0; i < n; ++i) {
+    if (environment(i)) out.of_entry[static_cast<std::size_t>(i)] = find_root(parent, i);
+  }
+  return out;
+}
+
+double impassable_gap(double robot_radius, const StageConfig& config) {
+  return 2.0 * (robot_radius + config.normal_margin);
+}
+
+Confinement confinement(const FieldSet& fields, const Barriers& barriers, const Vec2& at, const StageConfig& config) {
   Confinement out;
-  bin_points(fields, at, config, out);
+  bin_points(fields, barriers, at, config, out);
   out.confined = out.blocked_fraction >= config.confined_fraction;
-  if (out.blocked_fraction >= config.confined_release) out.openings = find_openings(out, at, config);
+  if (out.blocked_fraction >= config.confined_release) out.openings = find_openings(out, barriers, at, config);
   return out;
 }
 
@@ -194,10 +256,13 @@ double passage_width(const FieldSet& fields, const Vec2& at, const Vec2& directi
   return std::sqrt(best2);
 }
 
-StageSelector::StageSelector(const StageConfig& config) : config_(config) { config_.validate(); }
+StageSelector::StageSelector(const StageConfig& config, double robot_radius)
+    : config_(config), gap_(impassable_gap(robot_radius, config)) {
+  config_.validate();
+}
 
-void StageSelector::update_temporary(const FieldSet& fields, const Vec2& p, const Vec2& goal,
-                                     const Confinement& robot_box) {
+void StageSelector::update_temporary(const FieldSet& fields, const Barriers& barriers, const Vec2& p,
+                                     const Vec2& goal, const Confinement& robot_box) {
   // The temporary target lives until the robot reaches it: near the door, still inside,
   // the robot is no longer confined (the door's bins open up), and dropping the target
   // there leaves it facing the wall between it and the real goal.
@@ -215,7 +280,7 @@ void StageSelector::update_temporary(const FieldSet& fields, const Vec2& p, cons
   double least = 2.0;
   for (const Opening& o : robot_box.openings) {
     if (!passable(fields, p, o)) continue;
-    const double enclosed = confinement(fields, o.target, config_).blocked_fraction;
+    const double enclosed = confinement(fields, barriers, o.target, config_).blocked_fraction;
     if (enclosed < least) {
       least = enclosed;
       temporary_ = o;
@@ -248,15 +313,16 @@ StageDecision StageSelector::select(const FieldSet& fields, const UnicycleState&
     }
   }
 
-  const Confinement robot_box = confinement(fields, p, config_);
+  const Barriers barriers = group_barriers(fields, gap_);
+  const Confinement robot_box = confinement(fields, barriers, p, config_);
   confined_ = robot_box.confined || (confined_ && robot_box.blocked_fraction >= config_.confined_release);
   out.robot_confined = confined_;
-  update_temporary(fields, p, goal, robot_box);
+  update_temporary(fields, barriers, p, goal, robot_box);
   if (temporary_) {
     out.goal = temporary_->target;
     out.temporary_goal = true;
   }
-  out.goal_confined = !confined_ && confinement(fields, goal, config_).confined;
+  out.goal_confined = !confined_ && confinement(fields, barriers, goal, config_).confined;
   const Vec2 along = phi ? *phi : Vec2(std::cos(robot.theta), std::sin(robot.theta));
   out.passage = passage_width(fields, p, along, config_);
   if (out.stage == Stage::Dynamic) return out;

@@ -4,12 +4,12 @@
 //  - Dynamic: a dynamic field closer than r_close that approaches faster than v_close.
 //  - Narrow: environment clusters closer than r_narrow to each other inside an L x W
 //    rectangle around the robot along phi (or the heading); or the robot confined by one
-//    cluster (which alone blocks 90 % of N_bin bearing bins within d_confined), which also
-//    places a temporary target through an opening of that cluster (a jump of d_bin
-//    between neighbouring bins: the one whose target is least enclosed, the farthest among
-//    equals) when the goal lies outside the enclosure, kept until the robot reaches it,
-//    sees the goal, or finds the way to the opening blocked; a confined robot stays
-//    confined until fewer than confined_release of the bins are blocked;
+//    barrier (clusters it cannot pass between, which alone block 90 % of N_bin bearing
+//    bins within d_confined), which also places a temporary target through an opening of
+//    that barrier (a jump of d_bin between neighbouring bins: the one whose target is least
+//    enclosed, the farthest among equals) when the goal lies outside the enclosure, kept
+//    until the robot reaches it, sees the goal, or finds the way to the opening blocked; a
+//    confined robot stays confined until fewer than confined_release of the bins are blocked;
 //    or the goal confined and the robot near it.
 //  - Normal otherwise.
 
@@ -100,14 +100,30 @@ struct Opening {
   double width = 0.0;          ///< |across - jamb| [m]
 };
 
-/// The paper's confinement indicator: the point is enclosed by a single environment
-/// cluster, which alone blocks (has a point nearer than d_confined in) at least
-/// confined_fraction of the N_bin bearing bins. Several clusters that block the bins
-/// between them (the legs of a row of shelves, the two walls of a corridor) enclose nothing.
+/// The environment clusters the robot cannot pass between, as barriers: entries whose
+/// points come closer than `gap` to each other share a barrier. A wall that the grid or the
+/// clustering cut into pieces at a grazing ray is one barrier; the legs of a row of shelves,
+/// the two walls of a corridor or the jambs of a door are not.
+struct Barriers {
+  std::vector<int> of_entry;  ///< the barrier of each FieldSet entry: its lowest entry index (-1: not environment)
+};
+
+/// Groups the environment entries of `fields` into barriers (see Barriers).
+Barriers group_barriers(const FieldSet& fields, double gap);
+
+/// The widest gap between two clusters that the robot of radius `robot_radius` [m] cannot
+/// drive through in the normal stage: 2 (r + delta_normal) [m].
+double impassable_gap(double robot_radius, const StageConfig& config);
+
+/// The paper's confinement indicator, with a barrier (Barriers) in place of its single
+/// cluster: the point is enclosed by one barrier, which alone blocks (has a point nearer
+/// than d_confined in) at least confined_fraction of the N_bin bearing bins. Several
+/// barriers that block the bins between them (the legs of a row of shelves, the two walls
+/// of a corridor) enclose nothing.
 struct Confinement {
   bool confined = false;          ///< `enclosing` blocks at least confined_fraction of the bins
   double blocked_fraction = 0.0;  ///< the share of the bins `enclosing` blocks
-  int enclosing = -1;             ///< the FieldSet entry that blocks the most bins (-1: none)
+  int enclosing = -1;             ///< the barrier that blocks the most bins (Barriers::of_entry; -1: none)
   std::vector<Opening> openings;  ///< from confined_release on: the openings in `enclosing`, the farthest centre first
   std::vector<double> d_bin;      ///< nearest environment point per bearing bin [m] (+inf: none)
   std::vector<Vec2> nearest;      ///< that point per bin [m, world] (unset where d_bin is +inf)
@@ -118,8 +134,8 @@ struct Confinement {
   bool hides(const Vec2& at, const Vec2& target) const;
 };
 
-/// Bearing-bin confinement test of `at` against the environment clusters of `fields`.
-Confinement confinement(const FieldSet& fields, const Vec2& at, const StageConfig& config);
+/// Bearing-bin confinement test of `at` against the barriers of the environment clusters of `fields`.
+Confinement confinement(const FieldSet& fields, const Barriers& barriers, const Vec2& at, const StageConfig& config);
 
 /// Whether the straight way from `from` to `to`, from `clearance` ahead of `from` on,
 /// passes within `clearance` of an environment point: an "opening" seen through a part of
@@ -145,7 +161,8 @@ struct StageDecision {
 /// Keeps the temporary target between cycles.
 class StageSelector {
  public:
-  explicit StageSelector(const StageConfig& config = StageConfig{});
+  /// `robot_radius` [m] sets the impassable gap between clusters (impassable_gap).
+  explicit StageSelector(const StageConfig& config = StageConfig{}, double robot_radius = 0.25);
   StageDecision select(const FieldSet& fields, const UnicycleState& robot, const Vec2& goal,
                        const std::optional<Vec2>& phi);
   const StageConfig& config() const { return config_; }
@@ -158,11 +175,13 @@ class StageSelector {
   /// Drops the temporary target once reached, once the goal is in view, or once the way to
   /// its gap is blocked; places one at the reachable opening that leads out most when the
   /// robot is confined and the goal hidden.
-  void update_temporary(const FieldSet& fields, const Vec2& p, const Vec2& goal, const Confinement& robot_box);
+  void update_temporary(const FieldSet& fields, const Barriers& barriers, const Vec2& p, const Vec2& goal,
+                        const Confinement& robot_box);
   /// Whether the robot at `p` can take opening `o` (see update_temporary).
   bool passable(const FieldSet& fields, const Vec2& p, const Opening& o) const;
 
   StageConfig config_;
+  double gap_;                         ///< impassable_gap [m]
   std::optional<Opening> temporary_;  ///< the opening the temporary target goes through
   bool confined_ = false;               ///< the robot's confinement, with its release threshold
 };
