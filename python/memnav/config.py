@@ -132,6 +132,8 @@ def _py(section: str, key: str, default: Any, unit: str, doc: str, *, ge=None, g
 
 
 _PYTHON_SETTINGS = (
+    _py("control", "controller", "mcbf", "", "the local controller the navigator runs (memnav.controllers): mcbf, "
+        "the paper's stage-adaptive MCBF-QP on memnav's fields", choices=("mcbf",)),
     _py("route", "enabled", True, "", "false: steer straight to the goal, the paper's local guidance only"),
     _py("route", "replan_period", 0.5, "s", "the route is replanned at scans at least this far apart", ge=0.0, le=10.0),
     _py("perception", "mode", "fusion", "", "fusion: LiDAR and camera masks (LiDAR alone while no images arrive); "

@@ -2,12 +2,13 @@
 
 It owns the pipeline of the C++ core: the people perception (``memnav.perception``: LiDAR
 branch, camera masks, cross-checks, tracker), the occupancy grid (memory), the scene
-extractor, the distance fields, the route planner and the MCBF-QP controller. Images are
+extractor, the distance fields, the route planner and the local controller
+(``control.controller``: the MCBF-QP, or a baseline of the paper's Table I; all follow
+``memnav.controllers.LocalController``). Images are
 segmented when they arrive (``update_images``); perception and mapping run at the scan
 rate (``update_scan``), with the latest masks while they are recent
 (``perception.image_timeout``) and on the LiDAR alone otherwise; control runs at its own,
-faster rate (``control``) on the latest fields, with the people moved along their
-velocities to the control time. The route over the remembered grid is replanned at scans
+faster rate (``control``) on the latest scan's view. The route over the remembered grid is replanned at scans
 (``route.replan_period``) and whenever the goal changes; the controller steers to its
 waypoint.
 
@@ -18,7 +19,7 @@ Example::
     nav.update_images(rgb_images, cameras, stamp, lidar_pose_4x4)   # one per camera: PinholeCamera
     nav.update_scan(points_xyz, lidar_pose_4x4, stamp)     # sensor frame [m], sensor -> world
     cmd = nav.control((x, y, yaw), (v, omega), goal_xy, stamp)
-    cmd.v, cmd.omega, cmd.stage, cmd.outcome, cmd.solver_status
+    cmd.v, cmd.omega, cmd.outcome, cmd.solver_status, cmd.stage
 
 With ``perception.mode: external`` the people come from your own tracker instead:
 ``nav.update_tracks(tracks, stamp)`` before each scan.
@@ -33,7 +34,7 @@ import numpy as np
 
 from . import _core
 from .config import MemnavConfig
-from .control import Controller
+from .controllers import ControlStep, SensorView, make_controller
 from .field import FieldSet
 from .geometry import as_points_xyz, as_pose_matrix, as_tracks
 from .mapping import OccupancyGrid
@@ -45,22 +46,30 @@ __all__ = ["Navigator", "NavCommand", "ScanUpdate", "ImageUpdate", "as_pinhole_c
 
 @dataclass
 class NavCommand:
-    """One control step's answer: v [m/s], omega [rad/s], the stage, what the controller
-    decided (``outcome``: NOMINAL, CONSTRAINED, LEAST_VIOLATION or BRAKING, see
-    :class:`memnav.control.Controller`) and what the solver achieved on the step's QP
-    (``solver_status``: SOLVED, SOLVED_INACCURATE, PRIMAL_INFEASIBLE or MAX_ITERATIONS), and
-    the controller's full ``ControlOutput`` as ``diagnostics``; ``step_ms`` is the wall time
-    of the whole ``control`` call [ms]; ``waypoint`` the point on the route the controller
-    steered to (x, y) [m] (the goal itself with ``route.enabled: false``)."""
+    """One control step's answer: v [m/s], omega [rad/s], what the controller decided
+    (``outcome``: NOMINAL, CONSTRAINED, LEAST_VIOLATION or BRAKING, see
+    :class:`memnav.control.Controller`), what its solver achieved (``solver_status``:
+    SOLVED, SOLVED_INACCURATE, PRIMAL_INFEASIBLE or MAX_ITERATIONS; None for a controller
+    that solves no optimisation), the MCBF stage (None for a controller without stages),
+    whether a temporary target steered the step, and the controller's own record as
+    ``diagnostics`` (the MCBF's ``ControlOutput``); ``step_ms`` is the wall time of the
+    whole ``control`` call [ms]; ``waypoint`` the point on the route the controller steered
+    to (x, y) [m] (the goal itself with ``route.enabled: false``)."""
 
     v: float
     omega: float
-    stage: _core.Stage
     outcome: _core.ControlOutcome
-    solver_status: _core.QpStatus
-    diagnostics: _core.ControlOutput
+    solver_status: _core.QpStatus | None
+    stage: _core.Stage | None
+    temporary_goal: bool
+    diagnostics: object
     step_ms: float
     waypoint: np.ndarray | None = None
+
+    @classmethod
+    def of(cls, step: ControlStep, step_ms: float, waypoint: np.ndarray) -> "NavCommand":
+        return cls(step.v, step.omega, step.outcome, step.solver_status, step.stage, step.temporary_goal,
+                   step.diagnostics, step_ms, waypoint)
 
 
 @dataclass
@@ -125,18 +134,18 @@ class Navigator:
 
     def reset(self) -> None:
         """A new episode in a new place: a fresh people perception (tracks and masks), grid,
-        scene extractor, controller and route planner; no scene, fields, tracks, route goal or
-        position. The configuration and the segmenter stay."""
+        scene extractor, local controller and route planner; no scene, fields, tracks, route
+        goal or position. The configuration and the segmenter stay."""
         self.perception = PeoplePerception(self.config.perception) if self.config.perception.mode != "external" \
             else None
         self.grid = OccupancyGrid(self.config.grid)
         self.extractor = SceneExtractor(self.config.scene, self.config.robot)
-        self.controller = Controller(self.config)
+        self.controller = make_controller(self.config)
         route = self.config.route
         self.route_planner = _core.RoutePlanner(route.to_core(self.config.robot)) if route.enabled else None
         self.scene = None
-        self.fields: FieldSet | None = None
-        self._fields_stamp = 0.0               # [s] when the fields were built
+        self.fields: FieldSet | None = None    # None too while the controller uses no fields
+        self._observed = False                 # the controller has seen a scan
         self._tracks: list = []                # _core.Track in use, world frame
         self._tracks_stamp = 0.0               # [s] when they were estimated
         self._route_goal: np.ndarray | None = None  # (x, y) [m] the route was last planned to
@@ -212,14 +221,24 @@ class Navigator:
             perception_ms = (time.perf_counter() - t0) * 1e3
         tracks = self._tracks_at(stamp)
         stats = self.grid.integrate(points, pose, tracks=tracks)
-        self.scene = self.extractor.extract(self.grid, pose[:2, 3], tracks)
-        self.fields = FieldSet.from_scene(self.scene, tracks, self.config.fields, previous=self.fields)
-        self._fields_stamp = stamp
+        if self.controller.uses_fields:
+            self.scene = self.extractor.extract(self.grid, pose[:2, 3], tracks)
+            self.fields = FieldSet.from_scene(self.scene, tracks, self.config.fields, previous=self.fields)
+        self.controller.observe(SensorView(stamp, pose, self._obstacle_points(points, pose), self.grid, tracks,
+                                           self.fields))
+        self._observed = True
         start = self._position if self._position is not None else pose[:2, 3]
         route = self._replan_if_due(start, self._route_goal, stamp, at_scan=True)
-        s = self.fields.core.stats
-        return ScanUpdate(stats, len(self.scene.environment), len(self.scene.dynamic), s.fitted, s.reused,
-                          (time.perf_counter() - t0) * 1e3, route, self.perception_mode, perception_ms, tracks)
+        fitted, reused = (self.fields.core.stats.fitted, self.fields.core.stats.reused) if self.fields else (0, 0)
+        sets = (len(self.scene.environment), len(self.scene.dynamic)) if self.scene is not None else (0, 0)
+        return ScanUpdate(stats, *sets, fitted, reused, (time.perf_counter() - t0) * 1e3, route,
+                          self.perception_mode, perception_ms, tracks)
+
+    def _obstacle_points(self, points: np.ndarray, pose: np.ndarray) -> np.ndarray:
+        """The scan's returns within the grid's height band, (M, 2) world frame [m]."""
+        world = points @ pose[:3, :3].T + pose[:3, 3]
+        band = (world[:, 2] >= self.config.grid.z_min) & (world[:, 2] <= self.config.grid.z_max)
+        return np.ascontiguousarray(world[band, :2])
 
     def _replan_if_due(self, start, goal, stamp: float, at_scan: bool) -> _core.Route | None:
         """The one place the route is planned, from ``start`` to ``goal`` (x, y) [m] at
@@ -250,7 +269,7 @@ class Navigator:
         """The command for the robot at ``pose`` (x [m], y [m], yaw [rad]) that applied
         ``velocity`` (v [m/s], omega [rad/s]) during the last period, toward ``goal``
         (x, y) [m], at ``stamp`` [s]. Raises RuntimeError before the first scan."""
-        if self.fields is None:
+        if not self._observed:
             raise RuntimeError("Navigator.control() before the first update_scan(): there is nothing to steer by")
         t0 = time.perf_counter()
         goal = np.asarray(goal, dtype=float)
@@ -260,8 +279,5 @@ class Navigator:
         if self.route_planner is not None:
             self._replan_if_due(self._position, goal, stamp, at_scan=False)
             target = self.route_planner.waypoint(self._position, goal)
-        fields = self.fields.core.advanced(stamp - self._fields_stamp)
-        out = self.controller.step(pose, velocity, target, fields)
-        ms = (time.perf_counter() - t0) * 1e3
-        return NavCommand(out.command.v, out.command.omega, out.stage, out.outcome, out.solver_status, out, ms,
-                          np.asarray(target))
+        step = self.controller.step(pose, velocity, target, stamp)
+        return NavCommand.of(step, (time.perf_counter() - t0) * 1e3, np.asarray(target))

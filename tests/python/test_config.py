@@ -137,6 +137,8 @@ def yaml_dir(tmp_path_factory):
 
 @pytest.mark.parametrize("s", settings(), ids=lambda s: s.name)
 def test_every_key_round_trips_through_yaml(s, yaml_dir):
+    if s.type == "choice" and len(s.choices) == 1:
+        pytest.skip(f"{s.name} has one choice: no other value to round-trip")
     cfg = MemnavConfig()
     changed = cfg.replace(s.name, _other_valid_value(s, cfg))
     assert changed != cfg

@@ -251,15 +251,15 @@ class _EpisodeRun:
         self.rec.stages.append(cmd.stage)
         self.rec.outcomes.append(cmd.outcome)
         self.rec.solver_statuses.append(cmd.solver_status)
-        self.rec.temporary.append(cmd.diagnostics.decision.temporary_goal)
+        self.rec.temporary.append(cmd.temporary_goal)
         self.rec.step_ms.append(cmd.step_ms)
 
     def _keep_frame(self, t: float, people_now: list, cmd) -> None:
-        decision, route = cmd.diagnostics.decision, self.nav.route
+        route = self.nav.route
         self.rec.frames.append({"t": t, "state": (self.state.x, self.state.y, self.state.theta),
                                 "people": [p for p, _ in people_now], "hits": self.rec.last_hits,
                                 "fields": self.nav.fields, "stage": cmd.stage,
-                                "temporary": np.array(decision.goal) if decision.temporary_goal else None,
+                                "temporary": np.array(cmd.diagnostics.decision.goal) if cmd.temporary_goal else None,
                                 "waypoint": cmd.waypoint, "route": route.path if route is not None else None,
                                 "tracks": self.nav.tracks})
 

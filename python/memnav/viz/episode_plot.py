@@ -19,9 +19,15 @@ from .grid_plot import draw_truth  # noqa: E402
 
 __all__ = ["plot_trajectory", "plot_timeline", "plot_cameras", "animate_episode", "STAGE_COLOURS", "OUTCOME_COLOURS"]
 
-STAGE_COLOURS = {_core.Stage.NORMAL: "tab:green", _core.Stage.NARROW: "tab:orange", _core.Stage.DYNAMIC: "tab:red"}
+# None: a controller without stages (a baseline).
+STAGE_COLOURS = {_core.Stage.NORMAL: "tab:green", _core.Stage.NARROW: "tab:orange", _core.Stage.DYNAMIC: "tab:red",
+                 None: "tab:gray"}
 OUTCOME_COLOURS = {_core.ControlOutcome.NOMINAL: "tab:green", _core.ControlOutcome.CONSTRAINED: "tab:blue",
                    _core.ControlOutcome.LEAST_VIOLATION: "tab:orange", _core.ControlOutcome.BRAKING: "tab:red"}
+
+
+def _stage_name(stage) -> str:
+    return "no" if stage is None else str(stage).split(".")[-1].lower()
 
 
 def _truth_image(ax, truth):
@@ -56,7 +62,8 @@ def plot_trajectory(episode, world, path: str | Path) -> Path:
         colours = [STAGE_COLOURS[s] for s in episode.stages[: len(segments)]]
         ax.add_collection(LineCollection(segments, colors=colours, linewidths=2.0))
     for stage, colour in STAGE_COLOURS.items():
-        ax.plot([], [], "-", color=colour, lw=2, label=f"robot, {str(stage).split('.')[-1].lower()} stage")
+        if stage in episode.stages:
+            ax.plot([], [], "-", color=colour, lw=2, label=f"robot, {_stage_name(stage)} stage")
     ax.plot(*xy[0], "o", color="tab:blue", ms=9, label="start")
     ax.plot(*episode.goal, "*", color="tab:red", ms=15, label="goal")
     m = episode.metrics
@@ -100,10 +107,10 @@ def plot_timeline(episode, path: str | Path) -> Path:
     path = Path(path)
     t = np.arange(len(episode.stages)) * episode.dt
     fig, axes = plt.subplots(4, 1, figsize=(10, 7.5), sharex=True)
-    order = [_core.Stage.NORMAL, _core.Stage.NARROW, _core.Stage.DYNAMIC]
+    order = list(STAGE_COLOURS)
     level = np.array([order.index(s) for s in episode.stages])
     axes[0].scatter(t, level, c=[STAGE_COLOURS[s] for s in episode.stages], s=4)
-    axes[0].set_yticks(range(3), ["normal", "narrow", "dynamic"])
+    axes[0].set_yticks(range(len(order)), [_stage_name(s) for s in order])
     temp = episode.temporary_goal[: len(t)]
     if temp.any():
         axes[0].fill_between(t, -0.4, 2.4, where=temp, color="tab:orange", alpha=0.15, label="temporary target")
@@ -172,7 +179,7 @@ def animate_episode(episode, world, path: str | Path, fps: int = 8) -> Path:
         ax.set_xlim(x - 6, x + 6)
         ax.set_ylim(y - 6, y + 6)
         ax.set_aspect("equal")
-        ax.set_title(f"t = {f['t']:.1f} s, {str(f['stage']).split('.')[-1].lower()} stage")
+        ax.set_title(f"t = {f['t']:.1f} s, {_stage_name(f['stage'])} stage")
 
     anim = FuncAnimation(fig, draw, frames=len(frames))
     anim.save(path, writer=PillowWriter(fps=fps))
