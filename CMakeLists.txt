@@ -30,6 +30,10 @@ list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/third_party/cmake)
 include(MemnavDependencies)
 
 add_library(memnav_core STATIC
+  cpp/src/baselines/dwa/critics.cpp
+  cpp/src/baselines/dwa/dwa_planner.cpp
+  cpp/src/baselines/dwa/local_costmap.cpp
+  cpp/src/baselines/dwa/trajectory.cpp
   cpp/src/core/point_sets.cpp
   cpp/src/field/circle_field.cpp
   cpp/src/field/field_set.cpp
@@ -86,6 +90,7 @@ if(MEMNAV_BUILD_PYTHON)
     cpp/bindings/bind_sim.cpp
     cpp/bindings/bind_planning.cpp
     cpp/bindings/bind_perception.cpp
+    cpp/bindings/bind_baselines.cpp
   )
   target_link_libraries(_core PRIVATE memnav_core)
   install(TARGETS _core LIBRARY DESTINATION memnav)

@@ -14,6 +14,7 @@ void bind_control(py::module_& m);
 void bind_sim(py::module_& m);
 void bind_planning(py::module_& m);
 void bind_perception(py::module_& m);
+void bind_baselines(py::module_& m);
 }  // namespace memnav::bindings
 
 PYBIND11_MODULE(_core, m) {
@@ -26,4 +27,5 @@ PYBIND11_MODULE(_core, m) {
   memnav::bindings::bind_sim(m);
   memnav::bindings::bind_planning(m);
   memnav::bindings::bind_perception(m);
+  memnav::bindings::bind_baselines(m);
 }

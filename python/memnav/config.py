@@ -33,7 +33,7 @@ from . import _core
 
 __all__ = ["ConfigError", "Setting", "RobotConfig", "GridConfig", "SceneConfig", "FieldsConfig", "ControlConfig",
            "GuidanceConfig", "StagesConfig", "YieldingConfig", "RouteConfig", "PerceptionConfig", "QpConfig",
-           "SimConfig", "MemnavConfig", "settings", "describe"]
+           "DwaConfig", "SimConfig", "MemnavConfig", "settings", "describe"]
 
 
 class ConfigError(ValueError):
@@ -133,7 +133,8 @@ def _py(section: str, key: str, default: Any, unit: str, doc: str, *, ge=None, g
 
 _PYTHON_SETTINGS = (
     _py("control", "controller", "mcbf", "", "the local controller the navigator runs (memnav.controllers): mcbf, "
-        "the paper's stage-adaptive MCBF-QP on memnav's fields", choices=("mcbf",)),
+        "the paper's stage-adaptive MCBF-QP on memnav's fields; dwa, the dynamic window approach as Nav2's DWB "
+        "with its default critics on the remembered grid", choices=("mcbf", "dwa")),
     _py("route", "enabled", True, "", "false: steer straight to the goal, the paper's local guidance only"),
     _py("route", "replan_period", 0.5, "s", "the route is replanned at scans at least this far apart", ge=0.0, le=10.0),
     _py("perception", "mode", "fusion", "", "fusion: LiDAR and camera masks (LiDAR alone while no images arrive); "
@@ -195,6 +196,8 @@ _SECTIONS = {
     "perception": "People perception (paper Sec. III-B): the LiDAR branch, the cross-checks with the camera "
                   "masks, the tracker, and the segmenter (docs/perception.md).",
     "qp": "The ProxQP solve of the controller's QP.",
+    "dwa": "The DWA baseline (Fox et al. 1997) as Nav2's DWB local planner with its default critics and "
+           "local costmap (Nav2's default configuration; docs of memnav.controllers.dwa).",
     "sim": "The simulator and the runner (paper Sec. IV-A): sensors, cameras, people, noise, timing.",
 }
 
@@ -363,6 +366,17 @@ class QpConfig(_Section):
         return self._core("QpSettings")
 
 
+@_section("dwa")
+class DwaConfig(_Section):
+    def to_core(self, robot: RobotConfig, control: ControlConfig) -> _core.DwaConfig:
+        """The C++ config: this section with the robot's limits and radius and the control period."""
+        out = self._core("DwaConfig")
+        out.limits = robot.to_core_limits()
+        out.robot_radius = robot.radius
+        out.dt = control.dt
+        return out
+
+
 @_section("sim")
 class SimConfig(_Section):
     def lidar_config(self) -> _core.LidarConfig:
@@ -388,6 +402,7 @@ class MemnavConfig:
     route: RouteConfig = field(default_factory=RouteConfig)
     perception: PerceptionConfig = field(default_factory=PerceptionConfig)
     qp: QpConfig = field(default_factory=QpConfig)
+    dwa: DwaConfig = field(default_factory=DwaConfig)
     sim: SimConfig = field(default_factory=SimConfig)
 
     def __post_init__(self) -> None:

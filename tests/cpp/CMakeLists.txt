@@ -25,6 +25,7 @@ add_executable(memnav_tests
   test_cross_validation.cpp
   test_people_tracker.cpp
   test_settings.cpp
+  test_dwa.cpp
 )
 # PCL's Euclidean clustering is the reference the LiDAR branch's clustering is tested against.
 find_package(PCL 1.12 REQUIRED COMPONENTS common kdtree search segmentation)

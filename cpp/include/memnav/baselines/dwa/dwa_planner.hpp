@@ -1,0 +1,61 @@
+#pragma once
+// The dynamic window approach (Fox, Burgard and Thrun 1997) as Nav2's DWB local planner
+// with its default critics, over memnav's remembered occupancy grid: at each scan the local
+// costmap is rebuilt around the robot (local_costmap.hpp); at each control period every
+// command of the dynamic window is rolled out (trajectory.hpp) and scored by the critics
+// (critics.hpp) against a straight global plan from the robot to the target, and the
+// legal rollout of least total score gives the command. With no legal rollout DWB fails
+// and the robot stops: the brake within the acceleration limits.
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "memnav/baselines/dwa/critics.hpp"
+#include "memnav/control/mcbf_controller.hpp"
+
+namespace memnav {
+
+struct DwaOutput {
+  Command command;
+  /// Nominal: every sampled rollout was legal; Constrained: critics ruled some out and the
+  /// best of the rest was taken; Braking: none was legal (or the plan missed the costmap).
+  ControlOutcome outcome = ControlOutcome::Nominal;
+  int sampled = 0;          ///< rollouts scored
+  int legal = 0;            ///< of which legal
+  std::map<std::string, int> rejected;  ///< rollouts ruled out, by the critic that did
+  CriticScores best;        ///< the chosen rollout's scores
+  Trajectory trajectory;    ///< the chosen rollout (empty poses when braking)
+  double total_us = 0.0;    ///< whole step
+};
+
+class DwaPlanner {
+ public:
+  /// Throws std::invalid_argument for a bad config.
+  explicit DwaPlanner(const DwaConfig& config = DwaConfig{});
+
+  /// Rebuilds the local costmap around `center` (x, y) [m] from the grid and the scan's
+  /// returns `scan_xy` (N x 2, world frame [m]).
+  void update_costmap(const OccupancyGrid& grid, const Eigen::Ref<const PointsXY>& scan_xy, const Vec2& center);
+
+  /// One control period at state `s`, `last` the command applied during the previous one,
+  /// toward `target` [m, world]. Throws std::logic_error before the first costmap.
+  DwaOutput step(const UnicycleState& s, const Command& last, const Vec2& target);
+
+  /// A new episode: no costmap, no target, critics reset.
+  void reset();
+
+  const DwaConfig& config() const { return config_; }
+  const LocalCostmap& costmap() const { return costmap_; }
+  const DwbCritics& critics() const { return critics_; }
+
+ private:
+  DwaConfig config_;
+  LocalCostmap costmap_;
+  DwbCritics critics_;
+  bool has_target_ = false;
+  Vec2 target_ = Vec2::Zero();
+  Trajectory scratch_;
+};
+
+}  // namespace memnav
