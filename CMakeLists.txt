@@ -32,6 +32,7 @@ include(MemnavDependencies)
 add_library(memnav_core STATIC
   cpp/src/baselines/dwa/critics.cpp
   cpp/src/baselines/dwa/dwa_planner.cpp
+  cpp/src/baselines/dwa/global_plan.cpp
   cpp/src/baselines/dwa/local_costmap.cpp
   cpp/src/baselines/dwa/trajectory.cpp
   cpp/src/core/point_sets.cpp

@@ -64,7 +64,7 @@ void bind_baselines(py::module_& m) {
       .def(py::init<const DwaConfig&>(), py::arg("config"))
       .def("update_costmap", &DwaPlanner::update_costmap, py::arg("grid"), py::arg("scan_xy"), py::arg("center"),
            py::call_guard<py::gil_scoped_release>())
-      .def("step", &DwaPlanner::step, py::arg("state"), py::arg("last"), py::arg("target"),
+      .def("step", &DwaPlanner::step, py::arg("state"), py::arg("last"), py::arg("target"), py::arg("stamp"),
            py::call_guard<py::gil_scoped_release>())
       .def("reset", &DwaPlanner::reset)
       .def_property_readonly("config", &DwaPlanner::config)

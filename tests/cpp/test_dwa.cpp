@@ -37,7 +37,7 @@ Episode run(DwaPlanner& planner, const OccupancyGrid& grid, UnicycleState s, Com
   Episode e{s, v0};
   for (int k = 0; k < steps; ++k) {
     if (k % 2 == 0) planner.update_costmap(grid, no_scan, e.state.position());
-    const DwaOutput out = planner.step(e.state, e.applied, goal);
+    const DwaOutput out = planner.step(e.state, e.applied, goal, k * planner.config().dt);
     e.braking_steps += out.outcome == ControlOutcome::Braking;
     e.applied = out.command;
     e.state = unicycle_step(e.state, e.applied, planner.config().dt);
@@ -109,6 +109,24 @@ TEST(DwaTrajectory, WindowAndRolloutFollowDwb) {
   EXPECT_NEAR(t.poses.back().x, 0.425 * (0.0425 + 0.085 + 0.1 + 0.1), 1e-12);
 }
 
+TEST(DwaPlan, TheCriticsSeeThePlanNearTheRobotAndPassedPosesArePruned) {
+  StraightPlan plan(Vec2(0.0, 0.0), Vec2(5.0, 0.0), 0.05);
+  EXPECT_EQ(plan.size(), 101u);
+  EXPECT_DOUBLE_EQ(plan.heading(), 0.0);
+  // Robot beside the start: poses from the start up to 2 m from it (x <= 1 + sqrt(3.75)).
+  std::vector<Vec2> near = plan.near(Vec2(1.0, 0.5), 2.0);
+  ASSERT_EQ(near.size(), 59u);
+  EXPECT_NEAR(near.back().x(), 2.9, 1e-9);
+  // Further on: the poses more than 2 m behind are dropped for good, the rest runs to the target.
+  near = plan.near(Vec2(3.52, 0.0), 2.0);
+  EXPECT_NEAR(near.front().x(), 1.55, 1e-9);
+  EXPECT_EQ(near.back(), Vec2(5.0, 0.0));
+  EXPECT_EQ(plan.size(), 70u);
+  EXPECT_NEAR(plan.near(Vec2(0.0, 0.0), 2.0).front().x(), 1.55, 1e-9);
+  // Far from every pose still held: nothing to follow.
+  EXPECT_TRUE(plan.near(Vec2(3.0, 5.0), 2.0).empty());
+}
+
 // The robot at the centre of grid cell (0, 0) heads for (1.025, 0.025): the plan runs along
 // +x over window cells (50, 50) .. (70, 50); GoalAlign's cell is (72, 50). One obstacle
 // cell (10, 10), window cell (60, 60).
@@ -121,6 +139,12 @@ class DwaCritics : public ::testing::Test {
   Trajectory hand_made(const Command& command, const UnicycleState& end) const {
     return Trajectory{command, {robot, end}};
   }
+  /// Prepares `critics` for the robot at `at` with a fresh straight plan to the target.
+  bool prepare(DwbCritics& critics, const UnicycleState& at, const Command& velocity) const {
+    StraightPlan plan(at.position(), target, costmap.resolution());
+    return critics.prepare(costmap, at, velocity, plan.near(at.position(), cfg.forward_prune_distance), target,
+                           plan.heading());
+  }
   DwaConfig cfg;
   CostmapParams params{cfg.costmap_size, cfg.robot_radius, cfg.inflation_radius, cfg.cost_scaling_factor};
   OccupancyGrid grid;
@@ -131,7 +155,7 @@ class DwaCritics : public ::testing::Test {
 
 TEST_F(DwaCritics, EachCriticScoresTheHandMadeRollout) {
   DwbCritics critics(cfg);
-  ASSERT_TRUE(critics.prepare(costmap, robot, Command{0.3, 0.0}, target));
+  ASSERT_TRUE(prepare(critics, robot, Command{0.3, 0.0}));
   EXPECT_EQ(critics.plan().cells.size(), 21u);
   EXPECT_EQ(critics.plan().goal_cell, Eigen::Vector2i(70, 50));
   EXPECT_EQ(critics.plan().align_cell, Eigen::Vector2i(72, 50));
@@ -164,7 +188,7 @@ TEST_F(DwaCritics, PathAlignIsOffNearTheTarget) {
   DwbCritics critics(cfg);
   const UnicycleState near{0.975, 0.025, 0.0};  // 0.05 m from the target
   costmap.update(grid, PointsXY(0, 2), near.position(), params);
-  ASSERT_TRUE(critics.prepare(costmap, near, Command{0.0, 0.0}, target));
+  ASSERT_TRUE(prepare(critics, near, Command{0.0, 0.0}));
   EXPECT_FALSE(critics.plan().path_align_active);
   const CriticScores s = critics.score(Trajectory{{0.0, 0.5}, {near, UnicycleState{0.975, 0.025, 1.0}}}, kInf);
   EXPECT_DOUBLE_EQ(s.path_align, 0.0);
@@ -173,8 +197,7 @@ TEST_F(DwaCritics, PathAlignIsOffNearTheTarget) {
 TEST_F(DwaCritics, RotateToGoalSlowsThenTurnsInPlace) {
   DwbCritics critics(cfg);
   const UnicycleState near{0.825, 0.025, 0.0};  // 0.2 m short of the target, within xy_goal_tolerance
-  ASSERT_TRUE(critics.prepare(costmap, near, Command{0.5, 0.0}, target));
-  EXPECT_DOUBLE_EQ(critics.goal_yaw(), 0.0);
+  ASSERT_TRUE(prepare(critics, near, Command{0.5, 0.0}));  // the plan heads along +x
   // Moving at 0.5 m/s: as fast or faster is ruled out; slower costs 5 v^2 + the heading error.
   const UnicycleState end{0.9, 0.025, 0.3};
   EXPECT_EQ(critics.score(Trajectory{{0.5, 0.0}, {near, end}}, kInf).rejected_by, "RotateToGoal");
@@ -182,7 +205,7 @@ TEST_F(DwaCritics, RotateToGoalSlowsThenTurnsInPlace) {
   ASSERT_TRUE(slower.legal);
   EXPECT_NEAR(slower.rotate_to_goal, 32.0 * (5.0 * 0.16 + 0.3), 1e-12);
   // Below trans_stopped_velocity only a turn in place is legal, scored by its heading error.
-  ASSERT_TRUE(critics.prepare(costmap, near, Command{0.1, 0.0}, target));
+  ASSERT_TRUE(prepare(critics, near, Command{0.1, 0.0}));
   EXPECT_EQ(critics.score(Trajectory{{0.05, 0.0}, {near, end}}, kInf).rejected_by, "RotateToGoal");
   const CriticScores turn = critics.score(Trajectory{{0.0, -0.5}, {near, UnicycleState{0.825, 0.025, -0.2}}}, kInf);
   ASSERT_TRUE(turn.legal);
@@ -191,7 +214,7 @@ TEST_F(DwaCritics, RotateToGoalSlowsThenTurnsInPlace) {
 
 TEST_F(DwaCritics, OscillationForbidsTurningBackUntilTheRobotMoves) {
   DwbCritics critics(cfg);
-  ASSERT_TRUE(critics.prepare(costmap, robot, Command{0.0, 0.0}, target));
+  ASSERT_TRUE(prepare(critics, robot, Command{0.0, 0.0}));
   critics.debrief(Command{0.3, 0.0});
   critics.debrief(Command{-0.1, 0.0});  // forward, then back: forward is now ruled out
   const UnicycleState end{0.1, 0.025, 0.0};
@@ -199,7 +222,7 @@ TEST_F(DwaCritics, OscillationForbidsTurningBackUntilTheRobotMoves) {
   EXPECT_TRUE(critics.score(Trajectory{{-0.2, 0.0}, {robot, UnicycleState{-0.05, 0.025, 0.0}}}, kInf).legal);
   // 0.1 m on, the flags reset.
   const UnicycleState moved{-0.075, 0.025, 0.0};
-  ASSERT_TRUE(critics.prepare(costmap, moved, Command{-0.1, 0.0}, target));
+  ASSERT_TRUE(prepare(critics, moved, Command{-0.1, 0.0}));
   critics.debrief(Command{-0.1, 0.0});
   EXPECT_TRUE(critics.score(Trajectory{{0.2, 0.0}, {moved, end}}, kInf).legal);
 }
@@ -210,7 +233,7 @@ TEST(DwaPlanner, NoLegalRolloutBrakes) {
   DwaPlanner planner;
   planner.update_costmap(grid, PointsXY(0, 2), Vec2(0.2, 0.0));
   // 0.55 m from the wall's face at full speed: every rollout of the window runs into it.
-  const DwaOutput out = planner.step(UnicycleState{0.2, 0.0, 0.0}, Command{1.0, 0.0}, Vec2(3.0, 0.0));
+  const DwaOutput out = planner.step(UnicycleState{0.2, 0.0, 0.0}, Command{1.0, 0.0}, Vec2(3.0, 0.0), 0.0);
   EXPECT_EQ(out.legal, 0);
   EXPECT_EQ(out.outcome, ControlOutcome::Braking);
   EXPECT_NEAR(out.command.v, 1.0 - planner.config().limits.accel_max * planner.config().dt, 1e-12);
@@ -249,7 +272,7 @@ TEST(DwaPlanner, RejectsBadConfigAndStepBeforeCostmap) {
   bad.sim_time = -1.0;
   EXPECT_THROW(DwaPlanner{bad}, std::invalid_argument);
   DwaPlanner planner;
-  EXPECT_THROW(planner.step(UnicycleState{}, Command{}, Vec2(1.0, 0.0)), std::logic_error);
+  EXPECT_THROW(planner.step(UnicycleState{}, Command{}, Vec2(1.0, 0.0), 0.0), std::logic_error);
 }
 
 }  // namespace

@@ -9,8 +9,8 @@ inflated as Nav2's inflation layer does (lethal on an obstacle cell, inscribed w
 the 20 x 20 commands of the dynamic window (what the robot reaches within ``control.dt``
 under its acceleration limits) are rolled out for ``dwa.sim_time`` and scored by the critics
 RotateToGoal, Oscillation, BaseObstacle, GoalAlign, PathAlign, PathDist and GoalDist against a
-straight global plan from the robot to the target; the legal rollout of least score gives the
-command. It uses no people tracks and no distance fields.
+straight global plan from the robot to the target, made anew every ``dwa.replan_period``; the
+legal rollout of least score gives the command. It uses no people tracks and no distance fields.
 
 ``outcome``: NOMINAL when every rollout was legal, CONSTRAINED when the critics ruled some
 out (the best of the rest), BRAKING when none was legal: DWB fails and the robot stops, the
@@ -47,5 +47,5 @@ class DwaLocalController:
 
     def step(self, pose, velocity, target, stamp: float) -> ControlStep:
         out = self.planner.step(_core.UnicycleState(*map(float, pose)), _core.Command(*map(float, velocity)),
-                                np.asarray(target, dtype=float))
+                                np.asarray(target, dtype=float), float(stamp))
         return ControlStep(out.command.v, out.command.omega, out.outcome, None, None, False, out)

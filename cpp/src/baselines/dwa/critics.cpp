@@ -19,48 +19,43 @@ void DwbCritics::reset() {
 }
 
 bool DwbCritics::prepare(const LocalCostmap& costmap, const UnicycleState& pose, const Command& velocity,
-                         const Vec2& target) {
+                         const std::vector<Vec2>& plan, const Vec2& goal, double goal_yaw) {
   costmap_ = &costmap;
   pose_ = pose;
   const Vec2 p = pose.position();
-  const double distance = (target - p).norm();
-  const Vec2 u = distance > 0.0 ? Vec2((target - p) / distance) : Vec2(std::cos(pose.theta), std::sin(pose.theta));
+  const double distance = (goal - p).norm();
 
   // RotateToGoal's window is sticky: once inside, the robot finishes there.
-  if (!in_window_ && distance <= config_.xy_goal_tolerance) {
-    in_window_ = true;
-    goal_yaw_ = std::atan2(u.y(), u.x());
-  }
+  in_window_ = in_window_ || distance <= config_.xy_goal_tolerance;
   speed_sq_ = velocity.v * velocity.v;
   rotating_ = rotating_ || (in_window_ && speed_sq_ <= config_.trans_stopped_velocity * config_.trans_stopped_velocity);
-
-  // The plan's points at the costmap's resolution, up to the prune distance, on the costmap.
-  const double res = costmap.resolution();
-  const double reach = std::min({distance, config_.forward_prune_distance, 0.5 * costmap.width() * res});
-  plan_.cells.clear();
-  auto last_cell_along = [&](double s_from, double s_to, std::vector<Eigen::Vector2i>* all) {
-    bool found = false;
-    Eigen::Vector2i last = Eigen::Vector2i::Zero();
-    const int n = static_cast<int>(std::ceil((s_to - s_from) / res));
-    for (int k = 0; k <= n; ++k) {
-      int i = 0, j = 0;
-      if (!costmap.cell_of(p + std::min(s_from + k * res, s_to) * u, &i, &j)) {
-        if (found) break;
-        continue;
-      }
-      last = {i, j};
-      found = true;
-      if (all != nullptr && (all->empty() || all->back() != last)) all->push_back(last);
-    }
-    return std::make_pair(found, last);
-  };
-  const auto [on_costmap, goal_cell] = last_cell_along(0.0, reach, &plan_.cells);
-  if (!on_costmap) return false;
-  plan_.goal_cell = goal_cell;
-  // GoalAlign draws the robot's nose to the plan's end moved on toward the target.
-  // (Its walk starts on the plan's last cell, which is on the costmap.)
-  plan_.align_cell = last_cell_along(reach, reach + config_.forward_point_distance, nullptr).second;
+  goal_yaw_ = goal_yaw;
   plan_.path_align_active = distance > config_.forward_point_distance;
+
+  // The plan's cells from its first pose on the costmap to the last before it leaves it.
+  plan_.cells.clear();
+  int i = 0, j = 0;
+  Vec2 end = p;  // the last plan pose on the costmap
+  for (const Vec2& xy : plan) {
+    if (!costmap.cell_of(xy, &i, &j)) {
+      if (!plan_.cells.empty()) break;
+      continue;
+    }
+    end = xy;
+    if (plan_.cells.empty() || plan_.cells.back() != Eigen::Vector2i(i, j)) plan_.cells.emplace_back(i, j);
+  }
+  if (plan_.cells.empty()) return false;
+  plan_.goal_cell = plan_.cells.back();
+  // GoalAlign draws the robot's nose to the plan's end moved on toward the goal: the last
+  // costmap cell on the way there, at the costmap's resolution.
+  const Vec2 to_goal = distance > 0.0 ? Vec2((goal - p) / distance) : Vec2(std::cos(pose.theta), std::sin(pose.theta));
+  plan_.align_cell = plan_.goal_cell;
+  const double res = costmap.resolution();
+  const int n = static_cast<int>(std::ceil(config_.forward_point_distance / res));
+  for (int k = 1; k <= n; ++k) {
+    if (!costmap.cell_of(end + std::min(k * res, config_.forward_point_distance) * to_goal, &i, &j)) break;
+    plan_.align_cell = {i, j};
+  }
   return true;
 }
 

@@ -1,5 +1,6 @@
 #include "memnav/baselines/dwa/dwa_planner.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <limits>
 #include <stdexcept>
@@ -18,19 +19,23 @@ void DwaPlanner::update_costmap(const OccupancyGrid& grid, const Eigen::Ref<cons
 void DwaPlanner::reset() {
   costmap_ = LocalCostmap{};
   critics_.reset();
-  has_target_ = false;
+  plan_.reset();
 }
 
-DwaOutput DwaPlanner::step(const UnicycleState& s, const Command& last, const Vec2& target) {
+DwaOutput DwaPlanner::step(const UnicycleState& s, const Command& last, const Vec2& target, double stamp) {
   if (costmap_.empty()) throw std::logic_error("DwaPlanner::step() before the first update_costmap()");
   const auto t0 = std::chrono::steady_clock::now();
-  // A new goal is a new plan: DWB resets its critics when it is given one.
-  if (!has_target_ || target != target_) critics_.reset();
-  has_target_ = true;
-  target_ = target;
+  // A new plan resets the critics, as DWB's setPlan does.
+  if (!plan_ || plan_->target() != target || stamp - plan_stamp_ >= config_.replan_period) {
+    plan_.emplace(s.position(), target, costmap_.resolution());
+    plan_stamp_ = stamp;
+    critics_.reset();
+  }
+  const double reach = std::min(config_.forward_prune_distance, 0.5 * costmap_.width() * costmap_.resolution());
+  const std::vector<Vec2> near = plan_->near(s.position(), reach);
 
   DwaOutput out;
-  if (critics_.prepare(costmap_, s, last, target)) {
+  if (critics_.prepare(costmap_, s, last, near, target, plan_->heading())) {
     double best_total = std::numeric_limits<double>::infinity();
     for (const Command& c : window_samples(config_, last)) {
       roll_out(config_, s, last, c, scratch_);

@@ -9,9 +9,8 @@
 //    oscillation_reset_dist or turned oscillation_reset_angle.
 //  - BaseObstacle: a pose on a lethal or inscribed cell, or off the costmap, rules the rollout
 //    out; else the cost of its last pose.
-//  - The map-grid critics, on the straight plan from the robot toward the target, pruned
-//    to forward_prune_distance and to the costmap, at the costmap's resolution:
-//    PathDist, the last pose's Manhattan distance in cells to the plan cell nearest it;
+//  - The map-grid critics, on the plan's poses near the robot (global_plan.hpp) that lie
+//    on the costmap: PathDist, the last pose's Manhattan distance in cells to the plan cell nearest it;
 //    GoalDist, to the plan's last cell; PathAlign, PathDist of the point
 //    forward_point_distance ahead of the last pose (off within forward_point_distance of
 //    the target), weighted by half the cell side; GoalAlign, GoalDist of that point to the
@@ -54,20 +53,19 @@ class DwbCritics {
  public:
   explicit DwbCritics(const DwaConfig& config) : config_(config) { reset(); }
 
-  /// A new target: forgets the oscillation flags and the goal-window state.
+  /// A new plan: forgets the oscillation flags and the goal-window state (DWB's setPlan).
   void reset();
-  /// Readies the step for the robot at `pose` moving at `velocity` toward `target` [m]:
-  /// builds the local plan. False when no plan cell lies on the costmap (nothing to score by).
-  bool prepare(const LocalCostmap& costmap, const UnicycleState& pose, const Command& velocity, const Vec2& target);
+  /// Readies the step for the robot at `pose` moving at `velocity`: `plan` the plan's poses
+  /// near the robot [m], ending toward `goal` [m], whose heading is `goal_yaw` [rad]. False
+  /// when no plan pose lies on the costmap (nothing to score by).
+  bool prepare(const LocalCostmap& costmap, const UnicycleState& pose, const Command& velocity,
+               const std::vector<Vec2>& plan, const Vec2& goal, double goal_yaw);
   /// The rollout's scores; scoring stops once the total exceeds `bound` (DWB's short circuit).
   CriticScores score(const Trajectory& trajectory, double bound) const;
   /// Tells the stateful critics the command chosen.
   void debrief(const Command& chosen);
 
   const LocalPlan& plan() const { return plan_; }
-  /// The goal heading RotateToGoal turns to [rad]: the plan's direction when the robot
-  /// first came within xy_goal_tolerance.
-  double goal_yaw() const { return goal_yaw_; }
 
  private:
   /// RotateToGoal's unweighted value, or false when it rules the rollout out.

@@ -21,7 +21,8 @@ struct DwaConfig {
   double costmap_size = 5.0;
   double inflation_radius = 0.55;
   double cost_scaling_factor = 3.0;
-  // The part of the global plan the critics see (DWB transformGlobalPlan).
+  // The global plan (global_plan.hpp) and the part of it the critics see.
+  double replan_period = 1.0;
   double forward_prune_distance = 2.0;
   // Critics.
   double forward_point_distance = 0.1;
@@ -68,8 +69,12 @@ inline const Settings<DwaConfig>& DwaConfig::settings() {
       .real(MEMNAV_MEMBER(DwaConfig, cost_scaling_factor), "1/m", Range().gt(0.0).le(1000.0),
             "exponential decay rate of the inflated cost beyond the robot radius (nav2_params.yaml; plugin "
             "default 10)")
+      .real(MEMNAV_MEMBER(DwaConfig, replan_period), "s", Range().gt(0.0).le(1e6),
+            "the straight plan to the target is made anew this often, resetting the critics (Nav2's default "
+            "behaviour tree replans at 1 Hz)")
       .real(MEMNAV_MEMBER(DwaConfig, forward_prune_distance), "m", Range().gt(0.0).le(100.0),
-            "the critics see the global plan up to this far from the robot")
+            "the critics see the plan's poses within this distance of the robot (DWB prune_distance and "
+            "forward_prune_distance)")
       .real(MEMNAV_MEMBER(DwaConfig, forward_point_distance), "m", Range().ge(0.0).le(10.0),
             "PathAlign and GoalAlign score the point this far ahead of a pose (nav2_params.yaml; plugin "
             "default 0.325)")

@@ -3,15 +3,18 @@
 // with its default critics, over memnav's remembered occupancy grid: at each scan the local
 // costmap is rebuilt around the robot (local_costmap.hpp); at each control period every
 // command of the dynamic window is rolled out (trajectory.hpp) and scored by the critics
-// (critics.hpp) against a straight global plan from the robot to the target, and the
-// legal rollout of least total score gives the command. With no legal rollout DWB fails
+// (critics.hpp) against a straight global plan from the robot to the target
+// (global_plan.hpp), and the legal rollout of least total score gives the command. With no legal rollout DWB fails
 // and the robot stops: the brake within the acceleration limits.
 
 #include <map>
 #include <string>
 #include <vector>
 
+#include <optional>
+
 #include "memnav/baselines/dwa/critics.hpp"
+#include "memnav/baselines/dwa/global_plan.hpp"
 #include "memnav/control/mcbf_controller.hpp"
 
 namespace memnav {
@@ -38,23 +41,25 @@ class DwaPlanner {
   /// returns `scan_xy` (N x 2, world frame [m]).
   void update_costmap(const OccupancyGrid& grid, const Eigen::Ref<const PointsXY>& scan_xy, const Vec2& center);
 
-  /// One control period at state `s`, `last` the command applied during the previous one,
-  /// toward `target` [m, world]. Throws std::logic_error before the first costmap.
-  DwaOutput step(const UnicycleState& s, const Command& last, const Vec2& target);
+  /// One control period at `stamp` [s] and state `s`, `last` the command applied during the
+  /// previous one, toward `target` [m, world]. Throws std::logic_error before the first costmap.
+  DwaOutput step(const UnicycleState& s, const Command& last, const Vec2& target, double stamp);
 
-  /// A new episode: no costmap, no target, critics reset.
+  /// A new episode: no costmap, no plan, critics reset.
   void reset();
 
   const DwaConfig& config() const { return config_; }
   const LocalCostmap& costmap() const { return costmap_; }
   const DwbCritics& critics() const { return critics_; }
+  /// The plan in use; none before the first step.
+  const std::optional<StraightPlan>& plan() const { return plan_; }
 
  private:
   DwaConfig config_;
   LocalCostmap costmap_;
   DwbCritics critics_;
-  bool has_target_ = false;
-  Vec2 target_ = Vec2::Zero();
+  std::optional<StraightPlan> plan_;
+  double plan_stamp_ = 0.0;  ///< [s] when plan_ was made
   Trajectory scratch_;
 };
 
