@@ -243,15 +243,15 @@ def test_each_method_is_its_settings_over_the_configuration():
     assert not paper.route.enabled and not paper.yielding.enabled and paper.control.use_modulation
     assert ablation == paper.replace("control.use_modulation", False)
     assert paper.robot.radius == 0.3  # the user's settings stay
-    with pytest.raises(ValueError, match=r"unknown method 'dwa' \(known: memnav, mcbf, cbf\)"):
-        method_config("dwa", base)
+    with pytest.raises(ValueError, match=r"unknown method 'teleport' \(known: memnav, mcbf, cbf, dwa\)"):
+        method_config("teleport", base)
 
 
 def test_bad_scenarios_are_clear_errors(hospital, tmp_path):
     with pytest.raises(KeyError, match="no scenario 'H9'"):
         run_episode(hospital, "H9")
     with pytest.raises(ValueError, match="method"):
-        run_episode(hospital, "H6", method="dwa")
+        run_episode(hospital, "H6", method="teleport")
     # A user's own map, the goal inside a wall.
     walled_room(tmp_path / "room.yaml", middle_wall=True)
     scen = {"scenarios": [{"id": "A", "start": {"x": 2.0, "y": 3.0, "yaw": 0.0}, "goal": {"x": 5.05, "y": 3.0}}]}
