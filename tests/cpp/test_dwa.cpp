@@ -253,9 +253,20 @@ TEST(DwaPlanner, StopsBeforeAWall) {
 
 TEST(DwaPlanner, TurnsTowardAGoalBehindIt) {
   OccupancyGrid grid;
-  DwaPlanner planner;
-  const Episode e = run(planner, grid, UnicycleState{}, Command{}, Vec2(-3.0, 0.0), 400);
-  EXPECT_TRUE(e.reached);
+  const Vec2 behind(-3.0, -1.0);  // 162 degrees off the heading
+  // Without reverse (Nav2's min_vel_x: 0) it turns around and drives there.
+  DwaConfig forward_only;
+  forward_only.limits.v_min = 0.0;
+  DwaPlanner planner(forward_only);
+  const Episode turned = run(planner, grid, UnicycleState{}, Command{}, behind, 400);
+  EXPECT_TRUE(turned.reached);
+  EXPECT_GT(std::abs(turned.state.theta), M_PI / 2);
+  // With memnav's reverse speeds the critics prefer backing there: they score where the
+  // rollout ends and where its nose points, 0.1 m ahead, not which way it drives.
+  DwaPlanner reversing;
+  const Episode backed = run(reversing, grid, UnicycleState{}, Command{}, behind, 400);
+  EXPECT_TRUE(backed.reached);
+  EXPECT_LT(std::abs(backed.state.theta), M_PI / 2);
 }
 
 TEST(DwaPlanner, PassesAGapWiderThanTheRobot) {
