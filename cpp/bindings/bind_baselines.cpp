@@ -66,6 +66,7 @@ void bind_baselines(py::module_& m) {
            py::call_guard<py::gil_scoped_release>())
       .def("step", &DwaPlanner::step, py::arg("state"), py::arg("last"), py::arg("target"), py::arg("stamp"),
            py::call_guard<py::gil_scoped_release>())
+      .def("follow", &DwaPlanner::follow, py::arg("route"))
       .def("reset", &DwaPlanner::reset)
       .def_property_readonly("config", &DwaPlanner::config)
       .def_property_readonly("costmap", &DwaPlanner::costmap, py::return_value_policy::reference_internal);

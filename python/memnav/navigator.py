@@ -244,8 +244,8 @@ class Navigator:
         """The one place the route is planned, from ``start`` to ``goal`` (x, y) [m] at
         ``stamp`` [s], over the grid with the tracks moved to ``stamp``. A scan (``at_scan``)
         replans once ``route.replan_period`` [s] has passed since the last plan; a control
-        call plans at once for a goal other than the last one planned to. Returns the new
-        route, or None when no plan was due (or there is no goal, or no planner)."""
+        call plans at once for a goal other than the last one planned to. A route found goes
+        to the controller (``follow``). Returns the new route, or None when no plan was due (or there is no goal, or no planner)."""
         if self.route_planner is None or goal is None:
             return None
         if at_scan:
@@ -256,8 +256,11 @@ class Navigator:
             return None
         self._route_goal = np.array(goal, dtype=float)
         self._route_stamp = stamp
-        return self.route_planner.plan(self.grid.core, np.asarray(start, dtype=float), self._route_goal,
-                                       self._tracks_at(stamp))
+        route = self.route_planner.plan(self.grid.core, np.asarray(start, dtype=float), self._route_goal,
+                                        self._tracks_at(stamp))
+        if route.found:  # as Nav2's controller keeps its path when the planner fails
+            self.controller.follow(np.asarray(route.path, dtype=float).reshape(-1, 2))
+        return route
 
     @property
     def route(self) -> _core.Route | None:

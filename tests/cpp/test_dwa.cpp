@@ -110,7 +110,7 @@ TEST(DwaTrajectory, WindowAndRolloutFollowDwb) {
 }
 
 TEST(DwaPlan, TheCriticsSeeThePlanNearTheRobotAndPassedPosesArePruned) {
-  StraightPlan plan(Vec2(0.0, 0.0), Vec2(5.0, 0.0), 0.05);
+  GlobalPlan plan(Vec2(0.0, 0.0), Vec2(5.0, 0.0), 0.05);
   EXPECT_EQ(plan.size(), 101u);
   EXPECT_DOUBLE_EQ(plan.heading(), 0.0);
   // Robot beside the start: poses from the start up to 2 m from it (x <= 1 + sqrt(3.75)).
@@ -141,7 +141,7 @@ class DwaCritics : public ::testing::Test {
   }
   /// Prepares `critics` for the robot at `at` with a fresh straight plan to the target.
   bool prepare(DwbCritics& critics, const UnicycleState& at, const Command& velocity) const {
-    StraightPlan plan(at.position(), target, costmap.resolution());
+    GlobalPlan plan(at.position(), target, costmap.resolution());
     return critics.prepare(costmap, at, velocity, plan.near(at.position(), cfg.forward_prune_distance), target,
                            plan.heading());
   }
@@ -284,6 +284,21 @@ TEST(DwaPlanner, RejectsBadConfigAndStepBeforeCostmap) {
   EXPECT_THROW(DwaPlanner{bad}, std::invalid_argument);
   DwaPlanner planner;
   EXPECT_THROW(planner.step(UnicycleState{}, Command{}, Vec2(1.0, 0.0), 0.0), std::logic_error);
+}
+
+
+TEST(DwaPlan, APolylineKeepsEveryCornerAndHeadsAlongItsLastSegment) {
+  GlobalPlan plan({Vec2(0.0, 0.0), Vec2(1.0, 0.0), Vec2(1.0, 0.52)}, 0.1);
+  // 10 steps along x to the corner, then 0.1 .. 0.5 up and the end itself.
+  EXPECT_EQ(plan.size(), 1u + 10u + 6u);
+  EXPECT_EQ(plan.target(), Vec2(1.0, 0.52));
+  EXPECT_NEAR(plan.heading(), M_PI / 2, 1e-12);
+  // Walking the corner: the poses within 0.25 m of (0.95, 0.05) run from x = 0.8 to y = 0.2.
+  for (double x = 0.0; x < 0.95; x += 0.05) plan.near(Vec2(x, 0.0), 0.25);
+  const std::vector<Vec2> near = plan.near(Vec2(0.95, 0.05), 0.25);
+  EXPECT_NEAR(near.front().x(), 0.8, 1e-12);
+  EXPECT_NEAR(near.back().y(), 0.2, 1e-12);
+  EXPECT_THROW(GlobalPlan({}, 0.1), std::invalid_argument);
 }
 
 }  // namespace

@@ -34,6 +34,9 @@ class _Recorder:
     def observe(self, view):
         self.views.append(view)
 
+    def follow(self, route):
+        raise AssertionError("no route is planned with route.enabled false")
+
     def step(self, pose, velocity, target, stamp):
         self.calls.append((pose, velocity, np.asarray(target), stamp))
         return ControlStep(0.3, -0.1, _core.ControlOutcome.NOMINAL, None, None, False, "recorded")

@@ -103,7 +103,7 @@ def test_step_before_a_scan_raises():
 def test_settings_and_method():
     assert "dwa" in CONTROLLERS
     cfg = method_config("dwa", MemnavConfig())
-    assert cfg.control.controller == "dwa" and not cfg.route.enabled and "dwa" in METHODS
+    assert cfg.control.controller == "dwa" and cfg.route.enabled and "dwa" in METHODS  # Nav2: a planner gives DWB its path
     core = cfg.dwa.to_core(cfg.robot, cfg.control)
     assert (core.sim_time, core.v_samples, core.omega_samples) == (1.7, 20, 20)
     assert core.robot_radius == cfg.robot.radius and core.dt == cfg.control.dt

@@ -74,6 +74,10 @@ class LocalController(Protocol):
     def observe(self, view: SensorView) -> None:
         """Takes in one scan."""
 
+    def follow(self, route) -> None:
+        """The route the navigator's planner just made ((K, 2) [m], robot to goal), each time
+        it makes one; a controller that steers to the navigator's waypoint ignores it."""
+
     def step(self, pose, velocity, target, stamp: float) -> ControlStep:
         """The command for the robot at ``pose`` (x [m], y [m], yaw [rad]) that applied
         ``velocity`` (v [m/s], omega [rad/s]) during the last period, toward ``target``

@@ -11,6 +11,9 @@ under its acceleration limits) are rolled out for ``dwa.sim_time`` and scored by
 RotateToGoal, Oscillation, BaseObstacle, GoalAlign, PathAlign, PathDist and GoalDist against a
 straight global plan from the robot to the target, made anew every ``dwa.replan_period``; the
 legal rollout of least score gives the command. It uses no people tracks and no distance fields.
+With a route (``route.enabled``, the Nav2 setup of a global planner over the same memory) the
+critics follow the route the navigator's planner made, each new one handed over as Nav2's
+planner server hands DWB a path, instead of the straight plan.
 
 ``outcome``: NOMINAL when every rollout was legal, CONSTRAINED when the critics ruled some
 out (the best of the rest), BRAKING when none was legal: DWB fails and the robot stops, the
@@ -44,6 +47,9 @@ class DwaLocalController:
         grid = getattr(view.grid, "core", view.grid)
         scan = np.ascontiguousarray(view.obstacle_xy, dtype=float).reshape(-1, 2)
         self.planner.update_costmap(grid, scan, np.asarray(view.sensor_pose, dtype=float)[:2, 3])
+
+    def follow(self, route) -> None:
+        self.planner.follow(np.ascontiguousarray(route, dtype=float).reshape(-1, 2))
 
     def step(self, pose, velocity, target, stamp: float) -> ControlStep:
         out = self.planner.step(_core.UnicycleState(*map(float, pose)), _core.Command(*map(float, velocity)),

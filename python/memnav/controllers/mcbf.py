@@ -26,6 +26,9 @@ class McbfLocalController:
     def observe(self, view: SensorView) -> None:
         self._fields, self._fields_stamp = view.fields, view.stamp
 
+    def follow(self, route) -> None:
+        pass  # the MCBF steers to the route's waypoint, which the navigator gives as the target
+
     def step(self, pose, velocity, target, stamp: float) -> ControlStep:
         fields = self._fields.core.advanced(stamp - self._fields_stamp)
         out = self.controller.step(pose, velocity, target, fields)

@@ -15,9 +15,9 @@ METHODS = {
              {"route.enabled": False, "yielding.enabled": False}),
     "cbf": ("the paper's Adaptive CBF ablation: mcbf without the guidance row",
             {"route.enabled": False, "yielding.enabled": False, "control.use_modulation": False}),
-    "dwa": ("the dynamic window approach (Fox et al. 1997) as Nav2's DWB with its default critics, on the "
-            "remembered grid, steering to the goal along a straight plan",
-            {"control.controller": "dwa", "route.enabled": False, "yielding.enabled": False}),
+    "dwa": ("the dynamic window approach (Fox et al. 1997) as Nav2's DWB with its default critics on the "
+            "remembered grid, following the route planned over that grid as Nav2's planner server gives DWB a path",
+            {"control.controller": "dwa", "yielding.enabled": False}),
 }
 
 

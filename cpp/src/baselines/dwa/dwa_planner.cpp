@@ -20,13 +20,27 @@ void DwaPlanner::reset() {
   costmap_ = LocalCostmap{};
   critics_.reset();
   plan_.reset();
+  following_ = false;
+}
+
+void DwaPlanner::follow(const Eigen::Ref<const PointsXY>& route) {
+  critics_.reset();
+  following_ = route.rows() > 0;
+  if (!following_) {
+    plan_.reset();
+    return;
+  }
+  std::vector<Vec2> waypoints(static_cast<std::size_t>(route.rows()));
+  for (Eigen::Index k = 0; k < route.rows(); ++k) waypoints[static_cast<std::size_t>(k)] = route.row(k).transpose();
+  plan_.emplace(waypoints, costmap_.resolution());
 }
 
 DwaOutput DwaPlanner::step(const UnicycleState& s, const Command& last, const Vec2& target, double stamp) {
   if (costmap_.empty()) throw std::logic_error("DwaPlanner::step() before the first update_costmap()");
   const auto t0 = std::chrono::steady_clock::now();
-  // A new plan resets the critics, as DWB's setPlan does.
-  if (!plan_ || plan_->target() != target || stamp - plan_stamp_ >= config_.replan_period) {
+  // A new plan resets the critics, as DWB's setPlan does. A followed route is the plan until
+  // the next one; its end is the goal the critics steer to.
+  if (!following_ && (!plan_ || plan_->target() != target || stamp - plan_stamp_ >= config_.replan_period)) {
     plan_.emplace(s.position(), target, costmap_.resolution());
     plan_stamp_ = stamp;
     critics_.reset();
@@ -35,7 +49,7 @@ DwaOutput DwaPlanner::step(const UnicycleState& s, const Command& last, const Ve
   const std::vector<Vec2> near = plan_->near(s.position(), reach);
 
   DwaOutput out;
-  if (critics_.prepare(costmap_, s, last, near, target, plan_->heading())) {
+  if (critics_.prepare(costmap_, s, last, near, plan_->target(), plan_->heading())) {
     double best_total = std::numeric_limits<double>::infinity();
     for (const Command& c : window_samples(config_, last)) {
       roll_out(config_, s, last, c, scratch_);

@@ -1,19 +1,22 @@
 #include "memnav/baselines/dwa/global_plan.hpp"
 
-#include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace memnav {
 
-StraightPlan::StraightPlan(const Vec2& start, const Vec2& target, double spacing) : start_(start), target_(target) {
-  const double length = (target - start).norm();
-  const int n = static_cast<int>(std::floor(length / spacing));
-  poses_.reserve(static_cast<std::size_t>(n) + 2);
-  for (int k = 0; k <= n; ++k) poses_.push_back(start + (k * spacing / std::max(length, 1e-12)) * (target - start));
-  if (poses_.back() != target) poses_.push_back(target);
+GlobalPlan::GlobalPlan(const std::vector<Vec2>& waypoints, double spacing) {
+  if (waypoints.empty()) throw std::invalid_argument("GlobalPlan needs at least one waypoint");
+  poses_.push_back(waypoints.front());
+  for (std::size_t w = 1; w < waypoints.size(); ++w) {
+    const Vec2 from = waypoints[w - 1], to = waypoints[w];
+    const double length = (to - from).norm();
+    for (int k = 1; k * spacing < length; ++k) poses_.push_back(from + (k * spacing / length) * (to - from));
+    if (length > 0.0) poses_.push_back(to);
+  }
 }
 
-std::vector<Vec2> StraightPlan::near(const Vec2& robot, double reach) {
+std::vector<Vec2> GlobalPlan::near(const Vec2& robot, double reach) {
   // DWB looks for the first near pose only within `reach` of travel along the plan's remainder.
   double travelled = 0.0;
   std::size_t begin = first_;
@@ -29,8 +32,9 @@ std::vector<Vec2> StraightPlan::near(const Vec2& robot, double reach) {
   return out;
 }
 
-double StraightPlan::heading() const {
-  const Vec2 d = target_ - start_;
+double GlobalPlan::heading() const {
+  if (poses_.size() < 2) return 0.0;
+  const Vec2 d = poses_.back() - poses_[poses_.size() - 2];
   return std::atan2(d.y(), d.x());
 }
 

@@ -45,6 +45,11 @@ class DwaPlanner {
   /// previous one, toward `target` [m, world]. Throws std::logic_error before the first costmap.
   DwaOutput step(const UnicycleState& s, const Command& last, const Vec2& target, double stamp);
 
+  /// Follow `route` (K x 2 [m], from the robot to the goal) as the global plan from now on, as
+  /// Nav2's planner server hands DWB a new path (the critics reset); an empty route goes
+  /// back to straight plans to the target.
+  void follow(const Eigen::Ref<const PointsXY>& route);
+
   /// A new episode: no costmap, no plan, critics reset.
   void reset();
 
@@ -52,14 +57,15 @@ class DwaPlanner {
   const LocalCostmap& costmap() const { return costmap_; }
   const DwbCritics& critics() const { return critics_; }
   /// The plan in use; none before the first step.
-  const std::optional<StraightPlan>& plan() const { return plan_; }
+  const std::optional<GlobalPlan>& plan() const { return plan_; }
 
  private:
   DwaConfig config_;
   LocalCostmap costmap_;
   DwbCritics critics_;
-  std::optional<StraightPlan> plan_;
+  std::optional<GlobalPlan> plan_;
   double plan_stamp_ = 0.0;  ///< [s] when plan_ was made
+  bool following_ = false;   ///< plan_ is a route given by follow(), not a straight plan
   Trajectory scratch_;
 };
 
