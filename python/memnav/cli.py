@@ -7,6 +7,7 @@ import sys
 
 from . import __version__
 from .sim.methods import METHODS
+from .sim.runner import PERCEPTIONS
 
 
 def _load_world(args: argparse.Namespace):
@@ -54,7 +55,7 @@ def _config_from(args: argparse.Namespace):
     from .config import MemnavConfig
 
     cfg = MemnavConfig.from_yaml(args.config) if args.config else MemnavConfig()
-    if getattr(args, "timeout", None):
+    if getattr(args, "timeout", None) is not None:
         cfg = cfg.replace("sim.timeout", args.timeout)
     return cfg
 
@@ -67,6 +68,44 @@ def _demo(args: argparse.Namespace) -> int:
 
 def _run(args: argparse.Namespace) -> int:
     return _run_and_write(args, _load_world(args), args.scenario, _config_from(args))
+
+
+def _whole_number(option: str, text: str | None) -> int | None:
+    """The value of ``option`` as an int >= 1 (None stays None); ValueError otherwise."""
+    if text is None:
+        return None
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
+    if value < 1:
+        raise ValueError(f"{option} must be a whole number >= 1, got '{text}'")
+    return value
+
+
+def _bench(args: argparse.Namespace) -> int:
+    from .bench import make_plan, run_bench
+    from .bench.run import check_backend
+    from .bench.tables import cell_summary, cell_text, table_grid
+
+    jobs = _whole_number("--jobs", args.jobs)
+    check_backend(args.backend, jobs, args.ray_address)
+    # With --map, --scenarios is the scenarios file, then the ids to run from it.
+    scenarios = args.scenarios or []
+    scenarios_yaml, ids = (scenarios[0] if scenarios else None, scenarios[1:]) if args.map else (None, scenarios)
+    plan = make_plan(methods=args.methods, worlds=args.world, scenario_ids=ids, map_yaml=args.map,
+                     obstacles=args.obstacles, scenarios_yaml=scenarios_yaml,
+                     seeds=_whole_number("--seeds", args.seeds), perception=args.perception,
+                     config=_config_from(args), people=not args.no_people, out=args.out)
+    result = run_bench(plan, args.out, resume=args.resume, jobs=jobs, backend=args.backend,
+                       ray_address=args.ray_address, progress=not args.no_progress)
+    print(f"ran {result.ran} episodes ({result.succeeded} reached the goal, {result.raised} raised), skipped "
+          f"{result.skipped} already in {args.out}/episodes.jsonl")
+    grid = table_grid(result.records)
+    for row in grid.rows:
+        print(f"  {grid.row_label(row)}: {cell_text(cell_summary(grid.of_row(row)))}")
+    print(f"wrote table.md, table.csv and paths.png to {args.out}")
+    return 0
 
 
 def _config(args: argparse.Namespace) -> int:
@@ -97,7 +136,7 @@ def main(argv: list[str] | None = None) -> int:
         p.add_argument("--method", default="memnav", choices=list(METHODS),
                        help="; ".join(f"{name}: {text}" for name, (text, _) in METHODS.items())
                        + " (default: %(default)s)")
-        p.add_argument("--perception", default="fusion", choices=["fusion", "lidar", "sim-truth"],
+        p.add_argument("--perception", default="fusion", choices=list(PERCEPTIONS),
                        help="how the robot finds people: LiDAR + camera masks, LiDAR alone, or ground truth "
                             "(default: %(default)s)")
         p.add_argument("--seed", type=int, default=0, help="people's start points and sensor noise (default: 0)")
@@ -121,6 +160,34 @@ def main(argv: list[str] | None = None) -> int:
     run.add_argument("--obstacles", help="optional polygons with heights for --map (obstacles.json schema)")
     episode_options(run, "memnav_run")
     run.set_defaults(run=_run)
+
+    bench = sub.add_parser("bench", help="the paper's Table I: methods x scenarios x seeds, in parallel, to "
+                                         "episodes.jsonl, table.md, table.csv and paths.png")
+    bench.add_argument("--methods", nargs="+", metavar="M",
+                       help="methods to compare (default: all: " + ", ".join(METHODS) + ")")
+    bench.add_argument("--world", action="append", metavar="W",
+                       help="a built-in world, or all (repeat for several; default: all)")
+    bench.add_argument("--scenarios", nargs="+", metavar="S",
+                       help="scenario ids to run (default: every scenario of the worlds); with --map: the "
+                            "scenarios YAML, then optionally the ids to run from it")
+    bench.add_argument("--map", help="a ROS map YAML of your own building, instead of --world")
+    bench.add_argument("--obstacles", help="optional polygons with heights for --map (obstacles.json schema)")
+    bench.add_argument("--seeds", default="5", help="seeds 0..N-1 per method and scenario (default: %(default)s)")
+    bench.add_argument("--perception", default="fusion", choices=list(PERCEPTIONS),
+                       help="how the robot finds people (default: %(default)s; fusion renders the cameras)")
+    bench.add_argument("--jobs", help="episodes at once (default: 1 locally; with Ray as many as the cluster runs)")
+    bench.add_argument("--backend", default="local",
+                       help="local: a process pool here, or ray: Ray tasks (pip install 'memnav[bench-ray]') "
+                            "(default: %(default)s)")
+    bench.add_argument("--ray-address", help="the Ray cluster to use (default: start one here)")
+    bench.add_argument("--out", default="memnav_bench", help="output folder (default: %(default)s)")
+    bench.add_argument("--resume", action="store_true",
+                       help="add the episodes missing from OUT/episodes.jsonl, keeping those already there")
+    bench.add_argument("--timeout", type=float, help="seconds before an episode fails (default: sim.timeout)")
+    bench.add_argument("--config", help="YAML file of settings over the defaults")
+    bench.add_argument("--no-people", action="store_true", help="remove the people (static sanity check)")
+    bench.add_argument("--no-progress", action="store_true", help="no progress bar")
+    bench.set_defaults(run=_bench)
 
     p = sub.add_parser("config", help="print every setting with its default, unit and range")
     p.add_argument("--yaml", action="store_true", help="print the defaults as a commented YAML file instead")

@@ -24,11 +24,17 @@
 - min_clearance: smallest signed distance from the robot's disc to that geometry [m].
 - timeout: the goal was not reached in the episode's time; time_to_goal [s] (None on
   failure), path_length [m], control_step_ms (median, p99 of the navigator's control call).
+- spl (``spl()``, for a caller that knows l, the shortest path length from start to goal
+  on the true map for the robot's disc, see ``eval.shortest_path``): success weighted by
+  path length (Anderson et al. 2018), S l / max(p, l) with S the success (0 or 1) and p
+  the path length.
 Over a set of episodes (``summarize``, one cell of the paper's Table I): success rate;
 collisions per encounter as the ratio of the summed collisions and encounters (Table I's
 "18/215"); CrowdNav's collision rate, the share of episodes with a person collision;
 tortuosity averaged over all runs, failures included, as Table I does, with the mean over
-the successful runs beside it; time to goal over the successful runs.
+the successful runs beside it; time to goal over the successful runs; spl averaged over
+all runs when every run has one. A run that raised (an ``error`` entry, no trajectory)
+counts as a failure without encounters and has no tortuosity or close fraction.
 
 - outcome_steps, outcome_fraction: control steps, and their fraction of all steps, per
   controller outcome (nominal, constrained, least_violation, braking; every key present);
@@ -44,7 +50,7 @@ import numpy as np
 
 from .. import _core
 
-__all__ = ["episode_metrics", "summarize", "Encounter", "encounters_of", "count_people_events",
+__all__ = ["episode_metrics", "spl", "summarize", "Encounter", "encounters_of", "count_people_events",
            "robot_approach_speeds", "count_by_name"]
 
 APPROACHING = 0.05  # m/s, a robot closing faster than this at first contact ran into the person
@@ -174,11 +180,25 @@ def episode_metrics(*, reached: bool, dt: float, steps: int, robot_xy: np.ndarra
     }
 
 
+def spl(success: bool, shortest: float, path_length: float) -> float:
+    """Success weighted by path length: ``shortest`` [m] over the longer of it and the
+    driven ``path_length`` [m] on success, else 0."""
+    if not shortest > 0:
+        raise ValueError(f"spl: the shortest path length must be > 0 m, got {shortest}")
+    return shortest / max(path_length, shortest) if success else 0.0
+
+
+def _mean_or_none(values: list):
+    return float(np.mean(values)) if values else None
+
+
 def summarize(runs: list[dict]) -> dict:
     """The metrics of a set of episodes (``episode_metrics`` dicts), failures included."""
     if not runs:
         raise ValueError("summarize needs at least one episode")
     ok = [m for m in runs if m["success"]]
+    tortuous = [m["tortuosity"] for m in runs if m["tortuosity"] is not None]
+    spls = [m.get("spl") for m in runs]
     encounters, collisions = sum(m["encounters"] for m in runs), sum(m["collisions"] for m in runs)
     nearest = [m["min_person_distance"] for m in runs if m["min_person_distance"] is not None]
     return {
@@ -191,9 +211,11 @@ def summarize(runs: list[dict]) -> dict:
         "collisions_per_encounter": collisions / encounters if encounters else 0.0,
         "collision_rate": sum(m["person_collision"] for m in runs) / len(runs),
         "static_collisions": sum(m["static_collisions"] for m in runs),
-        "tortuosity": float(np.mean([m["tortuosity"] for m in runs])),
-        "tortuosity_of_successes": float(np.mean([m["tortuosity"] for m in ok])) if ok else None,
-        "time_to_goal_of_successes": float(np.mean([m["time_to_goal"] for m in ok])) if ok else None,
+        "errors": sum("error" in m for m in runs),
+        "tortuosity": _mean_or_none(tortuous),
+        "tortuosity_of_successes": _mean_or_none([m["tortuosity"] for m in ok]),
+        "time_to_goal_of_successes": _mean_or_none([m["time_to_goal"] for m in ok]),
+        "spl": None if None in spls else float(np.mean(spls)),
         "min_person_distance": min(nearest) if nearest else None,
-        "close_fraction": float(np.mean([m["close_fraction"] for m in runs])),
+        "close_fraction": _mean_or_none([m["close_fraction"] for m in runs if m["close_fraction"] is not None]),
     }
