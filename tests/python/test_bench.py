@@ -152,7 +152,7 @@ def test_smoke_writes_the_table_the_csv_and_the_figure(smoke):
         assert r["shortest_path_length"] > np.hypot(5.9 + 3.0, -0.33 - 8.6)  # W1's start and goal
         assert Path(smoke, r["npz"]).is_file()
     md = Path(smoke, "table.md").read_text()
-    assert "perception: sim-truth" in md and "people: off" in md and "timeout: 3 s" in md and "seeds: 0 " in md
+    assert "perception: sim-truth" in md and "people: off" in md and "timeout: 3 s" in md and "seeds: 0;" in md
     table = [line for line in md.splitlines() if line.startswith("| ")]
     assert table[0] == "| Method | warehouse W1 | Summary |"
     assert [row.split(" | ")[0] for row in table[1:]] == ["| memnav", "| mcbf"]
@@ -193,7 +193,7 @@ def test_resume_appends_the_missing_episodes_only(tmp_path):
     after = (tmp_path / "episodes.jsonl").read_bytes()
     assert after.startswith(first)
     assert [r["seed"] for r in lines(tmp_path)] == [0, 1]
-    assert "| mcbf | " in (tmp_path / "table.md").read_text() and "seeds: 0-1" in (tmp_path / "table.md").read_text()
+    assert "| mcbf | " in (tmp_path / "table.md").read_text() and "seeds: 0-1;" in (tmp_path / "table.md").read_text()
 
 
 def one_line_error(capsys, *args):
@@ -293,7 +293,7 @@ def test_paths_png_has_one_framed_panel_per_scenario(tmp_path):
     ndimage = pytest.importorskip("scipy.ndimage")
     from matplotlib.image import imread
 
-    from memnav.viz.bench_paths import FRAME_COLOUR
+    from memnav.bench.paths_figure import FRAME_COLOUR
 
     assert bench("--methods", "mcbf", "--scenarios", "W1", "W2", "H6", "--timeout", "1", "--out", str(tmp_path),
                  *QUICK[2:]) == 0

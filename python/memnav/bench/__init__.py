@@ -5,7 +5,7 @@ seeds, run in parallel (a local process pool or Ray).
 - ``task``: one episode as a task a worker runs (``run_task``), returning its JSON line;
 - ``backends``: in this process, a spawned process pool, or Ray tasks;
 - ``store``: ``episodes.jsonl``, append only, the key to resume;
-- ``tables``: ``table.md`` and ``table.csv``; the paths figure is ``viz.bench_paths``;
+- ``tables``: ``table.md`` and ``table.csv``; ``paths_figure``: ``paths.png``;
 - ``run``: the run itself (``run_bench``).
 
 Each episode's true trajectories go to ``episodes/*.npz`` (``eval.trajectory_record``);

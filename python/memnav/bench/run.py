@@ -9,7 +9,7 @@ from pathlib import Path
 
 from tqdm import tqdm
 
-from ..viz.bench_paths import plot_paths
+from .paths_figure import plot_paths
 from .backends import BACKENDS, import_ray, run_local, run_ray
 from .plan import BenchPlan
 from .store import EpisodeStore

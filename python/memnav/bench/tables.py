@@ -107,7 +107,7 @@ def _header(records: list[dict]) -> str:
     people = ", ".join(sorted({"on" if r["people_on"] else "off" for r in records}))
     timeouts = ", ".join(f"{t:g} s" for t in sorted({r["timeout_s"] for r in records}))
     raised = sum("error" in r for r in records)
-    return (f"perception: {perceptions}; seeds: {_ranges(seeds)} ({len(seeds)} per cell at most); people: {people}; "
+    return (f"perception: {perceptions}; seeds: {_ranges(seeds)}; people: {people}; "
             f"timeout: {timeouts}; episodes: {len(records)}" + (f", {raised} raised" if raised else ""))
 
 

@@ -15,10 +15,10 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
 
-from ..bench.tables import table_grid  # noqa: E402
 from ..io.ros_map import read_ros_map  # noqa: E402
 from ..sim.scenarios import load_world  # noqa: E402
-from .grid_plot import draw_truth  # noqa: E402
+from ..viz.grid_plot import draw_truth  # noqa: E402
+from .tables import table_grid  # noqa: E402
 
 __all__ = ["plot_paths", "FRAME_COLOUR"]
 
