@@ -3,6 +3,7 @@ figure), the trajectory files and SPL's shortest path on the true map."""
 
 import csv
 import json
+import sys
 import time
 from pathlib import Path
 
@@ -223,6 +224,14 @@ def test_bad_inputs_are_one_line_errors_before_anything_runs(tmp_path, capsys):
     assert "unknown backend 'spark'" in one_line_error(capsys, "--backend", "spark", *common)
     assert "--map needs --scenarios" in one_line_error(capsys, "--map", str(load_world("warehouse").map_yaml), *common)
     assert not Path(out).exists()  # nothing ran, nothing was written
+
+
+def test_ray_missing_or_unreachable_is_a_one_line_error(tmp_path, capsys, monkeypatch):
+    out = str(tmp_path / "out")
+    monkeypatch.setitem(sys.modules, "ray", None)  # import ray fails as if not installed
+    line = one_line_error(capsys, "--scenarios", "W1", "--backend", "ray", "--out", out, *QUICK)
+    assert "--backend ray needs Ray: pip install 'memnav[bench-ray]'" in line
+    assert not Path(out).exists()
 
 
 def test_a_custom_map_runs_and_names_the_ids_of_its_file(tmp_path, capsys):

@@ -17,7 +17,8 @@ BACKENDS = ("local", "ray")
 
 
 def run_local(tasks: list[EpisodeTask], jobs: int) -> Iterator[dict]:
-    """The tasks here (``jobs`` 1) or in ``jobs`` spawned worker processes."""
+    """The tasks here (``jobs`` 1) or in ``jobs`` spawned worker processes (which import
+    the caller's main module: it needs an ``if __name__ == "__main__"`` guard)."""
     if jobs == 1:
         for task in tasks:
             yield run_task(task)
@@ -49,8 +50,12 @@ def run_ray(tasks: list[EpisodeTask], jobs: int | None, address: str | None) -> 
     instance started here, with ``jobs`` CPUs). At most ``jobs`` run at once (None: as
     many as the cluster schedules). memnav must be importable on every node."""
     ray = import_ray()
-    ray.init(address=address, num_cpus=jobs if address is None else None, include_dashboard=False,
-             log_to_driver=False)
+    try:
+        ray.init(address=address, num_cpus=jobs if address is None else None, include_dashboard=False,
+                 log_to_driver=False)
+    except Exception as e:  # Ray's own errors: no cluster there, a bad address, ...
+        where = f"the Ray cluster at {address}" if address else "a local Ray instance"
+        raise RuntimeError(f"could not start or reach {where}: {type(e).__name__}: {e}") from None
     try:
         remote = ray.remote(num_cpus=1, max_retries=0)(run_task)
         queue = list(tasks)
