@@ -181,7 +181,8 @@ def test_the_pool_gives_the_same_episodes_as_a_serial_run(smoke, tmp_path):
 
 def test_resume_adds_nothing_when_all_is_done(smoke, capsys):
     before = (smoke / "episodes.jsonl").read_bytes()
-    assert bench("--methods", "memnav", "mcbf", "--scenarios", "W1", "--out", str(smoke), "--resume", *QUICK) == 0
+    assert bench("--methods", "memnav", "mcbf", "--scenarios", "W1", "--out", str(smoke), "--resume", "--jobs", "2",
+                 *QUICK) == 0
     assert "ran 0 episodes" in capsys.readouterr().out
     assert (smoke / "episodes.jsonl").read_bytes() == before
 

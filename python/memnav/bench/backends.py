@@ -17,13 +17,14 @@ BACKENDS = ("local", "ray")
 
 
 def run_local(tasks: list[EpisodeTask], jobs: int) -> Iterator[dict]:
-    """The tasks here (``jobs`` 1) or in ``jobs`` spawned worker processes (which import
+    """The tasks here (``jobs`` 1) or in up to ``jobs`` spawned worker processes (which import
     the caller's main module: it needs an ``if __name__ == "__main__"`` guard)."""
-    if jobs == 1:
+    workers = min(jobs, len(tasks))
+    if workers <= 1:
         for task in tasks:
             yield run_task(task)
         return
-    pool = ProcessPoolExecutor(max_workers=jobs, mp_context=multiprocessing.get_context("spawn"))
+    pool = ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"))
     try:
         pending = {pool.submit(run_task, task): task for task in tasks}
         while pending:
