@@ -6,17 +6,19 @@ import json
 import sys
 import time
 from pathlib import Path
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
 
+from memnav import _core
 from memnav.bench import make_plan, run_bench
 from memnav.bench import task as task_module
 from memnav.cli import main
 from memnav.config import MemnavConfig
 from memnav.eval.metrics import spl, summarize
 from memnav.eval.shortest_path import shortest_path
-from memnav.eval.trajectory_record import metrics_from_trajectory, read_trajectory
+from memnav.eval.trajectory_record import metrics_from_trajectory, read_trajectory, write_trajectory
 from memnav.io.ros_map import RosMap
 from memnav.sim.methods import METHODS
 from memnav.sim.scenarios import load_world
@@ -297,6 +299,26 @@ def test_trajectory_files_recompute_the_metrics_of_their_lines(tmp_path):
             continue  # recomputed from the recorded times, so equal, but a timing
         assert line[key] == (pytest.approx(value) if isinstance(value, float) else value), key
     assert again["control_step_ms"] == pytest.approx(line["control_step_ms"])
+
+
+def test_a_trajectory_file_of_a_controller_without_a_solver(tmp_path):
+    # 5 m along x at 1 m/s to the goal, past a person standing 0.3 m off the line; a
+    # sampling controller (no QP: no solver status) that braked for the last 40 steps.
+    k = 101
+    states = np.column_stack([np.linspace(0.0, 5.0, k), np.zeros(k), np.zeros(k)])
+    nominal, braking = _core.ControlOutcome.NOMINAL, _core.ControlOutcome.BRAKING
+    episode = SimpleNamespace(states=states, people_xy=np.tile([[[2.5, 0.3]]], (k, 1, 1)),
+                              people_radius=np.array([0.3]), clearance=np.full(k, 1.0),
+                              commands=np.tile([1.0, 0.0], (k - 1, 1)), step_ms=np.full(k - 1, 0.5),
+                              outcomes=[nominal] * 60 + [braking] * 40, solver_statuses=[None] * (k - 1), dt=0.05,
+                              goal=np.array([5.0, 0.0]))
+    path = write_trajectory(tmp_path / "e.npz", episode, MemnavConfig(), (0.0, 0.0, 0.0), 4.0)
+    m = metrics_from_trajectory(path)
+    assert m["success"] and m["time_to_goal"] == pytest.approx(5.0) and m["path_length"] == pytest.approx(5.0)
+    assert (m["encounters"], m["collisions"]) == (1, 1) and m["spl"] == pytest.approx(0.8)
+    assert (m["outcome_steps"]["nominal"], m["outcome_steps"]["braking"]) == (60, 40)
+    assert sum(m["solver_status_steps"].values()) == 0
+    assert list(read_trajectory(path)["solver_statuses"]) == [-1] * (k - 1)
 
 
 def test_paths_png_has_one_framed_panel_per_scenario(tmp_path):

@@ -7,7 +7,7 @@ it), ``people_xy`` (K, P, 2) every person's true centre at those steps, ``people
 (P,), ``clearance`` (K,) of the robot's disc to the static geometry, ``commands`` (S, 2)
 the applied v, omega (S steps ran), ``step_ms`` (S,) the control call's wall time,
 ``outcomes`` and ``solver_statuses`` (S,) the codes of ``_core.ControlOutcome`` and
-``_core.QpStatus``, and the scalars ``robot_radius``, ``dt``, ``goal_tolerance``,
+``_core.QpStatus`` (-1: none, for a controller that solves no QP), and the scalars ``robot_radius``, ``dt``, ``goal_tolerance``,
 ``encounter_radius``, ``encounter_hysteresis`` and ``shortest_path_length`` (the l of SPL),
 with ``start`` (x, y, yaw) and ``goal`` (x, y).
 """
@@ -24,6 +24,16 @@ from .metrics import episode_metrics, spl
 
 __all__ = ["write_trajectory", "read_trajectory", "metrics_from_trajectory"]
 
+_NONE = -1  # the code of a missing outcome or solver status
+
+
+def _codes(members: list) -> np.ndarray:
+    return np.array([_NONE if m is None else int(m) for m in members], dtype=np.int8)
+
+
+def _members(codes: np.ndarray, enum) -> list:
+    return [None if c == _NONE else enum(int(c)) for c in codes]
+
 
 def write_trajectory(path: str | Path, episode, config, start, shortest_path_length: float) -> Path:
     """Writes ``episode`` (a ``sim.runner.Episode`` run with ``config``, from ``start``) to
@@ -35,8 +45,7 @@ def write_trajectory(path: str | Path, episode, config, start, shortest_path_len
     np.savez_compressed(
         tmp, states=episode.states, people_xy=episode.people_xy, people_radius=episode.people_radius,
         clearance=episode.clearance, commands=episode.commands, step_ms=episode.step_ms,
-        outcomes=np.array([int(o) for o in episode.outcomes], dtype=np.int8),
-        solver_statuses=np.array([int(s) for s in episode.solver_statuses], dtype=np.int8),
+        outcomes=_codes(episode.outcomes), solver_statuses=_codes(episode.solver_statuses),
         robot_radius=config.robot.radius, dt=episode.dt, goal_tolerance=sim.goal_tolerance,
         encounter_radius=sim.encounter_radius, encounter_hysteresis=sim.encounter_hysteresis,
         shortest_path_length=shortest_path_length, start=np.asarray(start, float), goal=episode.goal)
@@ -58,8 +67,8 @@ def metrics_from_trajectory(path: str | Path) -> dict:
     metrics = episode_metrics(
         reached=reached, dt=t["dt"], steps=len(t["commands"]), robot_xy=t["states"][:, :2], people_xy=t["people_xy"],
         people_radius=t["people_radius"], robot_radius=t["robot_radius"], clearance=t["clearance"],
-        step_ms=t["step_ms"], outcomes=[_core.ControlOutcome(int(o)) for o in t["outcomes"]],
-        solver_statuses=[_core.QpStatus(int(s)) for s in t["solver_statuses"]],
+        step_ms=t["step_ms"], outcomes=_members(t["outcomes"], _core.ControlOutcome),
+        solver_statuses=_members(t["solver_statuses"], _core.QpStatus),
         encounter_radius=t["encounter_radius"], encounter_hysteresis=t["encounter_hysteresis"])
     metrics["spl"] = spl(reached, t["shortest_path_length"], metrics["path_length"])
     return metrics
