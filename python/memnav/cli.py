@@ -172,15 +172,17 @@ def main(argv: list[str] | None = None) -> int:
                             "scenarios YAML, then optionally the ids to run from it")
     bench.add_argument("--map", help="a ROS map YAML of your own building, instead of --world")
     bench.add_argument("--obstacles", help="optional polygons with heights for --map (obstacles.json schema)")
-    bench.add_argument("--seeds", default="5", help="seeds 0..N-1 per method and scenario (default: %(default)s)")
+    bench.add_argument("--seeds", default="5", metavar="N",
+                       help="seeds 0..N-1 per method and scenario (default: %(default)s)")
     bench.add_argument("--perception", default="fusion", choices=list(PERCEPTIONS),
                        help="how the robot finds people (default: %(default)s; fusion renders the cameras)")
-    bench.add_argument("--jobs", help="episodes at once (default: 1 locally; with Ray as many as the cluster runs)")
-    bench.add_argument("--backend", default="local",
+    bench.add_argument("--jobs", metavar="N",
+                       help="episodes at once (default: 1 locally; with Ray as many as the cluster runs)")
+    bench.add_argument("--backend", default="local", metavar="local|ray",
                        help="local: a process pool here, or ray: Ray tasks (pip install 'memnav[bench-ray]') "
                             "(default: %(default)s)")
-    bench.add_argument("--ray-address", help="the Ray cluster to use (default: start one here)")
-    bench.add_argument("--out", default="memnav_bench", help="output folder (default: %(default)s)")
+    bench.add_argument("--ray-address", metavar="ADDR", help="the Ray cluster to use (default: start one here)")
+    bench.add_argument("--out", default="memnav_bench", metavar="DIR", help="output folder (default: %(default)s)")
     bench.add_argument("--resume", action="store_true",
                        help="add the episodes missing from OUT/episodes.jsonl, keeping those already there")
     bench.add_argument("--timeout", type=float, help="seconds before an episode fails (default: sim.timeout)")

@@ -13,6 +13,7 @@ import pytest
 
 from memnav import _core
 from memnav.bench import make_plan, run_bench
+from memnav.bench.plan import world_sources
 from memnav.bench import task as task_module
 from memnav.cli import main
 from memnav.config import MemnavConfig
@@ -21,7 +22,7 @@ from memnav.eval.shortest_path import shortest_path
 from memnav.eval.trajectory_record import metrics_from_trajectory, read_trajectory, write_trajectory
 from memnav.io.ros_map import RosMap
 from memnav.sim.methods import METHODS
-from memnav.sim.scenarios import load_world
+from memnav.sim.scenarios import list_worlds, load_world
 from memnav.sim.world import SimWorld
 
 QUICK = ["--timeout", "3", "--perception", "sim-truth", "--no-people", "--seeds", "1", "--no-progress"]
@@ -198,6 +199,16 @@ def test_resume_appends_the_missing_episodes_only(tmp_path):
     assert after.startswith(first)
     assert [r["seed"] for r in lines(tmp_path)] == [0, 1]
     assert "| mcbf | " in (tmp_path / "table.md").read_text() and "seeds: 0-1;" in (tmp_path / "table.md").read_text()
+
+
+def test_worlds_are_built_in_names_repeated_or_all():
+    assert [w.name for w in world_sources(None, None, None, None)] == list_worlds() == ["hospital", "warehouse"]
+    assert [w.name for w in world_sources(["warehouse", "all"], None, None, None)] == list_worlds()
+    plan = make_plan(methods=["mcbf", "memnav", "mcbf"], worlds=["warehouse", "warehouse"], seeds=2,
+                     perception="lidar")
+    assert [t.key for t in plan.tasks] == [("warehouse", s, m, "lidar", k) for s in ("W1", "W2")
+                                           for m in ("mcbf", "memnav") for k in (0, 1)]
+    assert plan.tasks[0].npz == "episodes/warehouse_W1_mcbf_lidar_s0.npz"
 
 
 def one_line_error(capsys, *args):

@@ -7,9 +7,10 @@ it), ``people_xy`` (K, P, 2) every person's true centre at those steps, ``people
 (P,), ``clearance`` (K,) of the robot's disc to the static geometry, ``commands`` (S, 2)
 the applied v, omega (S steps ran), ``step_ms`` (S,) the control call's wall time,
 ``outcomes`` and ``solver_statuses`` (S,) the codes of ``_core.ControlOutcome`` and
-``_core.QpStatus`` (-1: none, for a controller that solves no QP), and the scalars ``robot_radius``, ``dt``, ``goal_tolerance``,
-``encounter_radius``, ``encounter_hysteresis`` and ``shortest_path_length`` (the l of SPL),
-with ``start`` (x, y, yaw) and ``goal`` (x, y).
+``_core.QpStatus`` (-1: none, for a controller that solves no QP), and the scalars
+``robot_radius``, ``dt``, ``goal_tolerance``, ``encounter_radius``,
+``encounter_hysteresis`` and ``shortest_path_length`` (the l of SPL), with ``start``
+(x, y, yaw) and ``goal`` (x, y).
 """
 
 from __future__ import annotations
