@@ -34,7 +34,10 @@ add_library(memnav_core STATIC
   cpp/src/field/circle_field.cpp
   cpp/src/field/field_set.cpp
   cpp/src/field/gpdf.cpp
+  cpp/src/field/safety_gp.cpp
   cpp/src/control/barrier.cpp
+  cpp/src/control/ce_cbf_controller.cpp
+  cpp/src/control/circulation.cpp
   cpp/src/control/command_polygon.cpp
   cpp/src/control/guidance.cpp
   cpp/src/control/mcbf_controller.cpp

@@ -3,6 +3,8 @@
 #include <pybind11/stl.h>
 
 #include "memnav/control/barrier.hpp"
+#include "memnav/control/ce_cbf_controller.hpp"
+#include "memnav/control/circulation.hpp"
 #include "memnav/control/mcbf_controller.hpp"
 #include "memnav/control/qp_solver.hpp"
 #include "memnav/control/unicycle.hpp"
@@ -11,6 +13,66 @@
 namespace py = pybind11;
 
 namespace memnav::bindings {
+
+static void bind_ce_cbf(py::module_& m) {
+  bind_settings<CirculationConfig>(m, "CirculationConfig").def("h_floor", &CirculationConfig::h_floor);
+
+  py::class_<CirculationTerm>(m, "CirculationTerm")
+      .def_readonly("direction", &CirculationTerm::direction)
+      .def_readonly("k_cir", &CirculationTerm::k_cir)
+      .def_readonly("k_sts", &CirculationTerm::k_sts)
+      .def_readonly("cos_psi", &CirculationTerm::cos_psi)
+      .def_readonly("holding", &CirculationTerm::holding);
+
+  py::class_<CirculationGain>(m, "CirculationGain")
+      .def(py::init<const CirculationConfig&>(), py::arg("config"))
+      .def("update", &CirculationGain::update, py::arg("h"), py::arg("grad_h"), py::arg("u_nom"),
+           py::arg("speed_limit"), py::arg("goal_distance"))
+      .def_property_readonly("holding", &CirculationGain::holding)
+      .def("reset", &CirculationGain::reset);
+
+  bind_settings<CeCbfConfig>(m, "CeCbfConfig")
+      .def_readwrite("limits", &CeCbfConfig::limits)
+      .def_readwrite("gp", &CeCbfConfig::gp)
+      .def_readwrite("circulation", &CeCbfConfig::circulation)
+      .def_readwrite("qp", &CeCbfConfig::qp)
+      .def_readwrite("robot_radius", &CeCbfConfig::robot_radius)
+      .def_readwrite("dt", &CeCbfConfig::dt);
+
+  py::class_<CeCbfScan>(m, "CeCbfScan")
+      .def_readonly("returns", &CeCbfScan::returns)
+      .def_readonly("dropped", &CeCbfScan::dropped)
+      .def_readonly("in_range", &CeCbfScan::in_range)
+      .def_readonly("points", &CeCbfScan::points)
+      .def_readonly("fit_us", &CeCbfScan::fit_us);
+
+  py::class_<CeCbfOutput>(m, "CeCbfOutput")
+      .def_readonly("command", &CeCbfOutput::command)
+      .def_readonly("u_nominal", &CeCbfOutput::u_nominal)
+      .def_readonly("u", &CeCbfOutput::u)
+      .def_readonly("outcome", &CeCbfOutput::outcome)
+      .def_readonly("solver_status", &CeCbfOutput::solver_status, "QpStatus, or None without returns in range")
+      .def_readonly("h", &CeCbfOutput::h)
+      .def_readonly("grad_h", &CeCbfOutput::grad_h)
+      .def_readonly("circulation", &CeCbfOutput::circulation)
+      .def_readonly("cbf_active", &CeCbfOutput::cbf_active)
+      .def_readonly("circulation_active", &CeCbfOutput::circulation_active)
+      .def_readonly("held_previous", &CeCbfOutput::held_previous)
+      .def_readonly("limited", &CeCbfOutput::limited)
+      .def_readonly("points", &CeCbfOutput::points)
+      .def_readonly("qp", &CeCbfOutput::qp)
+      .def_readonly("step_us", &CeCbfOutput::step_us);
+
+  py::class_<CeCbfController>(m, "CeCbfController")
+      .def(py::init<const CeCbfConfig&>(), py::arg("config"))
+      .def("observe", &CeCbfController::observe, py::arg("returns"), py::arg("sensor_xy"),
+           py::call_guard<py::gil_scoped_release>())
+      .def("step", &CeCbfController::step, py::arg("state"), py::arg("last"), py::arg("goal"),
+           py::call_guard<py::gil_scoped_release>())
+      .def("reset", &CeCbfController::reset)
+      .def_property_readonly("gp", &CeCbfController::gp)
+      .def_property_readonly("config", &CeCbfController::config);
+}
 
 void bind_control(py::module_& m) {
   py::enum_<QpStatus>(m, "QpStatus",
@@ -191,6 +253,8 @@ void bind_control(py::module_& m) {
            py::call_guard<py::gil_scoped_release>())
       .def("reset", &McbfController::reset)
       .def_property_readonly("config", &McbfController::config);
+
+  bind_ce_cbf(m);
 }
 
 }  // namespace memnav::bindings

@@ -4,6 +4,7 @@
 #include <pybind11/stl.h>
 
 #include "memnav/field/field_set.hpp"
+#include "memnav/field/safety_gp.hpp"
 #include "bind_settings.hpp"
 
 namespace py = pybind11;
@@ -65,6 +66,23 @@ void bind_field(py::module_& m) {
       .def_readonly("points_used", &GpdfFitReport::points_used)
       .def_readonly("attempts", &GpdfFitReport::attempts)
       .def_readonly("jitter", &GpdfFitReport::jitter);
+
+  bind_settings<SafetyGpConfig>(m, "SafetyGpConfig");
+
+  py::class_<SafetyValue>(m, "SafetyValue")
+      .def_readonly("value", &SafetyValue::value)
+      .def_readonly("gradient", &SafetyValue::gradient);
+
+  py::class_<SafetyGp>(m, "SafetyGp", "The CE-CBF's per-scan GP safety function (safety_gp.hpp).")
+      .def(py::init<const SafetyGpConfig&>(), py::arg("config") = SafetyGpConfig{})
+      .def(py::init<const Eigen::Ref<const PointsXY>&, const SafetyGpConfig&>(), py::arg("returns"),
+           py::arg("config"))
+      .def("evaluate", &SafetyGp::evaluate, py::arg("q"))
+      .def_property_readonly("points", &SafetyGp::points)
+      .def_property_readonly("weights", &SafetyGp::weights)
+      .def_property_readonly("config", &SafetyGp::config)
+      .def("__len__", &SafetyGp::size);
+  m.def("thin_in_order", &thin_in_order, py::arg("points"), py::arg("spacing"));
 
   py::class_<DistanceField, std::shared_ptr<DistanceField>>(m, "DistanceField");
 

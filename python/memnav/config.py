@@ -33,7 +33,7 @@ from . import _core
 
 __all__ = ["ConfigError", "Setting", "RobotConfig", "GridConfig", "SceneConfig", "FieldsConfig", "ControlConfig",
            "GuidanceConfig", "StagesConfig", "YieldingConfig", "RouteConfig", "PerceptionConfig", "QpConfig",
-           "SimConfig", "MemnavConfig", "settings", "describe"]
+           "CeCbfConfig", "SimConfig", "MemnavConfig", "settings", "describe"]
 
 
 class ConfigError(ValueError):
@@ -133,7 +133,8 @@ def _py(section: str, key: str, default: Any, unit: str, doc: str, *, ge=None, g
 
 _PYTHON_SETTINGS = (
     _py("control", "controller", "mcbf", "", "the local controller the navigator runs (memnav.controllers): mcbf, "
-        "the paper's stage-adaptive MCBF-QP on memnav's fields", choices=("mcbf",)),
+        "the paper's stage-adaptive MCBF-QP on memnav's fields; ce-cbf, the circulation-embedded CBF-QP on a GP "
+        "of the current scan (section ce_cbf)", choices=("mcbf", "ce-cbf")),
     _py("route", "enabled", True, "", "false: steer straight to the goal, the paper's local guidance only"),
     _py("route", "replan_period", 0.5, "s", "the route is replanned at scans at least this far apart", ge=0.0, le=10.0),
     _py("perception", "mode", "fusion", "", "fusion: LiDAR and camera masks (LiDAR alone while no images arrive); "
@@ -178,7 +179,9 @@ _DERIVED_DEFAULTS: dict[str, tuple[str, Callable[["MemnavConfig"], Any]]] = {
 def _robot_diameter(robot) -> float:
     return 2.0 * robot.radius
 # C++ members that are no key of their own: they repeat another key.
-_COPIED_MEMBERS: dict[tuple[str, str], str] = {("RouteConfig", "robot_radius"): "robot.radius"}
+_COPIED_MEMBERS: dict[tuple[str, str], str] = {("RouteConfig", "robot_radius"): "robot.radius",
+                                                ("CeCbfConfig", "robot_radius"): "robot.radius",
+                                                ("CeCbfConfig", "dt"): "control.dt"}
 
 # Section name -> what it configures, in the order of the YAML and the docs table.
 _SECTIONS = {
@@ -195,6 +198,9 @@ _SECTIONS = {
     "perception": "People perception (paper Sec. III-B): the LiDAR branch, the cross-checks with the camera "
                   "masks, the tracker, and the segmenter (docs/perception.md).",
     "qp": "The ProxQP solve of the controller's QP.",
+    "ce_cbf": "The circulation-embedded CBF baseline (control.controller: ce-cbf; Keyumarsi et al.): a GP "
+              "safety function of the current scan, a CBF row and a circulation row on a single integrator at a "
+              "look-ahead point. Defaults from the authors' code.",
     "sim": "The simulator and the runner (paper Sec. IV-A): sensors, cameras, people, noise, timing.",
 }
 
@@ -363,6 +369,11 @@ class QpConfig(_Section):
         return self._core("QpSettings")
 
 
+@_section("ce_cbf")
+class CeCbfConfig(_Section):
+    pass
+
+
 @_section("sim")
 class SimConfig(_Section):
     def lidar_config(self) -> _core.LidarConfig:
@@ -388,6 +399,7 @@ class MemnavConfig:
     route: RouteConfig = field(default_factory=RouteConfig)
     perception: PerceptionConfig = field(default_factory=PerceptionConfig)
     qp: QpConfig = field(default_factory=QpConfig)
+    ce_cbf: CeCbfConfig = field(default_factory=CeCbfConfig)
     sim: SimConfig = field(default_factory=SimConfig)
 
     def __post_init__(self) -> None:
@@ -395,6 +407,7 @@ class MemnavConfig:
         _validate(self.controller_config())
         _validate(self._core("RouteConfig"))
         _validate(self._core("SceneConfig"))
+        _validate(self.ce_cbf_config())
 
     def value(self, key: str) -> Any:
         """The value of ``"section.key"``; a null optional key gives its derived value."""
@@ -409,6 +422,15 @@ class MemnavConfig:
         for member, owner in (("limits", "UnicycleLimits"), ("barrier", "BarrierConfig"), ("nominal", "NominalConfig"),
                               ("guidance", "GuidanceConfig"), ("stages", "StageConfig"), ("yielding", "YieldConfig"),
                               ("qp", "QpSettings")):
+            setattr(out, member, self._core(owner))
+        return out
+
+    def ce_cbf_config(self) -> _core.CeCbfConfig:
+        """The CE-CBF baseline's configuration: the ce_cbf section with the robot's limits and
+        radius, control.dt and the qp section."""
+        out = self._core("CeCbfConfig")
+        for member, owner in (("limits", "UnicycleLimits"), ("gp", "SafetyGpConfig"),
+                              ("circulation", "CirculationConfig"), ("qp", "QpSettings")):
             setattr(out, member, self._core(owner))
         return out
 

@@ -10,6 +10,8 @@ add_executable(memnav_tests
   test_resample.cpp
   test_scene_extractor.cpp
   test_gpdf.cpp
+  test_safety_gp.cpp
+  test_ce_cbf.cpp
   test_field_set.cpp
   test_control_basics.cpp
   test_command_polygon.cpp

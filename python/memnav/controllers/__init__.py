@@ -5,6 +5,7 @@ navigator runs."""
 from __future__ import annotations
 
 from .base import ControlStep, LocalController, SensorView
+from .ce_cbf import CeCbfLocalController
 from .mcbf import McbfLocalController
 
 __all__ = ["CONTROLLERS", "make_controller", "ControlStep", "LocalController", "SensorView"]
@@ -12,6 +13,7 @@ __all__ = ["CONTROLLERS", "make_controller", "ControlStep", "LocalController", "
 # control.controller -> the class; each is built from a MemnavConfig.
 CONTROLLERS = {
     "mcbf": McbfLocalController,
+    "ce-cbf": CeCbfLocalController,
 }
 
 

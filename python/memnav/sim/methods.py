@@ -15,6 +15,9 @@ METHODS = {
              {"route.enabled": False, "yielding.enabled": False}),
     "cbf": ("the paper's Adaptive CBF ablation: mcbf without the guidance row",
             {"route.enabled": False, "yielding.enabled": False, "control.use_modulation": False}),
+    "ce-cbf": ("the circulation-embedded CBF-QP baseline (Keyumarsi et al.): a GP of the current scan within "
+               "0.5 m, no memory, no route", {"control.controller": "ce-cbf", "route.enabled": False,
+                                               "yielding.enabled": False}),
 }
 
 
