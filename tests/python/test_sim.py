@@ -243,7 +243,7 @@ def test_each_method_is_its_settings_over_the_configuration():
     assert not paper.route.enabled and not paper.yielding.enabled and paper.control.use_modulation
     assert ablation == paper.replace("control.use_modulation", False)
     assert paper.robot.radius == 0.3  # the user's settings stay
-    with pytest.raises(ValueError, match=r"unknown method 'dwa' \(known: memnav, mcbf, cbf\)"):
+    with pytest.raises(ValueError, match=r"unknown method 'dwa' \(known: memnav, mcbf, cbf, ce-cbf\)"):
         method_config("dwa", base)
 
 
