@@ -33,7 +33,7 @@ from . import _core
 
 __all__ = ["ConfigError", "Setting", "RobotConfig", "GridConfig", "SceneConfig", "FieldsConfig", "ControlConfig",
            "GuidanceConfig", "StagesConfig", "YieldingConfig", "RouteConfig", "PerceptionConfig", "QpConfig",
-           "DwaConfig", "SimConfig", "MemnavConfig", "settings", "describe"]
+           "DwaConfig", "CeCbfConfig", "SimConfig", "MemnavConfig", "settings", "describe"]
 
 
 class ConfigError(ValueError):
@@ -134,7 +134,8 @@ def _py(section: str, key: str, default: Any, unit: str, doc: str, *, ge=None, g
 _PYTHON_SETTINGS = (
     _py("control", "controller", "mcbf", "", "the local controller the navigator runs (memnav.controllers): mcbf, "
         "the paper's stage-adaptive MCBF-QP on memnav's fields; dwa, the dynamic window approach as Nav2's DWB "
-        "with its default critics on the remembered grid", choices=("mcbf", "dwa")),
+        "with its default critics on the remembered grid; ce-cbf, the circulation-embedded CBF-QP on a GP "
+        "of the current scan (section ce_cbf)", choices=("mcbf", "dwa", "ce-cbf")),
     _py("route", "enabled", True, "", "false: steer straight to the goal, the paper's local guidance only"),
     _py("route", "replan_period", 0.5, "s", "the route is replanned at scans at least this far apart", ge=0.0, le=10.0),
     _py("perception", "mode", "fusion", "", "fusion: LiDAR and camera masks (LiDAR alone while no images arrive); "
@@ -179,7 +180,9 @@ _DERIVED_DEFAULTS: dict[str, tuple[str, Callable[["MemnavConfig"], Any]]] = {
 def _robot_diameter(robot) -> float:
     return 2.0 * robot.radius
 # C++ members that are no key of their own: they repeat another key.
-_COPIED_MEMBERS: dict[tuple[str, str], str] = {("RouteConfig", "robot_radius"): "robot.radius"}
+_COPIED_MEMBERS: dict[tuple[str, str], str] = {("RouteConfig", "robot_radius"): "robot.radius",
+                                                ("CeCbfConfig", "robot_radius"): "robot.radius",
+                                                ("CeCbfConfig", "dt"): "control.dt"}
 
 # Section name -> what it configures, in the order of the YAML and the docs table.
 _SECTIONS = {
@@ -198,6 +201,9 @@ _SECTIONS = {
     "qp": "The ProxQP solve of the controller's QP.",
     "dwa": "The DWA baseline (Fox et al. 1997) as Nav2's DWB local planner with its default critics and "
            "local costmap (Nav2's default configuration; docs of memnav.controllers.dwa).",
+    "ce_cbf": "The circulation-embedded CBF baseline (control.controller: ce-cbf; Keyumarsi et al.): a GP "
+              "safety function of the current scan, a CBF row and a circulation row on a single integrator at a "
+              "look-ahead point. Defaults from the authors' code.",
     "sim": "The simulator and the runner (paper Sec. IV-A): sensors, cameras, people, noise, timing.",
 }
 
@@ -366,15 +372,7 @@ class QpConfig(_Section):
         return self._core("QpSettings")
 
 
-@_section("dwa")
-class DwaConfig(_Section):
-    def to_core(self, robot: RobotConfig, control: ControlConfig) -> _core.DwaConfig:
-        """The C++ config: this section with the robot's limits and radius and the control period."""
-        out = self._core("DwaConfig")
-        out.limits = robot.to_core_limits()
-        out.robot_radius = robot.radius
-        out.dt = control.dt
-        return out
+           "DwaConfig", "CeCbfConfig", "SimConfig", "MemnavConfig", "settings", "describe"]
 
 
 @_section("sim")
@@ -403,6 +401,7 @@ class MemnavConfig:
     perception: PerceptionConfig = field(default_factory=PerceptionConfig)
     qp: QpConfig = field(default_factory=QpConfig)
     dwa: DwaConfig = field(default_factory=DwaConfig)
+    ce_cbf: CeCbfConfig = field(default_factory=CeCbfConfig)
     sim: SimConfig = field(default_factory=SimConfig)
 
     def __post_init__(self) -> None:
@@ -410,6 +409,7 @@ class MemnavConfig:
         _validate(self.controller_config())
         _validate(self._core("RouteConfig"))
         _validate(self._core("SceneConfig"))
+        _validate(self.ce_cbf_config())
 
     def value(self, key: str) -> Any:
         """The value of ``"section.key"``; a null optional key gives its derived value."""
@@ -424,6 +424,15 @@ class MemnavConfig:
         for member, owner in (("limits", "UnicycleLimits"), ("barrier", "BarrierConfig"), ("nominal", "NominalConfig"),
                               ("guidance", "GuidanceConfig"), ("stages", "StageConfig"), ("yielding", "YieldConfig"),
                               ("qp", "QpSettings")):
+            setattr(out, member, self._core(owner))
+        return out
+
+    def ce_cbf_config(self) -> _core.CeCbfConfig:
+        """The CE-CBF baseline's configuration: the ce_cbf section with the robot's limits and
+        radius, control.dt and the qp section."""
+        out = self._core("CeCbfConfig")
+        for member, owner in (("limits", "UnicycleLimits"), ("gp", "SafetyGpConfig"),
+                              ("circulation", "CirculationConfig"), ("qp", "QpSettings")):
             setattr(out, member, self._core(owner))
         return out
 

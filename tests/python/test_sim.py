@@ -12,7 +12,7 @@ from PIL import Image
 import memnav
 from memnav import _core
 from memnav.config import MemnavConfig
-from memnav.sim.methods import method_config
+from memnav.sim.methods import METHODS, method_config
 from memnav.eval.episode_outputs import write_episode
 from memnav.eval.metrics import (count_people_events, encounters_of, episode_metrics, robot_approach_speeds,
                                  summarize)
@@ -243,7 +243,8 @@ def test_each_method_is_its_settings_over_the_configuration():
     assert not paper.route.enabled and not paper.yielding.enabled and paper.control.use_modulation
     assert ablation == paper.replace("control.use_modulation", False)
     assert paper.robot.radius == 0.3  # the user's settings stay
-    with pytest.raises(ValueError, match=r"unknown method 'teleport' \(known: memnav, mcbf, cbf, dwa\)"):
+    known = ", ".join(METHODS)
+    with pytest.raises(ValueError, match=rf"unknown method 'teleport' \(known: {known}\)"):
         method_config("teleport", base)
 
 

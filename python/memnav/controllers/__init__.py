@@ -6,6 +6,7 @@ from __future__ import annotations
 
 from .base import ControlStep, LocalController, SensorView
 from .dwa import DwaLocalController
+from .ce_cbf import CeCbfLocalController
 from .mcbf import McbfLocalController
 
 __all__ = ["CONTROLLERS", "make_controller", "ControlStep", "LocalController", "SensorView"]
@@ -14,6 +15,7 @@ __all__ = ["CONTROLLERS", "make_controller", "ControlStep", "LocalController", "
 CONTROLLERS = {
     "mcbf": McbfLocalController,
     "dwa": DwaLocalController,
+    "ce-cbf": CeCbfLocalController,
 }
 
 

@@ -18,6 +18,9 @@ METHODS = {
     "dwa": ("the dynamic window approach (Fox et al. 1997) as Nav2's DWB with its default critics on the "
             "remembered grid, following the route planned over that grid as Nav2's planner server gives DWB a path",
             {"control.controller": "dwa", "yielding.enabled": False}),
+    "ce-cbf": ("the circulation-embedded CBF-QP baseline (Keyumarsi et al.): a GP of the current scan within "
+               "0.5 m, no memory, no route", {"control.controller": "ce-cbf", "route.enabled": False,
+                                               "yielding.enabled": False}),
 }
 
 
