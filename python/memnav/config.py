@@ -33,7 +33,7 @@ from . import _core
 
 __all__ = ["ConfigError", "Setting", "RobotConfig", "GridConfig", "SceneConfig", "FieldsConfig", "ControlConfig",
            "GuidanceConfig", "StagesConfig", "YieldingConfig", "RouteConfig", "PerceptionConfig", "QpConfig",
-           "SimConfig", "MemnavConfig", "settings", "describe"]
+           "MpcCbfConfig", "SimConfig", "MemnavConfig", "settings", "describe"]
 
 
 class ConfigError(ValueError):
@@ -133,7 +133,65 @@ def _py(section: str, key: str, default: Any, unit: str, doc: str, *, ge=None, g
 
 _PYTHON_SETTINGS = (
     _py("control", "controller", "mcbf", "", "the local controller the navigator runs (memnav.controllers): mcbf, "
-        "the paper's stage-adaptive MCBF-QP on memnav's fields", choices=("mcbf",)),
+        "the paper's stage-adaptive MCBF-QP on memnav's fields; mpc-cbf, the MPC-CBF baseline on ellipses of "
+        "the current scan (needs memnav[baselines])", choices=("mcbf", "mpc-cbf")),
+    *(_py("mpc_cbf", *row[:4], **row[4]) for row in (
+        # The baseline's code (jianzhuozhuTHU/MPC-D-CBF) gives every value unless the doc says otherwise.
+        ("horizon", 25, "steps", "N: states of the MPC horizon (local_planner.py)", {"ge": 3, "le": 200}),
+        ("step", 0.1, "s", "T: time step of the MPC model", {"gt": 0.0, "le": 1.0}),
+        ("gamma", 0.3, "", "decay of the discrete CBF: h(x_{k+1}) >= (1 - gamma) h(x_k)", {"gt": 0.0, "le": 1.0}),
+        ("margin", 0.25, "m", "the barrier's safe distance is robot.radius + margin (their safe_dist 0.5 m for "
+         "a Jackal, here 0.25 + 0.25)", {"ge": 0.0, "le": 5.0}),
+        ("replan_period", 0.05, "s", "the plan is solved again this often (their replan timer); between solves "
+         "the robot follows the plan", {"gt": 0.0, "le": 1.0}),
+        ("reference_spacing", 0.1, "m", "spacing of the straight reference path from the robot to the target; "
+         "reference state i is i points ahead of the nearest (their global path step)", {"gt": 0.0, "le": 1.0}),
+        ("v_floor", 0.1, "m/s", "lowest speed farther than near_goal from the path's end; within it the speed "
+         "may go down to -v_floor (their v_min)", {"ge": 0.0, "le": 10.0}),
+        ("near_goal", 1.0, "m", "distance to the path's end within which reversing is allowed", {"ge": 0.0, "le": 100.0}),
+        ("stage_weight", 0.1, "", "w_s: weight of the stage state costs", {"ge": 0.0, "le": 1e6}),
+        ("q_position", 1.0, "1/m^2", "Q_0 on x and y (also the terminal Q_t)", {"ge": 0.0, "le": 1e6}),
+        ("q_position_growth", 0.05, "1/m^2", "increase of Q_i on x and y per step", {"ge": 0.0, "le": 1e6}),
+        ("q_heading", 0.02, "1/rad^2", "Q_0 on the heading (also the terminal Q_t)", {"ge": 0.0, "le": 1e6}),
+        ("q_heading_growth", 0.005, "1/rad^2", "increase of Q_i on the heading per step", {"ge": 0.0, "le": 1e6}),
+        ("terminal_weight", 5.0, "", "w_t: weight of the terminal cost on the last state", {"ge": 0.0, "le": 1e6}),
+        ("r_v", 0.1, "s^2/m^2", "R on the speed", {"ge": 0.0, "le": 1e6}),
+        ("r_omega", 0.02, "s^2/rad^2", "R on the turn rate", {"ge": 0.0, "le": 1e6}),
+        ("ipopt_max_iter", 2000, "", "IPOPT iteration limit", {"ge": 1, "le": 100000}),
+        ("ipopt_max_cpu_time", 0.1, "s", "IPOPT CPU-time limit, so a hard solve cannot stall the control loop "
+         "(memnav's; one MPC step)", {"gt": 0.0, "le": 100.0}),
+        ("ipopt_acceptable_tol", 1e-3, "", "IPOPT acceptable_tol and acceptable_obj_change_tol", {"gt": 0.0, "le": 1.0}),
+        ("grid_size", 14.0, "m", "side of the square local grid around the robot (for_simulation.launch)",
+         {"gt": 0.0, "le": 100.0}),
+        ("grid_resolution", 0.1, "m", "cell size of the local grid", {"gt": 0.0, "le": 1.0}),
+        ("dbscan_eps", 0.5, "m", "DBSCAN radius (their DBSCAN_R: 5 cells)", {"gt": 0.0, "le": 10.0}),
+        ("dbscan_min_points", 5, "cells", "DBSCAN core size, the cell itself included (their DBSCAN_N 4 "
+         "neighbours)", {"ge": 1, "le": 1000}),
+        ("max_cluster_cells", 500, "cells", "larger clusters get no ellipse", {"ge": 1, "le": 1000000}),
+        ("max_cluster_extent", 3.0, "m", "clusters wider than this along x or y get no ellipse (walls)",
+         {"gt": 0.0, "le": 100.0}),
+        ("max_semi_axis", 20.0, "m", "ellipses with a longer semi-axis are dropped", {"gt": 0.0, "le": 1000.0}),
+        ("ellipse_tolerance", 1e-3, "", "Khachiyan's stopping tolerance: the area is within about this fraction "
+         "of the minimum (memnav's; their CGAL fit is exact)", {"gt": 0.0, "le": 0.1}),
+        ("kf_period", 0.1, "s", "the period the Kalman filter's process noise is given per (their T)",
+         {"gt": 0.0, "le": 10.0}),
+        ("kf_initial_var", 0.025, "", "initial covariance of every state (m^2, rad^2, m^2/s^2)", {"gt": 0.0, "le": 1e6}),
+        ("kf_process_var", 8e-5, "", "process noise of every state per kf_period", {"ge": 0.0, "le": 1e6}),
+        ("kf_position_var", 8e-4, "m^2", "measurement noise of the centre, before the shape gain", {"gt": 0.0, "le": 1e6}),
+        ("kf_axes_var", 8e-3, "m^2", "measurement noise of the semi-axes", {"gt": 0.0, "le": 1e6}),
+        ("kf_heading_var", 8e-12, "rad^2", "measurement noise of the heading", {"gt": 0.0, "le": 1e6}),
+        ("kf_confidence", 0.95, "", "the predicted semi-axes grow by this times the predicted standard "
+         "deviations (centre + semi-axes)", {"ge": 0.0, "le": 100.0}),
+        ("kf_shape_window", 10, "scans", "semi-axes measurements kept to judge a track's shape", {"ge": 1, "le": 1000}),
+        ("kf_shape_var_lo", 0.005, "", "shape spread at or below which the centre is trusted fully",
+         {"gt": 0.0, "le": 1e3}),
+        ("kf_shape_var_hi", 0.05, "", "shape spread at or above which the centre's noise is kf_position_gain_max "
+         "times larger", {"gt": 0.0, "le": 1e3}),
+        ("kf_position_gain_max", 3000.0, "", "largest factor on the centre's measurement noise", {"ge": 1.0, "le": 1e9}),
+        ("match_distance", 1.0, "m", "an ellipse continues the last scan's track it is assigned to when their "
+         "centres are closer than this", {"gt": 0.0, "le": 100.0}),
+        ("history_distance", 0.2, "m", "otherwise it continues an earlier track closer than this", {"ge": 0.0, "le": 100.0}),
+    )),
     _py("route", "enabled", True, "", "false: steer straight to the goal, the paper's local guidance only"),
     _py("route", "replan_period", 0.5, "s", "the route is replanned at scans at least this far apart", ge=0.0, le=10.0),
     _py("perception", "mode", "fusion", "", "fusion: LiDAR and camera masks (LiDAR alone while no images arrive); "
@@ -195,6 +253,9 @@ _SECTIONS = {
     "perception": "People perception (paper Sec. III-B): the LiDAR branch, the cross-checks with the camera "
                   "masks, the tracker, and the segmenter (docs/perception.md).",
     "qp": "The ProxQP solve of the controller's QP.",
+    "mpc_cbf": "The MPC-CBF baseline (Table I, [mpc_cbf_ellipse_lidar]; values from its code, "
+               "jianzhuozhuTHU/MPC-D-CBF): ellipses of the current scan, their Kalman tracks, an MPC "
+               "with discrete CBF rows solved by IPOPT.",
     "sim": "The simulator and the runner (paper Sec. IV-A): sensors, cameras, people, noise, timing.",
 }
 
@@ -363,6 +424,15 @@ class QpConfig(_Section):
         return self._core("QpSettings")
 
 
+@_section("mpc_cbf")
+class MpcCbfConfig(_Section):
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        if not self.kf_shape_var_lo < self.kf_shape_var_hi:
+            raise ConfigError(f"mpc_cbf.kf_shape_var_lo = {self.kf_shape_var_lo} must be below "
+                              f"mpc_cbf.kf_shape_var_hi = {self.kf_shape_var_hi}")
+
+
 @_section("sim")
 class SimConfig(_Section):
     def lidar_config(self) -> _core.LidarConfig:
@@ -388,6 +458,7 @@ class MemnavConfig:
     route: RouteConfig = field(default_factory=RouteConfig)
     perception: PerceptionConfig = field(default_factory=PerceptionConfig)
     qp: QpConfig = field(default_factory=QpConfig)
+    mpc_cbf: MpcCbfConfig = field(default_factory=MpcCbfConfig)
     sim: SimConfig = field(default_factory=SimConfig)
 
     def __post_init__(self) -> None:

@@ -6,12 +6,14 @@ from __future__ import annotations
 
 from .base import ControlStep, LocalController, SensorView
 from .mcbf import McbfLocalController
+from .mpc_cbf import MpcCbfLocalController
 
 __all__ = ["CONTROLLERS", "make_controller", "ControlStep", "LocalController", "SensorView"]
 
 # control.controller -> the class; each is built from a MemnavConfig.
 CONTROLLERS = {
     "mcbf": McbfLocalController,
+    "mpc-cbf": MpcCbfLocalController,
 }
 
 

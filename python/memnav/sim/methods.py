@@ -15,6 +15,9 @@ METHODS = {
              {"route.enabled": False, "yielding.enabled": False}),
     "cbf": ("the paper's Adaptive CBF ablation: mcbf without the guidance row",
             {"route.enabled": False, "yielding.enabled": False, "control.use_modulation": False}),
+    "mpc-cbf": ("the MPC-CBF baseline [mpc_cbf_ellipse_lidar]: an MPC with discrete CBF rows around Kalman-tracked "
+                "ellipses of the current scan, solved by IPOPT (needs memnav[baselines])",
+                {"control.controller": "mpc-cbf", "route.enabled": False, "yielding.enabled": False}),
 }
 
 
