@@ -185,8 +185,8 @@ _PYTHON_SETTINGS = (
         ("kf_shape_window", 10, "scans", "semi-axes measurements kept to judge a track's shape", {"ge": 1, "le": 1000}),
         ("kf_shape_var_lo", 0.005, "", "shape spread at or below which the centre is trusted fully",
          {"gt": 0.0, "le": 1e3}),
-        ("kf_shape_var_hi", 0.05, "", "shape spread at or above which the centre's noise is kf_position_gain_max "
-         "times larger", {"gt": 0.0, "le": 1e3}),
+        ("kf_shape_var_span", 10.0, "", "the centre's noise is kf_position_gain_max times larger from a shape "
+         "spread of kf_shape_var_lo x this on (their 0.05 = 0.005 x 10)", {"gt": 1.0, "le": 1e6}),
         ("kf_position_gain_max", 3000.0, "", "largest factor on the centre's measurement noise", {"ge": 1.0, "le": 1e9}),
         ("match_distance", 1.0, "m", "an ellipse continues the last scan's track it is assigned to when their "
          "centres are closer than this", {"gt": 0.0, "le": 100.0}),
@@ -426,11 +426,7 @@ class QpConfig(_Section):
 
 @_section("mpc_cbf")
 class MpcCbfConfig(_Section):
-    def __post_init__(self) -> None:
-        super().__post_init__()
-        if not self.kf_shape_var_lo < self.kf_shape_var_hi:
-            raise ConfigError(f"mpc_cbf.kf_shape_var_lo = {self.kf_shape_var_lo} must be below "
-                              f"mpc_cbf.kf_shape_var_hi = {self.kf_shape_var_hi}")
+    pass
 
 
 @_section("sim")

@@ -169,13 +169,13 @@ def _predict(x: np.ndarray, P: np.ndarray, dt: float, s) -> tuple:
 def _position_var_gain(axes: deque, s) -> float:
     """How much less the centre measurement is trusted when the shape is unsteady: the
     spread of the recent semi-axes, v = trace(cov)^1.3 (plus 0.0005 per missing sample
-    below 3), clamped to [kf_shape_var_lo, kf_shape_var_hi] and mapped log-linearly to a
-    gain in [1, kf_position_gain_max]."""
+    below 3), clamped to [lo, lo x span] (kf_shape_var_lo, kf_shape_var_span) and mapped
+    log-linearly to a gain in [1, kf_position_gain_max]."""
     samples = np.asarray(axes)
     spread = float(np.trace(np.cov(samples.T, bias=True))) if len(samples) > 1 else 0.0
     v = spread**1.3 + 0.0005 * max(3 - len(samples), 0)
-    v = min(max(v, s.kf_shape_var_lo), s.kf_shape_var_hi)
-    k = np.log10(v / s.kf_shape_var_lo) / np.log10(s.kf_shape_var_hi / s.kf_shape_var_lo)
+    v = min(max(v, s.kf_shape_var_lo), s.kf_shape_var_lo * s.kf_shape_var_span)
+    k = np.log10(v / s.kf_shape_var_lo) / np.log10(s.kf_shape_var_span)
     return float(s.kf_position_gain_max**k)
 
 

@@ -89,12 +89,17 @@ def min_area_ellipse(points, tolerance: float = 1e-3, min_semi_axis: float = 0.1
     if not tolerance > 0.0 or not min_semi_axis > 0.0:
         raise ValueError(f"tolerance ({tolerance}) and min_semi_axis ({min_semi_axis}) must be positive")
     hull = convex_hull(pts)
-    if len(hull) < 3:
+    if len(hull) < 3 or _polygon_area(hull) <= 1e-9 * np.ptp(hull, axis=0).max() ** 2:  # collinear
         return _segment_ellipse(pts, min_semi_axis)
     centre, shape = _khachiyan(hull, tolerance, max_iterations)
     d = hull - centre
     shape = shape / np.max(np.einsum("ki,ij,kj->k", d, shape, d))  # every point inside
     return _ellipse_of(centre, shape)
+
+
+def _polygon_area(vertices: np.ndarray) -> float:
+    x, y = vertices[:, 0], vertices[:, 1]
+    return 0.5 * abs(float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1))))
 
 
 def _khachiyan(hull: np.ndarray, tolerance: float, max_iterations: int) -> tuple:
