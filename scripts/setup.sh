@@ -58,5 +58,5 @@ if ! .venv/bin/python -c "import torch, torchvision, ultralytics, cv2" 2>/dev/nu
   }
 fi
 echo "setup: building and installing memnav (C++ core included)"
-.venv/bin/python -m pip install --quiet ".[test,reference]"
+.venv/bin/python -m pip install --quiet ".[test,reference,baselines]"
 echo "setup: done. Run .venv/bin/memnav demo"

@@ -5,9 +5,10 @@ navigator runs."""
 from __future__ import annotations
 
 from .base import ControlStep, LocalController, SensorView
-from .dwa import DwaLocalController
 from .ce_cbf import CeCbfLocalController
+from .dwa import DwaLocalController
 from .mcbf import McbfLocalController
+from .mpc_cbf import MpcCbfLocalController
 
 __all__ = ["CONTROLLERS", "make_controller", "ControlStep", "LocalController", "SensorView"]
 
@@ -16,6 +17,7 @@ CONTROLLERS = {
     "mcbf": McbfLocalController,
     "dwa": DwaLocalController,
     "ce-cbf": CeCbfLocalController,
+    "mpc-cbf": MpcCbfLocalController,
 }
 
 

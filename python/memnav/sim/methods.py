@@ -21,6 +21,9 @@ METHODS = {
     "ce-cbf": ("the circulation-embedded CBF-QP baseline (Keyumarsi et al.): a GP of the current scan within "
                "0.5 m, no memory, no route", {"control.controller": "ce-cbf", "route.enabled": False,
                                                "yielding.enabled": False}),
+    "mpc-cbf": ("the MPC-CBF baseline [mpc_cbf_ellipse_lidar]: an MPC with discrete CBF rows around Kalman-tracked "
+                "ellipses of the current scan, solved by IPOPT (needs memnav[baselines])",
+                {"control.controller": "mpc-cbf", "route.enabled": False, "yielding.enabled": False}),
 }
 
 
