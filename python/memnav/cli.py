@@ -34,9 +34,9 @@ def _run_and_write(args: argparse.Namespace, world, scenario: str, config) -> in
                           cameras=None if args.no_cameras else CameraRig(config.sim), perception=args.perception)
     written = write_episode(episode, world, args.out, animation=not args.no_animation)
     m = episode.metrics
-    time_text = f"{m['time_to_goal']:.1f} s" if m["success"] else "timeout"
-    print(f"{world.name} {scenario} {args.method} seed {args.seed}: {'reached' if m['success'] else 'NOT reached'} "
-          f"({time_text}), collisions {m['collisions']}/{m['encounters']} encounters, static collisions "
+    verdict = f"success ({m['time_to_goal']:.1f} s)" if m["success"] else \
+        "NOT a success (reached through static geometry)" if m["reached"] else "NOT reached (timeout)"
+    print(f"{world.name} {scenario} {args.method} seed {args.seed}: {verdict}, collisions {m['collisions']}/{m['encounters']} encounters, static collisions "
           f"{m['static_collisions']}, tortuosity {m['tortuosity']:.2f}, min clearance {m['min_clearance']:.2f} m, "
           f"control {m['control_step_ms']['median']:.2f} ms median")
     if "detection" in m:

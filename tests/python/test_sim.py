@@ -123,7 +123,14 @@ def test_episode_metrics_on_a_hand_made_run():
     assert m["min_person_distance"] == pytest.approx(0.15) and m["close_fraction"] == pytest.approx(0.2)
     assert m["path_length"] == pytest.approx(4.0) and m["tortuosity"] == pytest.approx(1.0)
     assert m["static_collisions"] == 1 and m["min_clearance"] == pytest.approx(-0.2)
-    assert m["success"] and not m["timeout"] and m["time_to_goal"] == pytest.approx(0.4)
+    # It reached the goal through a wall (clearance below 0 on two steps): no success, as in a simulator with
+    # contact, and no time to goal.
+    assert m["reached"] and not m["success"] and not m["timeout"] and m["time_to_goal"] is None
+    clean = episode_metrics(reached=True, dt=0.1, steps=4, robot_xy=robot, people_xy=person,
+                            people_radius=np.array([0.3]), robot_radius=0.25, clearance=np.full(5, 0.4),
+                            step_ms=np.ones(4), outcomes=[], solver_statuses=[], encounter_radius=3.0,
+                            encounter_hysteresis=0.5)
+    assert clean["success"] and clean["static_collisions"] == 0 and clean["time_to_goal"] == pytest.approx(0.4)
     # The same run with the person at (2.5, 0): centre distances 2.5, 1.5, 0.5, 0.5, 1.5, so the discs touch on
     # two steps of one encounter; a failed run reports a timeout and no time.
     touching = np.tile([2.5, 0.0], (5, 1))[:, None, :]

@@ -1,6 +1,10 @@
 """The paper's navigation metrics (Sec. IV-A), defined exactly, plus a few more.
 
-- success: the robot came within ``goal_tolerance`` of the goal before the timeout.
+- reached: the robot came within ``goal_tolerance`` of the goal before the timeout.
+- success: reached without ever entering static geometry (``static_collisions`` 0). The
+  paper's simulator has contact physics, so a wall stops a robot there; ours lets the disc
+  pass, and a run that went through a wall to its goal would not have reached it in
+  Gazebo.
 - encounters: events. One starts at the step a person's true centre comes within
   ``encounter_radius`` (3 m) of the robot's true centre, and ends at the first step they
   are more than ``encounter_radius + encounter_hysteresis`` (3.5 m) apart; one person can
@@ -22,8 +26,8 @@
 - static_collisions: steps at which the robot's disc entered static geometry that reaches
   below its body height, counted once per entry.
 - min_clearance: smallest signed distance from the robot's disc to that geometry [m].
-- timeout: the goal was not reached in the episode's time; time_to_goal [s] (None on
-  failure), path_length [m], control_step_ms (median, p99 of the navigator's control call).
+- timeout: the goal was not reached in the episode's time; time_to_goal [s] (None unless
+  a success), path_length [m], control_step_ms (median, p99 of the navigator's control call).
 - spl (``spl()``, for a caller that knows l, the shortest path length from start to goal
   on the true map for the robot's disc, see ``eval.shortest_path``): success weighted by
   path length (Anderson et al. 2018), S l / max(p, l) with S the success (0 or 1) and p
@@ -164,13 +168,16 @@ def episode_metrics(*, reached: bool, dt: float, steps: int, robot_xy: np.ndarra
     ``step_ms`` [ms]; ``outcomes`` and ``solver_statuses`` hold each control step's
     ``ControlOutcome`` and ``QpStatus``."""
     outcome_steps = count_by_name(outcomes, _core.ControlOutcome)
+    path = _path_metrics(robot_xy, clearance)
+    success = bool(reached) and path["static_collisions"] == 0
     return {
-        "success": bool(reached),
+        "success": success,
+        "reached": bool(reached),
         "timeout": not reached,
         **_people_metrics(robot_xy, people_xy, people_radius, robot_radius, dt, encounter_radius,
                           encounter_hysteresis),
-        **_path_metrics(robot_xy, clearance),
-        "time_to_goal": steps * dt if reached else None,
+        **path,
+        "time_to_goal": steps * dt if success else None,
         "control_step_ms": {"median": float(np.median(step_ms)) if len(step_ms) else None,
                             "p99": float(np.percentile(step_ms, 99)) if len(step_ms) else None},
         "outcome_steps": outcome_steps,
@@ -205,6 +212,7 @@ def summarize(runs: list[dict]) -> dict:
         "runs": len(runs),
         "successes": len(ok),
         "success_rate": len(ok) / len(runs),
+        "reached_rate": sum(bool(m.get("reached")) for m in runs) / len(runs),
         "timeouts": sum(m["timeout"] for m in runs),
         "encounters": encounters,
         "collisions": collisions,
