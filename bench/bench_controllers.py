@@ -1,0 +1,84 @@
+"""Control step cost of every method of Table I, in one run.
+
+    .venv/bin/python bench/bench_controllers.py [--scenarios H6 W1] [--timeout 30]
+
+Each method (``memnav.sim.methods.METHODS``) drives the same scenarios with people (seed
+0, ground-truth tracks, so that the perception's cost stays out) for up to ``--timeout``
+seconds of simulated time. Its controller's ``step`` (one control period) and
+``observe`` (one scan) are timed from Python around the call, so every method pays the
+same binding overhead; the table gives the median and p99 [us] over all the steps, and
+the median's ratio to the paper's MCBF-QP (``mcbf``) measured in the same run.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+
+import memnav.navigator as navigator
+from memnav.config import MemnavConfig
+from memnav.sim.methods import METHODS
+from memnav.sim.runner import run_episode
+from memnav.sim.world import SimWorld
+
+
+class _Timed:
+    """A controller whose step and observe calls are timed [us]."""
+
+    def __init__(self, inner, steps: list, observes: list):
+        self.inner, self.steps, self.observes = inner, steps, observes
+        self.name, self.uses_fields = inner.name, inner.uses_fields
+
+    def reset(self):
+        self.inner.reset()
+
+    def follow(self, route):
+        self.inner.follow(route)
+
+    def observe(self, view):
+        t0 = time.perf_counter()
+        self.inner.observe(view)
+        self.observes.append((time.perf_counter() - t0) * 1e6)
+
+    def step(self, pose, velocity, target, stamp):
+        t0 = time.perf_counter()
+        out = self.inner.step(pose, velocity, target, stamp)
+        self.steps.append((time.perf_counter() - t0) * 1e6)
+        return out
+
+
+def time_method(method: str, scenarios: list, timeout: float) -> tuple[list, list]:
+    steps, observes = [], []
+    make = navigator.make_controller
+    navigator.make_controller = lambda cfg: _Timed(make(cfg), steps, observes)
+    try:
+        config = MemnavConfig().replace("sim.timeout", timeout)
+        for world, scenario in scenarios:
+            run_episode(world, scenario, method=method, seed=0, config=config, perception="sim-truth")
+    finally:
+        navigator.make_controller = make
+    return steps, observes
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--scenarios", nargs="+", default=["H6", "W1"])
+    ap.add_argument("--timeout", type=float, default=30.0)
+    args = ap.parse_args()
+    worlds = {"H": SimWorld.builtin("hospital"), "W": SimWorld.builtin("warehouse")}
+    scenarios = [(worlds[s[0]], s) for s in args.scenarios]
+    rows = {m: time_method(m, scenarios, args.timeout) for m in METHODS}
+    base = np.median(rows["mcbf"][0])
+    print(f"control step per method, {', '.join(args.scenarios)} with people, seed 0, sim-truth, "
+          f"up to {args.timeout:g} s each\n")
+    print("| method | steps | step median [us] | step p99 [us] | median / mcbf | observe median [us] | observe p99 [us] |")
+    print("|---|---|---|---|---|---|---|")
+    for m, (steps, observes) in rows.items():
+        print(f"| {m} | {len(steps)} | {np.median(steps):.0f} | {np.percentile(steps, 99):.0f} | "
+              f"{np.median(steps) / base:.2f} | {np.median(observes):.0f} | {np.percentile(observes, 99):.0f} |")
+
+
+if __name__ == "__main__":
+    main()
