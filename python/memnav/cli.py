@@ -126,30 +126,28 @@ def _worlds(args: argparse.Namespace) -> int:
     return 0
 
 
-def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="memnav", description="Memory-aware multi-sensor navigation.")
-    parser.add_argument("--version", action="version", version=f"memnav {__version__}")
-    sub = parser.add_subparsers(dest="command", required=True)
+def _episode_options(p, out_default: str) -> None:
+    """The options of one episode, shared by demo and run."""
+    p.add_argument("--out", default=out_default, help="output folder (default: %(default)s)")
+    p.add_argument("--method", default="memnav", choices=list(METHODS),
+                   help="; ".join(f"{name}: {text}" for name, (text, _) in METHODS.items())
+                   + " (default: %(default)s)")
+    p.add_argument("--perception", default="fusion", choices=list(PERCEPTIONS),
+                   help="how the robot finds people: LiDAR + camera masks, LiDAR alone, or ground truth "
+                        "(default: %(default)s)")
+    p.add_argument("--seed", type=int, default=0, help="people's start points and sensor noise (default: 0)")
+    p.add_argument("--config", help="YAML file of settings over the defaults")
+    p.add_argument("--timeout", type=float, help="seconds before the episode fails (default: sim.timeout)")
+    p.add_argument("--no-people", action="store_true", help="remove the people (static sanity check)")
+    p.add_argument("--no-animation", action="store_true", help="skip animation.gif")
+    p.add_argument("--no-cameras", action="store_true", help="do not render the four cameras (faster)")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
 
-    def episode_options(p, out_default):
-        p.add_argument("--out", default=out_default, help="output folder (default: %(default)s)")
-        p.add_argument("--method", default="memnav", choices=list(METHODS),
-                       help="; ".join(f"{name}: {text}" for name, (text, _) in METHODS.items())
-                       + " (default: %(default)s)")
-        p.add_argument("--perception", default="fusion", choices=list(PERCEPTIONS),
-                       help="how the robot finds people: LiDAR + camera masks, LiDAR alone, or ground truth "
-                            "(default: %(default)s)")
-        p.add_argument("--seed", type=int, default=0, help="people's start points and sensor noise (default: 0)")
-        p.add_argument("--config", help="YAML file of settings over the defaults")
-        p.add_argument("--timeout", type=float, help="seconds before the episode fails (default: sim.timeout)")
-        p.add_argument("--no-people", action="store_true", help="remove the people (static sanity check)")
-        p.add_argument("--no-animation", action="store_true", help="skip animation.gif")
-        p.add_argument("--no-cameras", action="store_true", help="do not render the four cameras (faster)")
-        p.add_argument("--no-progress", action="store_true", help="no progress bar")
 
+def _add_demo_and_run(sub) -> None:
     demo = sub.add_parser("demo", help="drive a built-in hospital scenario among people and write pictures")
     demo.add_argument("--scenario", default="H6", help="hospital scenario id (default: %(default)s)")
-    episode_options(demo, "memnav_demo")
+    _episode_options(demo, "memnav_demo")
     demo.set_defaults(run=_demo)
 
     run = sub.add_parser("run", help="run one scenario and write metrics.json and pictures")
@@ -158,9 +156,11 @@ def main(argv: list[str] | None = None) -> int:
     run.add_argument("--map", help="a ROS map YAML of your own building, instead of --world")
     run.add_argument("--scenarios", help="scenarios YAML for --map (schema of the built-in worlds)")
     run.add_argument("--obstacles", help="optional polygons with heights for --map (obstacles.json schema)")
-    episode_options(run, "memnav_run")
+    _episode_options(run, "memnav_run")
     run.set_defaults(run=_run)
 
+
+def _add_bench(sub) -> None:
     bench = sub.add_parser("bench", help="the paper's Table I: methods x scenarios x seeds, in parallel, to "
                                          "episodes.jsonl, table.md, table.csv and paths.png")
     bench.add_argument("--methods", nargs="+", metavar="M",
@@ -191,12 +191,22 @@ def main(argv: list[str] | None = None) -> int:
     bench.add_argument("--no-progress", action="store_true", help="no progress bar")
     bench.set_defaults(run=_bench)
 
+
+def _parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="memnav", description="Memory-aware multi-sensor navigation.")
+    parser.add_argument("--version", action="version", version=f"memnav {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True)
+    _add_demo_and_run(sub)
+    _add_bench(sub)
     p = sub.add_parser("config", help="print every setting with its default, unit and range")
     p.add_argument("--yaml", action="store_true", help="print the defaults as a commented YAML file instead")
     p.set_defaults(run=_config)
     sub.add_parser("worlds", help="list the built-in worlds and their scenarios").set_defaults(run=_worlds)
+    return parser
 
-    args = parser.parse_args(argv)
+
+def main(argv: list[str] | None = None) -> int:
+    args = _parser().parse_args(argv)
     try:
         return args.run(args)
     except (KeyError, ValueError, FileNotFoundError, RuntimeError) as e:
