@@ -20,7 +20,8 @@ __all__ = ["TableGrid", "table_grid", "cell_summary", "cell_text", "write_table_
 
 LEGEND = """\
 - **Succ. %**: the share of episodes in which the robot came within `sim.goal_tolerance` of the goal before the
-  timeout.
+  timeout without ever entering static geometry (the simulator has no contact physics; table.csv also gives the
+  share that reached the goal at all).
 - **Coll./Enc. (%)**: collisions / encounters summed over the cell's episodes (their ratio in percent). An
   encounter starts when a person's true centre comes within `sim.encounter_radius` (3 m) of the robot's and ends
   beyond that radius plus `sim.encounter_hysteresis`; a collision is an encounter during which the discs touched.
@@ -127,7 +128,7 @@ def write_table_md(records: list[dict], path: str | Path) -> Path:
     return path
 
 
-CSV_FIELDS = ["method", "perception", "world", "scenario", "runs", "successes", "success_rate", "timeouts",
+CSV_FIELDS = ["method", "perception", "world", "scenario", "runs", "successes", "success_rate", "reached_rate", "timeouts",
               "timeout_share", "errors", "encounters", "collisions", "collisions_per_encounter", "collision_rate",
               "static_collisions", "tortuosity", "tortuosity_of_successes", "time_to_goal_of_successes", "spl",
               "min_person_distance", "close_fraction", "control_step_ms_median", "control_step_ms_p99"]
