@@ -10,6 +10,8 @@ add_executable(memnav_tests
   test_resample.cpp
   test_scene_extractor.cpp
   test_gpdf.cpp
+  test_safety_gp.cpp
+  test_ce_cbf.cpp
   test_field_set.cpp
   test_control_basics.cpp
   test_command_polygon.cpp
@@ -25,6 +27,7 @@ add_executable(memnav_tests
   test_cross_validation.cpp
   test_people_tracker.cpp
   test_settings.cpp
+  test_dwa.cpp
 )
 # PCL's Euclidean clustering is the reference the LiDAR branch's clustering is tested against.
 find_package(PCL 1.12 REQUIRED COMPONENTS common kdtree search segmentation)

@@ -12,7 +12,7 @@ from PIL import Image
 import memnav
 from memnav import _core
 from memnav.config import MemnavConfig
-from memnav.sim.methods import method_config
+from memnav.sim.methods import METHODS, method_config
 from memnav.eval.episode_outputs import write_episode
 from memnav.eval.metrics import (count_people_events, encounters_of, episode_metrics, robot_approach_speeds,
                                  summarize)
@@ -123,7 +123,14 @@ def test_episode_metrics_on_a_hand_made_run():
     assert m["min_person_distance"] == pytest.approx(0.15) and m["close_fraction"] == pytest.approx(0.2)
     assert m["path_length"] == pytest.approx(4.0) and m["tortuosity"] == pytest.approx(1.0)
     assert m["static_collisions"] == 1 and m["min_clearance"] == pytest.approx(-0.2)
-    assert m["success"] and not m["timeout"] and m["time_to_goal"] == pytest.approx(0.4)
+    # It reached the goal through a wall (clearance below 0 on two steps): no success, as in a simulator with
+    # contact, and no time to goal.
+    assert m["reached"] and not m["success"] and not m["timeout"] and m["time_to_goal"] is None
+    clean = episode_metrics(reached=True, dt=0.1, steps=4, robot_xy=robot, people_xy=person,
+                            people_radius=np.array([0.3]), robot_radius=0.25, clearance=np.full(5, 0.4),
+                            step_ms=np.ones(4), outcomes=[], solver_statuses=[], encounter_radius=3.0,
+                            encounter_hysteresis=0.5)
+    assert clean["success"] and clean["static_collisions"] == 0 and clean["time_to_goal"] == pytest.approx(0.4)
     # The same run with the person at (2.5, 0): centre distances 2.5, 1.5, 0.5, 0.5, 1.5, so the discs touch on
     # two steps of one encounter; a failed run reports a timeout and no time.
     touching = np.tile([2.5, 0.0], (5, 1))[:, None, :]
@@ -243,15 +250,16 @@ def test_each_method_is_its_settings_over_the_configuration():
     assert not paper.route.enabled and not paper.yielding.enabled and paper.control.use_modulation
     assert ablation == paper.replace("control.use_modulation", False)
     assert paper.robot.radius == 0.3  # the user's settings stay
-    with pytest.raises(ValueError, match=r"unknown method 'dwa' \(known: memnav, mcbf, cbf\)"):
-        method_config("dwa", base)
+    known = ", ".join(METHODS)
+    with pytest.raises(ValueError, match=rf"unknown method 'teleport' \(known: {known}\)"):
+        method_config("teleport", base)
 
 
 def test_bad_scenarios_are_clear_errors(hospital, tmp_path):
     with pytest.raises(KeyError, match="no scenario 'H9'"):
         run_episode(hospital, "H9")
     with pytest.raises(ValueError, match="method"):
-        run_episode(hospital, "H6", method="dwa")
+        run_episode(hospital, "H6", method="teleport")
     # A user's own map, the goal inside a wall.
     walled_room(tmp_path / "room.yaml", middle_wall=True)
     scen = {"scenarios": [{"id": "A", "start": {"x": 2.0, "y": 3.0, "yaw": 0.0}, "goal": {"x": 5.05, "y": 3.0}}]}

@@ -1,6 +1,10 @@
 """The paper's navigation metrics (Sec. IV-A), defined exactly, plus a few more.
 
-- success: the robot came within ``goal_tolerance`` of the goal before the timeout.
+- reached: the robot came within ``goal_tolerance`` of the goal before the timeout.
+- success: reached without ever entering static geometry (``static_collisions`` 0). The
+  paper's simulator has contact physics, so a wall stops a robot there; ours lets the disc
+  pass, and a run that went through a wall to its goal would not have reached it in
+  Gazebo.
 - encounters: events. One starts at the step a person's true centre comes within
   ``encounter_radius`` (3 m) of the robot's true centre, and ends at the first step they
   are more than ``encounter_radius + encounter_hysteresis`` (3.5 m) apart; one person can
@@ -22,13 +26,19 @@
 - static_collisions: steps at which the robot's disc entered static geometry that reaches
   below its body height, counted once per entry.
 - min_clearance: smallest signed distance from the robot's disc to that geometry [m].
-- timeout: the goal was not reached in the episode's time; time_to_goal [s] (None on
-  failure), path_length [m], control_step_ms (median, p99 of the navigator's control call).
+- timeout: the goal was not reached in the episode's time; time_to_goal [s] (None unless
+  a success), path_length [m], control_step_ms (median, p99 of the navigator's control call).
+- spl (``spl()``, for a caller that knows l, the shortest path length from start to goal
+  on the true map for the robot's disc, see ``eval.shortest_path``): success weighted by
+  path length (Anderson et al. 2018), S l / max(p, l) with S the success (0 or 1) and p
+  the path length.
 Over a set of episodes (``summarize``, one cell of the paper's Table I): success rate;
 collisions per encounter as the ratio of the summed collisions and encounters (Table I's
 "18/215"); CrowdNav's collision rate, the share of episodes with a person collision;
 tortuosity averaged over all runs, failures included, as Table I does, with the mean over
-the successful runs beside it; time to goal over the successful runs.
+the successful runs beside it; time to goal over the successful runs; spl averaged over
+all runs when every run has one. A run that raised (an ``error`` entry, no trajectory)
+counts as a failure without encounters and has no tortuosity or close fraction.
 
 - outcome_steps, outcome_fraction: control steps, and their fraction of all steps, per
   controller outcome (nominal, constrained, least_violation, braking; every key present);
@@ -44,7 +54,7 @@ import numpy as np
 
 from .. import _core
 
-__all__ = ["episode_metrics", "summarize", "Encounter", "encounters_of", "count_people_events",
+__all__ = ["episode_metrics", "spl", "summarize", "Encounter", "encounters_of", "count_people_events",
            "robot_approach_speeds", "count_by_name"]
 
 APPROACHING = 0.05  # m/s, a robot closing faster than this at first contact ran into the person
@@ -158,13 +168,16 @@ def episode_metrics(*, reached: bool, dt: float, steps: int, robot_xy: np.ndarra
     ``step_ms`` [ms]; ``outcomes`` and ``solver_statuses`` hold each control step's
     ``ControlOutcome`` and ``QpStatus``."""
     outcome_steps = count_by_name(outcomes, _core.ControlOutcome)
+    path = _path_metrics(robot_xy, clearance)
+    success = bool(reached) and path["static_collisions"] == 0
     return {
-        "success": bool(reached),
+        "success": success,
+        "reached": bool(reached),
         "timeout": not reached,
         **_people_metrics(robot_xy, people_xy, people_radius, robot_radius, dt, encounter_radius,
                           encounter_hysteresis),
-        **_path_metrics(robot_xy, clearance),
-        "time_to_goal": steps * dt if reached else None,
+        **path,
+        "time_to_goal": steps * dt if success else None,
         "control_step_ms": {"median": float(np.median(step_ms)) if len(step_ms) else None,
                             "p99": float(np.percentile(step_ms, 99)) if len(step_ms) else None},
         "outcome_steps": outcome_steps,
@@ -174,26 +187,43 @@ def episode_metrics(*, reached: bool, dt: float, steps: int, robot_xy: np.ndarra
     }
 
 
+def spl(success: bool, shortest: float, path_length: float) -> float:
+    """Success weighted by path length: ``shortest`` [m] over the longer of it and the
+    driven ``path_length`` [m] on success, else 0."""
+    if not shortest > 0:
+        raise ValueError(f"spl: the shortest path length must be > 0 m, got {shortest}")
+    return shortest / max(path_length, shortest) if success else 0.0
+
+
+def _mean_or_none(values: list):
+    return float(np.mean(values)) if values else None
+
+
 def summarize(runs: list[dict]) -> dict:
     """The metrics of a set of episodes (``episode_metrics`` dicts), failures included."""
     if not runs:
         raise ValueError("summarize needs at least one episode")
     ok = [m for m in runs if m["success"]]
+    tortuous = [m["tortuosity"] for m in runs if m["tortuosity"] is not None]
+    spls = [m.get("spl") for m in runs]
     encounters, collisions = sum(m["encounters"] for m in runs), sum(m["collisions"] for m in runs)
     nearest = [m["min_person_distance"] for m in runs if m["min_person_distance"] is not None]
     return {
         "runs": len(runs),
         "successes": len(ok),
         "success_rate": len(ok) / len(runs),
+        "reached_rate": sum(bool(m.get("reached")) for m in runs) / len(runs),
         "timeouts": sum(m["timeout"] for m in runs),
         "encounters": encounters,
         "collisions": collisions,
         "collisions_per_encounter": collisions / encounters if encounters else 0.0,
         "collision_rate": sum(m["person_collision"] for m in runs) / len(runs),
         "static_collisions": sum(m["static_collisions"] for m in runs),
-        "tortuosity": float(np.mean([m["tortuosity"] for m in runs])),
-        "tortuosity_of_successes": float(np.mean([m["tortuosity"] for m in ok])) if ok else None,
-        "time_to_goal_of_successes": float(np.mean([m["time_to_goal"] for m in ok])) if ok else None,
+        "errors": sum("error" in m for m in runs),
+        "tortuosity": _mean_or_none(tortuous),
+        "tortuosity_of_successes": _mean_or_none([m["tortuosity"] for m in ok]),
+        "time_to_goal_of_successes": _mean_or_none([m["time_to_goal"] for m in ok]),
+        "spl": None if None in spls else float(np.mean(spls)),
         "min_person_distance": min(nearest) if nearest else None,
-        "close_fraction": float(np.mean([m["close_fraction"] for m in runs])),
+        "close_fraction": _mean_or_none([m["close_fraction"] for m in runs if m["close_fraction"] is not None]),
     }

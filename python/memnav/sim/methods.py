@@ -15,6 +15,15 @@ METHODS = {
              {"route.enabled": False, "yielding.enabled": False}),
     "cbf": ("the paper's Adaptive CBF ablation: mcbf without the guidance row",
             {"route.enabled": False, "yielding.enabled": False, "control.use_modulation": False}),
+    "dwa": ("the dynamic window approach (Fox et al. 1997) as Nav2's DWB with its default critics on the "
+            "remembered grid, following the route planned over that grid as Nav2's planner server gives DWB a path",
+            {"control.controller": "dwa", "yielding.enabled": False}),
+    "ce-cbf": ("the circulation-embedded CBF-QP baseline (Keyumarsi et al.): a GP of the current scan within "
+               "0.5 m, no memory, no route", {"control.controller": "ce-cbf", "route.enabled": False,
+                                               "yielding.enabled": False}),
+    "mpc-cbf": ("the MPC-CBF baseline [mpc_cbf_ellipse_lidar]: an MPC with discrete CBF rows around Kalman-tracked "
+                "ellipses of the current scan, solved by IPOPT (needs memnav[baselines])",
+                {"control.controller": "mpc-cbf", "route.enabled": False, "yielding.enabled": False}),
 }
 
 
