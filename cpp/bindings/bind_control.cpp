@@ -247,7 +247,7 @@ void bind_control(py::module_& m) {
       .def_readonly("beta", &GuidanceResult::beta)
       .def_readonly("rollout", &GuidanceResult::rollout)
       .def_property_readonly("cost", [](const GuidanceResult& g) { return std::vector<double>{g.cost[0], g.cost[1]}; },
-                             "accumulated cost of the two candidate rollouts");
+                             "accumulated cost of the rollouts along +tangent and -tangent; the losing one stops once it has lost");
 
   py::class_<StageDecision>(m, "StageDecision")
       .def_readonly("stage", &StageDecision::stage)

@@ -69,6 +69,49 @@ int Guidance::obstructing_field(const FieldSet& fields, const Vec2& robot, const
   return best;
 }
 
+namespace {
+
+struct Rollout {
+  Vec2 first = Vec2::Zero();  ///< the initial direction e^(0)
+  std::vector<Vec2> path;
+  double cost = 0.0;          ///< C^(N), or C where it passed `budget`
+};
+
+// One candidate: `steps` steps of `beta` along the isoline of `f` through `start` (level
+// `level`), starting along `sign` times the tangent. Each step goes along the tangent, then
+// Newton corrections go back onto the isoline (the first-order step drifts off it on curved
+// boundaries); the last correction's gradient gives the next tangent. It stops once its
+// cost passes `budget`: it has lost to the other candidate then.
+Rollout roll_out(const DistanceField& f, const Vec2& start, double level, double sign, double beta, int steps,
+                 const Vec2& goal, double budget) {
+  Rollout r;
+  Vec2 x = start;
+  Vec2 n = f.normal(x);
+  Vec2 e = sign * Vec2(-n.y(), n.x());
+  r.first = e;
+  r.path.push_back(x);
+  for (int i = 0; i < steps && r.cost <= budget; ++i) {
+    const Vec2 t(-n.y(), n.x());
+    const Vec2 p = t.dot(e) * t;  // e projected on the tangent line
+    const double norm = p.norm();
+    if (norm < 1e-12) break;
+    e = p / norm;
+    x += beta * e;
+    for (int k = 0; k < kCorrections; ++k) {
+      const FieldValue v = f.evaluate(x);
+      const double g2 = v.gradient.squaredNorm();
+      if (g2 < 1e-12) return r;
+      x -= (v.distance - level) * v.gradient / g2;
+      n = v.gradient / std::sqrt(g2);
+    }
+    r.cost += beta * (x - goal).norm();
+    r.path.push_back(x);
+  }
+  return r;
+}
+
+}  // namespace
+
 GuidanceResult Guidance::compute(const FieldSet& fields, const Vec2& robot, const Vec2& goal, bool from_zero_isoline) {
   GuidanceResult out;
   out.field_index = obstructing_field(fields, robot, goal);
@@ -87,50 +130,22 @@ GuidanceResult Guidance::compute(const FieldSet& fields, const Vec2& robot, cons
   out.beta = std::clamp(entry.boundary_length / config_.steps, kMinStep, config_.max_step);
   const int steps = std::max(config_.steps, static_cast<int>(std::ceil(entry.boundary_length / out.beta)));
 
-  Vec2 first[2];
-  std::vector<Vec2> paths[2];
-  // Each step goes along the tangent, then Newton corrections go back onto the isoline (the
-  // first-order step drifts off it on curved boundaries); the last correction's gradient
-  // gives the next tangent.
-  for (int c = 0; c < 2; ++c) {
-    Vec2 x = out.start;
-    Vec2 n = f.normal(x);
-    Vec2 e = (c == 0 ? 1.0 : -1.0) * Vec2(-n.y(), n.x());
-    first[c] = e;
-    double cost = 0.0;
-    paths[c].push_back(x);
-    for (int i = 0; i < steps; ++i) {
-      const Vec2 t(-n.y(), n.x());
-      const Vec2 p = t.dot(e) * t;  // e projected on the tangent line
-      const double norm = p.norm();
-      if (norm < 1e-12) break;
-      e = p / norm;
-      x += out.beta * e;
-      bool flat = false;
-      for (int k = 0; k < kCorrections && !flat; ++k) {
-        const FieldValue v = f.evaluate(x);
-        const double g2 = v.gradient.squaredNorm();
-        flat = g2 < 1e-12;
-        if (flat) break;
-        x -= (v.distance - level) * v.gradient / g2;
-        n = v.gradient / std::sqrt(g2);
-      }
-      if (flat) break;
-      cost += out.beta * (x - goal).norm();
-      paths[c].push_back(x);
-    }
-    out.cost[c] = cost;
-  }
-  double effective[2] = {out.cost[0], out.cost[1]};
-  if (has_previous_) {
-    for (int c = 0; c < 2; ++c) {
-      if (first[c].dot(previous_phi_) > 0.0) effective[c] *= 1.0 - config_.hysteresis;
-    }
-  }
-  const int best = effective[0] <= effective[1] ? 0 : 1;
+  // Last cycle's direction gets the hysteresis bonus: its cost counts (1 - hysteresis).
+  // It is rolled out first, as the likely winner; the other stops once it has lost.
+  const Vec2 n0 = f.normal(out.start);
+  const Vec2 tangent(-n0.y(), n0.x());
+  const double kept = has_previous_ && tangent.dot(previous_phi_) < 0.0 ? -1.0 : 1.0;
+  const double weight[2] = {has_previous_ ? 1.0 - config_.hysteresis : 1.0, 1.0};
+  const Rollout lead = roll_out(f, out.start, level, kept, out.beta, steps, goal, std::numeric_limits<double>::infinity());
+  const Rollout other = roll_out(f, out.start, level, -kept, out.beta, steps, goal, weight[0] * lead.cost / weight[1]);
+  const bool lead_wins = weight[0] * lead.cost <= weight[1] * other.cost;
+  // cost[0] belongs to the rollout along +tangent, cost[1] to the one along -tangent.
+  out.cost[kept > 0 ? 0 : 1] = lead.cost;
+  out.cost[kept > 0 ? 1 : 0] = other.cost;
+  const Rollout& best = lead_wins ? lead : other;
   out.defined = true;
-  out.phi = first[best];
-  out.rollout = std::move(paths[best]);
+  out.phi = best.first;
+  out.rollout = best.path;
   previous_phi_ = out.phi;
   has_previous_ = true;
   return out;

@@ -155,15 +155,28 @@ std::vector<Opening> find_openings(const Confinement& c, const Barriers& barrier
 
 namespace {
 
-// Whether two point sets come closer than `gap`: their boxes first, then the points.
+// Whether two point sets come closer than `gap`. Only the points of each inside the
+// other's box grown by `gap` can be that close; clusters whose boxes overlap mostly share
+// a corner.
 bool closer_than(const PointsXY& a, const PointsXY& b, double gap) {
   if (a.rows() == 0 || b.rows() == 0) return false;
-  const Eigen::RowVector2d lo_a = a.colwise().minCoeff(), hi_a = a.colwise().maxCoeff();
-  const Eigen::RowVector2d lo_b = b.colwise().minCoeff(), hi_b = b.colwise().maxCoeff();
-  if ((lo_a.array() - gap > hi_b.array()).any() || (lo_b.array() - gap > hi_a.array()).any()) return false;
+  const Eigen::RowVector2d lo_a = a.colwise().minCoeff().array() - gap, hi_a = a.colwise().maxCoeff().array() + gap;
+  const Eigen::RowVector2d lo_b = b.colwise().minCoeff().array() - gap, hi_b = b.colwise().maxCoeff().array() + gap;
+  const auto inside = [](const PointsXY& pts, const Eigen::RowVector2d& lo, const Eigen::RowVector2d& hi) {
+    std::vector<Eigen::Index> rows;
+    for (Eigen::Index i = 0; i < pts.rows(); ++i) {
+      if ((pts.row(i).array() >= lo.array()).all() && (pts.row(i).array() <= hi.array()).all()) rows.push_back(i);
+    }
+    return rows;
+  };
+  const std::vector<Eigen::Index> near_b = inside(a, lo_b, hi_b);
+  if (near_b.empty()) return false;
+  const std::vector<Eigen::Index> near_a = inside(b, lo_a, hi_a);
   const double gap2 = gap * gap;
-  for (Eigen::Index i = 0; i < a.rows(); ++i) {
-    if (((b.rowwise() - a.row(i)).rowwise().squaredNorm().array() < gap2).any()) return true;
+  for (const Eigen::Index i : near_b) {
+    for (const Eigen::Index j : near_a) {
+      if ((a.row(i) - b.row(j)).squaredNorm() < gap2) return true;
+    }
   }
   return false;
 }
@@ -322,12 +335,13 @@ StageDecision StageSelector::select(const FieldSet& fields, const UnicycleState&
     out.goal = temporary_->target;
     out.temporary_goal = true;
   }
-  out.goal_confined = !confined_ && confinement(fields, barriers, goal, config_).confined;
+  // The goal's confinement only matters near it: the test is skipped farther away.
+  out.goal_confined = !confined_ && (goal - p).norm() < config_.goal_near &&
+                      confinement(fields, barriers, goal, config_).confined;
   const Vec2 along = phi ? *phi : Vec2(std::cos(robot.theta), std::sin(robot.theta));
   out.passage = passage_width(fields, p, along, config_);
   if (out.stage == Stage::Dynamic) return out;
-  const bool narrow = out.passage < config_.r_narrow || confined_ ||
-                      (out.goal_confined && (goal - p).norm() < config_.goal_near);
+  const bool narrow = out.passage < config_.r_narrow || confined_ || out.goal_confined;
   out.stage = narrow ? Stage::Narrow : Stage::Normal;
   return out;
 }

@@ -6,7 +6,8 @@
 // an isoline is one line, so the candidates are its two directions. Each is rolled out
 // along the isoline through the start point over the cluster's boundary length, in N steps
 // of length beta or in steps of max_step where those would be longer, accumulating
-// beta * |x - goal|; phi is the first direction of the cheaper rollout.
+// beta * |x - goal|; phi is the first direction of the cheaper rollout, last cycle's
+// direction counting (1 - hysteresis) of its cost.
 
 #include <vector>
 
@@ -53,7 +54,7 @@ struct GuidanceResult {
   Vec2 start = Vec2::Zero(); ///< where the rollouts start (robot, or its projection)
   double beta = 0.0;         ///< step size [m]
   std::vector<Vec2> rollout; ///< the chosen rollout, for display
-  double cost[2] = {0.0, 0.0};
+  double cost[2] = {0.0, 0.0};  ///< C of the rollouts along +tangent and -tangent; the loser's up to where it lost
 };
 
 /// Newton steps x <- x - (d(x) - level) grad d / |grad d|^2 onto the isoline d = level.

@@ -154,7 +154,7 @@ struct StageDecision {
   bool temporary_goal = false;
   double passage = 0.0;               ///< r_pass [m]
   bool robot_confined = false;
-  bool goal_confined = false;
+  bool goal_confined = false;         ///< the goal confined and the robot within goal_near of it
   int dynamic_trigger = -1;           ///< FieldSet entry that triggered the dynamic stage
 };
 
