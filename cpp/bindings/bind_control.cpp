@@ -200,6 +200,36 @@ void bind_control(py::module_& m) {
 
   m.def("way_blocked", &way_blocked, py::arg("fields"), py::arg("from"), py::arg("to"), py::arg("clearance"));
 
+  py::class_<Opening>(m, "Opening")
+      .def_readonly("jamb", &Opening::jamb)
+      .def_readonly("across", &Opening::across)
+      .def_readonly("centre", &Opening::centre)
+      .def_readonly("target", &Opening::target)
+      .def_readonly("width", &Opening::width);
+
+  py::class_<Confinement>(m, "Confinement")
+      .def_readonly("confined", &Confinement::confined)
+      .def_readonly("blocked_fraction", &Confinement::blocked_fraction)
+      .def_readonly("enclosing", &Confinement::enclosing)
+      .def_readonly("openings", &Confinement::openings)
+      .def_readonly("d_bin", &Confinement::d_bin)
+      .def_readonly("nearest", &Confinement::nearest)
+      .def_readonly("owner", &Confinement::owner)
+      .def("hides", &Confinement::hides, py::arg("at"), py::arg("target"));
+
+  m.def(
+      "confinement",
+      [](const FieldSet& fields, const Vec2& at, const StageConfig& config, double robot_radius) {
+        return confinement(fields, group_barriers(fields, impassable_gap(robot_radius, config)), at, config);
+      },
+      py::arg("fields"), py::arg("at"), py::arg("config"), py::arg("robot_radius") = 0.25,
+      "The bearing-bin confinement test of `at` against the barriers a robot of radius `robot_radius` [m] "
+      "cannot pass between and, when confined, its openings.");
+  m.def(
+      "barrier_of_entry",
+      [](const FieldSet& fields, double gap) { return group_barriers(fields, gap).of_entry; }, py::arg("fields"),
+      py::arg("gap"), "The barrier (its lowest entry index, -1: not environment) of each FieldSet entry.");
+
   bind_settings<ControllerConfig>(m, "ControllerConfig")
       .def_readwrite("limits", &ControllerConfig::limits)
       .def_readwrite("barrier", &ControllerConfig::barrier)
@@ -215,7 +245,9 @@ void bind_control(py::module_& m) {
       .def_readonly("field_index", &GuidanceResult::field_index)
       .def_readonly("start", &GuidanceResult::start)
       .def_readonly("beta", &GuidanceResult::beta)
-      .def_readonly("rollout", &GuidanceResult::rollout);
+      .def_readonly("rollout", &GuidanceResult::rollout)
+      .def_property_readonly("cost", [](const GuidanceResult& g) { return std::vector<double>{g.cost[0], g.cost[1]}; },
+                             "accumulated cost of the rollouts along +tangent and -tangent; the losing one stops once it has lost");
 
   py::class_<StageDecision>(m, "StageDecision")
       .def_readonly("stage", &StageDecision::stage)
