@@ -4,7 +4,8 @@ indicator, openings at jumps of d_bin, and the temporary target through them."""
 import numpy as np
 
 from memnav import _core
-from memnav.eval.control_scenarios import TRAP_SCENARIOS, polyline_fields
+from memnav.eval.control_scenarios import TRAP_SCENARIOS, min_clearance, polyline_fields
+from memnav.sim.kinematic import run_kinematic
 
 # The only door, 0.9 m at x in [-3.3, -2.4] on y = 0, is in the north wall of an alcove that
 # the start (-1.6, -4.6) cannot see into.
@@ -93,3 +94,36 @@ def test_the_target_is_the_opening_that_leads_out_not_the_farthest():
     # behind the corner; the door's target is the least enclosed.
     d = first_decision(OFFICE, (-2.8, -0.9, np.pi / 2), (3.0, -9.0), {"confined_fraction": 0.8})
     assert d.temporary_goal and d.goal[1] > 0.0, d.goal
+
+
+def cut_into_pieces(polylines, piece: float, gap: float):
+    """Each polyline resampled every 0.05 m and cut every `piece` metres by a `gap` [m], as
+    the grid and the clustering cut a wall where rays graze it."""
+    pieces = []
+    for line in polylines:
+        line = np.asarray(line, float)
+        seg = np.linalg.norm(np.diff(line, axis=0), axis=1)
+        s = np.concatenate([[0.0], np.cumsum(seg)])
+        at = np.arange(0.0, s[-1], 0.05)
+        pts = np.stack([np.interp(at, s, line[:, 0]), np.interp(at, s, line[:, 1])], 1)
+        keep = (at % piece) >= gap
+        labels = np.cumsum(np.concatenate([[0], np.diff(keep.astype(int)) == 1]))
+        pieces += [pts[keep & (labels == k)] for k in np.unique(labels[keep])]
+    return [p for p in pieces if len(p) >= 2]
+
+
+def test_an_office_whose_walls_are_cut_into_pieces_is_left_through_its_door():
+    # H1's office with every wall cut every 1.5 m by a 0.2 m gap: no cluster alone encloses
+    # the start, the pieces as one barrier do (a robot that fits through 0.2 m would not be
+    # confined); the robot takes the temporary target and leaves through the door.
+    sc = TRAP_SCENARIOS["office"]
+    pieces = cut_into_pieces(sc.polylines, 1.5, 0.2)
+    fields = polyline_fields(pieces)
+    start = np.asarray(sc.start[:2])
+    assert len(pieces) > 10
+    assert _core.confinement(fields, start, _core.StageConfig()).confined
+    assert not _core.confinement(fields, start, _core.StageConfig(), robot_radius=0.0).confined
+    ep = run_kinematic(_core.McbfController(_core.ControllerConfig()), sc.start, sc.goal, lambda t: fields, 30.0)
+    out = np.flatnonzero(ep.states[:, 1] > 0.3)  # beyond the door in the office's north wall (y = 0)
+    assert ep.temporary_goal[0] and len(out), ep.states[-1].round(2)
+    assert min_clearance(ep, pieces) >= -0.02  # against what it was given: the gaps are walls it cannot see
