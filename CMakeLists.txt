@@ -44,6 +44,7 @@ add_library(memnav_core STATIC
   cpp/src/control/ce_cbf_controller.cpp
   cpp/src/control/circulation.cpp
   cpp/src/control/command_polygon.cpp
+  cpp/src/control/barriers.cpp
   cpp/src/control/guidance.cpp
   cpp/src/control/mcbf_controller.cpp
   cpp/src/control/nominal.cpp

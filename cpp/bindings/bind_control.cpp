@@ -220,7 +220,8 @@ void bind_control(py::module_& m) {
   m.def(
       "confinement",
       [](const FieldSet& fields, const Vec2& at, const StageConfig& config, double robot_radius) {
-        return confinement(fields, group_barriers(fields, impassable_gap(robot_radius, config)), at, config);
+        return confinement(fields, group_barriers(fields, impassable_gap(robot_radius, config.normal_margin)), at,
+                           config);
       },
       py::arg("fields"), py::arg("at"), py::arg("config"), py::arg("robot_radius") = 0.25,
       "The bearing-bin confinement test of `at` against the barriers a robot of radius `robot_radius` [m] "

@@ -127,7 +127,7 @@ Opening make_opening(const Vec2& at, const Vec2& jamb, const Vec2& across, doubl
   return o;
 }
 
-// The openings in the enclosing cluster: one per jump of more than opening_jump between
+// The openings in the enclosing barrier: one per jump of more than opening_jump between
 // neighbouring bins (a bin with no point is infinitely far) whose nearer side belongs to
 // that barrier, the farthest centre first. A jump from something standing in the room
 // (the edge of a desk) to the wall behind it is no way out.
@@ -152,73 +152,6 @@ std::vector<Opening> find_openings(const Confinement& c, const Barriers& barrier
 }
 
 }  // namespace
-
-namespace {
-
-// Whether two point sets come closer than `gap`. Only the points of each inside the
-// other's box grown by `gap` can be that close; clusters whose boxes overlap mostly share
-// a corner.
-bool closer_than(const PointsXY& a, const PointsXY& b, double gap) {
-  if (a.rows() == 0 || b.rows() == 0) return false;
-  const Eigen::RowVector2d lo_a = a.colwise().minCoeff().array() - gap, hi_a = a.colwise().maxCoeff().array() + gap;
-  const Eigen::RowVector2d lo_b = b.colwise().minCoeff().array() - gap, hi_b = b.colwise().maxCoeff().array() + gap;
-  const auto inside = [](const PointsXY& pts, const Eigen::RowVector2d& lo, const Eigen::RowVector2d& hi) {
-    std::vector<Eigen::Index> rows;
-    for (Eigen::Index i = 0; i < pts.rows(); ++i) {
-      if ((pts.row(i).array() >= lo.array()).all() && (pts.row(i).array() <= hi.array()).all()) rows.push_back(i);
-    }
-    return rows;
-  };
-  const std::vector<Eigen::Index> near_b = inside(a, lo_b, hi_b);
-  if (near_b.empty()) return false;
-  const std::vector<Eigen::Index> near_a = inside(b, lo_a, hi_a);
-  const double gap2 = gap * gap;
-  for (const Eigen::Index i : near_b) {
-    for (const Eigen::Index j : near_a) {
-      if ((a.row(i) - b.row(j)).squaredNorm() < gap2) return true;
-    }
-  }
-  return false;
-}
-
-int find_root(std::vector<int>& parent, int i) {
-  while (parent[static_cast<std::size_t>(i)] != i) {
-    parent[static_cast<std::size_t>(i)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(i)])];
-    i = parent[static_cast<std::size_t>(i)];
-  }
-  return i;
-}
-
-}  // namespace
-
-Barriers group_barriers(const FieldSet& fields, double gap) {
-  const auto& entries = fields.entries();
-  const auto n = static_cast<int>(entries.size());
-  std::vector<int> parent(entries.size());
-  for (int i = 0; i < n; ++i) parent[static_cast<std::size_t>(i)] = i;
-  const auto environment = [&entries](int i) { return entries[static_cast<std::size_t>(i)].kind == FieldKind::Environment; };
-  for (int i = 0; i < n; ++i) {
-    if (!environment(i)) continue;
-    for (int j = i + 1; j < n; ++j) {
-      if (!environment(j) || find_root(parent, i) == find_root(parent, j)) continue;
-      if (closer_than(entries[static_cast<std::size_t>(i)].points, entries[static_cast<std::size_t>(j)].points, gap)) {
-        // The lower index as root keeps each barrier named by its lowest entry.
-        const int a = find_root(parent, i), b = find_root(parent, j);
-        parent[static_cast<std::size_t>(std::max(a, b))] = std::min(a, b);
-      }
-    }
-  }
-  Barriers out;
-  out.of_entry.assign(entries.size(), -1);
-  for (int i = 0; i < n; ++i) {
-    if (environment(i)) out.of_entry[static_cast<std::size_t>(i)] = find_root(parent, i);
-  }
-  return out;
-}
-
-double impassable_gap(double robot_radius, const StageConfig& config) {
-  return 2.0 * (robot_radius + config.normal_margin);
-}
 
 Confinement confinement(const FieldSet& fields, const Barriers& barriers, const Vec2& at, const StageConfig& config) {
   Confinement out;
@@ -270,7 +203,7 @@ double passage_width(const FieldSet& fields, const Vec2& at, const Vec2& directi
 }
 
 StageSelector::StageSelector(const StageConfig& config, double robot_radius)
-    : config_(config), gap_(impassable_gap(robot_radius, config)) {
+    : config_(config), gap_(impassable_gap(robot_radius, config.normal_margin)) {
   config_.validate();
 }
 

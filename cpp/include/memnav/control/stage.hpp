@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "memnav/control/barrier.hpp"
+#include "memnav/control/barriers.hpp"
 
 namespace memnav {
 
@@ -99,21 +100,6 @@ struct Opening {
   Vec2 target = Vec2::Zero();  ///< opening_depth beyond the centre, across the gap away from the query point
   double width = 0.0;          ///< |across - jamb| [m]
 };
-
-/// The environment clusters the robot cannot pass between, as barriers: entries whose
-/// points come closer than `gap` to each other share a barrier. A wall that the grid or the
-/// clustering cut into pieces at a grazing ray is one barrier; the legs of a row of shelves,
-/// the two walls of a corridor or the jambs of a door are not.
-struct Barriers {
-  std::vector<int> of_entry;  ///< the barrier of each FieldSet entry: its lowest entry index (-1: not environment)
-};
-
-/// Groups the environment entries of `fields` into barriers (see Barriers).
-Barriers group_barriers(const FieldSet& fields, double gap);
-
-/// The widest gap between two clusters that the robot of radius `robot_radius` [m] cannot
-/// drive through in the normal stage: 2 (r + delta_normal) [m].
-double impassable_gap(double robot_radius, const StageConfig& config);
 
 /// The paper's confinement indicator, with a barrier (Barriers) in place of its single
 /// cluster: the point is enclosed by one barrier, which alone blocks (has a point nearer
