@@ -1,8 +1,9 @@
 """Simulator and closed-loop benchmarks, one core.
 
     .venv/bin/python bench/bench_sim.py            # LiDAR and closed-loop step timing
-    .venv/bin/python bench/bench_sim.py --table    # also every scenario and method, 5 seeds, with and without people
     .venv/bin/python bench/bench_sim.py --perception fusion   # the navigator's own perception (default: sim-truth)
+
+Every scenario and method over seeds is `memnav bench` (docs/bench.md).
 
 LiDAR: one 16 x 1024 scan in the hospital with the scenario's 20 people, at 200 poses along
 H1's reference path; the reference is the same scan from the pure-numpy 2.5-D caster
@@ -18,22 +19,15 @@ import os
 import time
 
 import numpy as np
-from tqdm import tqdm
 
 from memnav import _core
 from memnav.io.ros_map import read_ros_map
 from memnav.geometry import sample_path
 from memnav.sim.people import walkers_for
 from memnav.sim.raster_lidar import RasterLidar
-from memnav.eval.metrics import summarize
 from memnav.sim.runner import run_episode
 from memnav.sim.world import SimWorld
 from memnav.sim.scenarios import load_world
-
-
-def fallback_steps(metrics):
-    """Control steps of an episode that took the least-violation command or braked."""
-    return metrics["outcome_steps"]["least_violation"] + metrics["outcome_steps"]["braking"]
 
 
 def timed(fn, items):
@@ -84,38 +78,8 @@ def loop_table(perception):
     print(f"| simulated / wall time | {sim_time:.1f} s / {wall:.1f} s = {sim_time / wall:.1f}x real time (target >= 5x) |")
 
 
-def scenario_table(perception, seeds=5, methods=("memnav", "mcbf", "cbf")):
-    cases = [(w, s) for w in ("hospital", "warehouse") for s in SimWorld.builtin(w).scenarios]
-    worlds = {w: SimWorld.builtin(w) for w in ("hospital", "warehouse")}
-    print(f"\n| scenario | method | no people: reached, time | with people ({seeds} seeds): success | "
-          "collisions / encounters (robot approaching) | tortuosity, all runs (successes) | "
-          "time to goal (mean of successes) | min clearance to walls | least-violation + braking steps (mean) |")
-    print("|---|---|---|---|---|---|---|---|---|")
-    everything = {m: [] for m in methods}
-    for (w, s), method in tqdm([(c, m) for c in cases for m in methods], desc="episodes", leave=False):
-        static = run_episode(worlds[w], s, method, seed=0, people=False, perception=perception).metrics
-        eps = [run_episode(worlds[w], s, method, seed=k, perception=perception).metrics for k in range(seeds)]
-        everything[method] += [(static, eps)]
-        t = summarize(eps)
-        approaching = sum(m["collisions_robot_approaching"] for m in eps)
-        successes = f" ({t['tortuosity_of_successes']:.2f})" if t["successes"] else ""
-        ttg = f"{t['time_to_goal_of_successes']:.1f} s" if t["successes"] else "-"
-        static_text = f"yes, {static['time_to_goal']:.1f} s" if static["success"] else "no"
-        clearance = min(m["min_clearance"] for m in eps + [static])
-        print(f"| {s} | {method} | {static_text} | {t['successes']}/{seeds} | {t['collisions']}/{t['encounters']} "
-              f"({approaching}) | {t['tortuosity']:.2f}{successes} | {ttg} | {clearance:.3f} m | "
-              f"{np.mean([fallback_steps(m) for m in eps]):.0f} |", flush=True)
-    for method, rows in everything.items():
-        t = summarize([m for _, eps in rows for m in eps])
-        reached = sum(static["success"] for static, _ in rows)
-        approaching = sum(m["collisions_robot_approaching"] for _, eps in rows for m in eps)
-        print(f"| all | {method} | {reached}/{len(cases)} | {t['successes']}/{t['runs']} | {t['collisions']}/"
-              f"{t['encounters']} = {t['collisions_per_encounter']:.3f} ({approaching}) | {t['tortuosity']:.2f} | | | |")
-
-
 if __name__ == "__main__":
     parser = argparse.ArgumentParser()
-    parser.add_argument("--table", action="store_true")
     parser.add_argument("--perception", default="sim-truth", choices=["sim-truth", "lidar", "fusion"],
                         help="how the navigator gets the people (default: %(default)s, as in docs/sim.md)")
     args = parser.parse_args()
@@ -123,5 +87,3 @@ if __name__ == "__main__":
         os.sched_setaffinity(0, {sorted(os.sched_getaffinity(0))[0]})
     lidar_table()
     loop_table(args.perception)
-    if args.table:
-        scenario_table(args.perception)
