@@ -223,7 +223,7 @@ void bind_control(py::module_& m) {
         return confinement(fields, group_barriers(fields, impassable_gap(robot_radius, config.normal_margin)), at,
                            config);
       },
-      py::arg("fields"), py::arg("at"), py::arg("config"), py::arg("robot_radius") = 0.25,
+      py::arg("fields"), py::arg("at"), py::arg("config"), py::arg("robot_radius") = BarrierConfig{}.robot_radius,
       "The bearing-bin confinement test of `at` against the barriers a robot of radius `robot_radius` [m] "
       "cannot pass between and, when confined, its openings.");
   m.def(

@@ -88,9 +88,9 @@ inline const Settings<StageConfig>& StageConfig::settings() {
   return table;
 }
 
-/// An opening in the cluster enclosing a query point: a jump of more than opening_jump
+/// An opening in the barrier enclosing a query point: a jump of more than opening_jump
 /// between the d_bin of neighbouring bearing bins whose nearer side (the jamb) belongs to
-/// that cluster (paper Sec. III-E.2). The gap runs from the jamb to the environment point
+/// that barrier (paper Sec. III-E.2, where it is a cluster). The gap runs from the jamb to the environment point
 /// beyond the jump nearest it (the other side: a door's other jamb, or the wall a corner
 /// hides).
 struct Opening {
@@ -148,7 +148,8 @@ struct StageDecision {
 class StageSelector {
  public:
   /// `robot_radius` [m] sets the impassable gap between clusters (impassable_gap).
-  explicit StageSelector(const StageConfig& config = StageConfig{}, double robot_radius = 0.25);
+  explicit StageSelector(const StageConfig& config = StageConfig{},
+                         double robot_radius = BarrierConfig{}.robot_radius);
   StageDecision select(const FieldSet& fields, const UnicycleState& robot, const Vec2& goal,
                        const std::optional<Vec2>& phi);
   const StageConfig& config() const { return config_; }
