@@ -71,6 +71,7 @@ add_library(memnav_core STATIC
   cpp/src/sim/polygon_world.cpp
   cpp/src/sim/ray_fan.cpp
   cpp/src/sim/camera.cpp
+  cpp/src/sim/person_body.cpp
   cpp/src/scene/resample.cpp
   cpp/src/scene/scene_extractor.cpp
 )

@@ -6,7 +6,8 @@
 Every scenario and method over seeds is `memnav bench` (docs/bench.md).
 
 LiDAR: one 16 x 1024 scan in the hospital with the scenario's 20 people, at 200 poses along
-H1's reference path; the reference is the same scan from the pure-numpy 2.5-D caster
+H1's reference path, the people as single cylinders and as a torso on two legs
+(sim.person_legs); the reference is the same scan from the pure-numpy 2.5-D caster
 (memnav.sim.RasterLidar, walls only, no people or heights) measured in the same run.
 Closed loop: every 20 Hz step of scenario H6 with people (control, plus LiDAR, grid, scene
 and fields every second step), as wall time per simulated second.
@@ -21,6 +22,7 @@ import time
 import numpy as np
 
 from memnav import _core
+from memnav.config import MemnavConfig
 from memnav.io.ros_map import read_ros_map
 from memnav.geometry import sample_path
 from memnav.sim.people import walkers_for
@@ -45,16 +47,21 @@ def lidar_table():
     path = sample_path(sc.reference_path, 0.1)
     poses = path[::max(1, len(path) // 200)][:200]
     walkers = walkers_for(sc.humans, 0)
-    people = [_core.Cylinder(w.state(0.0)[0], w.radius, 1.7, w.id) for w in walkers]
+    sim = MemnavConfig().replace("sim.person_legs", True).sim
+    cylinders = [c for w in walkers for c in w.cylinders(0.0, sim.person_height)]
+    legs = [c for w in walkers for c in w.cylinders(0.0, sim.person_height, sim.person_body_config())]
     lidar = _core.Lidar(_core.LidarConfig())
     rng = _core.Rng(0)
-    ours = timed(lambda p: lidar.scan(world.geometry, people, np.array(p[:2]), p[2], rng), poses)
+    ours = timed(lambda p: lidar.scan(world.geometry, cylinders, np.array(p[:2]), p[2], rng), poses)
+    ours_legs = timed(lambda p: lidar.scan(world.geometry, legs, np.array(p[:2]), p[2], rng), poses)
     raster = RasterLidar(read_ros_map(load_world("hospital").map_yaml))
     ref = timed(lambda p: raster.scan(*p), poses[:50])
     print("| 16 x 1024 scan, hospital | median [ms] | p99 [ms] | median / ours | target |")
     print("|---|---|---|---|---|")
-    print(f"| memnav C++ caster (prisms with heights, 20 people) | {np.median(ours):.2f} | "
+    print(f"| memnav C++ caster (prisms with heights, 20 people as cylinders) | {np.median(ours):.2f} | "
           f"{np.percentile(ours, 99):.2f} | 1.0x | <= 5 ms |")
+    print(f"| memnav C++ caster, the 20 people on two legs each | {np.median(ours_legs):.2f} | "
+          f"{np.percentile(ours_legs, 99):.2f} | {np.median(ours_legs) / np.median(ours):.1f}x | <= 2 ms |")
     print(f"| numpy 2.5-D raster caster (walls only) | {np.median(ref):.2f} | {np.percentile(ref, 99):.2f} | "
           f"{np.median(ref) / np.median(ours):.1f}x | |")
 

@@ -4,6 +4,7 @@
 
 #include "memnav/sim/camera.hpp"
 #include "memnav/sim/lidar.hpp"
+#include "memnav/sim/person_body.hpp"
 #include "memnav/sim/polygon_world.hpp"
 #include "bind_settings.hpp"
 
@@ -34,12 +35,19 @@ void bind_sim(py::module_& m) {
   bind_settings<LidarConfig>(m, "LidarConfig");
 
   py::class_<Cylinder>(m, "Cylinder")
-      .def(py::init([](const Vec2& c, double r, double h, int id) { return Cylinder{c, r, h, id}; }),
-           py::arg("center"), py::arg("radius"), py::arg("height"), py::arg("id"))
+      .def(py::init([](const Vec2& c, double r, double h, int id, double bottom) { return Cylinder{c, r, h, id, bottom}; }),
+           py::arg("center"), py::arg("radius"), py::arg("height"), py::arg("id"), py::arg("bottom") = 0.0)
       .def_readwrite("center", &Cylinder::center)
       .def_readwrite("radius", &Cylinder::radius)
       .def_readwrite("height", &Cylinder::height)
-      .def_readwrite("id", &Cylinder::id);
+      .def_readwrite("id", &Cylinder::id)
+      .def_readwrite("bottom", &Cylinder::bottom);
+
+  bind_settings<PersonBodyConfig>(m, "PersonBodyConfig");
+  m.def("person_body", &person_body, py::arg("center"), py::arg("radius"), py::arg("height"), py::arg("velocity"),
+        py::arg("phase"), py::arg("id"), py::arg("config"),
+        "The torso and the two legs of a walking person (memnav/sim/person_body.hpp), as Cylinders.");
+  m.def("gait_phase", &gait_phase, py::arg("distance"), py::arg("config"), "Gait phase [rad] after `distance` [m].");
 
   py::enum_<HitKind>(m, "HitKind")
       .value("FLOOR", HitKind::Floor)

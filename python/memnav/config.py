@@ -211,7 +211,9 @@ _PYTHON_SETTINGS = (
     _py("sim", "goal_tolerance", 0.3, "m", "the goal is reached within this distance", gt=0.0, le=10.0),
     _py("sim", "body_height", 0.5, "m", "robot body height: static geometry starting below it can be hit", gt=0.0,
         le=10.0),
-    _py("sim", "person_height", 1.7, "m", "people are cylinders this tall", gt=0.0, le=10.0),
+    _py("sim", "person_height", 1.7, "m", "people are this tall", gt=0.0, le=10.0),
+    _py("sim", "person_legs", False, "", "people as a torso on two legs that swing with the gait (the "
+        "sim.person_* shape keys), as a 3-D LiDAR sees them; false: one cylinder of the person's radius"),
     _py("sim", "encounter_radius", 3.0, "m", "an encounter starts when a person comes this close (true centres)",
         gt=0.0, le=100.0),
     _py("sim", "encounter_hysteresis", 0.5, "m", "and ends when they are farther apart than encounter_radius + this",
@@ -458,6 +460,10 @@ class MpcCbfConfig(_Section):
 class SimConfig(_Section):
     def lidar_config(self) -> _core.LidarConfig:
         return self._core("LidarConfig")
+
+    def person_body_config(self) -> _core.PersonBodyConfig | None:
+        """The shape of a walking person, or None when people are single cylinders."""
+        return self._core("PersonBodyConfig") if self.person_legs else None
 
     def camera_config(self) -> _core.CameraConfig:
         """One camera of the rig, looking along the robot's heading (``yaw_offset`` 0)."""

@@ -18,6 +18,7 @@ add_executable(memnav_tests
   test_qp_solver.cpp
   test_yield.cpp
   test_lidar.cpp
+  test_person_body.cpp
   test_camera.cpp
   test_distance_transform.cpp
   test_route_planner.cpp

@@ -10,6 +10,7 @@
 #include <random>
 
 #include "memnav/perception/lidar_detector.hpp"
+#include "memnav/sim/person_body.hpp"
 #include "perception_scene.hpp"
 
 namespace memnav {
@@ -32,6 +33,41 @@ TEST(LidarDetector, APersonInTheOpenIsOneCircleOfItsSizeWhereItStands) {
   EXPECT_NEAR(cl.circle.radius, 0.3, 0.04);
   // The floor returns are outside the band.
   for (int i : out.band_points) EXPECT_NE(scan.kind[static_cast<std::size_t>(i)], HitKind::Floor);
+}
+
+// A walker on two legs (sim/person_body.hpp) at `center`, mid-stride, walking along +y.
+std::vector<Cylinder> walker(const Vec2& center) {
+  return person_body(center, 0.3, 1.7, Vec2(0.0, 1.2), M_PI / 2, 1, PersonBodyConfig{});
+}
+
+TEST(LidarDetector, AWalkerOnLegsIsOneCircleWhereItStandsNearAndFar) {
+  // At 1.2 m the rings pass under the torso: only the two legs are seen. At 3 m the torso's
+  // front arc hides the legs behind it at the heights where both are seen.
+  for (const double range : {1.2, 3.0, 5.0}) {
+    PerceptionScene scene;
+    Rng rng(5);
+    const Vec2 center(range, 0.2);
+    const LidarScan scan = scene.scan(PolygonWorld({}), walker(center), rng);
+    LidarDetectorConfig cfg;
+    cfg.leg_gap_max = 0.8;
+    LidarDetector detector(cfg);
+    const LidarDetections& out = detector.detect(scan.points, scene.sensor_to_world());
+    const std::vector<int> c = out.candidates();
+    ASSERT_EQ(c.size(), 1u) << "range " << range;
+    EXPECT_LT((out.clusters[static_cast<std::size_t>(c[0])].circle.center - center).norm(), 0.15) << "range " << range;
+  }
+}
+
+TEST(LidarDetector, TwoPostsFartherApartThanAStrideAreNoLegPair) {
+  // Two thin posts 1.2 m apart: two small arcs, but no person's legs.
+  PerceptionScene scene;
+  Rng rng(6);
+  const std::vector<Cylinder> posts = {Cylinder{Vec2(3.0, -0.6), 0.05, 1.0, 1}, Cylinder{Vec2(3.0, 0.6), 0.05, 1.0, 2}};
+  const LidarScan scan = scene.scan(PolygonWorld({}), posts, rng);
+  LidarDetectorConfig cfg;
+  cfg.leg_gap_max = 0.8;
+  LidarDetector detector(cfg);
+  EXPECT_TRUE(detector.detect(scan.points, scene.sensor_to_world()).candidates().empty());
 }
 
 TEST(LidarDetector, AWallIsALineAndNoCandidate) {

@@ -75,6 +75,33 @@ def test_walker_follows_its_loop_at_its_speed():
     assert np.allclose(w.state(8.0)[0], [0, 0])
 
 
+def test_a_walker_on_legs_steps_with_the_distance_it_walks(hospital):
+    body = MemnavConfig().replace("sim.person_legs", True).sim.person_body_config()
+    w = Walker(Human(np.array([[0.0, 0.0], [40.0, 0.0]]), 1.0, 0.3), 3, 0.0)
+    assert [c.radius for c in w.cylinders(0.0, 1.7)] == [0.3]
+    torso, left, right = w.cylinders(0.25 * body.stride, 1.7, body)  # a quarter cycle: mid-swing
+    assert (torso.bottom, torso.height, left.height) == (body.hip_height, 1.7, body.hip_height)
+    assert {torso.id, left.id, right.id} == {3}
+    assert left.center[0] - torso.center[0] == pytest.approx(body.leg_swing)
+    assert right.center[0] - torso.center[0] == pytest.approx(-body.leg_swing)
+    # Below the hips a level LiDAR ring sees the legs, not the torso: two arcs, each a leg's width.
+    cfg = MemnavConfig().sim.lidar_config()
+    cfg.channels, cfg.elevation_min, cfg.elevation_max, cfg.horizontal_rays, cfg.mount_height = 1, 0.0, 0.0, 4096, 0.3
+    scan = _core.Lidar(cfg).scan(_core.PolygonWorld([]), [torso, left, right], np.array([0.25, -3.0]), np.pi / 2,
+                                 _core.Rng(0))
+    person = np.asarray(scan.kind) == int(_core.HitKind.PERSON)
+    bearing = np.sort(np.arctan2(scan.points[person, 1], scan.points[person, 0]))
+    gaps = np.diff(bearing) > 1.5 * 2 * np.pi / 4096
+    assert person.sum() > 10 and gaps.sum() == 1  # two runs of neighbouring rays
+    assert np.all(np.abs(np.linalg.norm(scan.points[person, :2], axis=1) - 3.0) < 0.3)
+
+
+def test_the_runner_puts_people_on_legs_when_asked(hospital):
+    config = MemnavConfig().replace("sim.person_legs", True).replace("sim.timeout", 3.0)
+    ep = run_episode(hospital, "H6", seed=0, perception="lidar", config=config)
+    assert ep.metrics["detection"]["scans"] > 0
+
+
 def test_a_crossing_person_is_one_encounter_and_an_overlap_one_collision():
     k = np.arange(200)
     robot = np.stack([0.02 * k, np.zeros(200)], 1)  # along the x axis to x = 4

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 
 #include "memnav/core/raster.hpp"
 
@@ -30,7 +31,7 @@ const LidarDetections& LidarDetector::detect(const PointsXYZ& points, const Eige
   out_.clusters.clear();
   out_.dropped_non_finite = 0;
   bin_band_points(points, sensor_to_world);
-  const std::vector<std::vector<std::size_t>> groups = cells_by_cluster(cluster_cells());
+  const std::vector<std::vector<std::size_t>> groups = paired_legs(cells_by_cluster(cluster_cells()));
   // Fit each group big enough; number the kept groups 0..K-1.
   const Vec2 sensor_xy = sensor_to_world.topRightCorner<2, 1>();
   std::vector<int> label_of_cell(cells_.size(), -1);
@@ -122,7 +123,123 @@ std::vector<std::vector<std::size_t>> LidarDetector::cells_by_cluster(const Grid
   return members;
 }
 
-// A line and, for a group no longer than a person, a circle through the group's cell means.
+// A leg seen alone is a group of its own whenever the other leg stands farther than the
+// clustering distance from it: each group no wider than a leg joins its nearest such
+// neighbour within leg_gap_max, nearest pairs first, into one group that fit_cluster then
+// tries as a leg pair.
+std::vector<std::vector<std::size_t>> LidarDetector::paired_legs(std::vector<std::vector<std::size_t>> groups) const {
+  if (config_.leg_gap_max <= 0.0) return groups;
+  std::vector<std::size_t> legs;
+  std::vector<Vec2> centre;
+  for (std::size_t g = 0; g < groups.size(); ++g) {
+    std::vector<Vec2> means;
+    for (const std::size_t cell : groups[g]) means.push_back(cell_sum_[cell] / cell_count_[cell]);
+    const LineFit extent = fit_line(means);
+    if (extent.length > config_.leg_width_max) continue;
+    legs.push_back(g);
+    centre.push_back(extent.centroid);
+  }
+  std::vector<std::tuple<double, std::size_t, std::size_t>> pairs;
+  for (std::size_t a = 0; a < legs.size(); ++a) {
+    for (std::size_t b = a + 1; b < legs.size(); ++b) {
+      const double d = (centre[a] - centre[b]).norm();
+      if (d <= config_.leg_gap_max) pairs.emplace_back(d, a, b);
+    }
+  }
+  std::sort(pairs.begin(), pairs.end());
+  std::vector<char> taken(legs.size(), 0);
+  for (const auto& [d, a, b] : pairs) {
+    if (taken[a] || taken[b]) continue;
+    taken[a] = taken[b] = 1;
+    std::vector<std::size_t>& into = groups[legs[a]];
+    std::vector<std::size_t>& from = groups[legs[b]];
+    into.insert(into.end(), from.begin(), from.end());
+    from.clear();
+  }
+  groups.erase(std::remove_if(groups.begin(), groups.end(), [](const auto& g) { return g.empty(); }), groups.end());
+  return groups;
+}
+
+namespace {
+
+constexpr double kLegDepth = 0.06;  // a leg's centre lies about its radius behind its arc [m]
+
+// The points nearest `sensor` at each bearing, in bins one `cell` wide at the group's range:
+// a torso's front arc without the legs seen below it, behind that arc.
+std::vector<Vec2> front_surface(const std::vector<Vec2>& points, const Vec2& sensor, double cell) {
+  Vec2 mean = Vec2::Zero();
+  for (const Vec2& p : points) mean += p;
+  mean /= static_cast<double>(points.size());
+  const double bin = cell / std::max((mean - sensor).norm(), cell);
+  std::vector<std::pair<long, std::size_t>> nearest;  // (bin, point), one per bin
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Vec2 d = points[i] - sensor;
+    const long b = std::lround(std::atan2(d.y(), d.x()) / bin);
+    auto it = std::find_if(nearest.begin(), nearest.end(), [b](const auto& e) { return e.first == b; });
+    if (it == nearest.end()) {
+      nearest.emplace_back(b, i);
+    } else if (d.squaredNorm() < (points[it->second] - sensor).squaredNorm()) {
+      it->second = i;
+    }
+  }
+  std::vector<Vec2> out;
+  for (const auto& e : nearest) out.push_back(points[e.second]);
+  return out;
+}
+
+}  // namespace
+
+bool LidarDetector::person_circle(const CircleFit& f, const std::vector<Vec2>& points, const Vec2& sensor_xy) const {
+  const LidarDetectorConfig& c = config_;
+  if (!f.valid || f.radius < c.radius_min || f.radius > c.radius_max || f.rms > c.circle_rms_max) return false;
+  Vec2 centroid = Vec2::Zero();
+  for (const Vec2& p : points) centroid += p;
+  centroid /= static_cast<double>(points.size());
+  // A body is convex toward the sensor: its centre lies beyond the arc seen, where the
+  // inside of a round wall would put it in front.
+  const bool convex = (f.center - sensor_xy).norm() > (centroid - sensor_xy).norm();
+  return convex && fit_line(points).rms >= c.line_ratio * f.rms;
+}
+
+bool LidarDetector::leg_pair(const std::vector<std::size_t>& group, const Vec2& sensor_xy, CircleFit& out) const {
+  // 8-connected parts of the group's cells, by repeated relabelling (groups are small).
+  std::vector<int> part(group.size());
+  for (std::size_t i = 0; i < group.size(); ++i) part[i] = static_cast<int>(i);
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (std::size_t i = 0; i < group.size(); ++i) {
+      for (std::size_t j = i + 1; j < group.size(); ++j) {
+        const Eigen::Vector2i d = cells_[group[i]] - cells_[group[j]];
+        if (std::abs(d.x()) > 1 || std::abs(d.y()) > 1 || part[i] == part[j]) continue;
+        part[i] = part[j] = std::min(part[i], part[j]);
+        changed = true;
+      }
+    }
+  }
+  std::vector<int> labels(part);
+  std::sort(labels.begin(), labels.end());
+  labels.erase(std::unique(labels.begin(), labels.end()), labels.end());
+  if (labels.size() != 2) return false;
+  Vec2 leg[2];
+  for (int k = 0; k < 2; ++k) {
+    std::vector<Vec2> arc;
+    for (std::size_t i = 0; i < group.size(); ++i) {
+      if (part[i] == labels[static_cast<std::size_t>(k)]) arc.push_back(cell_sum_[group[i]] / cell_count_[group[i]]);
+    }
+    const LineFit extent = fit_line(arc);
+    if (extent.length > config_.leg_width_max) return false;
+    leg[k] = extent.centroid + kLegDepth * (extent.centroid - sensor_xy).normalized();
+  }
+  if ((leg[0] - leg[1]).norm() > config_.leg_gap_max) return false;
+  out.valid = true;
+  out.center = 0.5 * (leg[0] + leg[1]);
+  out.radius = config_.leg_pair_radius;
+  out.rms = 0.0;
+  return true;
+}
+
+// A line and, for a group no longer than a person, a circle through the group's cell
+// means: of the whole group, of its front surface, or between its two legs.
 LidarCluster LidarDetector::fit_cluster(const std::vector<std::size_t>& group, const Vec2& sensor_xy) {
   const LidarDetectorConfig& c = config_;
   cluster_points_.clear();
@@ -137,13 +254,18 @@ LidarCluster LidarDetector::fit_cluster(const std::vector<std::size_t>& group, c
   // No person is longer than a diameter; skip the circle fit for walls.
   if (cl.line.length <= 2.0 * c.radius_max + c.cluster_tolerance) {
     cl.circle = fit_circle(cluster_points_);
-    const CircleFit& f = cl.circle;
-    // A body is convex toward the sensor: its centre lies beyond the arc seen, where the
-    // inside of a round wall would put it in front.
-    const bool convex = (f.center - sensor_xy).norm() > (cl.centroid - sensor_xy).norm();
-    if (f.valid && convex && f.radius >= c.radius_min && f.radius <= c.radius_max && f.rms <= c.circle_rms_max &&
-        cl.line.rms >= c.line_ratio * f.rms)
+    if (person_circle(cl.circle, cluster_points_, sensor_xy)) {
       cl.shape = ClusterShape::Circle;
+    } else if (c.leg_gap_max <= 0.0) {
+      // People are single arcs: nothing to try again.
+    } else if (const std::vector<Vec2> front = front_surface(cluster_points_, sensor_xy, c.cell);
+               front.size() < cluster_points_.size() && person_circle(fit_circle(front), front, sensor_xy)) {
+      cl.circle = fit_circle(front);
+      cl.shape = ClusterShape::Circle;
+    } else if (CircleFit pair; leg_pair(group, sensor_xy, pair)) {
+      cl.circle = pair;
+      cl.shape = ClusterShape::Circle;
+    }
   }
   if (cl.shape != ClusterShape::Circle && cl.line.rms <= c.line_rms_max) cl.shape = ClusterShape::Line;
   return cl;

@@ -52,7 +52,13 @@ void cast_fan(const PolygonWorld& world, const std::vector<Cylinder>& people, co
     const double root = std::sqrt(disc);
     const double r_in = std::max(0.0, -bq - root), r_out = -bq + root;
     if (r_out <= 0.0) continue;
-    offer(r_in, r_out, 0.0, p.height, HitKind::Person, p.id);
+    // A torso is open below, between the legs: a ray that rises under its front passes on
+    // (to a leg, or to what stands behind), where a table top stops it.
+    for (std::size_t c = 0; c < n; ++c) {
+      const double r = first_in_band(r_in, r_out, height, tan_elevation[c], p.bottom, p.height);
+      const bool from_below = height + r_in * tan_elevation[c] < p.bottom;
+      if (r >= 0.0 && !from_below && r < hits[c].horizontal) hits[c] = {r, HitKind::Person, p.id};
+    }
   }
   // Static prisms: intervals between entering and leaving each footprint along the ray.
   thread_local std::vector<std::pair<int, double>> open;  // prisms the fan is inside, and where it entered

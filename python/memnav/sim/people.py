@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .. import _core
 from .scenarios import Human
 
 __all__ = ["Walker", "walkers_for"]
@@ -36,6 +37,16 @@ class Walker:
         d = b - a
         u = d / max(np.linalg.norm(d), 1e-12)
         return a + u * (s - self.cumulative[k]), u * self.speed
+
+    def cylinders(self, t: float, height: float, body: _core.PersonBodyConfig | None = None) -> list:
+        """The person at time t [s] as the sensors see it (``_core.Cylinder``): one cylinder
+        of its radius and ``height`` [m], or with a ``body`` its torso and two legs, in step
+        with the distance it has walked."""
+        p, v = self.state(t)
+        if body is None:
+            return [_core.Cylinder(p, self.radius, height, self.id)]
+        phase = _core.gait_phase(self.offset + self.speed * t, body)
+        return _core.person_body(p, self.radius, height, v, phase, self.id, body)
 
 
 def walkers_for(humans, seed: int, enabled: bool = True) -> list[Walker]:

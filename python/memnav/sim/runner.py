@@ -197,8 +197,8 @@ class _EpisodeRun:
         """One sensor period: true tracks or camera images to the navigator, then the LiDAR
         scan, and the perception scored against the truth."""
         sim = self.cfg.sim
-        cylinders = [_core.Cylinder(p, w.radius, sim.person_height, w.id)
-                     for w, (p, _) in zip(self.walkers, people_now)]
+        body = sim.person_body_config()
+        cylinders = [c for w in self.walkers for c in w.cylinders(t, sim.person_height, body)]
         sensor_pose = pose_matrix(est[0], est[1], sim.lidar_height, est[2])
         if self.perception == "sim-truth":
             self._give_true_tracks(t, people_now)

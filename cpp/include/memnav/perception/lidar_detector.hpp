@@ -3,7 +3,12 @@
 // height band (no floor, nothing well above the robot), project them to the floor plane,
 // group them by Euclidean clustering and fit each group with a line and a circle.
 // Circle-like groups of a person's size are the geometric candidates p_geo; line-like and
-// other groups are static structure.
+// other groups are static structure. A walking person is not one clean arc to a 3-D LiDAR:
+// below the hips it sees two legs, behind the torso's front arc or, near the robot where
+// the rings pass under the torso, alone. With leg_gap_max > 0, a group that fits no circle
+// as a whole is tried again by its front surface (the cells nearest the sensor at each
+// bearing), then as a leg pair: two small separate arcs at most leg_gap_max apart, in one
+// group or in two.
 //
 // Clustering runs on the band points binned into `cell`-sized floor cells (the mean of the
 // points in each cell; rings hitting one surface collapse into one cell), with two cells
@@ -32,6 +37,9 @@ struct LidarDetectorConfig {
   double circle_rms_max = 0.04;
   double line_ratio = 2.0;
   double line_rms_max = 0.04;
+  double leg_width_max = 0.3;
+  double leg_gap_max = 0.0;
+  double leg_pair_radius = 0.3;
   static const Settings<LidarDetectorConfig>& settings();
   void validate() const;
 };
@@ -57,7 +65,14 @@ inline const Settings<LidarDetectorConfig>& LidarDetectorConfig::settings() {
       .real(MEMNAV_MEMBER(LidarDetectorConfig, line_ratio), "", Range().ge(1.0).le(100.0),
             "and a line fits them at least this many times worse")
       .real(MEMNAV_MEMBER(LidarDetectorConfig, line_rms_max), "m", Range().gt(0.0).le(1.0),
-            "a group fitting a line this well is a wall");
+            "a group fitting a line this well is a wall")
+      .real(MEMNAV_MEMBER(LidarDetectorConfig, leg_width_max), "m", Range().gt(0.0).le(2.0),
+            "widest arc that can be one leg")
+      .real(MEMNAV_MEMBER(LidarDetectorConfig, leg_gap_max), "m", Range().ge(0.0).le(3.0),
+            "two leg arcs at most this far apart (centre to centre) are one person (0.8 for people on legs); 0: "
+            "people are single arcs, and groups that fit no circle are not tried again")
+      .real(MEMNAV_MEMBER(LidarDetectorConfig, leg_pair_radius), "m", Range().gt(0.0).le(3.0),
+            "radius of a person seen as a leg pair: the torso above the legs is wider than they are");
   return table;
 }
 
@@ -96,7 +111,13 @@ class LidarDetector {
   void add_to_cell(int cx, int cy, int side, const Vec2& xy);
   const GridDbscanResult& cluster_cells();
   std::vector<std::vector<std::size_t>> cells_by_cluster(const GridDbscanResult& db) const;
+  std::vector<std::vector<std::size_t>> paired_legs(std::vector<std::vector<std::size_t>> groups) const;
   LidarCluster fit_cluster(const std::vector<std::size_t>& group, const Vec2& sensor_xy);
+  /// Whether `f` (fitted to `points`) is a person's circle seen from `sensor_xy`.
+  bool person_circle(const CircleFit& f, const std::vector<Vec2>& points, const Vec2& sensor_xy) const;
+  /// A person seen as two legs: the group's cells in exactly two 8-connected parts, each
+  /// no wider than a leg, at most leg_gap_max apart; the circle between them.
+  bool leg_pair(const std::vector<std::size_t>& group, const Vec2& sensor_xy, CircleFit& out) const;
 
   LidarDetectorConfig config_;
   LidarDetections out_;

@@ -2,7 +2,8 @@
 // A vertical fan of rays: one origin, one horizontal direction, several elevations. The
 // LiDAR casts one fan per bearing, a camera one per image column. Each ray's first hit
 // among the floor (z = 0), the prisms of a PolygonWorld (within their height bands: a ray
-// can pass over a low table or hit its top from above) and people (upright cylinders).
+// can pass over a low table or hit its top from above) and people (upright cylinders:
+// a whole person, or a torso and two legs).
 
 #include <cstdint>
 #include <vector>
@@ -11,12 +12,13 @@
 
 namespace memnav {
 
-/// A person seen by the sensors: an upright cylinder from the floor.
+/// A person, or one part of a person, seen by the sensors: an upright cylinder.
 struct Cylinder {
   Vec2 center = Vec2::Zero();  ///< [m, world]
   double radius = 0.3;         ///< [m]
-  double height = 1.7;         ///< [m]
+  double height = 1.7;         ///< top above the floor [m]
   int id = -1;
+  double bottom = 0.0;         ///< above the floor [m]: a torso starts at the hips
 };
 
 enum class HitKind : std::uint8_t { Floor = 0, Static = 1, Person = 2, Nothing = 3 };
