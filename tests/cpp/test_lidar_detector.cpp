@@ -55,6 +55,10 @@ TEST(LidarDetector, AWalkerOnLegsIsOneCircleWhereItStandsNearAndFar) {
     const std::vector<int> c = out.candidates();
     ASSERT_EQ(c.size(), 1u) << "range " << range;
     EXPECT_LT((out.clusters[static_cast<std::size_t>(c[0])].circle.center - center).norm(), 0.15) << "range " << range;
+    if (range < 1.5) {
+      // Without leg pairs the two legs alone are no person.
+      EXPECT_TRUE(LidarDetector().detect(scan.points, scene.sensor_to_world()).candidates().empty());
+    }
   }
 }
 

@@ -238,8 +238,25 @@ bool LidarDetector::leg_pair(const std::vector<std::size_t>& group, const Vec2& 
   return true;
 }
 
+// A person that fits no circle as a whole, seen on its legs: the circle of the group's front
+// surface, or the one between its two legs. False (and `circle` untouched) otherwise.
+bool LidarDetector::refit_on_legs(const std::vector<std::size_t>& group, const Vec2& sensor_xy, CircleFit& circle) const {
+  const std::vector<Vec2> front = front_surface(cluster_points_, sensor_xy, config_.cell);
+  if (front.size() < cluster_points_.size()) {
+    const CircleFit f = fit_circle(front);
+    if (person_circle(f, front, sensor_xy)) {
+      circle = f;
+      return true;
+    }
+  }
+  CircleFit pair;
+  if (!leg_pair(group, sensor_xy, pair)) return false;
+  circle = pair;
+  return true;
+}
+
 // A line and, for a group no longer than a person, a circle through the group's cell
-// means: of the whole group, of its front surface, or between its two legs.
+// means (or, with leg_gap_max > 0, of the group's front surface or between its legs).
 LidarCluster LidarDetector::fit_cluster(const std::vector<std::size_t>& group, const Vec2& sensor_xy) {
   const LidarDetectorConfig& c = config_;
   cluster_points_.clear();
@@ -256,14 +273,7 @@ LidarCluster LidarDetector::fit_cluster(const std::vector<std::size_t>& group, c
     cl.circle = fit_circle(cluster_points_);
     if (person_circle(cl.circle, cluster_points_, sensor_xy)) {
       cl.shape = ClusterShape::Circle;
-    } else if (c.leg_gap_max <= 0.0) {
-      // People are single arcs: nothing to try again.
-    } else if (const std::vector<Vec2> front = front_surface(cluster_points_, sensor_xy, c.cell);
-               front.size() < cluster_points_.size() && person_circle(fit_circle(front), front, sensor_xy)) {
-      cl.circle = fit_circle(front);
-      cl.shape = ClusterShape::Circle;
-    } else if (CircleFit pair; leg_pair(group, sensor_xy, pair)) {
-      cl.circle = pair;
+    } else if (c.leg_gap_max > 0.0 && refit_on_legs(group, sensor_xy, cl.circle)) {
       cl.shape = ClusterShape::Circle;
     }
   }

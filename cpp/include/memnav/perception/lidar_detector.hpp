@@ -118,6 +118,9 @@ class LidarDetector {
   /// A person seen as two legs: the group's cells in exactly two 8-connected parts, each
   /// no wider than a leg, at most leg_gap_max apart; the circle between them.
   bool leg_pair(const std::vector<std::size_t>& group, const Vec2& sensor_xy, CircleFit& out) const;
+  /// The front-surface circle, or else the leg pair's, of a group whose points are in
+  /// cluster_points_; false when neither is a person.
+  bool refit_on_legs(const std::vector<std::size_t>& group, const Vec2& sensor_xy, CircleFit& circle) const;
 
   LidarDetectorConfig config_;
   LidarDetections out_;
