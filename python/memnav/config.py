@@ -491,6 +491,9 @@ class MemnavConfig:
     sim: SimConfig = field(default_factory=SimConfig)
 
     def __post_init__(self) -> None:
+        if self.sim.person_legs and not self.sim.person_hip_height < self.sim.person_height:
+            raise ConfigError(f"sim.person_hip_height ({self.sim.person_hip_height:g} m) must be below "
+                              f"sim.person_height ({self.sim.person_height:g} m) when sim.person_legs is true")
         # Constraints across sections live in the C++ structs that hold the keys together.
         _validate(self.controller_config())
         _validate(self._core("RouteConfig"))

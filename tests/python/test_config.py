@@ -82,6 +82,12 @@ def test_python_only_keys_reject_values_outside_their_range(s):
         assert ok == _in_range(s, value), f"{s.name} = {value!r}: {why}"
 
 
+def test_people_on_legs_need_their_hips_below_their_height():
+    with pytest.raises(ConfigError, match=r"sim.person_hip_height \(1.8 m\) must be below sim.person_height"):
+        MemnavConfig().with_overrides({"sim.person_legs": True, "sim.person_hip_height": 1.8})
+    assert MemnavConfig().with_overrides({"sim.person_hip_height": 1.8}).sim.person_legs is False
+
+
 @pytest.mark.parametrize("owner, member, value, message", [
     # Values the C++ side once accepted while Python refused them, and keys its errors named wrongly.
     ("StageConfig", "opening_depth", -5.0, r"^stages.opening_depth = -5 is out of range"),
