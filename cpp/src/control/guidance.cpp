@@ -112,7 +112,7 @@ Rollout roll_out(const DistanceField& f, const Vec2& start, double level, double
 
 }  // namespace
 
-GuidanceResult Guidance::compute(const FieldSet& fields, const Vec2& robot, const Vec2& goal, bool from_zero_isoline) {
+GuidanceResult Guidance::compute(const FieldSet& fields, const Vec2& robot, const Vec2& goal, bool narrow_stage) {
   GuidanceResult out;
   out.field_index = obstructing_field(fields, robot, goal);
   if (out.field_index < 0) {
@@ -121,7 +121,7 @@ GuidanceResult Guidance::compute(const FieldSet& fields, const Vec2& robot, cons
   }
   const FieldEntry& entry = fields.entries()[static_cast<std::size_t>(out.field_index)];
   const DistanceField& f = *entry.field;
-  out.start = from_zero_isoline ? project_to_isoline(f, robot, 0.0, config_.projection_steps) : robot;
+  out.start = narrow_stage ? project_to_isoline(f, robot, config_.narrow_level, config_.projection_steps) : robot;
   const double level = f.distance(out.start);
   // The whole boundary per candidate, so either rollout can round the obstacle and reach
   // an opening on its far side: N steps, or more of max_step on a long boundary. A longer

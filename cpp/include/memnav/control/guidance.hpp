@@ -24,6 +24,7 @@ struct GuidanceConfig {
   double nu_phi = 0.3;
   double hysteresis = 0.15;
   int projection_steps = 8;
+  double narrow_level = 0.0;
   static const Settings<GuidanceConfig>& settings();
   void validate() const { settings().check(*this); }
 };
@@ -43,7 +44,12 @@ inline const Settings<GuidanceConfig>& GuidanceConfig::settings() {
       .real(MEMNAV_MEMBER(GuidanceConfig, hysteresis), "", Range().ge(0.0).lt(1.0),
             "relative cost bonus of last cycle's direction")
       .integer(MEMNAV_MEMBER(GuidanceConfig, projection_steps), "", Range().ge(0).le(100),
-               "Newton steps onto the zero isoline (narrow stage)");
+               "Newton steps onto the narrow stage's isoline")
+      .real(MEMNAV_MEMBER(GuidanceConfig, narrow_level), "m", Range().ge(0.0).le(1.0),
+            "level of the isoline the narrow stage projects onto; 0 is the paper's. The GPDF is an unsigned "
+            "distance whose gradient flips across its zero isoline (the boundary itself), and phi flips with it: "
+            "0.1 holds phi (above the ripple between boundary points, under 0.06 m at 0.3 m spacing, and below "
+            "half a passage the robot fits through)");
   return table;
 }
 
@@ -64,9 +70,9 @@ class Guidance {
  public:
   explicit Guidance(const GuidanceConfig& config = GuidanceConfig{});
 
-  /// phi for this cycle; `from_zero_isoline` starts the rollouts at the robot's
-  /// projection onto d = 0 (narrow stage).
-  GuidanceResult compute(const FieldSet& fields, const Vec2& robot, const Vec2& goal, bool from_zero_isoline);
+  /// phi for this cycle; in the `narrow_stage` the rollouts start at the robot's
+  /// projection onto d = narrow_level (the paper: d = 0).
+  GuidanceResult compute(const FieldSet& fields, const Vec2& robot, const Vec2& goal, bool narrow_stage);
 
   /// The environment entry obstructing robot -> goal nearest the robot, or -1.
   int obstructing_field(const FieldSet& fields, const Vec2& robot, const Vec2& goal) const;
