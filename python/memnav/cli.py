@@ -34,8 +34,11 @@ def _run_and_write(args: argparse.Namespace, world, scenario: str, config) -> in
                           cameras=None if args.no_cameras else CameraRig(config.sim), perception=args.perception)
     written = write_episode(episode, world, args.out, animation=not args.no_animation)
     m = episode.metrics
+    contact = m["first_static_contact"]
     verdict = f"success ({m['time_to_goal']:.1f} s)" if m["success"] else \
-        "NOT a success (reached through static geometry)" if m["reached"] else "NOT reached (timeout)"
+        "NOT a success (reached through static geometry)" if m["reached"] else \
+        (f"NOT reached (stopped by a static collision at ({contact['xy'][0]:.2f}, {contact['xy'][1]:.2f}) m, "
+         f"{contact['time']:.1f} s)") if m["end"] == "static_collision" else "NOT reached (timeout)"
     print(f"{world.name} {scenario} {args.method} seed {args.seed}: {verdict}, collisions {m['collisions']}/{m['encounters']} encounters, static collisions "
           f"{m['static_collisions']}, tortuosity {m['tortuosity']:.2f}, min clearance {m['min_clearance']:.2f} m, "
           f"control {m['control_step_ms']['median']:.2f} ms median")

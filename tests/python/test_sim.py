@@ -102,6 +102,24 @@ def test_the_runner_puts_people_on_legs_when_asked(hospital):
     assert ep.metrics["detection"]["scans"] > 0
 
 
+def test_a_wall_contact_ends_the_episode_when_asked(hospital, monkeypatch):
+    # A robot that drives straight ahead at full speed, whatever the navigator says.
+    import memnav.sim.runner as runner
+    monkeypatch.setattr(runner._EpisodeRun, "_held_to_limits", lambda self, cmd: _core.Command(1.0, 0.0))
+    config = MemnavConfig().replace("sim.timeout", 30.0)
+    through = run_episode(hospital, "H1", seed=0, people=False, perception="sim-truth", config=config)
+    contact = through.metrics["first_static_contact"]
+    assert contact is not None and through.metrics["end"] == "timeout"  # it drove on through the wall
+    stopped = run_episode(hospital, "H1", seed=0, people=False, perception="sim-truth",
+                          config=config.replace("sim.contact_ends_episode", True))
+    m = stopped.metrics
+    assert m["end"] == "static_collision" and not m["success"] and not m["timeout"]
+    assert m["first_static_contact"] == contact
+    assert len(stopped.states) == round(contact["time"] / stopped.dt) + 1  # stopped at the contact
+    assert np.allclose(stopped.states[-1, :2], contact["xy"]) and stopped.clearance[-1] < 0.0
+    assert m["static_collisions"] == 1 < through.metrics["static_collisions"]
+
+
 def test_a_crossing_person_is_one_encounter_and_an_overlap_one_collision():
     k = np.arange(200)
     robot = np.stack([0.02 * k, np.zeros(200)], 1)  # along the x axis to x = 4

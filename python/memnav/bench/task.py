@@ -90,9 +90,9 @@ def episode_key(record: dict) -> tuple:
 
 def failed_record(task: EpisodeTask, error: str, details: str = "") -> dict:
     """The line of an episode that raised: a failure with no trajectory."""
-    return {**task.identity(), "success": False, "timeout": False, "error": error, "traceback": details,
+    return {**task.identity(), "success": False, "end": "error", "timeout": False, "error": error, "traceback": details,
             "encounters": 0, "collisions": 0, "collisions_per_encounter": 0.0, "person_collision": False,
-            "static_collisions": 0, "tortuosity": None, "path_length": None, "time_to_goal": None,
+            "static_collisions": 0, "first_static_contact": None, "tortuosity": None, "path_length": None, "time_to_goal": None,
             "min_person_distance": None, "close_fraction": None, "min_clearance": None,
             "control_step_ms": {"median": None, "p99": None}, "steps": 0, "spl": 0.0, "npz": None}
 

@@ -3,8 +3,8 @@
 - reached: the robot came within ``goal_tolerance`` of the goal before the timeout.
 - success: reached without ever entering static geometry (``static_collisions`` 0). The
   paper's simulator has contact physics, so a wall stops a robot there; ours lets the disc
-  pass, and a run that went through a wall to its goal would not have reached it in
-  Gazebo.
+  pass unless ``sim.contact_ends_episode``, and a run that went through a wall to its goal
+  would not have reached it in Gazebo.
 - encounters: events. One starts at the step a person's true centre comes within
   ``encounter_radius`` (3 m) of the robot's true centre, and ends at the first step they
   are more than ``encounter_radius + encounter_hysteresis`` (3.5 m) apart; one person can
@@ -26,7 +26,11 @@
 - static_collisions: steps at which the robot's disc entered static geometry that reaches
   below its body height, counted once per entry.
 - min_clearance: smallest signed distance from the robot's disc to that geometry [m].
-- timeout: the goal was not reached in the episode's time; time_to_goal [s] (None unless
+- first_static_contact: where and when the robot's disc first entered that geometry
+  ({"time" [s], "xy" [m]}), or None.
+- end: why the episode ended: "goal", "static_collision" (with ``sim.contact_ends_episode``
+  the first contact stops the robot, as a wall would) or "timeout".
+- timeout: the episode ran out of time short of the goal; time_to_goal [s] (None unless
   a success), path_length [m], control_step_ms (median, p99 of the navigator's control call).
 - spl (``spl()``, for a caller that knows l, the shortest path length from start to goal
   on the true map for the robot's disc, see ``eval.shortest_path``): success weighted by
@@ -146,12 +150,14 @@ def _people_metrics(robot_xy, people_xy, people_radius, robot_radius, dt, encoun
     }
 
 
-def _path_metrics(robot_xy: np.ndarray, clearance: np.ndarray) -> dict:
+def _path_metrics(robot_xy: np.ndarray, clearance: np.ndarray, dt: float) -> dict:
     path = float(np.sum(np.linalg.norm(np.diff(robot_xy, axis=0), axis=1))) if len(robot_xy) > 1 else 0.0
     straight = float(np.linalg.norm(robot_xy[-1] - robot_xy[0])) if len(robot_xy) else 0.0
     inside = clearance < 0.0
+    first = int(np.argmax(inside)) if inside.any() else None
     return {
         "static_collisions": int(inside[0]) + int(np.sum(inside[1:] & ~inside[:-1])) if len(inside) else 0,
+        "first_static_contact": None if first is None else {"time": first * dt, "xy": robot_xy[first].tolist()},
         # A robot that never moved made no detour; one that came back to its start, an endless one.
         "tortuosity": 1.0 if path == 0.0 else path / straight if straight > 1e-9 else float("inf"),
         "path_length": path,
@@ -162,18 +168,21 @@ def _path_metrics(robot_xy: np.ndarray, clearance: np.ndarray) -> dict:
 def episode_metrics(*, reached: bool, dt: float, steps: int, robot_xy: np.ndarray, people_xy: np.ndarray,
                     people_radius: np.ndarray, robot_radius: float, clearance: np.ndarray, step_ms: np.ndarray,
                     outcomes: list, solver_statuses: list, encounter_radius: float,
-                    encounter_hysteresis: float) -> dict:
+                    encounter_hysteresis: float, stopped_by_contact: bool = False) -> dict:
     """The metrics of one episode from its records (true positions): ``robot_xy`` (K, 2),
     ``people_xy`` (K, P, 2) and ``people_radius`` (P,) [m], ``clearance`` (K,) [m],
     ``step_ms`` [ms]; ``outcomes`` and ``solver_statuses`` hold each control step's
-    ``ControlOutcome`` and ``QpStatus``."""
+    ``ControlOutcome`` and ``QpStatus``; ``stopped_by_contact``: the episode ended at its
+    first static contact."""
     outcome_steps = count_by_name(outcomes, _core.ControlOutcome)
-    path = _path_metrics(robot_xy, clearance)
+    path = _path_metrics(robot_xy, clearance, dt)
     success = bool(reached) and path["static_collisions"] == 0
+    end = "goal" if reached else "static_collision" if stopped_by_contact else "timeout"
     return {
         "success": success,
         "reached": bool(reached),
-        "timeout": not reached,
+        "end": end,
+        "timeout": end == "timeout",
         **_people_metrics(robot_xy, people_xy, people_radius, robot_radius, dt, encounter_radius,
                           encounter_hysteresis),
         **path,

@@ -157,6 +157,7 @@ class _EpisodeRun:
         self.last = _core.Command(0.0, 0.0)
         self.track_history: list = []  # (stamp, true tracks) as far back as the delay reaches
         self.reached = False
+        self.stopped_by_contact = False
         self.rec = _Records()
 
     def step(self, k: int) -> bool:
@@ -168,6 +169,9 @@ class _EpisodeRun:
         self._record_truth(pos, people_now)
         if np.linalg.norm(pos - self.goal) < self.cfg.sim.goal_tolerance:
             self.reached = True
+            return False
+        if self.cfg.sim.contact_ends_episode and self.rec.clearance[-1] < 0.0:
+            self.stopped_by_contact = True
             return False
         est = self._localise()
         if k % self.scan_every == 0:
@@ -265,7 +269,8 @@ class _EpisodeRun:
 
     def _metrics(self, states: np.ndarray, people_xy: np.ndarray, people_radius: np.ndarray) -> dict:
         rec, sim = self.rec, self.cfg.sim
-        metrics = episode_metrics(reached=self.reached, dt=self.dt, steps=len(rec.commands), robot_xy=states[:, :2],
+        metrics = episode_metrics(reached=self.reached, stopped_by_contact=self.stopped_by_contact, dt=self.dt,
+                                  steps=len(rec.commands), robot_xy=states[:, :2],
                                   people_xy=people_xy, people_radius=people_radius, robot_radius=self.cfg.robot.radius,
                                   clearance=np.asarray(rec.clearance), step_ms=np.asarray(rec.step_ms),
                                   outcomes=rec.outcomes, solver_statuses=rec.solver_statuses,
