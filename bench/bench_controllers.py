@@ -17,25 +17,20 @@ import time
 
 import numpy as np
 
-import memnav.navigator as navigator
 from memnav.config import MemnavConfig
 from memnav.sim.methods import METHODS
 from memnav.sim.runner import run_episode
 from memnav.sim.world import SimWorld
 
+from controller_probe import ControllerProbe, probed
 
-class _Timed:
+
+class _Timed(ControllerProbe):
     """A controller whose step and observe calls are timed [us]."""
 
     def __init__(self, inner, steps: list, observes: list):
-        self.inner, self.steps, self.observes = inner, steps, observes
-        self.name, self.uses_fields = inner.name, inner.uses_fields
-
-    def reset(self):
-        self.inner.reset()
-
-    def follow(self, route):
-        self.inner.follow(route)
+        super().__init__(inner)
+        self.steps, self.observes = steps, observes
 
     def observe(self, view):
         t0 = time.perf_counter()
@@ -51,14 +46,10 @@ class _Timed:
 
 def time_method(method: str, scenarios: list, timeout: float) -> tuple[list, list]:
     steps, observes = [], []
-    make = navigator.make_controller
-    navigator.make_controller = lambda cfg: _Timed(make(cfg), steps, observes)
-    try:
-        config = MemnavConfig().replace("sim.timeout", timeout)
+    config = MemnavConfig().replace("sim.timeout", timeout)
+    with probed(lambda controller: _Timed(controller, steps, observes)):
         for world, scenario in scenarios:
             run_episode(world, scenario, method=method, seed=0, config=config, perception="sim-truth")
-    finally:
-        navigator.make_controller = make
     return steps, observes
 
 

@@ -16,27 +16,19 @@ import collections
 import numpy as np
 import yaml
 
-import memnav.navigator as navigator
 from memnav.config import MemnavConfig
 from memnav.sim.runner import run_episode
 from memnav.sim.world import SimWorld
 
+from controller_probe import ControllerProbe, probed
 
-class _Recorded:
+
+class _Recorded(ControllerProbe):
     """A controller whose steps' stage, phi and speed are kept."""
 
     def __init__(self, inner, steps: list):
-        self.inner, self.steps = inner, steps
-        self.name, self.uses_fields = inner.name, inner.uses_fields
-
-    def reset(self):
-        self.inner.reset()
-
-    def follow(self, route):
-        self.inner.follow(route)
-
-    def observe(self, view):
-        self.inner.observe(view)
+        super().__init__(inner)
+        self.steps = steps
 
     def step(self, pose, velocity, target, stamp):
         out = self.inner.step(pose, velocity, target, stamp)
@@ -48,12 +40,8 @@ class _Recorded:
 def reversals(world: SimWorld, scenario: str, method: str, seed: int, config: MemnavConfig) -> tuple[bool, dict]:
     """Whether the goal was reached, and per stage: (cycles, phi reversals, cycles driving backwards)."""
     steps: list = []
-    make = navigator.make_controller
-    navigator.make_controller = lambda cfg: _Recorded(make(cfg), steps)
-    try:
+    with probed(lambda controller: _Recorded(controller, steps)):
         ep = run_episode(world, scenario, method=method, seed=seed, people=False, perception="sim-truth", config=config)
-    finally:
-        navigator.make_controller = make
     out = collections.defaultdict(lambda: [0, 0, 0])
     for (_, phi0, _), (stage, phi1, v) in zip(steps, steps[1:]):
         row = out[stage]
