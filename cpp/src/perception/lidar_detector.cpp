@@ -189,16 +189,13 @@ std::vector<Vec2> front_surface(const std::vector<Vec2>& points, const Vec2& sen
 
 }  // namespace
 
-bool LidarDetector::person_circle(const CircleFit& f, const std::vector<Vec2>& points, const Vec2& sensor_xy) const {
+bool LidarDetector::person_circle(const CircleFit& f, const LineFit& line, const Vec2& sensor_xy) const {
   const LidarDetectorConfig& c = config_;
   if (!f.valid || f.radius < c.radius_min || f.radius > c.radius_max || f.rms > c.circle_rms_max) return false;
-  Vec2 centroid = Vec2::Zero();
-  for (const Vec2& p : points) centroid += p;
-  centroid /= static_cast<double>(points.size());
   // A body is convex toward the sensor: its centre lies beyond the arc seen, where the
   // inside of a round wall would put it in front.
-  const bool convex = (f.center - sensor_xy).norm() > (centroid - sensor_xy).norm();
-  return convex && fit_line(points).rms >= c.line_ratio * f.rms;
+  const bool convex = (f.center - sensor_xy).norm() > (line.centroid - sensor_xy).norm();
+  return convex && line.rms >= c.line_ratio * f.rms;
 }
 
 bool LidarDetector::leg_pair(const std::vector<std::size_t>& group, const Vec2& sensor_xy, CircleFit& out) const {
@@ -244,7 +241,7 @@ bool LidarDetector::refit_on_legs(const std::vector<std::size_t>& group, const V
   const std::vector<Vec2> front = front_surface(cluster_points_, sensor_xy, config_.cell);
   if (front.size() < cluster_points_.size()) {
     const CircleFit f = fit_circle(front);
-    if (person_circle(f, front, sensor_xy)) {
+    if (person_circle(f, fit_line(front), sensor_xy)) {
       circle = f;
       return true;
     }
@@ -271,7 +268,7 @@ LidarCluster LidarDetector::fit_cluster(const std::vector<std::size_t>& group, c
   // No person is longer than a diameter; skip the circle fit for walls.
   if (cl.line.length <= 2.0 * c.radius_max + c.cluster_tolerance) {
     cl.circle = fit_circle(cluster_points_);
-    if (person_circle(cl.circle, cluster_points_, sensor_xy)) {
+    if (person_circle(cl.circle, cl.line, sensor_xy)) {
       cl.shape = ClusterShape::Circle;
     } else if (c.leg_gap_max > 0.0 && refit_on_legs(group, sensor_xy, cl.circle)) {
       cl.shape = ClusterShape::Circle;

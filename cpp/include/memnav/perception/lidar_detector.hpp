@@ -113,8 +113,9 @@ class LidarDetector {
   std::vector<std::vector<std::size_t>> cells_by_cluster(const GridDbscanResult& db) const;
   std::vector<std::vector<std::size_t>> paired_legs(std::vector<std::vector<std::size_t>> groups) const;
   LidarCluster fit_cluster(const std::vector<std::size_t>& group, const Vec2& sensor_xy);
-  /// Whether `f` (fitted to `points`) is a person's circle seen from `sensor_xy`.
-  bool person_circle(const CircleFit& f, const std::vector<Vec2>& points, const Vec2& sensor_xy) const;
+  /// Whether `f` is a person's circle seen from `sensor_xy`; `line` is the line fit of the
+  /// same points.
+  bool person_circle(const CircleFit& f, const LineFit& line, const Vec2& sensor_xy) const;
   /// A person seen as two legs: the group's cells in exactly two 8-connected parts, each
   /// no wider than a leg, at most leg_gap_max apart; the circle between them.
   bool leg_pair(const std::vector<std::size_t>& group, const Vec2& sensor_xy, CircleFit& out) const;
