@@ -72,10 +72,15 @@ add_library(memnav_core STATIC
   cpp/src/sim/ray_fan.cpp
   cpp/src/sim/camera.cpp
   cpp/src/sim/person_body.cpp
+  cpp/src/sim/person_walk.cpp
   cpp/src/scene/resample.cpp
   cpp/src/scene/scene_extractor.cpp
 )
 target_include_directories(memnav_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cpp/include)
+# No fused multiply-adds in the people's walk: where a person stands is then the same to the
+# bit with and without FMA units, and the closed loop, which amplifies rounding, with it.
+set_source_files_properties(cpp/src/sim/person_walk.cpp PROPERTIES COMPILE_OPTIONS
+  "$<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>")
 target_link_libraries(memnav_core PUBLIC Eigen3::Eigen memnav::pcl proxsuite::proxsuite)
 # GCC 12 reports false maybe-uninitialized warnings inside its own AVX-512 intrinsics
 # when Eigen is built with -march=native; they say nothing about memnav's code.

@@ -5,6 +5,7 @@
 #include "memnav/sim/camera.hpp"
 #include "memnav/sim/lidar.hpp"
 #include "memnav/sim/person_body.hpp"
+#include "memnav/sim/person_walk.hpp"
 #include "memnav/sim/polygon_world.hpp"
 #include "bind_settings.hpp"
 
@@ -48,6 +49,18 @@ void bind_sim(py::module_& m) {
         py::arg("phase"), py::arg("id"), py::arg("config"),
         "The torso and the two legs of a walking person (memnav/sim/person_body.hpp), as Cylinders.");
   m.def("gait_phase", &gait_phase, py::arg("distance"), py::arg("config"), "Gait phase [rad] after `distance` [m].");
+
+  bind_settings<PersonWalkConfig>(m, "PersonWalkConfig");
+  py::class_<WalkState>(m, "WalkState")
+      .def_readonly("position", &WalkState::position)
+      .def_readonly("velocity", &WalkState::velocity)
+      .def_readonly("facing", &WalkState::facing)
+      .def_readonly("distance", &WalkState::distance);
+  py::class_<PersonWalk>(m, "PersonWalk")
+      .def(py::init<const std::vector<Vec2>&, double, double, const PersonWalkConfig&, std::uint64_t>(),
+           py::arg("waypoints"), py::arg("speed"), py::arg("start_fraction"), py::arg("config"), py::arg("seed"))
+      .def("at", &PersonWalk::at, py::arg("t"), "Position, velocity, facing and distance walked at time t [s].")
+      .def_property_readonly("length", &PersonWalk::length);
 
   py::enum_<HitKind>(m, "HitKind")
       .value("FLOOR", HitKind::Floor)

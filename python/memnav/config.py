@@ -467,6 +467,10 @@ class SimConfig(_Section):
         """The shape of a walking person, or None when people are single cylinders."""
         return self._core("PersonBodyConfig") if self.person_legs else None
 
+    def person_walk_config(self) -> _core.PersonWalkConfig:
+        """How people turn at their waypoints and how their pace wanders."""
+        return self._core("PersonWalkConfig")
+
     def camera_config(self) -> _core.CameraConfig:
         """One camera of the rig, looking along the robot's heading (``yaw_offset`` 0)."""
         return self._core("CameraConfig")

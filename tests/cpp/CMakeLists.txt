@@ -20,6 +20,7 @@ add_executable(memnav_tests
   test_yield.cpp
   test_lidar.cpp
   test_person_body.cpp
+  test_person_walk.cpp
   test_camera.cpp
   test_distance_transform.cpp
   test_route_planner.cpp

@@ -75,6 +75,22 @@ def test_walker_follows_its_loop_at_its_speed():
     assert np.allclose(w.state(8.0)[0], [0, 0])
 
 
+def test_a_walker_turns_round_smoothly_when_given_a_turn_time():
+    sim = MemnavConfig().replace("sim.person_turn_time", 1.0).replace("sim.person_speed_variation", 0.1).sim
+    w = Walker(Human(np.array([[0.0, 0.0], [4.0, 0.0]]), 1.3, 0.3), 0, 0.0, sim.person_walk_config(), seed=5)
+    t = np.arange(0.0, 12.0, 0.01)
+    v = np.array([w.state(s)[1] for s in t])
+    x = np.array([w.state(s)[0][0] for s in t])
+    speed = np.linalg.norm(v, axis=1)
+    # It stops at each end of the route without reaching past it, and never jumps in velocity.
+    assert speed.min() < 0.02 and 0.0 < x.min() and x.max() < 4.0
+    assert np.abs(np.diff(v, axis=0)).max() < 0.06
+    # Its pace wanders within 10 % between the turns.
+    assert 1.3 * 0.9 - 1e-9 <= speed[(x > 1.0) & (x < 3.0)].min() < speed.max() <= 1.3 * 1.1 + 1e-9
+    with pytest.raises(ValueError, match="person 2: .*zero length"):
+        Walker(Human(np.array([[1.0, 1.0], [1.0, 1.0]]), 1.0, 0.3), 2, 0.0)
+
+
 def test_a_walker_on_legs_steps_with_the_distance_it_walks(hospital):
     body = MemnavConfig().replace("sim.person_legs", True).sim.person_body_config()
     w = Walker(Human(np.array([[0.0, 0.0], [40.0, 0.0]]), 1.0, 0.3), 3, 0.0)

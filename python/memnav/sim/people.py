@@ -1,5 +1,7 @@
-"""People walking their scenario routes at constant speed, ignoring the robot and each
-other (as in the paper's experiments). Each starts at a seeded random point of its loop."""
+"""People walking their scenario routes, ignoring the robot and each other (as in the
+paper's experiments). Each starts at a seeded random point of its loop; how it turns at the
+waypoints and how its pace wanders are ``sim.person_turn_time`` and
+``sim.person_speed_*`` (memnav/sim/person_walk.hpp)."""
 
 from __future__ import annotations
 
@@ -12,46 +14,43 @@ __all__ = ["Walker", "walkers_for"]
 
 
 class Walker:
-    """Position and velocity [m, m/s] of one person at time t [s] along a closed loop."""
+    """Position and velocity [m, m/s] of one person at time t [s] along a closed loop (a
+    two-point loop goes back and forth). ``walk`` (default: the default settings) shapes its
+    turns and pace; ``seed`` draws the phases of its pace."""
 
-    def __init__(self, human: Human, person_id: int, start_fraction: float):
-        pts = human.waypoints
-        if len(pts) < 2:
-            raise ValueError(f"person {person_id}: a route needs at least 2 waypoints")
-        self.loop = np.vstack([pts, pts[:1]])  # closed; a 2-point loop goes back and forth
-        seg = np.linalg.norm(np.diff(self.loop, axis=0), axis=1)
-        self.cumulative = np.concatenate([[0.0], np.cumsum(seg)])
-        self.length = float(self.cumulative[-1])
-        if self.length <= 0.0:
-            raise ValueError(f"person {person_id}: route of zero length")
+    def __init__(self, human: Human, person_id: int, start_fraction: float,
+                 walk: _core.PersonWalkConfig | None = None, seed: int = 0):
+        try:
+            self.route = _core.PersonWalk([np.asarray(p, dtype=float) for p in human.waypoints], human.speed,
+                                          start_fraction, walk if walk is not None else _core.PersonWalkConfig(),
+                                          seed)
+        except ValueError as e:
+            raise ValueError(f"person {person_id}: {e}") from None
         self.speed = human.speed
         self.radius = human.radius
         self.id = person_id
-        self.offset = start_fraction * self.length
+        self.offset = start_fraction * self.route.length
 
     def state(self, t: float) -> tuple[np.ndarray, np.ndarray]:
-        s = (self.offset + self.speed * t) % self.length
-        k = int(np.searchsorted(self.cumulative, s, side="right") - 1)
-        k = min(k, len(self.loop) - 2)
-        a, b = self.loop[k], self.loop[k + 1]
-        d = b - a
-        u = d / max(np.linalg.norm(d), 1e-12)
-        return a + u * (s - self.cumulative[k]), u * self.speed
+        s = self.route.at(t)
+        return s.position, s.velocity
 
     def cylinders(self, t: float, height: float, body: _core.PersonBodyConfig | None = None) -> list:
         """The person at time t [s] as the sensors see it (``_core.Cylinder``): one cylinder
-        of its radius and ``height`` [m], or with a ``body`` its torso and two legs, in step
-        with the distance it has walked."""
-        p, v = self.state(t)
+        of its radius and ``height`` [m], or with a ``body`` its torso and two legs, facing
+        the way it walks and in step with the distance it has walked."""
+        s = self.route.at(t)
         if body is None:
-            return [_core.Cylinder(p, self.radius, height, self.id)]
-        phase = _core.gait_phase(self.offset + self.speed * t, body)
-        return _core.person_body(p, self.radius, height, v, phase, self.id, body)
+            return [_core.Cylinder(s.position, self.radius, height, self.id)]
+        phase = _core.gait_phase(self.offset + s.distance, body)
+        facing_velocity = s.facing * float(np.linalg.norm(s.velocity))
+        return _core.person_body(s.position, self.radius, height, facing_velocity, phase, self.id, body)
 
 
-def walkers_for(humans, seed: int, enabled: bool = True) -> list[Walker]:
-    """One Walker per human, with start points drawn from ``seed``."""
+def walkers_for(humans, seed: int, enabled: bool = True, walk: _core.PersonWalkConfig | None = None) -> list[Walker]:
+    """One Walker per human, with start points and pace phases drawn from ``seed``."""
     if not enabled:
         return []
     rng = np.random.default_rng(seed)
-    return [Walker(h, k, float(rng.uniform())) for k, h in enumerate(humans)]
+    starts = [float(rng.uniform()) for _ in humans]
+    return [Walker(h, k, start, walk, seed=(int(seed) * 1000003 + k) % 2**64) for k, (h, start) in enumerate(zip(humans, starts))]
