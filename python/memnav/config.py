@@ -230,6 +230,20 @@ _PYTHON_SETTINGS = (
         ge=0.0, le=1.0),
     _py("sim", "camera_p_bleed", 0.2, "", "probability that a mask bleeds onto its neighbours", ge=0.0, le=1.0),
     _py("sim", "camera_bleed_px", 3, "px", "how far a bleeding mask spreads", ge=0, le=100),
+    _py("sim", "camera_masks", "exact", "", "exact: each visible person's silhouette, through the noise above; "
+        "detector: also a score per person that falls with its size in the image and the share of it hidden, "
+        "which perception.segmenter_conf thresholds, and a ragged edge (memnav.sim.detector_masks)",
+        choices=("exact", "detector")),
+    _py("sim", "camera_score_height", 30.0, "px", "detector masks: apparent height of an unoccluded person "
+        "that scores 0.5 on average (at 320 x 240 and 90 degrees, a 1.7 m person 9 m away)", gt=0.0, le=10000.0),
+    _py("sim", "camera_score_visible", 0.4, "", "detector masks: visible share of a large person that scores 0.5 "
+        "on average", gt=0.0, le=1.0),
+    _py("sim", "camera_score_slope", 3.0, "", "detector masks: the score's logit per unit of ln(size) and of "
+        "ln(visible share)", gt=0.0, le=100.0),
+    _py("sim", "camera_score_noise", 0.5, "", "detector masks: standard deviation of the score's logit per "
+        "frame", ge=0.0, le=10.0),
+    _py("sim", "camera_edge_jitter_px", 1, "px", "detector masks: pixels this near a mask's edge are set at "
+        "random", ge=0, le=20),
 )
 
 # Optional C++ keys: null in the config means the value derived here from the others.

@@ -4,7 +4,9 @@ import numpy as np
 
 from memnav import _core
 from memnav.config import SimConfig
+from memnav.raster import dilate
 from memnav.sim.cameras import CameraRig
+from memnav.vision.sim_segmenter import SimSegmenter
 from memnav.sim.world import SimWorld
 
 EMPTY = SimWorld.__new__(SimWorld)
@@ -53,3 +55,45 @@ def test_noise_model_misses_invents_and_bleeds():
     static = np.asarray(_core.Camera(_core.CameraConfig()).render(wall.geometry, person, np.zeros(2), 0.0).kind)
     assert np.all(static[false.masks[1]] == int(_core.HitKind.STATIC))
     assert false.rgb.dtype == np.uint8 and false.rgb.shape == (240, 320, 3)
+
+
+def detector_rig(**overrides):
+    return CameraRig(SimConfig(cameras=1, camera_p_miss=0.0, camera_p_false=0.0, camera_p_bleed=0.0,
+                               camera_masks="detector", **overrides))
+
+
+def miss_rate(rig, world, person, frames=300, conf=0.25):
+    rng = np.random.default_rng(3)
+    segmenter = SimSegmenter(conf=conf)
+    return np.mean([not segmenter.segment(rig.render(world, person, 0.0, 0.0, 0.0, rng)) for _ in range(frames)])
+
+
+def test_detector_masks_miss_far_people_more_often():
+    rig = detector_rig()
+    rates = [miss_rate(rig, EMPTY, [_core.Cylinder(np.array([d, 0.0]), 0.3, 1.7, 0)]) for d in (3.0, 6.0, 9.0, 12.0, 16.0)]
+    assert rates[0] < 0.01 and rates[-1] > 0.6
+    assert all(b >= a - 0.03 for a, b in zip(rates, rates[1:])), rates
+    # At the height that scores 0.5 (camera_score_height px tall, 1.7 m: 9 m here) a threshold
+    # of 0.5 misses about half.
+    at_half = miss_rate(rig, EMPTY, [_core.Cylinder(np.array([160 * 1.7 / 30, 0.0]), 0.3, 1.7, 0)], conf=0.5)
+    assert 0.4 < at_half < 0.6
+    # The exact silhouettes miss no one at any distance.
+    exact = rig_of(1, 0.0, 0.0, 0.0, 0)
+    assert miss_rate(exact, EMPTY, [_core.Cylinder(np.array([16.0, 0.0]), 0.3, 1.7, 0)]) == 0.0
+
+
+def test_detector_masks_miss_a_mostly_hidden_person_and_jitter_the_edge():
+    person = [_core.Cylinder(np.array([4.0, 0.0]), 0.3, 1.7, 0)]
+    # A 1.28 m high counter 2 m ahead hides the person below 1.56 m: 8 % of it is seen.
+    counter = SimWorld.__new__(SimWorld)
+    counter.geometry = _core.PolygonWorld([_core.Prism(np.array([[2.0, -1], [2.3, -1], [2.3, 1], [2.0, 1]]), 0, 1.28)])
+    rig = detector_rig()
+    assert miss_rate(rig, EMPTY, person) < 0.01
+    assert miss_rate(rig, counter, person) > 0.9
+    # The jittered mask differs from the silhouette only within a pixel of its edge.
+    rng = np.random.default_rng(0)
+    ragged = rig.render(EMPTY, person, 0.0, 0.0, 0.0, rng)[0]
+    exact = rig_of(1, 0.0, 0.0, 0.0, 0).render(EMPTY, person, 0.0, 0.0, 0.0, rng)[0].masks[0]
+    changed = ragged.masks[0] ^ exact
+    assert changed.any() and not (changed & ~(dilate(exact, 1) & dilate(~exact, 1))).any()
+    assert 0.0 < ragged.scores[0] < 1.0

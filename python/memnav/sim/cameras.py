@@ -13,6 +13,11 @@ Noise model (seeded, per frame; the ``sim.camera_*`` settings):
   its pixels the size of a person at that depth), labelled id -1;
 - a mask bleeds onto neighbouring pixels (static objects or floor) by ``bleed_px`` pixels
   with probability ``p_bleed``.
+
+With ``sim.camera_masks: detector`` each person's mask also gets a score from its size in
+the image and how much of it is hidden, and a ragged edge (``memnav.sim.detector_masks``);
+the segmenter's threshold then drops the low scores. Otherwise, and for false masks, the
+score is 1.
 """
 
 from __future__ import annotations
@@ -25,6 +30,7 @@ import numpy as np
 from .. import _core
 from ..config import SimConfig
 from ..raster import dilate
+from .detector_masks import DetectorMasks, person_box
 
 __all__ = ["CameraNoise", "CameraFrame", "CameraRig"]
 
@@ -58,6 +64,7 @@ class CameraFrame:
     object: np.ndarray            # (H, W) person id or prism index, -1 for none
     depth: np.ndarray             # (H, W) along the optical axis [m], inf where nothing
     truth_ids: list = field(default_factory=list)  # people visible before the noise
+    scores: list = field(default_factory=list)     # the detector's score per mask
 
     @cached_property
     def rgb(self) -> np.ndarray:
@@ -78,6 +85,7 @@ class CameraRig:
             cfg.yaw_offset = 2 * np.pi * k / sim.cameras
             self.cameras.append(_core.Camera(cfg))
         self.noise = CameraNoise.from_config(sim)
+        self.detector = DetectorMasks.from_config(sim) if sim.camera_masks == "detector" else None
 
     @staticmethod
     def intrinsics(cfg) -> np.ndarray:
@@ -114,26 +122,37 @@ class CameraRig:
         for cam in self.cameras:
             cfg = cam.config
             img = cam.render(world.geometry, people, np.array([x, y]), yaw)
-            kind, obj = np.asarray(img.kind), np.asarray(img.object)
+            kind, obj, depth = np.asarray(img.kind), np.asarray(img.object), np.asarray(img.depth)
+            frame = CameraFrame(self.intrinsics(cfg), self.extrinsics(cfg, x, y, yaw), [], [], kind, obj, depth)
             person = kind == int(_core.HitKind.PERSON)
-            truth = sorted(int(i) for i in np.unique(obj[person]))
-            masks, ids = [], []
-            n = self.noise
-            for pid in truth:
-                if rng.uniform() < n.p_miss:
-                    continue
-                m = person & (obj == pid)
-                if rng.uniform() < n.p_bleed:
-                    m = dilate(m, n.bleed_px) & ~(person & (obj != pid))
-                masks.append(m)
-                ids.append(pid)
+            frame.truth_ids = sorted(int(i) for i in np.unique(obj[person]))
+            for pid in frame.truth_ids:
+                self._add_person_mask(frame, person, pid, people, rng)
             static = kind == int(_core.HitKind.STATIC)
-            if rng.uniform() < n.p_false and static.any():
-                masks.append(self._false_mask(static, obj, np.asarray(img.depth), cfg, rng))
-                ids.append(-1)
-            frames.append(CameraFrame(self.intrinsics(cfg), self.extrinsics(cfg, x, y, yaw), masks, ids, kind, obj,
-                                      np.asarray(img.depth), truth))
+            if rng.uniform() < self.noise.p_false and static.any():
+                frame.masks.append(self._false_mask(static, obj, depth, cfg, rng))
+                frame.ids.append(-1)
+                frame.scores.append(1.0)
+            frames.append(frame)
         return frames
+
+    def _add_person_mask(self, frame: CameraFrame, person: np.ndarray, pid: int, people: list,
+                         rng: np.random.Generator) -> None:
+        """Person ``pid``'s mask in ``frame`` through the noise model, unless it is missed."""
+        n = self.noise
+        if rng.uniform() < n.p_miss:
+            return
+        m = person & (frame.object == pid)
+        score = 1.0
+        if self.detector is not None:
+            box = person_box([c for c in people if c.id == pid], frame.camera_to_world, frame.K, m.shape)
+            score = self.detector.score(m, box, rng)
+            m = self.detector.jitter(m, rng)
+        if rng.uniform() < n.p_bleed:
+            m = dilate(m, n.bleed_px) & ~(person & (frame.object != pid))
+        frame.masks.append(m)
+        frame.ids.append(pid)
+        frame.scores.append(score)
 
     @staticmethod
     def _false_mask(static, obj, depth, cfg, rng):

@@ -147,8 +147,8 @@ class _EpisodeRun:
         self.lidar_rng = _core.Rng(int(seed) * 7919 + 17)
         self.lidar = _core.Lidar(sim.lidar_config())
         self.walkers = walkers_for(sc.humans, seed, enabled=people, walk=sim.person_walk_config())
-        self.nav = Navigator(cfg, segmenter=SimSegmenter(cfg.perception.person_class) if perception == "fusion"
-                             else None)
+        self.nav = Navigator(cfg, segmenter=SimSegmenter(cfg.perception.person_class, cfg.perception.segmenter_conf)
+                             if perception == "fusion" else None)
         self.pinholes = cameras.pinhole_cameras(sim.lidar_height) if cameras is not None else []
         self.score = DetectionScore()
         self.limits = cfg.robot.to_core_limits()

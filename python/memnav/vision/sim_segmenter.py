@@ -12,10 +12,13 @@ __all__ = ["SimSegmenter"]
 
 
 class SimSegmenter:
-    """``segment(frames)`` takes the rig's ``CameraFrame`` list in place of images."""
+    """``segment(frames)`` takes the rig's ``CameraFrame`` list in place of images and
+    returns their masks with their scores, those below ``conf`` dropped as a segmenter's
+    threshold drops them."""
 
-    def __init__(self, person_class: int = 0):
+    def __init__(self, person_class: int = 0, conf: float = 0.0):
         self.person_class = int(person_class)
+        self.conf = float(conf)
 
     def segment(self, images: Sequence) -> list[Mask]:
         out = []
@@ -23,5 +26,6 @@ class SimSegmenter:
             if not hasattr(frame, "masks"):
                 raise TypeError(f"SimSegmenter needs the camera rig's CameraFrames; image {camera} is a "
                                 f"{type(frame).__name__}")
-            out.extend(Mask(camera, m, self.person_class, 1.0) for m in frame.masks)
+            out.extend(Mask(camera, m, self.person_class, score)
+                       for m, score in zip(frame.masks, frame.scores) if score >= self.conf)
         return out
