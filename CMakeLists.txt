@@ -53,6 +53,7 @@ add_library(memnav_core STATIC
   cpp/src/control/yield.cpp
   cpp/src/control/qp_solver.cpp
   cpp/src/mapping/beam_scan.cpp
+  cpp/src/mapping/deskew.cpp
   cpp/src/mapping/occupancy_grid.cpp
   cpp/src/mapping/occupancy_grid_pcl.cpp
   cpp/src/perception/cross_validation.cpp

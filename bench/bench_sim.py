@@ -7,7 +7,8 @@ Every scenario and method over seeds is `memnav bench` (docs/bench.md).
 
 LiDAR: one 16 x 1024 scan in the hospital with the scenario's 20 people, at 200 poses along
 H1's reference path, the people as single cylinders and as a torso on two legs
-(sim.person_legs); the reference is the same scan from the pure-numpy 2.5-D caster
+(sim.person_legs), and on legs swept over the period while turning (sim.lidar_sweep), with
+the cost of de-skewing that sweep; the reference is the same scan from the pure-numpy 2.5-D caster
 (memnav.sim.RasterLidar, walls only, no people or heights) measured in the same run.
 Closed loop: every 20 Hz step of scenario H6 with people (control, plus LiDAR, grid, scene
 and fields every second step), as wall time per simulated second.
@@ -41,6 +42,17 @@ def timed(fn, items):
     return np.asarray(out)
 
 
+def _turning(pose) -> list:
+    """The sensor's poses over one 0.1 s sweep from ``pose`` (x, y, yaw), driving at 0.5 m/s
+    and turning at 2 rad/s, at the runner's two control steps."""
+    x, y, yaw = pose
+    out = [_core.Pose2(np.array([x, y]), yaw)]
+    for _ in range(2):
+        s = _core.unicycle_step(_core.UnicycleState(*out[-1].position, out[-1].yaw), _core.Command(0.5, 2.0), 0.05)
+        out.append(_core.Pose2(np.array([s.x, s.y]), s.theta))
+    return out
+
+
 def lidar_table():
     world = SimWorld.builtin("hospital")
     sc = world.scenario("H1")
@@ -54,6 +66,12 @@ def lidar_table():
     rng = _core.Rng(0)
     ours = timed(lambda p: lidar.scan(world.geometry, cylinders, np.array(p[:2]), p[2], rng), poses)
     ours_legs = timed(lambda p: lidar.scan(world.geometry, legs, np.array(p[:2]), p[2], rng), poses)
+    velocities = [w.state(0.0)[1] for w in walkers for _ in range(3)]
+    swept = timed(lambda p: lidar.sweep(world.geometry, legs, velocities, _turning(p), 0.1, rng), poses)
+    scan = lidar.sweep(world.geometry, legs, velocities, _turning(poses[0]), 0.1, rng)
+    fraction = np.asarray(scan.time) / 0.1
+    start = _core.Pose2(np.array([-0.05, 0.0]), -0.2)
+    deskew = timed(lambda _: _core.deskew(scan.points, fraction, start), range(200))
     raster = RasterLidar(read_ros_map(load_world("hospital").map_yaml))
     ref = timed(lambda p: raster.scan(*p), poses[:50])
     print("| 16 x 1024 scan, hospital | median [ms] | p99 [ms] | median / ours | target |")
@@ -62,6 +80,10 @@ def lidar_table():
           f"{np.percentile(ours, 99):.2f} | 1.0x | <= 5 ms |")
     print(f"| memnav C++ caster, the 20 people on two legs each | {np.median(ours_legs):.2f} | "
           f"{np.percentile(ours_legs, 99):.2f} | {np.median(ours_legs) / np.median(ours):.1f}x | <= 2 ms |")
+    print(f"| the same swept over 0.1 s, turning at 2 rad/s, the people walking | {np.median(swept):.2f} | "
+          f"{np.percentile(swept, 99):.2f} | {np.median(swept) / np.median(ours):.1f}x | |")
+    print(f"| de-skewing that sweep (`_core.deskew`) | {np.median(deskew):.2f} | {np.percentile(deskew, 99):.2f} | "
+          f"{np.median(deskew) / np.median(ours):.1f}x | |")
     print(f"| numpy 2.5-D raster caster (walls only) | {np.median(ref):.2f} | {np.percentile(ref, 99):.2f} | "
           f"{np.median(ref) / np.median(ours):.1f}x | |")
 

@@ -4,6 +4,7 @@
 #include <pybind11/stl.h>
 
 #include "memnav/mapping/bresenham.hpp"
+#include "memnav/mapping/deskew.hpp"
 #include "memnav/mapping/occupancy_grid.hpp"
 #include "bind_settings.hpp"
 
@@ -28,6 +29,18 @@ py::array_t<float> read_region(const OccupancyGrid& grid, const CellBox& box, fl
 }  // namespace
 
 void bind_mapping(py::module_& m) {
+  py::class_<Pose2>(m, "Pose2")
+      .def(py::init([](const Vec2& position, double yaw) { return Pose2{position, yaw}; }), py::arg("position"),
+           py::arg("yaw"))
+      .def_readwrite("position", &Pose2::position)
+      .def_readwrite("yaw", &Pose2::yaw);
+  m.def("sweep_pose", &sweep_pose, py::arg("start"), py::arg("fraction"),
+        "The sensor's pose at `fraction` of a sweep, in the frame of its end, moving at a constant twist from "
+        "`start` (memnav/mapping/deskew.hpp).");
+  m.def("deskew", &deskew, py::arg("points"), py::arg("fraction"), py::arg("start"),
+        "The sweep's points (each in the sensor frame at its fraction of the sweep) in the sensor frame at its end.",
+        py::call_guard<py::gil_scoped_release>());
+
   py::class_<Track>(m, "Track")
       .def(py::init<>())
       .def(py::init([](int id, const Vec2& position, const Vec2& velocity, double radius) {

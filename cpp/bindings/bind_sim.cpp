@@ -78,8 +78,14 @@ void bind_sim(py::module_& m) {
                                }
                                return k;
                              })
-      .def_property_readonly("object", [](const LidarScan& s) {
-        return Eigen::Map<const Eigen::VectorXi>(s.object.data(), static_cast<Eigen::Index>(s.object.size())).eval();
+      .def_property_readonly("object",
+                             [](const LidarScan& s) {
+                               return Eigen::Map<const Eigen::VectorXi>(s.object.data(),
+                                                                        static_cast<Eigen::Index>(s.object.size()))
+                                   .eval();
+                             })
+      .def_property_readonly("time", [](const LidarScan& s) {
+        return Eigen::Map<const Eigen::VectorXd>(s.time.data(), static_cast<Eigen::Index>(s.time.size())).eval();
       });
 
   bind_settings<CameraConfig>(m, "CameraConfig")
@@ -103,7 +109,10 @@ void bind_sim(py::module_& m) {
       .def(py::init<const LidarConfig&>(), py::arg("config") = LidarConfig{})
       .def_property_readonly("config", &Lidar::config)
       .def("scan", &Lidar::scan, py::arg("world"), py::arg("people"), py::arg("position"), py::arg("yaw"),
-           py::arg("rng"), py::call_guard<py::gil_scoped_release>());
+           py::arg("rng"), py::call_guard<py::gil_scoped_release>())
+      .def("sweep", &Lidar::sweep, py::arg("world"), py::arg("people"), py::arg("people_velocity"), py::arg("poses"),
+           py::arg("duration"), py::arg("rng"), py::call_guard<py::gil_scoped_release>(),
+           "One revolution taken over `duration` [s] while the sensor moves through `poses` (memnav/sim/lidar.hpp).");
 }
 
 }  // namespace memnav::bindings

@@ -16,6 +16,7 @@ from .mapping import GridArray, OccupancyGrid
 from .navigator import NavCommand, Navigator
 from .perception import PeoplePerception
 from .scene import SceneExtractor
+from .sweep import Sweep
 
 PinholeCamera = _core.PinholeCamera  # K 3 x 3 [px], width, height [px], camera -> LiDAR 4 x 4
 
@@ -29,5 +30,5 @@ __all__ = [
     "SceneConfig", "PinholeCamera",
     "Controller", "CircleField", "FieldKind", "FieldSet", "Gpdf",
     "Track", "pose_matrix", "GridArray", "OccupancyGrid", "Navigator", "NavCommand", "PeoplePerception",
-    "SceneExtractor", "_core",
+    "SceneExtractor", "Sweep", "_core",
 ]

@@ -40,6 +40,7 @@ from .geometry import as_points_xyz, as_pose_matrix, as_tracks
 from .mapping import OccupancyGrid
 from .perception import PeoplePerception
 from .scene import SceneExtractor
+from .sweep import Sweep, deskewed
 
 __all__ = ["Navigator", "NavCommand", "ScanUpdate", "ImageUpdate", "as_pinhole_cameras"]
 
@@ -206,14 +207,18 @@ class Navigator:
         dt = stamp - self._tracks_stamp
         return [_core.Track(t.id, t.position + dt * t.velocity, t.velocity, t.radius) for t in self._tracks]
 
-    def update_scan(self, points_xyz, sensor_pose, stamp: float) -> ScanUpdate:
+    def update_scan(self, points_xyz, sensor_pose, stamp: float, sweep: Sweep | None = None) -> ScanUpdate:
         """Integrates one scan ((N, 3) in the sensor frame [m]; ``sensor_pose`` a 4 x 4
         sensor-to-world transform) taken at ``stamp`` [s], then rebuilds the scene and the
-        fields around the sensor. Tracks are moved to ``stamp`` first."""
+        fields around the sensor. Tracks are moved to ``stamp`` first. With a ``sweep``
+        (``memnav.sweep.Sweep``) each point is in the sensor frame of its own stamp, and is
+        de-skewed into the frame of ``sensor_pose`` first."""
         t0 = time.perf_counter()
         pose = as_pose_matrix(sensor_pose)
         points = as_points_xyz(points_xyz, "points_xyz")
         stamp = float(stamp)
+        if sweep is not None:
+            points = deskewed(points, pose, stamp, sweep)
         perception_ms = 0.0
         if self.perception is not None:
             self._tracks = self.perception.update(points, pose, stamp)

@@ -19,6 +19,7 @@ add_executable(memnav_tests
   test_qp_solver.cpp
   test_yield.cpp
   test_lidar.cpp
+  test_deskew.cpp
   test_person_body.cpp
   test_person_walk.cpp
   test_camera.cpp

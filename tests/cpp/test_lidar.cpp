@@ -116,6 +116,89 @@ TEST(Lidar, TopOfATableSeenFromAbove) {
   EXPECT_TRUE(found);
 }
 
+TEST(Lidar, DropoutGrowsWithTheSquareOfTheRange) {
+  // Walls at 5 m and at 25 m, max range 30 m: 10 % lost near, 60 % at max range.
+  const PolygonWorld world({box(5.0, -1.0, 5.2, 1.0, 0.0, 3.0), box(-25.2, -5.0, -25.0, 5.0, 0.0, 3.0)});
+  LidarConfig c = flat_ring(16384);
+  c.dropout_near = 0.1;
+  c.dropout_far = 0.6;
+  const Lidar lidar(c);
+  const Lidar all(flat_ring(16384));
+  Rng rng(3), rng_all(3);
+  const LidarScan lossy = lidar.scan(world, {}, Vec2::Zero(), 0.0, rng);
+  const LidarScan full = all.scan(world, {}, Vec2::Zero(), 0.0, rng_all);
+  auto count = [](const LidarScan& s, double x_sign) {
+    int n = 0;
+    for (Eigen::Index i = 0; i < s.points.rows(); ++i) n += s.points(i, 0) * x_sign > 0.0;
+    return n;
+  };
+  const double near_kept = static_cast<double>(count(lossy, 1.0)) / count(full, 1.0);
+  const double far_kept = static_cast<double>(count(lossy, -1.0)) / count(full, -1.0);
+  const double near_expected = 1.0 - (0.1 + 0.5 * std::pow(5.0 / 30.0, 2));
+  const double far_expected = 1.0 - (0.1 + 0.5 * std::pow(25.0 / 30.0, 2));
+  EXPECT_NEAR(near_kept, near_expected, 0.05);  // ~1100 and ~650 rays: a few standard deviations
+  EXPECT_NEAR(far_kept, far_expected, 0.06);
+}
+
+TEST(Lidar, RangeNoiseGrowsWithRangeAsSet) {
+  const PolygonWorld world({box(20.0, -3.0, 20.2, 3.0, 0.0, 3.0)});
+  LidarConfig c = flat_ring(16384);
+  c.range_noise = 0.01;
+  c.range_noise_per_m = 0.002;
+  const Lidar lidar(c);
+  Rng rng(5);
+  const LidarScan s = lidar.scan(world, {}, Vec2::Zero(), 0.0, rng);
+  double sum = 0.0, sum2 = 0.0;
+  int n = 0;
+  for (Eigen::Index i = 0; i < s.points.rows(); ++i) {
+    const double bearing = std::atan2(s.points(i, 1), s.points(i, 0));
+    const double error = s.points.row(i).norm() - 20.0 / std::cos(bearing);
+    sum += error;
+    sum2 += error * error;
+    ++n;
+  }
+  ASSERT_GT(n, 300);
+  // At about 20 m the standard deviation is 0.01 + 0.002 * 20 = 0.05 m.
+  EXPECT_NEAR(std::sqrt(sum2 / n - (sum / n) * (sum / n)), 0.05, 0.005);
+  EXPECT_NEAR(sum / n, 0.0, 0.01);
+}
+
+TEST(Lidar, ASweepAtRestIsTheInstantScanAndAMovingOneTimesItsBearings) {
+  const PolygonWorld world({box(3.0, -10.0, 3.2, 10.0, 0.0, 3.0)});
+  LidarConfig c = flat_ring(720);
+  c.range_noise = 0.01;
+  const Lidar lidar(c);
+  Rng a(9), b(9);
+  const LidarScan instant = lidar.scan(world, {}, Vec2(0.5, 0.2), 0.3, a);
+  const LidarScan rest = lidar.sweep(world, {}, {}, {Pose2{Vec2(0.5, 0.2), 0.3}}, 0.1, b);
+  ASSERT_EQ(instant.points.rows(), rest.points.rows());
+  EXPECT_EQ((instant.points - rest.points).cwiseAbs().maxCoeff(), 0.0);
+  // Turning in place over the sweep: a bearing's return lies where the sensor faced at its
+  // instant, and the times run from 0 to just under the duration.
+  const std::vector<Pose2> turning{Pose2{Vec2::Zero(), 0.0}, Pose2{Vec2::Zero(), 0.2}};
+  Rng r(1);
+  const LidarScan swept = Lidar(flat_ring(720)).sweep(world, {}, {}, turning, 0.1, r);
+  ASSERT_GT(swept.points.rows(), 100);
+  for (Eigen::Index i = 0; i < swept.points.rows(); ++i) {
+    const double t = swept.time[static_cast<std::size_t>(i)];
+    ASSERT_GE(t, 0.0);
+    ASSERT_LT(t, 0.1);
+    const double yaw = 0.2 * t / 0.1;
+    const double world_x = std::cos(yaw) * swept.points(i, 0) - std::sin(yaw) * swept.points(i, 1);
+    if (world_x > 0.0) EXPECT_NEAR(world_x, 3.0, 1e-9);
+  }
+  // A person walking across the line of sight is where its velocity puts it at the ray's time.
+  const std::vector<Cylinder> person{Cylinder{Vec2(2.0, 0.0), 0.3, 1.7, 1}};
+  Rng p(1);
+  const LidarScan walking =
+      Lidar(flat_ring(720)).sweep(PolygonWorld({}), person, {Vec2(0.0, 10.0)}, {Pose2{}}, 0.1, p);
+  for (Eigen::Index i = 0; i < walking.points.rows(); ++i) {
+    const double y = 10.0 * (walking.time[static_cast<std::size_t>(i)] - 0.1);
+    EXPECT_NEAR((walking.points.row(i).head<2>().transpose() - Vec2(2.0, y)).norm(), 0.3, 1e-9);
+  }
+  EXPECT_GT(walking.points.rows(), 0);
+}
+
 TEST(PolygonWorld, ClearanceIsSignedAndRespectsTheHeightBand) {
   const PolygonWorld world({box(0.0, 0.0, 1.0, 1.0, 0.0, 1.0), box(3.0, 0.0, 4.0, 1.0, 0.9, 1.8)});
   EXPECT_NEAR(world.clearance(Vec2(2.0, 0.5), 0.0, 0.5, 10.0), 1.0, 1e-12);  // the raised box is above the band

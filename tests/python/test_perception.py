@@ -138,9 +138,12 @@ def test_detection_score_counts_hidden_people_fairly():
 
 def test_sim_segmenter_follows_the_protocol_and_refuses_raw_images():
     assert isinstance(SimSegmenter(), Segmenter)
-    frame = SimpleNamespace(masks=[np.zeros((4, 5), bool)])
+    frame = SimpleNamespace(masks=[np.zeros((4, 5), bool), np.ones((4, 5), bool)], scores=[1.0, 0.3])
     out = SimSegmenter().segment([frame, frame])
-    assert [m.camera for m in out] == [0, 1] and out[0].pixels.shape == (4, 5)
+    assert [m.camera for m in out] == [0, 0, 1, 1] and out[0].pixels.shape == (4, 5)
+    assert [m.score for m in out] == [1.0, 0.3, 1.0, 0.3]
+    # The threshold drops the low scores, as a segmenter's confidence threshold does.
+    assert [m.score for m in SimSegmenter(conf=0.5).segment([frame])] == [1.0]
     with pytest.raises(TypeError, match="CameraFrames"):
         SimSegmenter().segment([np.zeros((4, 5, 3), np.uint8)])
 

@@ -1,6 +1,8 @@
 #include "memnav/sim/lidar.hpp"
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 
 namespace memnav {
@@ -18,6 +20,7 @@ Lidar::Lidar(const LidarConfig& config) : config_(config) {
                                            : config_.elevation_min + (config_.elevation_max - config_.elevation_min) *
                                                                          c / (config_.channels - 1);
     tan_elevation_.push_back(std::tan(e));
+    horizontal_max_.push_back(config_.max_range * std::cos(e));
     cos_elevation_.push_back(std::cos(e));
     sin_elevation_.push_back(std::sin(e));
   }
@@ -30,31 +33,77 @@ Lidar::Lidar(const LidarConfig& config) : config_(config) {
 
 LidarScan Lidar::scan(const PolygonWorld& world, const std::vector<Cylinder>& people, const Vec2& position, double yaw,
                       Rng& rng) const {
-  const std::size_t nc = tan_elevation_.size();
-  std::vector<double> horizontal_max(nc);
-  for (std::size_t c = 0; c < nc; ++c) horizontal_max[c] = config_.max_range * cos_elevation_[c];
+  return sweep(world, people, {}, {Pose2{position, yaw}}, 0.0, rng);
+}
+
+LidarScan Lidar::sweep(const PolygonWorld& world, const std::vector<Cylinder>& people,
+                       const std::vector<Vec2>& people_velocity, const std::vector<Pose2>& poses, double duration,
+                       Rng& rng) const {
+  if (poses.empty()) throw std::invalid_argument("Lidar::sweep needs at least one sensor pose");
+  if (!people_velocity.empty() && people_velocity.size() != people.size()) {
+    throw std::invalid_argument("Lidar::sweep: " + std::to_string(people_velocity.size()) + " people velocities for " +
+                                std::to_string(people.size()) + " cylinders");
+  }
+  if (!(duration >= 0.0)) throw std::invalid_argument("Lidar::sweep: the duration must not be negative");
   std::vector<FanHit> hits;
   std::vector<Vec3> points;
-  points.reserve(nc * bearing_cos_.size());
+  points.reserve(tan_elevation_.size() * bearing_cos_.size());
   LidarScan out;
-  const double ca = std::cos(yaw), sa = std::sin(yaw);
-  for (std::size_t j = 0; j < bearing_cos_.size(); ++j) {
-    const Vec2 dir(ca * bearing_cos_[j] - sa * bearing_sin_[j], sa * bearing_cos_[j] + ca * bearing_sin_[j]);
-    cast_fan(world, people, position, config_.mount_height, dir, tan_elevation_, horizontal_max, hits);
-    for (std::size_t c = 0; c < nc; ++c) {
-      if (hits[c].kind == HitKind::Nothing) continue;
-      double range = hits[c].horizontal / cos_elevation_[c];
-      if (config_.range_noise > 0.0) range += config_.range_noise * rng.normal();
-      if (range < config_.min_range || range > config_.max_range) continue;
-      const double horizontal = range * cos_elevation_[c];
-      points.emplace_back(horizontal * bearing_cos_[j], horizontal * bearing_sin_[j], range * sin_elevation_[c]);
-      out.kind.push_back(hits[c].kind);
-      out.object.push_back(hits[c].object);
+  const bool moving = poses.size() > 1;
+  double cos_yaw = std::cos(poses.front().yaw), sin_yaw = std::sin(poses.front().yaw);
+  std::vector<Cylinder> people_now = people;
+  const std::size_t rays = bearing_cos_.size();
+  for (std::size_t j = 0; j < rays; ++j) {
+    const double fraction = static_cast<double>(j) / static_cast<double>(rays);
+    const double time = duration * fraction;
+    Pose2 pose = poses.front();
+    if (moving) {
+      const double at = fraction * static_cast<double>(poses.size() - 1);
+      const std::size_t i = static_cast<std::size_t>(at);
+      const double w = at - static_cast<double>(i);
+      const Pose2& a = poses[i];
+      const Pose2& b = poses[i + 1];
+      pose.position = a.position + w * (b.position - a.position);
+      pose.yaw = a.yaw + w * std::remainder(b.yaw - a.yaw, 2.0 * M_PI);
+      cos_yaw = std::cos(pose.yaw);
+      sin_yaw = std::sin(pose.yaw);
     }
+    if (!people_velocity.empty()) {
+      for (std::size_t p = 0; p < people.size(); ++p) {
+        people_now[p].center = people[p].center + (time - duration) * people_velocity[p];
+      }
+    }
+    cast_bearing(world, people_now, pose, cos_yaw, sin_yaw, j, time, rng, hits, points, out);
   }
   out.points.resize(static_cast<Eigen::Index>(points.size()), 3);
   for (std::size_t i = 0; i < points.size(); ++i) out.points.row(static_cast<Eigen::Index>(i)) = points[i].transpose();
   return out;
+}
+
+void Lidar::cast_bearing(const PolygonWorld& world, const std::vector<Cylinder>& people, const Pose2& pose,
+                         double cos_yaw, double sin_yaw, std::size_t j, double time, Rng& rng,
+                         std::vector<FanHit>& hits, std::vector<Vec3>& points, LidarScan& out) const {
+  const Vec2 dir(cos_yaw * bearing_cos_[j] - sin_yaw * bearing_sin_[j],
+                 sin_yaw * bearing_cos_[j] + cos_yaw * bearing_sin_[j]);
+  cast_fan(world, people, pose.position, config_.mount_height, dir, tan_elevation_, horizontal_max_, hits);
+  for (std::size_t c = 0; c < tan_elevation_.size(); ++c) {
+    if (hits[c].kind == HitKind::Nothing) continue;
+    double range = hits[c].horizontal / cos_elevation_[c];
+    const double sigma = config_.range_noise + config_.range_noise_per_m * range;
+    if (sigma > 0.0) range += sigma * rng.normal();
+    if (range < config_.min_range || range > config_.max_range || dropped(range, rng)) continue;
+    const double horizontal = range * cos_elevation_[c];
+    points.emplace_back(horizontal * bearing_cos_[j], horizontal * bearing_sin_[j], range * sin_elevation_[c]);
+    out.kind.push_back(hits[c].kind);
+    out.object.push_back(hits[c].object);
+    out.time.push_back(time);
+  }
+}
+
+bool Lidar::dropped(double range, Rng& rng) const {
+  if (config_.dropout_near <= 0.0 && config_.dropout_far <= 0.0) return false;
+  const double x = range / config_.max_range;
+  return rng.uniform() < config_.dropout_near + (config_.dropout_far - config_.dropout_near) * x * x;
 }
 
 }  // namespace memnav

@@ -26,6 +26,7 @@ from ..eval.metrics import episode_metrics
 from .methods import method_config
 from ..geometry import pose_matrix
 from ..navigator import Navigator
+from ..sweep import Sweep
 from ..vision.sim_segmenter import SimSegmenter
 from .cameras import CameraRig
 from .people import walkers_for
@@ -156,6 +157,7 @@ class _EpisodeRun:
         self.state = _core.UnicycleState(*sc.start)
         self.last = _core.Command(0.0, 0.0)
         self.track_history: list = []  # (stamp, true tracks) as far back as the delay reaches
+        self.estimates: list = []      # the poses given to the navigator, back to the last scan
         self.reached = False
         self.stopped_by_contact = False
         self.rec = _Records()
@@ -174,6 +176,8 @@ class _EpisodeRun:
             self.stopped_by_contact = True
             return False
         est = self._localise()
+        self.estimates.append(est)
+        del self.estimates[:-(self.scan_every + 1)]
         if k % self.scan_every == 0:
             self._scan(t, pos, est, people_now)
         cmd = self.nav.control(est, (self.last.v, self.last.omega), self.goal, t)
@@ -208,14 +212,31 @@ class _EpisodeRun:
             self._give_true_tracks(t, people_now)
         if self.cameras is not None:
             self._render_cameras(t, cylinders, sensor_pose)
-        scan = self.lidar.scan(self.world.geometry, cylinders, pos, self.state.theta, self.lidar_rng)
-        update = self.nav.update_scan(scan.points, sensor_pose, t)
+        scan, sweep = self._lidar_scan(t, pos, cylinders, people_now)
+        update = self.nav.update_scan(scan.points, sensor_pose, t, sweep=sweep)
         self.rec.scan_ms.append(update.ms)
         if update.route is not None:
             self.rec.plan_ms.append(update.route.plan_ms)
         if self.perception != "sim-truth":
             self._score_perception(scan, update, pos, people_now)
         self.rec.last_hits = _world_hits(scan, pos, self.state.theta)
+
+    def _lidar_scan(self, t: float, pos: np.ndarray, cylinders: list, people_now: list):
+        """The LiDAR's scan at t, and the Sweep the navigator de-skews it with: with
+        ``sim.lidar_sweep`` taken over the scan period that ends at t, through the true poses
+        of its control steps, with the people moving (none at the first scan, with no
+        period behind it); otherwise at one instant (None)."""
+        steps = self.scan_every + 1
+        if not self.cfg.sim.lidar_sweep or len(self.rec.states) < steps:
+            return self.lidar.scan(self.world.geometry, cylinders, pos, self.state.theta, self.lidar_rng), None
+        period = self.scan_every * self.dt
+        poses = [_core.Pose2(np.array([x, y]), yaw) for x, y, yaw in self.rec.states[-steps:]]
+        velocity = {w.id: v for w, (_, v) in zip(self.walkers, people_now)}
+        scan = self.lidar.sweep(self.world.geometry, cylinders, [velocity[c.id] for c in cylinders], poses, period,
+                                self.lidar_rng)
+        x, y, yaw = self.estimates[-steps]
+        start_pose = pose_matrix(x, y, self.cfg.sim.lidar_height, yaw)
+        return scan, Sweep(t - period + np.asarray(scan.time), start_pose, t - period)
 
     def _give_true_tracks(self, t: float, people_now: list) -> None:
         """The true people, with ``sim.track_noise`` [m] and ``sim.track_delay`` [s], as the

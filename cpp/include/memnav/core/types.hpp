@@ -17,6 +17,12 @@ using PointsXYZ = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
 /// N x 2 points in the world xy plane, in metres.
 using PointsXY = Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>;
 
+/// A planar pose: position [m] and heading [rad] in the world's xy plane.
+struct Pose2 {
+  Vec2 position = Vec2::Zero();
+  double yaw = 0.0;
+};
+
 /// A tracked dynamic obstacle (a person, usually) in the world frame.
 struct Track {
   int id = -1;

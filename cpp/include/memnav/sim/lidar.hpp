@@ -20,6 +20,9 @@ struct LidarConfig {
   double max_range = 30.0;
   double min_range = 0.1;
   double range_noise = 0.01;
+  double range_noise_per_m = 0.0;
+  double dropout_near = 0.0;
+  double dropout_far = 0.0;
   double mount_height = 0.5;
   static const Settings<LidarConfig>& settings();
   void validate() const;
@@ -37,7 +40,16 @@ inline const Settings<LidarConfig>& LidarConfig::settings() {
       .real(MEMNAV_MEMBER(LidarConfig, max_range), "m", Range().gt(0.0).le(300.0), "farthest LiDAR return, along the ray")
       .real(MEMNAV_MEMBER(LidarConfig, min_range), "m", Range().ge(0.0).le(300.0), "nearer LiDAR returns are dropped",
             "< sim.lidar_max_range")
-      .real(MEMNAV_MEMBER(LidarConfig, range_noise), "m", Range().ge(0.0).le(1.0), "standard deviation of the LiDAR range")
+      .real(MEMNAV_MEMBER(LidarConfig, range_noise), "m", Range().ge(0.0).le(1.0),
+            "standard deviation of the LiDAR range, at zero range (a sensor's datasheet accuracy: a VLP-16 +-3 cm, "
+            "an OS1 +-1.5 to 5 cm)")
+      .real(MEMNAV_MEMBER(LidarConfig, range_noise_per_m), "", Range().ge(0.0).le(0.1),
+            "growth of that standard deviation per metre of range")
+      .real(MEMNAV_MEMBER(LidarConfig, dropout_near), "", Range().ge(0.0).le(1.0),
+            "share of the returns lost near the sensor (dark or glancing surfaces)")
+      .real(MEMNAV_MEMBER(LidarConfig, dropout_far), "", Range().ge(0.0).le(1.0),
+            "share lost at max_range; in between the loss grows with the square of the range, as the returned "
+            "power falls")
       .real(MEMNAV_MEMBER(LidarConfig, mount_height), "m", Range().gt(0.0).le(10.0), "LiDAR mount height above the floor")
       .as("sim", "lidar_height");
   return table;
@@ -47,6 +59,7 @@ struct LidarScan {
   PointsXYZ points;              ///< sensor frame (x forward, y left, z up) [m]
   std::vector<HitKind> kind;     ///< per point (never Nothing)
   std::vector<int> object;       ///< prism index (Static), person id (Person), -1 (Floor)
+  std::vector<double> time;      ///< when the point was taken, from the sweep's start [s]
 };
 
 class Lidar {
@@ -54,14 +67,31 @@ class Lidar {
   explicit Lidar(const LidarConfig& config = LidarConfig{});
   const LidarConfig& config() const { return config_; }
 
-  /// One revolution from the sensor at (x, y, yaw) in the world, mounted config.mount_height
-  /// above the floor. `rng` draws the range noise.
+  /// One revolution at one instant from the sensor at (x, y, yaw) in the world, mounted
+  /// config.mount_height above the floor. `rng` draws the range noise and the dropouts.
   LidarScan scan(const PolygonWorld& world, const std::vector<Cylinder>& people, const Vec2& position, double yaw,
                  Rng& rng) const;
 
+  /// One revolution taken over `duration` [s] while the sensor moves, as a spinning LiDAR
+  /// takes it: bearing j of N fires at duration * j / N. `poses` are the sensor's poses at
+  /// equal steps over the sweep, the first at its start and the last at its end (one pose: a
+  /// sensor at rest); between them the pose is interpolated linearly. People move with
+  /// `people_velocity` [m/s], one per cylinder (or none: they stand), and are where
+  /// `people` says at the sweep's end. Each point is in the sensor frame at its own time,
+  /// which `time` gives, as a driver delivers a sweep before de-skewing.
+  LidarScan sweep(const PolygonWorld& world, const std::vector<Cylinder>& people,
+                  const std::vector<Vec2>& people_velocity, const std::vector<Pose2>& poses, double duration,
+                  Rng& rng) const;
+
  private:
+  // The returns of bearing j from the sensor at `pose`, appended to `out`.
+  void cast_bearing(const PolygonWorld& world, const std::vector<Cylinder>& people, const Pose2& pose, double cos_yaw,
+                    double sin_yaw, std::size_t j, double time, Rng& rng, std::vector<FanHit>& hits,
+                    std::vector<Vec3>& points, LidarScan& out) const;
+  bool dropped(double range, Rng& rng) const;
+
   LidarConfig config_;
-  std::vector<double> tan_elevation_, cos_elevation_, sin_elevation_;
+  std::vector<double> tan_elevation_, cos_elevation_, sin_elevation_, horizontal_max_;
   std::vector<double> bearing_cos_, bearing_sin_;
 };
 
