@@ -67,6 +67,7 @@ void bind_mapping(py::module_& m) {
       .def_readonly("beams_hit", &ScanStats::beams_hit)
       .def_readonly("beams_clear", &ScanStats::beams_clear)
       .def_readonly("beams_blocked", &ScanStats::beams_blocked)
+      .def_readonly("beams_unseen", &ScanStats::beams_unseen)
       .def_readonly("seeing", &ScanStats::seeing)
       .def_readonly("blinded", &ScanStats::blinded);
 
@@ -95,8 +96,10 @@ void bind_mapping(py::module_& m) {
       .def(
           "integrate",
           [](OccupancyGrid& g, const Eigen::Ref<const PointsXYZ>& points, const Eigen::Matrix4d& pose,
-             const Tracks& tracks) { return g.integrate(points, to_isometry(pose), tracks); },
-          py::arg("points"), py::arg("sensor_to_world"), py::arg("tracks"),
+             const Tracks& tracks, bool empty_beams_clear) {
+            return g.integrate(points, to_isometry(pose), tracks, empty_beams_clear);
+          },
+          py::arg("points"), py::arg("sensor_to_world"), py::arg("tracks"), py::arg("empty_beams_clear") = true,
           py::call_guard<py::gil_scoped_release>())
       .def("update_tracks", &OccupancyGrid::update_tracks, py::arg("tracks"))
       .def("cell_of", &OccupancyGrid::cell_of, py::arg("xy"))

@@ -67,7 +67,7 @@ class OccupancyGrid:
         """Cell side [m]."""
         return self.config.resolution
 
-    def integrate(self, points_xyz, sensor_pose, tracks=None) -> _core.IntegrateStats:
+    def integrate(self, points_xyz, sensor_pose, tracks=None, empty_beams_clear: bool = True) -> _core.IntegrateStats:
         """Integrates one LiDAR scan.
 
         Args:
@@ -77,13 +77,16 @@ class OccupancyGrid:
             tracks: people at the scan time: ``Track`` objects or an array of rows
                 ``(x, y, r)`` / ``(x, y, vx, vy, r)`` in the world frame [m, m/s]. Cells inside
                 last call's discs and outside all of these are reset to ``l_min``.
+            empty_beams_clear: a beam without a return clears up to ``max_range``; False:
+                only where some point, at any height, fell into it. A de-skewed sweep taken
+                while the robot turned against the spin leaves a sector no ray covered.
 
         Returns:
             Counts of dropped points, beams and updated cells.
         """
         points = as_points_xyz(points_xyz, "points_xyz")
         pose = as_pose_matrix(sensor_pose)
-        return self._grid.integrate(points, pose, as_tracks(tracks))
+        return self._grid.integrate(points, pose, as_tracks(tracks), empty_beams_clear)
 
     def cell_of(self, x: float, y: float) -> tuple[int, int]:
         """Index of the cell containing the world point (x, y) [m]."""

@@ -212,7 +212,8 @@ class Navigator:
         sensor-to-world transform) taken at ``stamp`` [s], then rebuilds the scene and the
         fields around the sensor. Tracks are moved to ``stamp`` first. With a ``sweep``
         (``memnav.sweep.Sweep``) each point is in the sensor frame of its own stamp, and is
-        de-skewed into the frame of ``sensor_pose`` first."""
+        de-skewed into the frame of ``sensor_pose`` first; a sector no ray of the sweep
+        covered (the robot turned against the spin) then clears nothing."""
         t0 = time.perf_counter()
         pose = as_pose_matrix(sensor_pose)
         points = as_points_xyz(points_xyz, "points_xyz")
@@ -225,7 +226,7 @@ class Navigator:
             self._tracks_stamp = stamp
             perception_ms = (time.perf_counter() - t0) * 1e3
         tracks = self._tracks_at(stamp)
-        stats = self.grid.integrate(points, pose, tracks=tracks)
+        stats = self.grid.integrate(points, pose, tracks=tracks, empty_beams_clear=sweep is None)
         if self.controller.uses_fields:
             self.scene = self.extractor.extract(self.grid, pose[:2, 3], tracks)
             self.fields = FieldSet.from_scene(self.scene, tracks, self.config.fields, previous=self.fields)

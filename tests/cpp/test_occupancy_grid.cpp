@@ -278,5 +278,32 @@ TEST(OccupancyGrid, ABlindedSensorClearsNothingButOneSeeingOnlyFloorClearsToMaxR
   EXPECT_FALSE(grid.occupied(wall.x(), wall.y()));
 }
 
+TEST(OccupancyGrid, BeamsNoRayCoveredClearNothingWhenAskedFor) {
+  // Floor returns over half the circle only (bearings below 0), as a de-skewed sweep leaves
+  // a sector uncovered: asked for, only the covered half clears; by default the empty beams
+  // of the other half clear to max_range as well.
+  PointsXYZ half(1000, 3);
+  for (int i = 0; i < 1000; ++i) {
+    const double b = -M_PI + M_PI * (i + 0.5) / 1000;
+    half.row(i) << 1.5 * std::cos(b), 1.5 * std::sin(b), -0.5;
+  }
+  auto wall_at = [](double bearing) {
+    return Vec2(0.01 + 2.0 * std::cos(bearing), 0.01 + 2.0 * std::sin(bearing));
+  };
+  for (const bool empty_beams_clear : {false, true}) {
+    Eigen::Vector2i unused;
+    OccupancyGrid grid = walled_in(GridConfig{}, &unused);
+    const Eigen::Vector2i covered = grid.cell_of(wall_at(-0.3 - M_PI / 2));
+    const Eigen::Vector2i uncovered = grid.cell_of(wall_at(0.3 + M_PI / 2));
+    ASSERT_TRUE(grid.occupied(covered.x(), covered.y()) && grid.occupied(uncovered.x(), uncovered.y()));
+    IntegrateStats stats;
+    for (int k = 0; k < 20; ++k) stats = grid.integrate(half, sensor_pose({0.01, 0.01}), {}, empty_beams_clear);
+    EXPECT_FALSE(grid.occupied(covered.x(), covered.y()));
+    EXPECT_EQ(grid.occupied(uncovered.x(), uncovered.y()), !empty_beams_clear);
+    const std::size_t half_beams = static_cast<std::size_t>(GridConfig{}.num_beams / 2);
+    EXPECT_EQ(stats.scan.beams_unseen, empty_beams_clear ? 0u : half_beams);
+  }
+}
+
 }  // namespace
 }  // namespace memnav

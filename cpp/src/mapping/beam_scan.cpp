@@ -6,7 +6,7 @@ namespace memnav {
 
 template <class Scalar>
 BeamScan project_to_beams(const Scalar* xyz, std::size_t n, std::size_t stride,
-                          const Eigen::Isometry3d& sensor_to_world, const BeamScanConfig& config) {
+                          const Eigen::Isometry3d& sensor_to_world, const BeamScanConfig& config, bool find_unseen) {
   BeamScan scan;
   const int num_beams = config.num_beams;
   scan.beams.assign(static_cast<std::size_t>(num_beams), Beam{Beam::kNoReturn, 0.0f, 0.0f});
@@ -42,7 +42,8 @@ BeamScan project_to_beams(const Scalar* xyz, std::size_t n, std::size_t stride,
     const float dy = wy - oy;
     const float r2 = dx * dx + dy * dy;
     stats.seeing += r2 >= min_range2;
-    if (wz < z_min || wz > z_max) {
+    const bool in_band = wz >= z_min && wz <= z_max;
+    if (!in_band && !find_unseen) {
       ++stats.out_of_band;
       continue;
     }
@@ -50,6 +51,11 @@ BeamScan project_to_beams(const Scalar* xyz, std::size_t n, std::size_t stride,
     if (bin >= num_beams) bin = num_beams - 1;  // atan2 == pi exactly
     if (bin < 0) bin = 0;
     Beam& beam = scan.beams[static_cast<std::size_t>(bin)];
+    beam.seen = true;
+    if (!in_band) {
+      ++stats.out_of_band;
+      continue;
+    }
     if (r2 < min_range2) {
       ++stats.too_close;
       beam.blocked = true;
@@ -67,7 +73,13 @@ BeamScan project_to_beams(const Scalar* xyz, std::size_t n, std::size_t stride,
   const float max_range = static_cast<float>(config.max_range);
   for (Beam& beam : scan.beams) {
     if (!beam.has_return()) {
-      ++(beam.blocked ? stats.beams_blocked : stats.beams_clear);
+      if (beam.blocked) {
+        ++stats.beams_blocked;
+      } else if (find_unseen && !beam.seen) {
+        ++stats.beams_unseen;
+      } else {
+        ++stats.beams_clear;
+      }
       continue;
     }
     beam.range = std::sqrt(beam.range);
@@ -81,8 +93,8 @@ BeamScan project_to_beams(const Scalar* xyz, std::size_t n, std::size_t stride,
 }
 
 template BeamScan project_to_beams<double>(const double*, std::size_t, std::size_t,
-                                           const Eigen::Isometry3d&, const BeamScanConfig&);
+                                           const Eigen::Isometry3d&, const BeamScanConfig&, bool);
 template BeamScan project_to_beams<float>(const float*, std::size_t, std::size_t,
-                                          const Eigen::Isometry3d&, const BeamScanConfig&);
+                                          const Eigen::Isometry3d&, const BeamScanConfig&, bool);
 
 }  // namespace memnav

@@ -120,10 +120,10 @@ std::size_t OccupancyGrid::update_tracks(const Tracks& tracks) {
 
 IntegrateStats OccupancyGrid::integrate(const Eigen::Ref<const PointsXYZ>& points,
                                         const Eigen::Isometry3d& sensor_to_world,
-                                        const Tracks& tracks) {
+                                        const Tracks& tracks, bool empty_beams_clear) {
   // Eigen::Ref of a row-major N x 3 matrix may still carry an outer stride.
   return integrate_raw(points.data(), static_cast<std::size_t>(points.rows()),
-                       static_cast<std::size_t>(points.outerStride()), sensor_to_world, tracks);
+                       static_cast<std::size_t>(points.outerStride()), sensor_to_world, tracks, empty_beams_clear);
 }
 
 // The scratch window around the sensor: `side` x `side` cells from (x0, y0).
@@ -137,10 +137,10 @@ struct OccupancyGrid::ScanWindow {
 template <class Scalar>
 IntegrateStats OccupancyGrid::integrate_raw(const Scalar* xyz, std::size_t n, std::size_t stride,
                                             const Eigen::Isometry3d& sensor_to_world,
-                                            const Tracks& tracks) {
+                                            const Tracks& tracks, bool empty_beams_clear) {
   IntegrateStats stats;
   stats.cells_vacated = update_tracks(tracks);
-  const BeamScan scan = project_to_beams(xyz, n, stride, sensor_to_world, config_.beam_config());
+  const BeamScan scan = project_to_beams(xyz, n, stride, sensor_to_world, config_.beam_config(), !empty_beams_clear);
   stats.scan = scan.stats;
   const Eigen::Vector2i sensor_cell = cell_of(scan.origin);
   const ScanWindow win = scan_window(sensor_cell);
@@ -175,8 +175,10 @@ void OccupancyGrid::trace_beams(const BeamScan& scan, const Eigen::Vector2i& sen
   for (std::size_t i = 0; i < scan.beams.size(); ++i) {
     const Beam& beam = scan.beams[i];
     // Without a return a beam clears only when the sensor could see: not past something
-    // standing on it (blocked), not when the whole scan is dark (blinded).
-    if (!beam.has_return() && (beam.blocked || scan.stats.blinded)) continue;
+    // standing on it (blocked), not when the whole scan is dark (blinded), not where no
+    // ray went (unseen, when asked for: then `seen` is kept).
+    const bool unseen = scan.stats.beams_unseen > 0 && !beam.seen;
+    if (!beam.has_return() && (beam.blocked || scan.stats.blinded || unseen)) continue;
     const bool hit = beam.has_return() && beam.range <= config_.max_range;
     const Eigen::Vector2i end_cell = cell_of(beam_end(scan, i, hit));
     bresenham(sensor_cell.x(), sensor_cell.y(), end_cell.x(), end_cell.y(), [&](int cx, int cy) {
@@ -236,9 +238,9 @@ bool OccupancyGrid::vacated_this_cycle(int cx, int cy) const {
 }
 
 template IntegrateStats OccupancyGrid::integrate_raw<double>(const double*, std::size_t, std::size_t,
-                                                             const Eigen::Isometry3d&, const Tracks&);
+                                                             const Eigen::Isometry3d&, const Tracks&, bool);
 template IntegrateStats OccupancyGrid::integrate_raw<float>(const float*, std::size_t, std::size_t,
-                                                            const Eigen::Isometry3d&, const Tracks&);
+                                                            const Eigen::Isometry3d&, const Tracks&, bool);
 
 void OccupancyGrid::read_region(const CellBox& box, float* out, float unknown) const {
   if (box.empty()) return;

@@ -35,6 +35,9 @@ struct ScanStats {
   std::size_t beams_hit = 0;      ///< beams with a return within max_range
   std::size_t beams_clear = 0;    ///< beams with no return, or only beyond max_range
   std::size_t beams_blocked = 0;  ///< beams with only returns nearer than min_range: they clear nothing
+  /// Beams into which no point fell at any height, counted when asked for (see
+  /// project_to_beams): no ray covered them, so they clear nothing.
+  std::size_t beams_unseen = 0;
   /// Returns at any height at least min_range away, in the band or not (the floor counts).
   std::size_t seeing = 0;
   /// Fewer than min_scan_points seeing returns: something covers the sensor (a person
@@ -50,6 +53,8 @@ struct Beam {
   /// Something in the height band nearer than min_range: the sensor is blocked (a person
   /// standing over it), so the beam saw nothing beyond; without a return it clears nothing.
   bool blocked = false;
+  /// A point at some height fell into the beam (kept only when unseen beams are asked for).
+  bool seen = false;
   bool has_return() const { return range < kNoReturn; }
   static constexpr float kNoReturn = 3.0e38f;
 };
@@ -68,9 +73,13 @@ inline double beam_bearing(int i, int num_beams) {
 
 
 /// Bins points given in the sensor frame. `xyz` holds n points with `stride` values between
-/// consecutive points (3 for an N x 3 array, 4 for pcl::PointXYZ).
+/// consecutive points (3 for an N x 3 array, 4 for pcl::PointXYZ). With `find_unseen`
+/// every point, in the band or not, marks its beam seen: a de-skewed sweep taken while the
+/// robot turned against the spin leaves a sector no ray covered, whose empty beams must not
+/// count as seen free.
 template <class Scalar>
 BeamScan project_to_beams(const Scalar* xyz, std::size_t n, std::size_t stride,
-                          const Eigen::Isometry3d& sensor_to_world, const BeamScanConfig& config);
+                          const Eigen::Isometry3d& sensor_to_world, const BeamScanConfig& config,
+                          bool find_unseen = false);
 
 }  // namespace memnav

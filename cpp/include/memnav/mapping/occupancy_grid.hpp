@@ -109,15 +109,19 @@ class OccupancyGrid {
 
   /// Integrates one scan. `points` are in the sensor frame [m]; `sensor_to_world` maps
   /// them into the world frame; `tracks` are the people tracked at the scan time.
-  /// Order: vacate reset first (the people's old cells), then the scan's evidence.
+  /// Order: vacate reset first (the people's old cells), then the scan's evidence. A beam
+  /// without a return clears up to max_range; with `empty_beams_clear` false only where
+  /// some point, at any height, fell into it (a de-skewed sweep: see project_to_beams).
   IntegrateStats integrate(const Eigen::Ref<const PointsXYZ>& points,
-                           const Eigen::Isometry3d& sensor_to_world, const Tracks& tracks);
+                           const Eigen::Isometry3d& sensor_to_world, const Tracks& tracks,
+                           bool empty_beams_clear = true);
 
   /// Same as integrate() over raw memory: n points, `stride` scalars apart (4 for
   /// pcl::PointXYZ). See mapping/occupancy_grid_pcl.hpp for the PCL overload.
   template <class Scalar>
   IntegrateStats integrate_raw(const Scalar* xyz, std::size_t n, std::size_t stride,
-                               const Eigen::Isometry3d& sensor_to_world, const Tracks& tracks);
+                               const Eigen::Isometry3d& sensor_to_world, const Tracks& tracks,
+                               bool empty_beams_clear = true);
 
   /// Vacate reset alone: cells inside a track's disc last call and inside none now are
   /// reset to l_min. Returns the number of reset cells. integrate() calls it.
