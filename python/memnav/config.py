@@ -212,7 +212,7 @@ _PYTHON_SETTINGS = (
     _py("sim", "lidar_sweep", False, "", "the LiDAR takes each scan over its period (1 / sensor_rate) while the "
         "robot and the people move, each return in the sensor frame of its instant, and the navigator de-skews "
         "it (memnav.sweep); false: the whole scan at one instant"),
-    _py("sim", "contact_ends_episode", False, "", "the first static collision ends the episode as a failure, as a "
+    _py("sim", "contact_ends_episode", True, "", "the first static collision ends the episode as a failure, as a "
         "wall stops a real base (people still pass through the robot); false: the disc drives on through"),
     _py("sim", "body_height", 0.5, "m", "robot body height: static geometry starting below it can be hit", gt=0.0,
         le=10.0),
@@ -233,7 +233,7 @@ _PYTHON_SETTINGS = (
         ge=0.0, le=1.0),
     _py("sim", "camera_p_bleed", 0.2, "", "probability that a mask bleeds onto its neighbours", ge=0.0, le=1.0),
     _py("sim", "camera_bleed_px", 3, "px", "how far a bleeding mask spreads", ge=0, le=100),
-    _py("sim", "camera_masks", "exact", "", "exact: each visible person's silhouette, through the noise above; "
+    _py("sim", "camera_masks", "detector", "", "exact: each visible person's silhouette, through the noise above; "
         "detector: also a score per person that falls with its size in the image and the share of it hidden, "
         "which perception.segmenter_conf thresholds, and a ragged edge (memnav.sim.detector_masks)",
         choices=("exact", "detector")),

@@ -91,7 +91,7 @@ TEST(PersonWalk, ThePositionIsTheIntegralOfTheVelocityWithTurnsAndAWanderingPace
 
 TEST(PersonWalk, NoTurnTimeAndASteadyPaceWalkThePolylineAtConstantSpeed) {
   const std::vector<Vec2> route{Vec2(0.0, 0.0), Vec2(4.0, 0.0)};
-  const PersonWalk walk(route, 1.0, 0.0, PersonWalkConfig{}, 3);
+  const PersonWalk walk(route, 1.0, 0.0, turning(0.0), 3);
   EXPECT_NEAR((walk.at(1.0).position - Vec2(1.0, 0.0)).norm(), 0.0, 1e-15);
   EXPECT_NEAR((walk.at(5.0).position - Vec2(3.0, 0.0)).norm(), 0.0, 1e-15);
   EXPECT_NEAR((walk.at(5.0).velocity - Vec2(-1.0, 0.0)).norm(), 0.0, 1e-15);

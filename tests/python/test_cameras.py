@@ -15,8 +15,9 @@ EMPTY.geometry = _core.PolygonWorld([])
 
 
 def rig_of(count, p_miss, p_false, p_bleed, bleed_px):
+    """A rig of exact silhouettes through the given noise."""
     return CameraRig(SimConfig(cameras=count, camera_p_miss=p_miss, camera_p_false=p_false, camera_p_bleed=p_bleed,
-                               camera_bleed_px=bleed_px))
+                               camera_bleed_px=bleed_px, camera_masks="exact"))
 
 def project(frame, point_world):
     T = np.linalg.inv(frame.camera_to_world)

@@ -65,8 +65,14 @@ def test_lidar_in_the_hospital_sees_floor_walls_and_people(hospital):
     assert np.allclose(np.linalg.norm(scan.points[ahead, :2], axis=1).min(), 1.7, atol=0.05)
 
 
+def steady_walk():
+    """People who turn in no time at a steady pace."""
+    return MemnavConfig().replace("sim.person_turn_time", 0.0).replace("sim.person_speed_variation", 0.0) \
+        .sim.person_walk_config()
+
+
 def test_walker_follows_its_loop_at_its_speed():
-    w = Walker(Human(np.array([[0.0, 0.0], [4.0, 0.0]]), 1.0, 0.3), 0, 0.0)
+    w = Walker(Human(np.array([[0.0, 0.0], [4.0, 0.0]]), 1.0, 0.3), 0, 0.0, steady_walk())
     p0, v0 = w.state(0.0)
     p1, _ = w.state(1.0)
     assert np.allclose(p0, [0, 0]) and np.allclose(v0, [1, 0]) and np.allclose(p1, [1, 0])
@@ -75,9 +81,9 @@ def test_walker_follows_its_loop_at_its_speed():
     assert np.allclose(w.state(8.0)[0], [0, 0])
 
 
-def test_a_walker_turns_round_smoothly_when_given_a_turn_time():
-    sim = MemnavConfig().replace("sim.person_turn_time", 1.0).replace("sim.person_speed_variation", 0.1).sim
-    w = Walker(Human(np.array([[0.0, 0.0], [4.0, 0.0]]), 1.3, 0.3), 0, 0.0, sim.person_walk_config(), seed=5)
+def test_a_walker_turns_round_smoothly_by_default():
+    w = Walker(Human(np.array([[0.0, 0.0], [4.0, 0.0]]), 1.3, 0.3), 0, 0.0, MemnavConfig().sim.person_walk_config(),
+               seed=5)
     t = np.arange(0.0, 12.0, 0.01)
     v = np.array([w.state(s)[1] for s in t])
     x = np.array([w.state(s)[0][0] for s in t])
@@ -93,7 +99,7 @@ def test_a_walker_turns_round_smoothly_when_given_a_turn_time():
 
 def test_a_walker_on_legs_steps_with_the_distance_it_walks(hospital):
     body = MemnavConfig().replace("sim.person_legs", True).sim.person_body_config()
-    w = Walker(Human(np.array([[0.0, 0.0], [40.0, 0.0]]), 1.0, 0.3), 3, 0.0)
+    w = Walker(Human(np.array([[0.0, 0.0], [40.0, 0.0]]), 1.0, 0.3), 3, 0.0, steady_walk())
     assert [c.radius for c in w.cylinders(0.0, 1.7)] == [0.3]
     torso, left, right = w.cylinders(0.25 * body.stride, 1.7, body)  # a quarter cycle: mid-swing
     assert (torso.bottom, torso.height, left.height) == (body.hip_height, 1.7, body.hip_height)
@@ -118,16 +124,16 @@ def test_the_runner_puts_people_on_legs_when_asked(hospital):
     assert ep.metrics["detection"]["scans"] > 0
 
 
-def test_a_wall_contact_ends_the_episode_when_asked(hospital, monkeypatch):
+def test_a_wall_contact_ends_the_episode(hospital, monkeypatch):
     # A robot that drives straight ahead at full speed, whatever the navigator says.
     import memnav.sim.runner as runner
     monkeypatch.setattr(runner._EpisodeRun, "_held_to_limits", lambda self, cmd: _core.Command(1.0, 0.0))
     config = MemnavConfig().replace("sim.timeout", 30.0)
-    through = run_episode(hospital, "H1", seed=0, people=False, perception="sim-truth", config=config)
+    through = run_episode(hospital, "H1", seed=0, people=False, perception="sim-truth",
+                          config=config.replace("sim.contact_ends_episode", False))
     contact = through.metrics["first_static_contact"]
     assert contact is not None and through.metrics["end"] == "timeout"  # it drove on through the wall
-    stopped = run_episode(hospital, "H1", seed=0, people=False, perception="sim-truth",
-                          config=config.replace("sim.contact_ends_episode", True))
+    stopped = run_episode(hospital, "H1", seed=0, people=False, perception="sim-truth", config=config)
     m = stopped.metrics
     assert m["end"] == "static_collision" and not m["success"] and not m["timeout"]
     assert m["first_static_contact"] == contact

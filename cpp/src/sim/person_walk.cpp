@@ -35,7 +35,8 @@ PersonWalk::PersonWalk(const std::vector<Vec2>& waypoints, double speed, double 
     const Vec2 d = corners_[k + 1] - corners_[k];
     const double length = d.norm();
     // The direction's length rounded as numpy's BLAS vector norm rounds it (one fused
-    // multiply-add), with which the walks of the numbers in docs/ were computed.
+    // multiply-add): the steady walk of bench/ideal_sim.yaml is then to the bit the one its
+    // numbers in docs/ were measured with.
     const double norm = std::sqrt(std::fma(d.y(), d.y(), d.x() * d.x()));
     direction_.push_back(d / std::max(norm, 1e-12));
     cumulative_.push_back(cumulative_.back() + length);

@@ -27,8 +27,8 @@
 namespace memnav {
 
 struct PersonWalkConfig {
-  double turn_time = 0.0;
-  double speed_variation = 0.0;
+  double turn_time = 1.0;
+  double speed_variation = 0.1;
   double speed_period = 10.0;
   static const Settings<PersonWalkConfig>& settings();
   void validate() const { settings().check(*this); }
