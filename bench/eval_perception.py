@@ -1,7 +1,8 @@
 """End-to-end check of the people perception: every hospital scenario, 5 seeds,
 the memnav method (run_episode's default) with --perception fusion, lidar and sim-truth.
 
-    .venv/bin/python bench/eval_perception.py [--seeds 5] [--jobs 2] [--perceptions lidar fusion] [--set KEY=VALUE ...]
+    .venv/bin/python bench/eval_perception.py [--seeds 5] [--jobs 2] [--perceptions lidar fusion] [--config FILE]
+        [--set KEY=VALUE ...]
     .venv/bin/python bench/eval_perception.py --set sim.person_legs=true perception.leg_gap_max=0.8
 
 Per scenario: detection precision, recall and position / velocity RMSE of the published
@@ -23,12 +24,12 @@ PERCEPTIONS = ("fusion", "lidar", "sim-truth")
 
 
 def _one(task):
-    scenario, seed, perception, overrides = task
+    scenario, seed, perception, config_file, overrides = task
     from memnav.config import MemnavConfig
     from memnav.sim.runner import run_episode
     from memnav.sim.world import SimWorld
 
-    config = MemnavConfig().with_overrides(overrides)
+    config = (MemnavConfig.from_yaml(config_file) if config_file else MemnavConfig()).with_overrides(overrides)
     m = run_episode(SimWorld.builtin("hospital"), scenario, seed=seed, perception=perception, config=config).metrics
     keep = ("success", "collisions", "encounters", "static_collisions", "tortuosity", "time_to_goal", "detection")
     return scenario, seed, perception, {k: m.get(k) for k in keep}
@@ -74,12 +75,13 @@ def main() -> None:
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--scenarios", default="H1,H2,H3,H4,H5,H6")
     ap.add_argument("--perceptions", nargs="+", default=list(PERCEPTIONS), choices=PERCEPTIONS)
+    ap.add_argument("--config", help="YAML file of settings over the defaults (--set applies over it)")
     ap.add_argument("--set", nargs="+", default=[], metavar="KEY=VALUE",
                     help="config overrides, e.g. sim.person_legs=true (values are YAML)")
     ap.add_argument("--json", help="also write the raw results here")
     args = ap.parse_args()
     overrides = {key: yaml.safe_load(value) for key, value in (item.split("=", 1) for item in args.set)}
-    tasks = [(sc, seed, p, overrides) for sc in args.scenarios.split(",") for seed in range(args.seeds)
+    tasks = [(sc, seed, p, args.config, overrides) for sc in args.scenarios.split(",") for seed in range(args.seeds)
              for p in args.perceptions]
     tasks.sort(key=lambda t: t[2] != "fusion")  # the slow ones first, so the pool ends together
     with Pool(args.jobs) as pool:

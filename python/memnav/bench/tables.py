@@ -20,8 +20,9 @@ __all__ = ["TableGrid", "table_grid", "cell_summary", "cell_text", "write_table_
 
 LEGEND = """\
 - **Succ. %**: the share of episodes in which the robot came within `sim.goal_tolerance` of the goal before the
-  timeout without ever entering static geometry (the simulator has no contact physics; table.csv also gives the
-  share that reached the goal at all).
+  timeout without ever entering static geometry (by default the first static contact ends the episode, as a wall
+  stops a robot; with `sim.contact_ends_episode: false` the disc drives on, and table.csv also gives the share that
+  reached the goal at all).
 - **Coll./Enc. (%)**: collisions / encounters summed over the cell's episodes (their ratio in percent). An
   encounter starts when a person's true centre comes within `sim.encounter_radius` (3 m) of the robot's and ends
   beyond that radius plus `sim.encounter_hysteresis`; a collision is an encounter during which the discs touched.

@@ -2,9 +2,10 @@
 
 - reached: the robot came within ``goal_tolerance`` of the goal before the timeout.
 - success: reached without ever entering static geometry (``static_collisions`` 0). The
-  paper's simulator has contact physics, so a wall stops a robot there; ours lets the disc
-  pass unless ``sim.contact_ends_episode``, and a run that went through a wall to its goal
-  would not have reached it in Gazebo.
+  paper's simulator has contact physics, so a wall stops a robot there; ours ends the
+  episode at the first contact (``sim.contact_ends_episode``), or, with that off, lets the
+  disc pass, and a run that went through a wall to its goal would not have reached it in
+  Gazebo.
 - encounters: events. One starts at the step a person's true centre comes within
   ``encounter_radius`` (3 m) of the robot's true centre, and ends at the first step they
   are more than ``encounter_radius + encounter_hysteresis`` (3.5 m) apart; one person can
