@@ -1,7 +1,8 @@
 # The simulator with ideal sensors and people: each LiDAR scan taken at one instant and
 # every ray returning, camera masks that are exact silhouettes through the sim.camera_p_*
 # noise, people who turn in no time at a steady pace, and a robot that drives on through
-# a wall it touches. Some tables in docs/ were measured with it; their commands say so.
+# a wall it touches. Beside the defaults it shows what the simulator's realism costs a
+# method: memnav bench --config bench/ideal_sim.yaml (or memnav run --config ...).
 sim:
   lidar_sweep: false
   lidar_dropout_near: 0.0

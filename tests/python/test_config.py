@@ -265,3 +265,12 @@ def test_describe_lists_every_key_with_its_range():
         assert f"| {s.name} | " in table
     assert "| grid.resolution | 0.05 | m | (0, 1] m | cell side |" in table
     assert "| perception.mode | fusion |  | fusion | lidar | external |" in table.replace("\\|", "|")
+
+
+def test_the_ideal_simulator_file_loads_and_turns_the_realism_off():
+    from pathlib import Path
+    ideal = MemnavConfig.from_yaml(Path(__file__).parents[2] / "bench" / "ideal_sim.yaml").sim
+    default = MemnavConfig().sim
+    assert (default.camera_masks, default.contact_ends_episode, default.person_turn_time) == ("detector", True, 1.0)
+    assert (ideal.camera_masks, ideal.contact_ends_episode, ideal.person_turn_time, ideal.person_speed_variation,
+            ideal.lidar_sweep, ideal.lidar_dropout_far) == ("exact", False, 0.0, 0.0, False, 0.0)

@@ -34,9 +34,9 @@ PersonWalk::PersonWalk(const std::vector<Vec2>& waypoints, double speed, double 
   for (std::size_t k = 0; k < segments; ++k) {
     const Vec2 d = corners_[k + 1] - corners_[k];
     const double length = d.norm();
-    // The direction's length rounded as numpy's BLAS vector norm rounds it (one fused
-    // multiply-add): the steady walk of bench/ideal_sim.yaml is then to the bit the one its
-    // numbers in docs/ were measured with.
+    // The direction's length is rounded with one fused multiply-add, as numpy's BLAS vector
+    // norm rounds it. The tables in docs/ were measured with this rounding, and the closed
+    // loop turns a change of one ulp in where a person stands into other episodes.
     const double norm = std::sqrt(std::fma(d.y(), d.y(), d.x() * d.x()));
     direction_.push_back(d / std::max(norm, 1e-12));
     cumulative_.push_back(cumulative_.back() + length);
