@@ -11,6 +11,7 @@ BeamScan project_to_beams(const Scalar* xyz, std::size_t n, std::size_t stride,
   const int num_beams = config.num_beams;
   scan.beams.assign(static_cast<std::size_t>(num_beams), Beam{Beam::kNoReturn, 0.0f, 0.0f});
   scan.origin = sensor_to_world.translation().head<2>();
+  scan.unseen_found = find_unseen;
   ScanStats& stats = scan.stats;
   stats.points_in = n;
 

@@ -29,17 +29,28 @@ Eigen::Matrix2d rotation(double yaw) {
   return r;
 }
 
+// The sweep's motion from its start to its end as a twist in the start frame: the motion is
+// the inverse of `start`, its rotation -start.yaw.
+struct SweepTwist {
+  explicit SweepTwist(const Pose2& start)
+      : start(start),
+        turn(-start.yaw),
+        velocity(twist_translation(turn).inverse() * (rotation(-start.yaw) * (-start.position))) {}
+
+  // The twist scaled by `fraction`, applied from the start pose.
+  Pose2 at(double fraction) const {
+    const Vec2 step = twist_translation(fraction * turn) * (fraction * velocity);
+    return Pose2{start.position + rotation(start.yaw) * step, start.yaw + fraction * turn};
+  }
+
+  Pose2 start;
+  double turn;
+  Vec2 velocity;
+};
+
 }  // namespace
 
-Pose2 sweep_pose(const Pose2& start, double fraction) {
-  // The motion from start to end, in the start frame, is the inverse of `start`; its twist
-  // (rotation -start.yaw) scaled by `fraction` is applied from the start pose.
-  const double turn = -start.yaw;
-  const Vec2 travel = rotation(-start.yaw) * (-start.position);
-  const Vec2 velocity = twist_translation(turn).inverse() * travel;
-  const Vec2 step = twist_translation(fraction * turn) * (fraction * velocity);
-  return Pose2{start.position + rotation(start.yaw) * step, start.yaw + fraction * turn};
-}
+Pose2 sweep_pose(const Pose2& start, double fraction) { return SweepTwist(start).at(fraction); }
 
 PointsXYZ deskew(const Eigen::Ref<const PointsXYZ>& points, const Eigen::Ref<const Eigen::VectorXd>& fraction,
                  const Pose2& start) {
@@ -47,6 +58,7 @@ PointsXYZ deskew(const Eigen::Ref<const PointsXYZ>& points, const Eigen::Ref<con
     throw std::invalid_argument("deskew: " + std::to_string(fraction.size()) + " times for " +
                                 std::to_string(points.rows()) + " points");
   }
+  const SweepTwist twist(start);
   PointsXYZ out(points.rows(), 3);
   double last = -1.0;
   Eigen::Matrix2d r = Eigen::Matrix2d::Identity();
@@ -58,7 +70,7 @@ PointsXYZ deskew(const Eigen::Ref<const PointsXYZ>& points, const Eigen::Ref<con
                                   ", outside [0, 1]");
     }
     if (f != last) {  // the points of one bearing share their instant
-      const Pose2 pose = sweep_pose(start, f);
+      const Pose2 pose = twist.at(f);
       r = rotation(pose.yaw);
       t = pose.position;
       last = f;

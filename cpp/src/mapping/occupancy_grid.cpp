@@ -176,8 +176,8 @@ void OccupancyGrid::trace_beams(const BeamScan& scan, const Eigen::Vector2i& sen
     const Beam& beam = scan.beams[i];
     // Without a return a beam clears only when the sensor could see: not past something
     // standing on it (blocked), not when the whole scan is dark (blinded), not where no
-    // ray went (unseen, when asked for: then `seen` is kept).
-    const bool unseen = scan.stats.beams_unseen > 0 && !beam.seen;
+    // ray went (unseen, when asked for).
+    const bool unseen = scan.unseen_found && !beam.seen;
     if (!beam.has_return() && (beam.blocked || scan.stats.blinded || unseen)) continue;
     const bool hit = beam.has_return() && beam.range <= config_.max_range;
     const Eigen::Vector2i end_cell = cell_of(beam_end(scan, i, hit));

@@ -61,6 +61,7 @@ struct Beam {
 
 struct BeamScan {
   Vec2 origin = Vec2::Zero();  ///< sensor position in the world xy plane [m]
+  bool unseen_found = false;   ///< beams' `seen` was kept (project_to_beams' find_unseen)
   std::vector<Beam> beams;     ///< beam i covers bearings [-pi + i*2pi/N, -pi + (i+1)*2pi/N)
   ScanStats stats;
 };
