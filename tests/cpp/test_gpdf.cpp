@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "memnav/field/circle_field.hpp"
 #include "memnav/field/gpdf.hpp"
@@ -167,6 +168,26 @@ TEST(Gpdf, BatchQueriesMatchSingleQueries) {
     EXPECT_NEAR(d[k], v.distance, 1e-14);
     EXPECT_NEAR((g.row(k).transpose() - v.gradient).norm(), 0.0, 1e-14);
   }
+}
+
+TEST(Gpdf, FirstOrderGivesEvaluatesDistanceAndGradientExactly) {
+  // The controller's rollouts and look-ahead rows read first_order() where the stage
+  // tests and the heading barrier read evaluate(): both must see the same field, to the bit.
+  const PointsXY pts = l_shape(40);
+  const Gpdf f(pts);
+  std::vector<Vec2> queries = {{1.0, 1.0}, {-1.0, 0.5}, {0.5, -0.2}, {3.0, 3.0}, {150.0, -80.0}, {0.3, 0.3}};
+  for (Eigen::Index i = 0; i < pts.rows(); i += 9) queries.push_back(pts.row(i).transpose());
+  for (const Vec2& q : queries) {
+    const FieldValue full = f.evaluate(q);
+    const FieldValue first = f.first_order(q);
+    EXPECT_EQ(first.distance, full.distance) << q.transpose();
+    EXPECT_EQ(first.gradient, full.gradient) << q.transpose();
+    EXPECT_TRUE(first.hessian.isZero(0.0));
+  }
+  const CircleField circle(Vec2(1.0, 2.0), 0.3);
+  const Vec2 q(2.0, 2.5);
+  EXPECT_EQ(circle.first_order(q).gradient, circle.evaluate(q).gradient);
+  EXPECT_EQ(circle.first_order(q).distance, circle.evaluate(q).distance);
 }
 
 TEST(Gpdf, RejectsBadInput) {

@@ -12,7 +12,7 @@ BarrierValue evaluate_barrier(const DistanceField& field, const Vec2& obstacle_v
   BarrierValue out;
   if (config.form == BarrierForm::LookAhead) {
     const double a = config.lookahead;
-    const FieldValue f = field.evaluate(s.position() + a * e);
+    const FieldValue f = field.first_order(s.position() + a * e);
     out.h = f.distance - (config.robot_radius + a) - margin;
     // d p_a / dt = [e, a e_perp] u; the obstacle moving at v_o moves the field with it.
     out.lg_h << f.gradient.dot(e), a * f.gradient.dot(e_perp);

@@ -18,7 +18,7 @@ constexpr double kMinStep = 0.02;       // rollout step on the shortest boundari
 
 Vec2 project_to_isoline(const DistanceField& field, Vec2 x, double level, int steps) {
   for (int i = 0; i < steps; ++i) {
-    const FieldValue v = field.evaluate(x);
+    const FieldValue v = field.first_order(x);
     const double g2 = v.gradient.squaredNorm();
     if (g2 < 1e-12) break;
     const double error = v.distance - level;
@@ -42,8 +42,8 @@ int Guidance::obstructing_field(const FieldSet& fields, const Vec2& robot, const
     if (at_robot > config_.activation_range || at_robot >= best_distance) continue;
     // Only the part of the segment near the cluster can pass within `clearance` of it:
     // clip it to the points' bounding box grown by clearance plus a field-error allowance.
-    const Vec2 lo = entries[i].points.colwise().minCoeff().transpose().array() - kReach - config_.clearance;
-    const Vec2 hi = entries[i].points.colwise().maxCoeff().transpose().array() + kReach + config_.clearance;
+    const Vec2 lo = entries[i].points_lo.array() - kReach - config_.clearance;
+    const Vec2 hi = entries[i].points_hi.array() + kReach + config_.clearance;
     // From one sample spacing ahead: the robot's own clearance is the CBF's business.
     double t0 = std::min(1.0, kSampleSpacing / std::max(segment.norm(), 1e-12)), t1 = 1.0;
     for (int axis = 0; axis < 2 && t0 <= t1; ++axis) {
@@ -98,7 +98,7 @@ Rollout roll_out(const DistanceField& f, const Vec2& start, double level, double
     e = p / norm;
     x += beta * e;
     for (int k = 0; k < kCorrections; ++k) {
-      const FieldValue v = f.evaluate(x);
+      const FieldValue v = f.first_order(x);
       const double g2 = v.gradient.squaredNorm();
       if (g2 < 1e-12) return r;
       x -= (v.distance - level) * v.gradient / g2;

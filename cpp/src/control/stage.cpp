@@ -65,18 +65,29 @@ void bin_points(const FieldSet& fields, const Barriers& barriers, const Vec2& at
   // blocks[b * bins + bin]: barrier b (its lowest entry index) has a point nearer than
   // d_confined in that bin.
   std::vector<char> blocks(entries.size() * bins, 0);
+  std::vector<double> dist;
+  std::vector<int> bin_of;
   for (std::size_t k = 0; k < entries.size(); ++k) {
     const int barrier = barriers.of_entry[k];
     if (barrier < 0) continue;
+    // Distances and bins first, in a loop without branches that the compiler vectorises;
+    // then the per-bin minimum, which must go point by point.
+    const PointsXY& pts = entries[k].points;
+    const auto n = static_cast<std::size_t>(pts.rows());
+    dist.resize(n);
+    bin_of.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec2 d = pts.row(static_cast<Eigen::Index>(i)).transpose() - at;
+      dist[i] = d.norm();
+      bin_of[i] = bearing_bin(d, config.bins);
+    }
     char* row = blocks.data() + static_cast<std::size_t>(barrier) * bins;
-    for (Eigen::Index i = 0; i < entries[k].points.rows(); ++i) {
-      const Vec2 p = entries[k].points.row(i).transpose();
-      const double d = (p - at).norm();
-      const auto bin = static_cast<std::size_t>(bearing_bin(p - at, config.bins));
-      row[bin] |= d < config.d_confined;
-      if (d < out.d_bin[bin]) {
-        out.d_bin[bin] = d;
-        out.nearest[bin] = p;
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto bin = static_cast<std::size_t>(bin_of[i]);
+      row[bin] |= dist[i] < config.d_confined;
+      if (dist[i] < out.d_bin[bin]) {
+        out.d_bin[bin] = dist[i];
+        out.nearest[bin] = pts.row(static_cast<Eigen::Index>(i)).transpose();
         out.owner[bin] = static_cast<int>(k);
       }
     }
@@ -250,7 +261,7 @@ StageDecision StageSelector::select(const FieldSet& fields, const UnicycleState&
   const auto& entries = fields.entries();
   for (std::size_t i = 0; i < entries.size(); ++i) {
     if (entries[i].kind != FieldKind::Dynamic) continue;
-    const FieldValue f = entries[i].field->evaluate(p);
+    const FieldValue f = entries[i].field->first_order(p);
     // grad_{p_c} d = -grad_p d: the obstacle closes in when grad_p d . v_obs > v_close.
     if (f.distance < config_.r_close && f.gradient.dot(entries[i].velocity) > config_.v_close) {
       out.stage = Stage::Dynamic;

@@ -19,6 +19,15 @@ double extent(const PointsXY& points) {
   return (points.colwise().maxCoeff() - points.colwise().minCoeff()).norm();
 }
 
+// The entry's training points and their bounding box, which the controller's tests of
+// which clusters come near which read every cycle.
+void set_points(FieldEntry& e, const PointsXY& points) {
+  e.points = points;
+  if (points.rows() == 0) return;
+  e.points_lo = points.colwise().minCoeff().transpose();
+  e.points_hi = points.colwise().maxCoeff().transpose();
+}
+
 }  // namespace
 
 FieldSet FieldSet::from_scene(const Scene& scene, const Tracks& tracks, const FieldSetConfig& config,
@@ -36,7 +45,7 @@ FieldSet FieldSet::from_scene(const Scene& scene, const Tracks& tracks, const Fi
     e.kind = kind;
     e.id = id;
     e.velocity = velocity;
-    e.points = set.points;
+    set_points(e, set.points);
     e.boundary_length = set.boundary_length;
     e.boundary_hash = set.boundary_hash;
     const auto hit = cache.find(set.boundary_hash);
@@ -73,7 +82,7 @@ void FieldSet::add_gpdf(FieldKind kind, int id, const PointsXY& points, double b
   e.kind = kind;
   e.id = id;
   e.velocity = velocity;
-  e.points = points;
+  set_points(e, points);
   e.boundary_length = boundary_length;
   e.boundary_hash = hash_points(points);
   e.field = std::make_shared<Gpdf>(points, config);

@@ -142,7 +142,11 @@ double Gpdf::distance(const Vec2& q) const {
   return t.shift - config_.length_scale * std::log(t.sum) + config_.offset;
 }
 
-FieldValue Gpdf::evaluate(const Vec2& q) const {
+FieldValue Gpdf::evaluate(const Vec2& q) const { return evaluate_at(q, true); }
+
+FieldValue Gpdf::first_order(const Vec2& q) const { return evaluate_at(q, false); }
+
+FieldValue Gpdf::evaluate_at(const Vec2& q, bool with_hessian) const {
   Terms& t = query_scratch();
   compute_terms(q, t);
   FieldValue v;
@@ -153,7 +157,7 @@ FieldValue Gpdf::evaluate(const Vec2& q) const {
     const Vec2 u(t.dx[nearest] * inv, t.dy[nearest] * inv);
     v.distance = r_min + config_.offset;
     v.gradient = u;
-    v.hessian = (Eigen::Matrix2d::Identity() - u * u.transpose()) * inv;
+    if (with_hessian) v.hessian = (Eigen::Matrix2d::Identity() - u * u.transpose()) * inv;
     return v;
   }
   const double l = config_.length_scale;
@@ -163,6 +167,7 @@ FieldValue Gpdf::evaluate(const Vec2& q) const {
   v.distance = t.shift - l * std::log(t.sum) + config_.offset;
   // grad d = sum a_i u_i / S
   v.gradient = Vec2((t.a * ux).sum(), (t.a * uy).sum()) * inv_s;
+  if (!with_hessian) return v;
   // H = M / S + g g^T / L, M = sum a_i [(-1/L - 1/r_i) u_i u_i^T + I / r_i]
   const Eigen::ArrayXd c = t.a * (-1.0 / l - t.inv_r);
   const double mxx = (c * ux.square()).sum() + (t.a * t.inv_r).sum();
@@ -206,7 +211,7 @@ void Gpdf::distance_gradient(const Eigen::Ref<const PointsXY>& queries, Eigen::V
 }
 
 Vec2 Gpdf::normal(const Vec2& q) const {
-  const Vec2 g = evaluate(q).gradient;
+  const Vec2 g = first_order(q).gradient;
   const double norm = g.norm();
   if (norm > 1e-12) return g / norm;
   // The query sits on a training point (or where the directions cancel exactly): take the

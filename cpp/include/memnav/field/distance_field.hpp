@@ -20,6 +20,13 @@ class DistanceField {
   virtual ~DistanceField() = default;
   /// Distance, gradient and Hessian together (cheaper than three calls).
   virtual FieldValue evaluate(const Vec2& q) const = 0;
+  /// evaluate()'s distance and gradient, bit for bit, without the Hessian (left zero): for
+  /// the callers that need only those, at less cost.
+  virtual FieldValue first_order(const Vec2& q) const {
+    FieldValue v = evaluate(q);
+    v.hessian.setZero();
+    return v;
+  }
   virtual double distance(const Vec2& q) const = 0;
   /// Distance and gradient for each row of `queries`.
   virtual void distance_gradient(const Eigen::Ref<const PointsXY>& queries, Eigen::VectorXd& distance,
@@ -40,7 +47,7 @@ class DistanceField {
     }
   }
 
-  Vec2 gradient(const Vec2& q) const { return evaluate(q).gradient; }
+  Vec2 gradient(const Vec2& q) const { return first_order(q).gradient; }
   Eigen::Matrix2d hessian(const Vec2& q) const { return evaluate(q).hessian; }
   /// Unit vector along the gradient (away from the obstacle).
   virtual Vec2 normal(const Vec2& q) const = 0;

@@ -37,6 +37,8 @@ struct FieldEntry {
   std::shared_ptr<const DistanceField> field;
   bool is_circle = false;
   PointsXY points;                    ///< GPDF training points [m] (empty for circles)
+  Vec2 points_lo = Vec2::Zero();      ///< lower corner of the points' bounding box [m] (circles: zero)
+  Vec2 points_hi = Vec2::Zero();      ///< upper corner [m]
   Vec2 center = Vec2::Zero();         ///< circles [m]
   double radius = 0.0;                ///< circles [m]
   double boundary_length = 0.0;       ///< [m]; 2 pi r for circles

@@ -57,6 +57,7 @@ class Gpdf final : public DistanceField {
   explicit Gpdf(const Eigen::Ref<const PointsXY>& points, const GpdfConfig& config = GpdfConfig{});
 
   FieldValue evaluate(const Vec2& q) const override;
+  FieldValue first_order(const Vec2& q) const override;
   double distance(const Vec2& q) const override;
   void distance_gradient(const Eigen::Ref<const PointsXY>& queries, Eigen::VectorXd& distance,
                          PointsXY& gradient) const override;
@@ -74,6 +75,7 @@ class Gpdf final : public DistanceField {
  private:
   struct Terms;  // per-point quantities of one query
   void compute_terms(const Vec2& q, Terms& t) const;
+  FieldValue evaluate_at(const Vec2& q, bool with_hessian) const;
   static Terms& query_scratch();
   double log_sum_exp_shift(double qx, double qy, const Eigen::ArrayXd& r) const;
 
