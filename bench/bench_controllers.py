@@ -7,7 +7,9 @@ Each method (``memnav.sim.methods.METHODS``) drives the same scenarios with peop
 seconds of simulated time. Its controller's ``step`` (one control period) and
 ``observe`` (one scan) are timed from Python around the call, so every method pays the
 same binding overhead; the table gives the median and p99 [us] over all the steps, and
-the median's ratio to the paper's MCBF-QP (``mcbf``) measured in the same run.
+the median's ratio to the paper's MCBF-QP (``mcbf``) measured in the same run. Beside
+them, where the controller is C++, the step as the C++ controller times itself
+(``total_us`` or ``step_us`` of its output): what a C++ control loop pays.
 """
 
 from __future__ import annotations
@@ -28,9 +30,9 @@ from controller_probe import ControllerProbe, probed
 class _Timed(ControllerProbe):
     """A controller whose step and observe calls are timed [us]."""
 
-    def __init__(self, inner, steps: list, observes: list):
+    def __init__(self, inner, steps: list, observes: list, inside: list):
         super().__init__(inner)
-        self.steps, self.observes = steps, observes
+        self.steps, self.observes, self.inside = steps, observes, inside
 
     def observe(self, view):
         t0 = time.perf_counter()
@@ -41,16 +43,26 @@ class _Timed(ControllerProbe):
         t0 = time.perf_counter()
         out = self.inner.step(pose, velocity, target, stamp)
         self.steps.append((time.perf_counter() - t0) * 1e6)
+        own = getattr(out.diagnostics, "total_us", getattr(out.diagnostics, "step_us", None))
+        if own is not None:
+            self.inside.append(own)
         return out
 
 
-def time_method(method: str, scenarios: list, timeout: float) -> tuple[list, list]:
-    steps, observes = [], []
+def time_method(method: str, scenarios: list, timeout: float) -> tuple[list, list, list]:
+    steps, observes, inside = [], [], []
     config = MemnavConfig().replace("sim.timeout", timeout)
-    with probed(lambda controller: _Timed(controller, steps, observes)):
+    with probed(lambda controller: _Timed(controller, steps, observes, inside)):
         for world, scenario in scenarios:
             run_episode(world, scenario, method=method, seed=0, config=config, perception="sim-truth")
-    return steps, observes
+    return steps, observes, inside
+
+
+def percentiles(values: list) -> str:
+    """'median | p99' [us], or dashes where the controller does not time itself."""
+    if not values:
+        return "- | -"
+    return f"{np.median(values):.0f} | {np.percentile(values, 99):.0f}"
 
 
 def main() -> None:
@@ -64,11 +76,12 @@ def main() -> None:
     base = np.median(rows["mcbf"][0])
     print(f"control step per method, {', '.join(args.scenarios)} with people, seed 0, sim-truth, "
           f"up to {args.timeout:g} s each\n")
-    print("| method | steps | step median [us] | step p99 [us] | median / mcbf | observe median [us] | observe p99 [us] |")
-    print("|---|---|---|---|---|---|---|")
-    for m, (steps, observes) in rows.items():
-        print(f"| {m} | {len(steps)} | {np.median(steps):.0f} | {np.percentile(steps, 99):.0f} | "
-              f"{np.median(steps) / base:.2f} | {np.median(observes):.0f} | {np.percentile(observes, 99):.0f} |")
+    print("| method | steps | step median [us] | step p99 [us] | median / mcbf | C++ step median [us] | C++ step p99 [us] "
+          "| observe median [us] | observe p99 [us] |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for m, (steps, observes, inside) in rows.items():
+        print(f"| {m} | {len(steps)} | {percentiles(steps)} | {np.median(steps) / base:.2f} | {percentiles(inside)} | "
+              f"{percentiles(observes)} |")
 
 
 if __name__ == "__main__":

@@ -37,8 +37,8 @@ BarrierParams StageConfig::params(Stage stage) const {
 
 namespace {
 
-int bearing_bin(const Vec2& d, int bins) {
-  const double bearing = fast_atan2(static_cast<float>(d.y()), static_cast<float>(d.x()));
+inline int bearing_bin(double dx, double dy, int bins) {
+  const double bearing = fast_atan2(static_cast<float>(dy), static_cast<float>(dx));
   return std::clamp(static_cast<int>((bearing + M_PI) / (2.0 * M_PI / bins)), 0, bins - 1);
 }
 
@@ -47,10 +47,20 @@ int bearing_bin(const Vec2& d, int bins) {
 bool Confinement::hides(const Vec2& at, const Vec2& target) const {
   if (d_bin.empty()) return false;
   const Vec2 d = target - at;
-  return d_bin[static_cast<std::size_t>(bearing_bin(d, static_cast<int>(d_bin.size())))] < d.norm();
+  return d_bin[static_cast<std::size_t>(bearing_bin(d.x(), d.y(), static_cast<int>(d_bin.size())))] < d.norm();
 }
 
 namespace {
+
+// The distance from `at` and the bearing bin of each of `points`, in passes without
+// branches that the compiler vectorises.
+void distances_and_bins(const PointsXY& points, const Vec2& at, int bins, Eigen::ArrayXd& dist, Eigen::ArrayXi& bin) {
+  const Eigen::ArrayXd dx = points.col(0).array() - at.x();
+  const Eigen::ArrayXd dy = points.col(1).array() - at.y();
+  dist = (dx.square() + dy.square()).sqrt();
+  bin.resize(points.rows());
+  for (Eigen::Index i = 0; i < points.rows(); ++i) bin[i] = bearing_bin(dx[i], dy[i], bins);
+}
 
 // d_bin, the point giving it and that point's FieldSet entry, for each of the bearing
 // bins around `at`; and the barrier that blocks the most bins on its own (a point nearer
@@ -65,29 +75,20 @@ void bin_points(const FieldSet& fields, const Barriers& barriers, const Vec2& at
   // blocks[b * bins + bin]: barrier b (its lowest entry index) has a point nearer than
   // d_confined in that bin.
   std::vector<char> blocks(entries.size() * bins, 0);
-  std::vector<double> dist;
-  std::vector<int> bin_of;
+  Eigen::ArrayXd dist;
+  Eigen::ArrayXi bin_of;
   for (std::size_t k = 0; k < entries.size(); ++k) {
     const int barrier = barriers.of_entry[k];
     if (barrier < 0) continue;
-    // Distances and bins first, in a loop without branches that the compiler vectorises;
-    // then the per-bin minimum, which must go point by point.
     const PointsXY& pts = entries[k].points;
-    const auto n = static_cast<std::size_t>(pts.rows());
-    dist.resize(n);
-    bin_of.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      const Vec2 d = pts.row(static_cast<Eigen::Index>(i)).transpose() - at;
-      dist[i] = d.norm();
-      bin_of[i] = bearing_bin(d, config.bins);
-    }
+    distances_and_bins(pts, at, config.bins, dist, bin_of);
     char* row = blocks.data() + static_cast<std::size_t>(barrier) * bins;
-    for (std::size_t i = 0; i < n; ++i) {
+    for (Eigen::Index i = 0; i < pts.rows(); ++i) {
       const auto bin = static_cast<std::size_t>(bin_of[i]);
       row[bin] |= dist[i] < config.d_confined;
       if (dist[i] < out.d_bin[bin]) {
         out.d_bin[bin] = dist[i];
-        out.nearest[bin] = pts.row(static_cast<Eigen::Index>(i)).transpose();
+        out.nearest[bin] = pts.row(i).transpose();
         out.owner[bin] = static_cast<int>(k);
       }
     }

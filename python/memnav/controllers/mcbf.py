@@ -32,5 +32,6 @@ class McbfLocalController:
     def step(self, pose, velocity, target, stamp: float) -> ControlStep:
         fields = self._fields.core.advanced(stamp - self._fields_stamp)
         out = self.controller.step(pose, velocity, target, fields)
-        return ControlStep(out.command.v, out.command.omega, out.outcome, out.solver_status, out.stage,
+        command = out.command
+        return ControlStep(command.v, command.omega, out.outcome, out.solver_status, out.stage,
                            out.decision.temporary_goal, out)
