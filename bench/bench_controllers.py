@@ -62,7 +62,7 @@ def percentiles(values: list) -> str:
     """'median | p99' [us], or dashes where the controller does not time itself."""
     if not values:
         return "- | -"
-    return f"{np.median(values):.0f} | {np.percentile(values, 99):.0f}"
+    return " | ".join(f"{x:.0f}" if x >= 10 else f"{x:.1f}" for x in (np.median(values), np.percentile(values, 99)))
 
 
 def main() -> None:

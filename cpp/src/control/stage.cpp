@@ -204,9 +204,14 @@ double passage_width(const FieldSet& fields, const Vec2& at, const Vec2& directi
       }
     }
   }
+  // The closest pair from different clusters, by a sweep along x: once two points lie
+  // farther apart in x than the best pair so far, so do all the points after them.
+  std::sort(inside.begin(), inside.end(), [](const auto& a, const auto& b) { return a.second.x() < b.second.x(); });
   double best2 = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < inside.size(); ++i) {
     for (std::size_t j = i + 1; j < inside.size(); ++j) {
+      const double dx = inside[j].second.x() - inside[i].second.x();
+      if (dx * dx >= best2) break;
       if (inside[i].first == inside[j].first) continue;
       best2 = std::min(best2, (inside[i].second - inside[j].second).squaredNorm());
     }

@@ -122,7 +122,7 @@ PointsXY Gpdf::points() const {
   return out;
 }
 
-void Gpdf::compute_terms(const Vec2& q, Terms& t) const {
+void Gpdf::compute_terms(const Vec2& q, Terms& t, bool derivatives) const {
   const double inv_l = 1.0 / config_.length_scale;
   t.dx = q.x() - px_;
   t.dy = q.y() - py_;
@@ -130,12 +130,12 @@ void Gpdf::compute_terms(const Vec2& q, Terms& t) const {
   t.shift = log_sum_exp_shift(q.x(), q.y(), t.r);
   t.a = weights_.array() * (inv_l * (t.shift - t.r)).exp();
   t.sum = t.a.sum();
-  t.inv_r = (t.r > kMinRange).select(t.r.inverse(), 0.0);
+  if (derivatives) t.inv_r = (t.r > kMinRange).select(t.r.inverse(), 0.0);
 }
 
 double Gpdf::distance(const Vec2& q) const {
   Terms& t = query_scratch();
-  compute_terms(q, t);
+  compute_terms(q, t, /*derivatives=*/false);
   // Negative weights can make the latent mean non-positive far from a set that has
   // interior points; the nearest-point distance is then the only sound answer.
   if (!(t.sum > 0.0)) return t.r.minCoeff() + config_.offset;
@@ -148,7 +148,7 @@ FieldValue Gpdf::first_order(const Vec2& q) const { return evaluate_at(q, false)
 
 FieldValue Gpdf::evaluate_at(const Vec2& q, bool with_hessian) const {
   Terms& t = query_scratch();
-  compute_terms(q, t);
+  compute_terms(q, t, /*derivatives=*/true);
   FieldValue v;
   if (!(t.sum > 0.0)) {
     Eigen::Index nearest = 0;
@@ -217,7 +217,7 @@ Vec2 Gpdf::normal(const Vec2& q) const {
   // The query sits on a training point (or where the directions cancel exactly): take the
   // direction from the nearest point that is not at the query.
   Terms& t = query_scratch();
-  compute_terms(q, t);
+  compute_terms(q, t, /*derivatives=*/false);
   Eigen::Index best = -1;
   for (Eigen::Index i = 0; i < t.r.size(); ++i) {
     if (t.r[i] > kMinRange && (best < 0 || t.r[i] < t.r[best])) best = i;

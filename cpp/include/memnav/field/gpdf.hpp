@@ -74,7 +74,8 @@ class Gpdf final : public DistanceField {
 
  private:
   struct Terms;  // per-point quantities of one query
-  void compute_terms(const Vec2& q, Terms& t) const;
+  // The per-point terms at q; with `derivatives` also 1 / r_i, which only the gradient needs.
+  void compute_terms(const Vec2& q, Terms& t, bool derivatives) const;
   FieldValue evaluate_at(const Vec2& q, bool with_hessian) const;
   static Terms& query_scratch();
   double log_sum_exp_shift(double qx, double qy, const Eigen::ArrayXd& r) const;
