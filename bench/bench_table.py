@@ -3,11 +3,14 @@
     .venv/bin/python bench/bench_table.py                      # 2 methods x 2 scenarios x 1 seed, fusion
     .venv/bin/python bench/bench_table.py --jobs 4 --ray       # also 4 workers, and the Ray backend
     .venv/bin/python bench/bench_table.py --methods memnav mcbf cbf --scenarios H1 H6 W1 --seeds 2
+    .venv/bin/python bench/bench_table.py --methods all --scenarios all --seeds 5 --perception sim-truth \
+        --timeout 120 --no-serial-bench                        # the whole table, as docs/bench.md has it
 
 The same episodes (``memnav.bench.make_plan``) run four ways: a plain loop over
 ``run_episode`` in this process (the reference), ``run_bench`` serially (its own cost:
 trajectory files, episodes.jsonl, tables and figure), ``run_bench`` with a process pool
-of ``--jobs`` workers, and with ``--ray`` as tasks on a local Ray instance of that many
+of ``--jobs`` workers (``--no-serial-bench`` leaves out the serial ``run_bench``, which on
+a whole table only repeats the loop's hours), and with ``--ray`` as tasks on a local Ray instance of that many
 CPUs. Each table-run also starts the workers and writes the outputs, so its wall time is
 what a user waits. The episodes must come out the same every way (the seeds are in the
 tasks); the script says whether they do.
@@ -60,17 +63,20 @@ def same_episodes(reference: dict, other: dict) -> bool:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--methods", nargs="+", default=["memnav", "mcbf"])
-    parser.add_argument("--scenarios", nargs="+", default=["H6", "W1"])
+    parser.add_argument("--methods", nargs="+", default=["memnav", "mcbf"], help="method names, or all")
+    parser.add_argument("--scenarios", nargs="+", default=["H6", "W1"], help="scenario ids, or all")
     parser.add_argument("--seeds", type=int, default=1)
     parser.add_argument("--perception", default="fusion")
     parser.add_argument("--timeout", type=float, default=20.0, help="episode timeout [s] (default: %(default)s)")
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("--ray", action="store_true", help="also the Ray backend on a local instance")
+    parser.add_argument("--no-serial-bench", action="store_true", help="leave out memnav bench --jobs 1")
     args = parser.parse_args()
+    methods = None if args.methods == ["all"] else args.methods  # make_plan's None: every one
+    scenarios = None if args.scenarios == ["all"] else args.scenarios
     config = MemnavConfig().replace("sim.timeout", args.timeout)
     with tempfile.TemporaryDirectory() as tmp:
-        plan = make_plan(methods=args.methods, scenario_ids=args.scenarios, seeds=args.seeds,
+        plan = make_plan(methods=methods, scenario_ids=scenarios, seeds=args.seeds,
                          perception=args.perception, config=config, out=tmp)
         n = len(plan.tasks)
         print(f"{n} episodes: {' '.join(args.methods)} x {' '.join(args.scenarios)} x {args.seeds} seed(s), "
@@ -78,12 +84,13 @@ def main() -> None:
               f"{os.getloadavg()[0]:.1f}\n")
         loop_s, reference = serial_loop(plan)
         rows = [("serial loop over run_episode", loop_s, True)]
-        runs = [("memnav bench --jobs 1", {"jobs": 1}), (f"memnav bench --jobs {args.jobs}", {"jobs": args.jobs})]
+        runs = [] if args.no_serial_bench else [("memnav bench --jobs 1", {"jobs": 1})]
+        runs.append((f"memnav bench --jobs {args.jobs}", {"jobs": args.jobs}))
         if args.ray:
             runs.append((f"memnav bench --backend ray --jobs {args.jobs}", {"jobs": args.jobs, "backend": "ray"}))
         for k, (name, kwargs) in enumerate(runs):
             out = os.path.join(tmp, f"run{k}")
-            plan_k = make_plan(methods=args.methods, scenario_ids=args.scenarios, seeds=args.seeds,
+            plan_k = make_plan(methods=methods, scenario_ids=scenarios, seeds=args.seeds,
                                perception=args.perception, config=config, out=out)
             wall, lines = table_run(plan_k, out, **kwargs)
             rows.append((name, wall, same_episodes(reference, lines)))
