@@ -79,7 +79,8 @@ def main() -> None:
         plan = make_plan(methods=methods, scenario_ids=scenarios, seeds=args.seeds,
                          perception=args.perception, config=config, out=tmp)
         n = len(plan.tasks)
-        print(f"{n} episodes: {' '.join(args.methods)} x {' '.join(args.scenarios)} x {args.seeds} seed(s), "
+        names = (lambda attr: " ".join(dict.fromkeys(getattr(t, attr) for t in plan.tasks)))
+        print(f"{n} episodes: {names('method')} x {names('scenario')} x {args.seeds} seed(s), "
               f"--perception {args.perception}, --timeout {args.timeout:g} s, {os.cpu_count()} CPUs, load average "
               f"{os.getloadavg()[0]:.1f}\n")
         loop_s, reference = serial_loop(plan)

@@ -1,10 +1,13 @@
 #include "memnav/perception/cross_validation.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 
 namespace memnav {
@@ -56,56 +59,133 @@ BandPoints gather_band(const PointsXYZ& points, const LidarDetections& lidar) {
   return band;
 }
 
+// The band points in the world frame.
+struct BandInWorld {
+  const BandPoints& band;
+  Eigen::Matrix3d R;
+  Vec3 t;
+  Vec3 operator()(Eigen::Index b) const { return R * band.row(b).transpose() + t; }
+};
+
 // What projecting the band points into the cameras gave.
 struct Projection {
   std::vector<int> seen, in_mask;                      // per cluster: points some camera sees, and inside a person mask
   std::vector<Eigen::Index> best_point;                // per mask: band point nearest its centroid in pixels, -1 none
-  std::vector<std::vector<Eigen::Index>> mask_points;  // per mask: band points inside it
+  std::vector<std::vector<Eigen::Index>> mask_points;  // per mask: band points inside it, as its person's
 };
 
-Projection project(const BandPoints& band, const LidarDetections& lidar, const std::vector<PinholeCamera>& cameras,
-                   const std::vector<InstanceMask>& masks,
-                   const std::vector<std::vector<std::size_t>>& masks_of_camera,
-                   CrossCheckResult& out) {
-  Projection pr;
-  pr.seen.assign(lidar.clusters.size(), 0);
-  pr.in_mask.assign(lidar.clusters.size(), 0);
-  pr.best_point.assign(masks.size(), -1);
-  pr.mask_points.resize(masks.size());
-  std::vector<double> best(masks.size(), std::numeric_limits<double>::infinity());
-  const Eigen::Index n = band.rows();
-  const auto n_points = static_cast<std::size_t>(n);
-  std::vector<std::uint8_t> any_camera(n_points, 0), any_mask(n_points, 0);
+// Every band point inside some camera's image (`any_camera`), and per mask the band points
+// inside it with their squared pixel distance to its centroid.
+void points_in_masks(const BandPoints& band, const std::vector<PinholeCamera>& cameras,
+                     const std::vector<InstanceMask>& masks, const std::vector<std::vector<std::size_t>>& masks_of_camera,
+                     std::vector<std::uint8_t>& any_camera, std::vector<std::vector<std::pair<Eigen::Index, double>>>& in,
+                     CrossCheckResult& out) {
   Eigen::Matrix<double, Eigen::Dynamic, 2> uvs;
   std::vector<std::uint8_t> inside;
   for (std::size_t k = 0; k < cameras.size(); ++k) {
     cameras[k].project(band, uvs, inside);
-    for (Eigen::Index b = 0; b < n; ++b) {
-      const auto i = static_cast<std::size_t>(b);
-      if (!inside[i]) continue;
+    for (Eigen::Index b = 0; b < band.rows(); ++b) {
+      if (!inside[static_cast<std::size_t>(b)]) continue;
       const Vec2 uv = uvs.row(b).transpose();
-      any_camera[i] = 1;
+      any_camera[static_cast<std::size_t>(b)] = 1;
       ++out.projected;
       for (const std::size_t m : masks_of_camera[k]) {
-        if (!masks[m].contains(uv)) continue;
-        any_mask[i] = 1;
-        pr.mask_points[m].push_back(b);
-        const double d = (uv - masks[m].centroid()).squaredNorm();
-        if (d < best[m]) {
-          best[m] = d;
-          pr.best_point[m] = b;
-        }
+        if (masks[m].contains(uv)) in[m].emplace_back(b, (uv - masks[m].centroid()).squaredNorm());
       }
     }
   }
-  for (std::size_t i = 0; i < n_points; ++i) {
-    const int cluster = lidar.point_cluster[i];
-    if (cluster < 0) continue;
-    const auto c = static_cast<std::size_t>(cluster);
-    pr.seen[c] += any_camera[i];
-    pr.in_mask[c] += any_mask[i];
+}
+
+// The person a mask shows, as the LiDAR sees them: the nearest candidate of which the mask
+// holds at least min_mask_points points and the share tau of those some camera sees. The
+// share keeps a person in front, whose edge the mask overlaps, from passing for the mask's
+// own person. None when no candidate qualifies (a person the geometry merged into a wall).
+struct MaskPerson {
+  bool found = false;
+  Vec2 centre = Vec2::Zero();  // world xy [m]
+  double behind = std::numeric_limits<double>::infinity();  // range [m] past which points lie behind them
+  double half_angle = 0.0;     // [rad] half the bearing extent of their disc
+};
+
+MaskPerson mask_person(const CrossCheckConfig& c, const LidarDetections& lidar, const BandInWorld& world,
+                       const std::vector<int>& seen, const std::vector<std::pair<Eigen::Index, double>>& in) {
+  std::vector<int> count(lidar.clusters.size(), 0);
+  for (const auto& [b, d2] : in) {
+    const int cluster = lidar.point_cluster[static_cast<std::size_t>(b)];
+    if (cluster >= 0) ++count[static_cast<std::size_t>(cluster)];
   }
-  for (std::size_t m = 0; m < masks.size(); ++m) out.masks[m].points = static_cast<int>(pr.mask_points[m].size());
+  MaskPerson person;
+  for (const int k : lidar.candidates()) {
+    const auto i = static_cast<std::size_t>(k);
+    if (count[i] < c.min_mask_points || count[i] < c.tau * seen[i]) continue;
+    const CircleFit& circle = lidar.clusters[i].circle;
+    const double range = (circle.center - world.t.head<2>()).norm();
+    if (person.found && range - circle.radius + c.mask_depth >= person.behind) continue;
+    person.found = true;
+    person.centre = circle.center;
+    person.behind = range - circle.radius + c.mask_depth;
+    person.half_angle = std::asin(std::min(1.0, circle.radius / std::max(range, circle.radius)));
+  }
+  return person;
+}
+
+// Where a band point inside a person's mask lies against that person.
+enum class InMask { OnPerson, HiddenBehind, Beside };
+
+// On the person (not farther than `behind`); else hidden behind them from the camera (within
+// their bearing extent: the LiDAR saw it between their legs), or beside them, where the
+// camera saw past the edge that the mask overhangs.
+InMask place_in_mask(const MaskPerson& person, const Vec2& sensor, const Vec2& point) {
+  const Vec2 ray = point - sensor;
+  if (ray.norm() <= person.behind) return InMask::OnPerson;
+  const Vec2 to_person = (person.centre - sensor).normalized();
+  const double off = std::acos(std::clamp(ray.normalized().dot(to_person), -1.0, 1.0));
+  return off <= person.half_angle ? InMask::HiddenBehind : InMask::Beside;
+}
+
+// Per cluster, how many of its band points `flags` marks.
+std::vector<int> count_per_cluster(const LidarDetections& lidar, const std::vector<std::uint8_t>& flags) {
+  std::vector<int> count(lidar.clusters.size(), 0);
+  for (std::size_t i = 0; i < flags.size(); ++i) {
+    const int cluster = lidar.point_cluster[i];
+    if (cluster >= 0) count[static_cast<std::size_t>(cluster)] += flags[i];
+  }
+  return count;
+}
+
+Projection project(const CrossCheckConfig& c, const BandPoints& band, const BandInWorld& world,
+                   const LidarDetections& lidar, const std::vector<PinholeCamera>& cameras,
+                   const std::vector<InstanceMask>& masks,
+                   const std::vector<std::vector<std::size_t>>& masks_of_camera, CrossCheckResult& out) {
+  const auto n_points = static_cast<std::size_t>(band.rows());
+  std::vector<std::uint8_t> any_camera(n_points, 0), any_mask(n_points, 0), hidden(n_points, 0);
+  std::vector<std::vector<std::pair<Eigen::Index, double>>> in(masks.size());
+  points_in_masks(band, cameras, masks, masks_of_camera, any_camera, in, out);
+  const std::vector<int> seen_before = count_per_cluster(lidar, any_camera);
+  Projection pr;
+  pr.best_point.assign(masks.size(), -1);
+  pr.mask_points.resize(masks.size());
+  const Vec2 sensor = world.t.head<2>();
+  for (std::size_t m = 0; m < masks.size(); ++m) {
+    const MaskPerson person = mask_person(c, lidar, world, seen_before, in[m]);
+    double best = std::numeric_limits<double>::infinity();
+    for (const auto& [b, d2] : in[m]) {
+      const InMask where = place_in_mask(person, sensor, world(b).head<2>());
+      hidden[static_cast<std::size_t>(b)] |= where == InMask::HiddenBehind;
+      if (where != InMask::OnPerson) continue;
+      any_mask[static_cast<std::size_t>(b)] = 1;
+      pr.mask_points[m].push_back(b);
+      if (d2 < best) {
+        best = d2;
+        pr.best_point[m] = b;
+      }
+    }
+    out.masks[m].points = static_cast<int>(pr.mask_points[m].size());
+  }
+  // A point hidden behind one mask's person and on no mask's person no camera saw.
+  for (std::size_t i = 0; i < n_points; ++i) any_camera[i] &= static_cast<std::uint8_t>(!(hidden[i] && !any_mask[i]));
+  pr.seen = count_per_cluster(lidar, any_camera);
+  pr.in_mask = count_per_cluster(lidar, any_mask);
   return pr;
 }
 
@@ -132,6 +212,7 @@ struct Evidence {
   const std::vector<PinholeCamera>& cameras;
   const std::vector<InstanceMask>& masks;
   const BandPoints& band;
+  const BandInWorld& world;
   const Projection& projection;
 };
 
@@ -165,14 +246,6 @@ std::vector<int> suppress_false_positives(const CrossCheckConfig& c, const Evide
   }
   return detection_of_cluster;
 }
-
-// The band points in the world frame.
-struct BandInWorld {
-  const BandPoints& band;
-  Eigen::Matrix3d R;
-  Vec3 t;
-  Vec3 operator()(Eigen::Index b) const { return R * band.row(b).transpose() + t; }
-};
 
 // Of the first `count` detections, the one nearest p within max_distance (the last of
 // equals); -1 for none.
@@ -232,9 +305,9 @@ int merge_or_add(const CrossCheckConfig& c, const Vec2& centre, std::size_t kept
 }
 
 // False-negative recovery, after the suppression has left its kept candidates in `out`.
-void recover_false_negatives(const CrossCheckConfig& c, const Evidence& e, const Eigen::Matrix4d& sensor_to_world,
-                             const std::vector<int>& detection_of_cluster, CrossCheckResult& out) {
-  const BandInWorld world{e.band, sensor_to_world.topLeftCorner<3, 3>(), sensor_to_world.topRightCorner<3, 1>()};
+void recover_false_negatives(const CrossCheckConfig& c, const Evidence& e, const std::vector<int>& detection_of_cluster,
+                             CrossCheckResult& out) {
+  const BandInWorld& world = e.world;
   const std::size_t kept_candidates = out.detections.size();
   std::vector<int> merged_count;  // per recovered detection: masks merged into it
   for (std::size_t m = 0; m < e.masks.size(); ++m) {
@@ -270,10 +343,11 @@ CrossCheckResult CrossValidator::run(const PointsXYZ& points, const Eigen::Matri
       person_masks_of_cameras(cameras, masks, config_.person_class);
   out.masks.resize(masks.size());
   const BandPoints band = gather_band(points, lidar);
-  const Projection projection = project(band, lidar, cameras, masks, masks_of_camera, out);
-  const Evidence evidence{lidar, cameras, masks, band, projection};
+  const BandInWorld world{band, sensor_to_world.topLeftCorner<3, 3>(), sensor_to_world.topRightCorner<3, 1>()};
+  const Projection projection = project(config_, band, world, lidar, cameras, masks, masks_of_camera, out);
+  const Evidence evidence{lidar, cameras, masks, band, world, projection};
   const std::vector<int> detection_of_cluster = suppress_false_positives(config_, evidence, out);
-  recover_false_negatives(config_, evidence, sensor_to_world, detection_of_cluster, out);
+  recover_false_negatives(config_, evidence, detection_of_cluster, out);
   return out;
 }
 

@@ -8,6 +8,11 @@
 //   merged into a wall) adds p_image, its point whose pixel lies nearest the mask's pixel
 //   centroid. The mask centroid, not the centroid of the points inside, because a mask that
 //   bleeds past the person's outline takes in points far behind it.
+// A mask shows the nearest person in it. Its points more than `mask_depth` behind the
+// nearest candidate in it are not on that person: within the person's bearing extent the
+// person hides them from the camera (the LiDAR saw them between the legs), and they count
+// as seen by no camera; beside it the camera saw them past the edge the mask overhangs, and
+// they count as seen and outside the mask.
 // A recovered person is placed by a circle of `person_radius` through the mask's points
 // near p_image (the arc the LiDAR saw of it). A mask whose width, at the depth of its
 // p_image, is no person's adds nothing: too wide, p_image is on the wall behind a person
@@ -31,6 +36,7 @@ struct CrossCheckConfig {
   double match_distance = 0.6;
   double merge_distance = 0.6;
   double person_radius = 0.3;
+  double mask_depth = 1.0;
   double min_person_width = 0.25;
   double max_person_width = 1.2;
   static const Settings<CrossCheckConfig>& settings();
@@ -54,6 +60,10 @@ inline const Settings<CrossCheckConfig>& CrossCheckConfig::settings() {
             "recovered detections this close are one person (camera seams)")
       .real(MEMNAV_MEMBER(CrossCheckConfig, person_radius), "m", Range().gt(0.0).le(3.0),
             "radius of a person recovered from a mask")
+      .real(MEMNAV_MEMBER(CrossCheckConfig, mask_depth), "m", Range().gt(0.0).le(100.0),
+            "a mask's points farther than this behind the near side of the nearest candidate in it are not on that "
+            "person: hidden by them from the camera (within their bearing extent) or seen past the mask's edge "
+            "(beside them); a person's depth with the legs apart in a stride, and the circle fit's error")
       .real(MEMNAV_MEMBER(CrossCheckConfig, min_person_width), "m", Range().ge(0.0).le(10.0),
             "a mask narrower than this at its p_image's depth (and not cut by the image side) recovers no one",
             "< perception.max_person_width")
