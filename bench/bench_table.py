@@ -19,6 +19,7 @@ tasks); the script says whether they do.
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import tempfile
 import time
@@ -55,10 +56,25 @@ def untimed(metrics: dict, keys) -> dict:
             for k in keys if k not in TIMING}
 
 
-def same_episodes(reference: dict, other: dict) -> bool:
-    """Whether every episode has the reference's metrics, wall-clock times aside."""
-    return reference.keys() == other.keys() and all(
-        untimed(reference[key], reference[key]) == untimed(other[key], reference[key]) for key in reference)
+def same_value(a, b) -> bool:
+    """Equal, with NaN equal to NaN (a metric undefined in both)."""
+    if isinstance(a, dict) and isinstance(b, dict):
+        return a.keys() == b.keys() and all(same_value(a[k], b[k]) for k in a)
+    if isinstance(a, float) and isinstance(b, float) and math.isnan(a) and math.isnan(b):
+        return True
+    return a == b
+
+
+def differing(reference: dict, other: dict) -> list:
+    """The episodes whose metrics, wall-clock times aside, differ from the reference's (or
+    that one side lacks), each with the names of the metrics that differ."""
+    out = [(key, ["missing"]) for key in reference.keys() ^ other.keys()]
+    for key in reference.keys() & other.keys():
+        ref, oth = untimed(reference[key], reference[key]), untimed(other[key], reference[key])
+        names = [k for k in ref if not same_value(ref[k], oth.get(k))]
+        if names:
+            out.append((key, names))
+    return sorted(out, key=str)
 
 
 def main() -> None:
@@ -94,7 +110,10 @@ def main() -> None:
             plan_k = make_plan(methods=methods, scenario_ids=scenarios, seeds=args.seeds,
                                perception=args.perception, config=config, out=out)
             wall, lines = table_run(plan_k, out, **kwargs)
-            rows.append((name, wall, same_episodes(reference, lines)))
+            diff = differing(reference, lines)
+            rows.append((name, wall, not diff))
+            for key, names in diff[:10]:
+                print(f"{name}: {key} differs from the serial loop in {', '.join(names)}")
     load = os.getloadavg()[0]
     shared = " (more than the CPUs: other work shared them)" if load > os.cpu_count() else ""
     print(f"load average at the end: {load:.1f}{shared}\n")

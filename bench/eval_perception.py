@@ -3,7 +3,7 @@ the memnav method (run_episode's default) with --perception fusion, lidar and si
 
     .venv/bin/python bench/eval_perception.py [--seeds 5] [--jobs 2] [--perceptions lidar fusion] [--config FILE]
         [--set KEY=VALUE ...]
-    .venv/bin/python bench/eval_perception.py --set sim.person_legs=true perception.leg_gap_max=0.8
+    .venv/bin/python bench/eval_perception.py --set sim.person_legs=false perception.leg_gap_max=0   # cylinders
 
 Per scenario: detection precision, recall and position / velocity RMSE of the published
 tracks against the truth (memnav.eval.detection_score), and success, collisions per encounter

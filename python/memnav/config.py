@@ -160,8 +160,9 @@ _PYTHON_SETTINGS = (
         ("r_v", 0.1, "s^2/m^2", "R on the speed", {"ge": 0.0, "le": 1e6}),
         ("r_omega", 0.02, "s^2/rad^2", "R on the turn rate", {"ge": 0.0, "le": 1e6}),
         ("ipopt_max_iter", 2000, "", "IPOPT iteration limit", {"ge": 1, "le": 100000}),
-        ("ipopt_max_cpu_time", 0.1, "s", "IPOPT CPU-time limit, so a hard solve cannot stall the control loop "
-         "(memnav's; one MPC step)", {"gt": 0.0, "le": 100.0}),
+        ("ipopt_max_cpu_time", 10.0, "s", "IPOPT CPU-time limit, a guard against a runaway solve on a robot. A limit "
+         "that binds makes a run depend on how busy the machine is, so the default lies far above the solves that "
+         "ipopt_max_iter allows and the benchmark stays reproducible", {"gt": 0.0, "le": 100.0}),
         ("ipopt_acceptable_tol", 1e-3, "", "IPOPT acceptable_tol and acceptable_obj_change_tol", {"gt": 0.0, "le": 1.0}),
         ("grid_size", 14.0, "m", "side of the square local grid around the robot (for_simulation.launch)",
          {"gt": 0.0, "le": 100.0}),
@@ -217,7 +218,7 @@ _PYTHON_SETTINGS = (
     _py("sim", "body_height", 0.5, "m", "robot body height: static geometry starting below it can be hit", gt=0.0,
         le=10.0),
     _py("sim", "person_height", 1.7, "m", "people are this tall", gt=0.0, le=10.0),
-    _py("sim", "person_legs", False, "", "people as a torso on two legs that swing with the gait (the "
+    _py("sim", "person_legs", True, "", "people as a torso on two legs that swing with the gait (the "
         "sim.person_* shape keys), as a 3-D LiDAR sees them; false: one cylinder of the person's radius"),
     _py("sim", "encounter_radius", 3.0, "m", "an encounter starts when a person comes this close (true centres)",
         gt=0.0, le=100.0),

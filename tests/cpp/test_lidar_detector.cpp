@@ -48,16 +48,16 @@ TEST(LidarDetector, AWalkerOnLegsIsOneCircleWhereItStandsNearAndFar) {
     Rng rng(5);
     const Vec2 center(range, 0.2);
     const LidarScan scan = scene.scan(PolygonWorld({}), walker(center), rng);
-    LidarDetectorConfig cfg;
-    cfg.leg_gap_max = 0.8;
-    LidarDetector detector(cfg);
+    LidarDetector detector;
     const LidarDetections& out = detector.detect(scan.points, scene.sensor_to_world());
     const std::vector<int> c = out.candidates();
     ASSERT_EQ(c.size(), 1u) << "range " << range;
     EXPECT_LT((out.clusters[static_cast<std::size_t>(c[0])].circle.center - center).norm(), 0.15) << "range " << range;
     if (range < 1.5) {
       // Without leg pairs the two legs alone are no person.
-      EXPECT_TRUE(LidarDetector().detect(scan.points, scene.sensor_to_world()).candidates().empty());
+      LidarDetectorConfig single_arcs;
+      single_arcs.leg_gap_max = 0.0;
+      EXPECT_TRUE(LidarDetector(single_arcs).detect(scan.points, scene.sensor_to_world()).candidates().empty());
     }
   }
 }
@@ -68,9 +68,7 @@ TEST(LidarDetector, TwoPostsFartherApartThanAStrideAreNoLegPair) {
   Rng rng(6);
   const std::vector<Cylinder> posts = {Cylinder{Vec2(3.0, -0.6), 0.05, 1.0, 1}, Cylinder{Vec2(3.0, 0.6), 0.05, 1.0, 2}};
   const LidarScan scan = scene.scan(PolygonWorld({}), posts, rng);
-  LidarDetectorConfig cfg;
-  cfg.leg_gap_max = 0.8;
-  LidarDetector detector(cfg);
+  LidarDetector detector;
   EXPECT_TRUE(detector.detect(scan.points, scene.sensor_to_world()).candidates().empty());
 }
 
@@ -100,6 +98,7 @@ TEST(LidarDetector, ClustersEqualPclEuclideanClusterExtraction) {
   LidarDetectorConfig cfg;
   cfg.cluster_tolerance = 0.17;  // 3.4 cells: no pair sits exactly at the tolerance
   cfg.min_cluster_cells = 1;
+  cfg.leg_gap_max = 0.0;  // the clustering alone: leg pairs would join small groups afterwards
   LidarDetector detector(cfg);
   std::mt19937 gen(11);
   std::uniform_int_distribution<int> cell(-60, 59);

@@ -85,7 +85,7 @@ def test_python_only_keys_reject_values_outside_their_range(s):
 def test_people_on_legs_need_their_hips_below_their_height():
     with pytest.raises(ConfigError, match=r"sim.person_hip_height \(1.8 m\) must be below sim.person_height"):
         MemnavConfig().with_overrides({"sim.person_legs": True, "sim.person_hip_height": 1.8})
-    assert MemnavConfig().with_overrides({"sim.person_hip_height": 1.8}).sim.person_legs is False
+    assert MemnavConfig().with_overrides({"sim.person_legs": False, "sim.person_hip_height": 1.8}).sim.person_hip_height == 1.8
 
 
 @pytest.mark.parametrize("owner, member, value, message", [

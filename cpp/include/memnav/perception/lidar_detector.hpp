@@ -5,7 +5,7 @@
 // Circle-like groups of a person's size are the geometric candidates p_geo; line-like and
 // other groups are static structure. A walking person is not one clean arc to a 3-D LiDAR:
 // below the hips it sees two legs, behind the torso's front arc or, near the robot where
-// the rings pass under the torso, alone. With leg_gap_max > 0, a group that fits no circle
+// the rings pass under the torso, alone. With leg_gap_max > 0 (the default), a group that fits no circle
 // as a whole is tried again by its front surface (the cells nearest the sensor at each
 // bearing), then as a leg pair: two small separate arcs at most leg_gap_max apart, in one
 // group or in two.
@@ -38,7 +38,7 @@ struct LidarDetectorConfig {
   double line_ratio = 2.0;
   double line_rms_max = 0.04;
   double leg_width_max = 0.3;
-  double leg_gap_max = 0.0;
+  double leg_gap_max = 0.8;
   double leg_pair_radius = 0.3;
   static const Settings<LidarDetectorConfig>& settings();
   void validate() const;
@@ -69,8 +69,8 @@ inline const Settings<LidarDetectorConfig>& LidarDetectorConfig::settings() {
       .real(MEMNAV_MEMBER(LidarDetectorConfig, leg_width_max), "m", Range().gt(0.0).le(2.0),
             "widest arc that can be one leg")
       .real(MEMNAV_MEMBER(LidarDetectorConfig, leg_gap_max), "m", Range().ge(0.0).le(3.0),
-            "two leg arcs at most this far apart (centre to centre) are one person (0.8 for people on legs); 0: "
-            "people are single arcs, and groups that fit no circle are not tried again")
+            "two leg arcs at most this far apart (centre to centre) are one person: a stride's reach between a "
+            "walker's knees; 0: people are single arcs, and groups that fit no circle are not tried again")
       .real(MEMNAV_MEMBER(LidarDetectorConfig, leg_pair_radius), "m", Range().gt(0.0).le(3.0),
             "radius of a person seen as a leg pair: the torso above the legs is wider than they are");
   return table;
