@@ -229,3 +229,20 @@ def test_cli_perception_choices(tmp_path, capsys):
     assert main(["run", "--scenario", "H6", "--perception", "fusion", "--no-cameras", "--timeout", "2",
                  "--no-progress", "--out", str(tmp_path)]) == 2
     assert "needs the cameras" in capsys.readouterr().err
+
+
+def test_perception_variants_are_scored_on_the_episodes_own_sensor_data():
+    # A variant with the navigator's own settings sees the same scans and masks, so it
+    # scores exactly as the navigator's perception; one that demands a whole candidate in a
+    # mask (tau 1) keeps fewer people; sim-truth has no perception to compare with.
+    config = MemnavConfig().replace("sim.timeout", 4.0)
+    ep = run_episode(SimWorld.builtin("hospital"), "H6", perception="fusion", config=config,
+                     perception_variants={"same": config, "strict": config.replace("perception.tau", 1.0)})
+    own, variants = ep.metrics["detection"], ep.metrics["detection_variants"]
+    assert own["true_positives"] > 20
+    for key in ("true_positives", "false_positives", "missed", "visible"):
+        assert variants["same"][key] == own[key]
+    assert variants["strict"]["true_positives"] < own["true_positives"]
+    with pytest.raises(ValueError, match="sim-truth"):
+        run_episode(SimWorld.builtin("hospital"), "H6", perception="sim-truth", config=config,
+                    perception_variants={"same": config})

@@ -23,6 +23,7 @@ from .. import _core
 from ..config import MemnavConfig
 from ..eval.detection_score import DetectionScore
 from ..eval.metrics import episode_metrics
+from ..eval.perception_variants import PerceptionVariants
 from .methods import method_config
 from ..geometry import pose_matrix
 from ..navigator import Navigator
@@ -135,9 +136,10 @@ class _EpisodeRun:
     navigator under test, and the records. ``step(k)`` runs control period k."""
 
     def __init__(self, world: SimWorld, sc, method: str, seed: int, cfg: MemnavConfig, people: bool,
-                 frame_every: float | None, cameras: CameraRig | None, perception: str):
+                 frame_every: float | None, cameras: CameraRig | None, perception: str,
+                 variants: PerceptionVariants | None = None):
         self.world, self.sc, self.method, self.seed, self.cfg = world, sc, method, int(seed), cfg
-        self.perception, self.cameras = perception, cameras
+        self.perception, self.cameras, self.variants = perception, cameras, variants
         sim = cfg.sim
         self.dt = cfg.control.dt
         self.scan_every = max(1, int(round(1.0 / (sim.sensor_rate * self.dt))))
@@ -218,7 +220,7 @@ class _EpisodeRun:
         if update.route is not None:
             self.rec.plan_ms.append(update.route.plan_ms)
         if self.perception != "sim-truth":
-            self._score_perception(scan, update, pos, people_now)
+            self._score_perception(scan, update, pos, people_now, sensor_pose, t)
         self.rec.last_hits = _world_hits(scan, pos, self.state.theta)
 
     def _lidar_scan(self, t: float, pos: np.ndarray, cylinders: list, people_now: list):
@@ -254,17 +256,23 @@ class _EpisodeRun:
         the most people is kept."""
         shot = self.cameras.render(self.world, cylinders, self.state.x, self.state.y, self.state.theta, self.rng)
         if self.perception == "fusion":
-            self.nav.update_images(shot, self.pinholes, t, sensor_pose)
+            update = self.nav.update_images(shot, self.pinholes, t, sensor_pose)
+            if self.variants is not None:
+                self.variants.set_masks(update.masks, self.pinholes, t, sensor_pose)
         seen = sum(len(f.truth_ids) for f in shot)
         if self.rec.camera_snapshot is None or seen > self.rec.camera_seen:
             self.rec.camera_snapshot, self.rec.camera_seen = shot, seen
 
-    def _score_perception(self, scan, update, pos: np.ndarray, people_now: list) -> None:
+    def _score_perception(self, scan, update, pos: np.ndarray, people_now: list, sensor_pose: np.ndarray,
+                          t: float) -> None:
         self.rec.perception_ms.append(update.perception_ms)
         self.rec.fallback_scans += self.perception == "fusion" and update.perception != "fusion"
         centres = [p for p, _ in people_now]
+        velocities = [v for _, v in people_now]
         visible = _visible_people(scan, [w.id for w in self.walkers], centres, self.cfg, pos)
-        self.score.add(centres, [v for _, v in people_now], visible, self.nav.tracks)
+        self.score.add(centres, velocities, visible, self.nav.tracks)
+        if self.variants is not None:
+            self.variants.update(scan.points, sensor_pose, t, centres, velocities, visible)
 
     def _held_to_limits(self, cmd) -> _core.Command:
         """The robot's response: the command held to the velocity and acceleration limits."""
@@ -303,6 +311,8 @@ class _EpisodeRun:
         if self.perception != "sim-truth":
             metrics["detection"] = {**self.score.summary(), "perception_ms": _median_p99(rec.perception_ms),
                                     "fallback_scans": int(rec.fallback_scans)}
+        if self.variants is not None:
+            metrics["detection_variants"] = self.variants.summaries()
         return metrics
 
     def episode(self) -> Episode:
@@ -321,22 +331,28 @@ class _EpisodeRun:
 def run_episode(world: SimWorld, scenario_id: str, method: str = "memnav", seed: int = 0,
                 config: MemnavConfig | None = None, people: bool = True, progress: bool = False,
                 frame_every: float | None = None, cameras: CameraRig | None = None,
-                perception: str = "fusion") -> Episode:
+                perception: str = "fusion", perception_variants: dict | None = None) -> Episode:
     """Runs one scenario to the goal or the timeout (``config.sim.timeout``).
 
     ``people=False`` removes the humans (the static sanity check); ``frame_every`` [s]
     keeps snapshots (robot, people, LiDAR hits in the world, local fields) for
     the animation. ``perception``: "fusion", "lidar" or "sim-truth" (see the module's
     docstring). The ``cameras`` rig (a default one for fusion) renders at the sensor rate,
-    and the frame set that saw the most people is kept. Raises ValueError for a start or
-    goal inside an obstacle.
+    and the frame set that saw the most people is kept. ``perception_variants``
+    (``{name: MemnavConfig}``, with ``perception`` "fusion" or "lidar") are other perception
+    settings scored on this episode's own scans and masks beside the navigator's, which alone
+    steers (``memnav.eval.perception_variants``): ``metrics["detection_variants"]``. Raises
+    ValueError for a start or goal inside an obstacle, and for variants with ``sim-truth``.
     """
     cfg = _config_for(method, perception, config if config is not None else MemnavConfig())
     if perception == "fusion" and cameras is None:
         cameras = CameraRig(cfg.sim)
     sc = world.scenario(scenario_id)
     _check_start_and_goal(world, sc, cfg)
-    run = _EpisodeRun(world, sc, method, seed, cfg, people, frame_every, cameras, perception)
+    if perception_variants and perception == "sim-truth":
+        raise ValueError("perception_variants need the navigator's own perception (fusion or lidar), not sim-truth")
+    variants = PerceptionVariants(perception_variants) if perception_variants else None
+    run = _EpisodeRun(world, sc, method, seed, cfg, people, frame_every, cameras, perception, variants)
     bar = tqdm(total=run.steps, desc=f"{world.name} {sc.id} {method}", unit="step", disable=not progress, leave=False)
     for k in range(run.steps):
         if not run.step(k):
