@@ -36,7 +36,10 @@ def _in_range(s, v) -> bool:
 # Keys whose range ends are probed with other keys moved out of the way of a rule between
 # sections: (Python overrides, members of the C++ struct).
 CONTEXT = {"route.tolerance": ({"robot.radius": 5.0}, {"robot_radius": 5.0}),
-           "robot.radius": ({"route.tolerance": 0.0}, {})}
+           "robot.radius": ({"route.tolerance": 0.0}, {}),
+           # The hips must lie below the height only for people on legs.
+           "sim.person_height": ({"sim.person_legs": False}, {}),
+           "sim.person_hip_height": ({"sim.person_legs": False}, {})}
 
 
 def _cpp_accepts(s, value) -> tuple[bool, str]:
