@@ -159,10 +159,11 @@ _PYTHON_SETTINGS = (
         ("terminal_weight", 5.0, "", "w_t: weight of the terminal cost on the last state", {"ge": 0.0, "le": 1e6}),
         ("r_v", 0.1, "s^2/m^2", "R on the speed", {"ge": 0.0, "le": 1e6}),
         ("r_omega", 0.02, "s^2/rad^2", "R on the turn rate", {"ge": 0.0, "le": 1e6}),
-        ("ipopt_max_iter", 2000, "", "IPOPT iteration limit", {"ge": 1, "le": 100000}),
-        ("ipopt_max_cpu_time", 10.0, "s", "IPOPT CPU-time limit, a guard against a runaway solve on a robot. A limit "
-         "that binds makes a run depend on how busy the machine is, so the default lies far above the solves that "
-         "ipopt_max_iter allows and the benchmark stays reproducible", {"gt": 0.0, "le": 100.0}),
+        ("ipopt_max_iter", 200, "", "IPOPT iteration limit, so a hard solve cannot stall the control loop: about "
+         "0.1 s of IPOPT (0.46 ms per iteration on the 2-core VM), one MPC step. A limit in iterations, not in time, "
+         "keeps a run independent of how busy the machine is", {"ge": 1, "le": 100000}),
+        ("ipopt_max_cpu_time", 10.0, "s", "IPOPT CPU-time limit, a last guard against a runaway solve on a robot; far "
+         "above what ipopt_max_iter allows, so that it never binds in the benchmark", {"gt": 0.0, "le": 100.0}),
         ("ipopt_acceptable_tol", 1e-3, "", "IPOPT acceptable_tol and acceptable_obj_change_tol", {"gt": 0.0, "le": 1.0}),
         ("grid_size", 14.0, "m", "side of the square local grid around the robot (for_simulation.launch)",
          {"gt": 0.0, "le": 100.0}),
