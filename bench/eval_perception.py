@@ -4,16 +4,20 @@ the memnav method (run_episode's default) with --perception fusion, lidar and si
     .venv/bin/python bench/eval_perception.py [--seeds 5] [--jobs 2] [--perceptions lidar fusion] [--config FILE]
         [--set KEY=VALUE ...]
     .venv/bin/python bench/eval_perception.py --set sim.person_legs=false perception.leg_gap_max=0   # cylinders
+    .venv/bin/python bench/eval_perception.py --from-bench out/table_fusion out/table_truth [--method memnav]
 
 Per scenario: detection precision, recall and position / velocity RMSE of the published
 tracks against the truth (memnav.eval.detection_score), and success, collisions per encounter
-and tortuosity next to the same runs with ground-truth tracks.
+and tortuosity next to the same runs with ground-truth tracks. With ``--from-bench`` nothing
+runs: the table is made of the hospital episodes of ``--method`` in ``memnav bench`` folders
+(their episodes.jsonl), whatever perception each ran.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 from multiprocessing import Pool
 
 import numpy as np
@@ -69,6 +73,19 @@ def table(results: list) -> str:
     return "\n".join(rows)
 
 
+def from_bench(folders: list, method: str) -> list:
+    """The results of ``method``'s hospital episodes in the bench folders, as ``_one`` gives them."""
+    keep = ("success", "collisions", "encounters", "static_collisions", "tortuosity", "time_to_goal", "detection")
+    out = []
+    for folder in folders:
+        with open(os.path.join(folder, "episodes.jsonl")) as f:
+            for line in f:
+                r = json.loads(line)
+                if r["method"] == method and r["world"] == "hospital":
+                    out.append((r["scenario"], r["seed"], r["perception"], {k: r.get(k) for k in keep}))
+    return out
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, default=5)
@@ -79,7 +96,12 @@ def main() -> None:
     ap.add_argument("--set", nargs="+", default=[], metavar="KEY=VALUE",
                     help="config overrides, e.g. sim.person_legs=true (values are YAML)")
     ap.add_argument("--json", help="also write the raw results here")
+    ap.add_argument("--from-bench", nargs="+", metavar="DIR", help="table these memnav bench folders instead of running")
+    ap.add_argument("--method", default="memnav", help="with --from-bench: whose episodes (default: %(default)s)")
     args = ap.parse_args()
+    if args.from_bench:
+        print(table(from_bench(args.from_bench, args.method)))
+        return
     overrides = {key: yaml.safe_load(value) for key, value in (item.split("=", 1) for item in args.set)}
     tasks = [(sc, seed, p, args.config, overrides) for sc in args.scenarios.split(",") for seed in range(args.seeds)
              for p in args.perceptions]
