@@ -27,7 +27,7 @@ from ..eval.perception_variants import PerceptionVariants
 from .methods import method_config
 from ..geometry import pose_matrix
 from ..navigator import Navigator
-from ..sweep import Sweep
+from ..sweep import Sweep, deskewed
 from ..vision.sim_segmenter import SimSegmenter
 from .cameras import CameraRig
 from .people import walkers_for
@@ -220,7 +220,7 @@ class _EpisodeRun:
         if update.route is not None:
             self.rec.plan_ms.append(update.route.plan_ms)
         if self.perception != "sim-truth":
-            self._score_perception(scan, update, pos, people_now, sensor_pose, t)
+            self._score_perception(scan, update, pos, people_now, sensor_pose, t, sweep)
         self.rec.last_hits = _world_hits(scan, pos, self.state.theta)
 
     def _lidar_scan(self, t: float, pos: np.ndarray, cylinders: list, people_now: list):
@@ -264,7 +264,7 @@ class _EpisodeRun:
             self.rec.camera_snapshot, self.rec.camera_seen = shot, seen
 
     def _score_perception(self, scan, update, pos: np.ndarray, people_now: list, sensor_pose: np.ndarray,
-                          t: float) -> None:
+                          t: float, sweep: Sweep | None) -> None:
         self.rec.perception_ms.append(update.perception_ms)
         self.rec.fallback_scans += self.perception == "fusion" and update.perception != "fusion"
         centres = [p for p, _ in people_now]
@@ -272,7 +272,9 @@ class _EpisodeRun:
         visible = _visible_people(scan, [w.id for w in self.walkers], centres, self.cfg, pos)
         self.score.add(centres, velocities, visible, self.nav.tracks)
         if self.variants is not None:
-            self.variants.update(scan.points, sensor_pose, t, centres, velocities, visible)
+            # The points the navigator's perception read: de-skewed, when the scan was a sweep.
+            points = deskewed(scan.points, sensor_pose, t, sweep) if sweep is not None else scan.points
+            self.variants.update(points, sensor_pose, t, centres, velocities, visible)
 
     def _held_to_limits(self, cmd) -> _core.Command:
         """The robot's response: the command held to the velocity and acceleration limits."""
