@@ -17,9 +17,10 @@ from __future__ import annotations
 import argparse
 from multiprocessing import get_context
 
-import numpy as np
 import yaml
 from tqdm import tqdm
+
+from memnav.eval.detection_score import pooled
 
 
 def parse_overrides(items) -> dict:
@@ -55,15 +56,10 @@ def table(results: list, names: list) -> str:
     rows = ["| variant | precision | recall | position RMSE [m] | true positives | false positives | missed |",
             "|---|---|---|---|---|---|---|"]
     for name in names:
-        runs = [r[name] for r in results]
-        tp = sum(r["true_positives"] for r in runs)
-        fp = sum(r["false_positives"] for r in runs)
-        missed = sum(r["missed"] for r in runs)
-        visible = sum(r["visible"] for r in runs)
-        sq = [r["position_rmse"] ** 2 * r["true_positives"] for r in runs if r["position_rmse"] is not None]
-        rmse = np.sqrt(sum(sq) / tp) if tp else float("nan")
-        rows.append(f"| {name} | {tp / max(tp + fp, 1):.3f} | {(visible - missed) / max(visible, 1):.3f} | "
-                    f"{rmse:.3f} | {tp} | {fp} | {missed} |")
+        d = pooled([r[name] for r in results])
+        rmse = d["position_rmse"] if d["position_rmse"] is not None else float("nan")
+        rows.append(f"| {name} | {d['precision'] or 0.0:.3f} | {d['recall'] or 0.0:.3f} | {rmse:.3f} | "
+                    f"{d['true_positives']} | {d['false_positives']} | {d['missed']} |")
     return "\n".join(rows)
 
 

@@ -24,6 +24,8 @@ import numpy as np
 import yaml
 from tqdm import tqdm
 
+from memnav.eval.detection_score import pooled
+
 PERCEPTIONS = ("fusion", "lidar", "sim-truth")
 
 
@@ -54,19 +56,12 @@ def table(results: list) -> str:
             if not runs:
                 continue
             det = [r["detection"] for r in runs if r.get("detection")]
-            tp = sum(d["true_positives"] for d in det)
-            fp = sum(d["false_positives"] for d in det)
-            vis = sum(d["visible"] for d in det)
-            miss = sum(d["missed"] for d in det)
-
-            def pooled(key):
-                vals = [(d[key], d["true_positives"]) for d in det if d[key] is not None]
-                return float(np.sqrt(sum(v * v * n for v, n in vals) / sum(n for _, n in vals))) if vals else None
-
+            score = pooled(det) if det else {"precision": None, "recall": None, "position_rmse": None,
+                                             "velocity_rmse": None}
             tort = [r["tortuosity"] for r in runs if r["success"]]
-            rows.append(f"| {sc} | {perception} | {_fmt(tp / (tp + fp) if det and tp + fp else None)} | "
-                        f"{_fmt((vis - miss) / vis if det and vis else None)} | {_fmt(pooled('position_rmse'), 3)} | "
-                        f"{_fmt(pooled('velocity_rmse'))} | {sum(r['success'] for r in runs)}/{len(runs)} | "
+            rows.append(f"| {sc} | {perception} | {_fmt(score['precision'])} | {_fmt(score['recall'])} | "
+                        f"{_fmt(score['position_rmse'], 3)} | {_fmt(score['velocity_rmse'])} | "
+                        f"{sum(r['success'] for r in runs)}/{len(runs)} | "
                         f"{sum(r['collisions'] for r in runs)}/{sum(r['encounters'] for r in runs)} | "
                         f"{sum(r['static_collisions'] for r in runs)} | "
                         f"{_fmt(float(np.median(tort)) if tort else None)} |")

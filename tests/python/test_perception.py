@@ -246,3 +246,17 @@ def test_perception_variants_are_scored_on_the_episodes_own_sensor_data():
     with pytest.raises(ValueError, match="sim-truth"):
         run_episode(SimWorld.builtin("hospital"), "H6", perception="sim-truth", config=config,
                     perception_variants={"same": config})
+
+
+def test_pooled_detection_scores_sum_the_counts_and_weight_the_errors_by_true_positives():
+    from memnav.eval.detection_score import pooled
+
+    a = {"true_positives": 3, "false_positives": 1, "missed": 1, "visible": 4, "position_rmse": 0.1,
+         "velocity_rmse": None}
+    b = {"true_positives": 1, "false_positives": 3, "missed": 3, "visible": 4, "position_rmse": 0.3,
+         "velocity_rmse": 0.5}
+    p = pooled([a, b])
+    assert (p["true_positives"], p["false_positives"], p["missed"], p["visible"]) == (4, 4, 4, 8)
+    assert p["precision"] == 0.5 and p["recall"] == 0.5
+    assert p["position_rmse"] == pytest.approx(((3 * 0.01 + 0.09) / 4) ** 0.5)
+    assert p["velocity_rmse"] == pytest.approx(0.5)  # only b defines it

@@ -14,7 +14,7 @@ import numpy as np
 
 from .. import _core
 
-__all__ = ["DetectionScore"]
+__all__ = ["DetectionScore", "pooled"]
 
 
 class DetectionScore:
@@ -61,3 +61,21 @@ class DetectionScore:
                 "velocity_rmse": float(np.sqrt(np.mean(self._sq_vel))) if self._sq_vel else None,
                 "true_positives": self.tp, "false_positives": self.fp, "missed": self.fn,
                 "visible": self.visible, "scans": self.scans}
+
+
+def pooled(summaries: list) -> dict:
+    """Several runs' ``DetectionScore.summary()`` as one: the counts summed, precision and
+    recall of the sums, the RMSEs over all the true positives (None where undefined)."""
+    tp = sum(d["true_positives"] for d in summaries)
+    fp = sum(d["false_positives"] for d in summaries)
+    visible = sum(d["visible"] for d in summaries)
+    missed = sum(d["missed"] for d in summaries)
+
+    def rmse(key):
+        vals = [(d[key], d["true_positives"]) for d in summaries if d[key] is not None]
+        n = sum(k for _, k in vals)
+        return float(np.sqrt(sum(v * v * k for v, k in vals) / n)) if n else None
+
+    return {"precision": tp / (tp + fp) if tp + fp else None, "recall": (visible - missed) / visible if visible else None,
+            "position_rmse": rmse("position_rmse"), "velocity_rmse": rmse("velocity_rmse"),
+            "true_positives": tp, "false_positives": fp, "missed": missed, "visible": visible}
