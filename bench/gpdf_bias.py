@@ -1,4 +1,5 @@
-"""GPDF bias: its distance against the true Euclidean distance for standard shapes.
+"""GPDF bias: its distance, and its clearance, against the true Euclidean distance for
+standard shapes.
 
     .venv/bin/python bench/gpdf_bias.py        # prints the markdown table of docs/fields.md
 """
@@ -39,6 +40,29 @@ def main():
             keep = d_true >= 0.2
             worst = np.max(field.distance(rand[keep]) - d_true[keep])
             print(f"| {name} | {n_s} | {cells} | {worst:+.4f} |")
+    print_clearance_table()
+
+
+def print_clearance_table():
+    """The clearance (the barrier's distance) at the same probes, and between two walls of
+    one set, where the GPDF reads least."""
+    print("\nClearance [m] at the same probes (n_s = 200), and in the middle of an aisle between two "
+          "3.2 m walls of one set:\n")
+    head = " | ".join(f"{d} m" for d in DISTANCES)
+    print(f"| shape | {head} | largest gap [m] |")
+    print("|---|" + "---|" * len(DISTANCES) + "---|")
+    for name, shape in SHAPES.items():
+        field = memnav.Gpdf(boundary_points(shape, 200))
+        start, normal = (np.asarray(v, float) for v in PROBES[name])
+        cells = " | ".join(f"{v:.3f}" for v in field.clearance(start + np.outer(DISTANCES, normal)))
+        print(f"| {name} | {cells} | {field.largest_gap:.3f} |")
+    print("\n| aisle width [m] | true half-width [m] | GPDF [m] | clearance [m] |")
+    print("|---|---|---|---|")
+    for width in (0.91, 1.2, 2.0):
+        walls = [np.array([[-1.6, 0.0], [1.6, 0.0]]), np.array([[-1.6, width], [1.6, width]])]
+        field = memnav.Gpdf(boundary_points(walls, 200))
+        centre = np.array([0.0, width / 2])
+        print(f"| {width:.2f} | {width / 2:.3f} | {field.distance(centre):.3f} | {field.clearance(centre):.3f} |")
 
 
 if __name__ == "__main__":

@@ -151,8 +151,13 @@ void bind_control(py::module_& m) {
   py::enum_<BarrierForm>(m, "BarrierForm")
       .value("LOOK_AHEAD", BarrierForm::LookAhead)
       .value("HEADING_AUGMENTED", BarrierForm::HeadingAugmented);
+  py::enum_<BarrierDistance>(m, "BarrierDistance")
+      .value("FIELD", BarrierDistance::Field)
+      .value("CLEARANCE", BarrierDistance::Clearance);
 
-  bind_settings<BarrierConfig>(m, "BarrierConfig").def_readwrite("form", &BarrierConfig::form);
+  bind_settings<BarrierConfig>(m, "BarrierConfig")
+      .def_readwrite("form", &BarrierConfig::form)
+      .def_readwrite("distance", &BarrierConfig::distance);
 
   py::class_<BarrierParams>(m, "BarrierParams")
       .def(py::init([](double gain, double margin) { return BarrierParams{gain, margin}; }), py::arg("gain"),

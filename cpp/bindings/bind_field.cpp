@@ -22,6 +22,7 @@ void def_field_queries(Class& cls) {
   cls.def("evaluate", &Field::evaluate, py::arg("q"))
       .def("distance", &Field::distance, py::arg("q"))
       .def("normal", &Field::normal, py::arg("q"))
+      .def("clearance", &Field::clearance, py::arg("q"))
       .def(
           "distance_gradient_batch",
           [](const Field& f, const Eigen::Ref<const PointsXY>& q) {
@@ -96,6 +97,7 @@ void bind_field(py::module_& m) {
       .def_property_readonly("report", &Gpdf::report)
       .def_property_readonly("points", &Gpdf::points)
       .def_property_readonly("weights", &Gpdf::weights)
+      .def_property_readonly("largest_gap", &Gpdf::largest_gap)
       .def("__len__", &Gpdf::size);
   def_field_queries(gpdf);
 

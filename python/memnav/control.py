@@ -8,11 +8,13 @@ import numpy as np
 
 from . import _core
 
-__all__ = ["Controller", "McbfController", "ControllerConfig", "BarrierForm", "Stage", "QpStatus", "ControlOutcome"]
+__all__ = ["Controller", "McbfController", "ControllerConfig", "BarrierForm", "BarrierDistance", "Stage", "QpStatus",
+           "ControlOutcome"]
 
 McbfController = _core.McbfController
 ControllerConfig = _core.ControllerConfig
 BarrierForm = _core.BarrierForm
+BarrierDistance = _core.BarrierDistance
 Stage = _core.Stage
 QpStatus = _core.QpStatus
 ControlOutcome = _core.ControlOutcome

@@ -55,6 +55,15 @@ class _FieldQueries:
             return self.core.normal(a)
         return np.array([self.core.normal(p) for p in a]).reshape(-1, 2)
 
+    def clearance(self, q):
+        """A lower bound on the Euclidean distance to the obstacle [m], at one point (float)
+        or a batch ((m,) array): the distance itself for a circle; for a GPDF, from its
+        nearest training point (``memnav.control`` builds the barriers on it by default)."""
+        a, single = _as_queries(q)
+        if single:
+            return self.core.clearance(a).distance
+        return np.array([self.core.clearance(p).distance for p in a])
+
     def evaluate(self, q):
         """(distance, gradient, Hessian) together, for one point or a batch."""
         a, single = _as_queries(q)
@@ -93,6 +102,12 @@ class Gpdf(_FieldQueries):
     def weights(self) -> np.ndarray:
         """The solution w of (K + sigma_o^2 I) w = 1."""
         return self.core.weights
+
+    @property
+    def largest_gap(self) -> float:
+        """The largest distance from a training point to its nearest neighbour [m]: the
+        clearance assumes the boundary runs between neighbouring points."""
+        return self.core.largest_gap
 
     @property
     def report(self) -> _core.GpdfFitReport:

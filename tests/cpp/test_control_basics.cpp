@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <initializer_list>
 
 #include "memnav/control/barrier.hpp"
 #include "memnav/control/qp_solver.hpp"
@@ -80,13 +81,12 @@ TEST(Unicycle, ExactStepAndAdmissibleBox) {
   EXPECT_NEAR(outside.v_hi, 1.0, 1e-12);
 }
 
-// dh/dt from the rows against a finite difference of h along the motion.
-void expect_barrier_derivative(const DistanceField& field, const Vec2& v_obs, BarrierForm form) {
-  BarrierConfig config;
-  config.form = form;
-  config.heading_weight = 0.1;
+// dh/dt from the rows against a finite difference of h along the motion, for commands `us`.
+void expect_barrier_derivative(const DistanceField& field, const Vec2& v_obs, const BarrierConfig& config,
+                               std::initializer_list<Command> us = {{0.8, 0.0}, {0.0, 1.5}, {-0.5, -1.0}}) {
+  const BarrierForm form = config.form;
   const UnicycleState s{0.4, -1.3, 0.7};
-  for (const Command u : {Command{0.8, 0.0}, Command{0.0, 1.5}, Command{-0.5, -1.0}}) {
+  for (const Command u : us) {
     const BarrierValue b = evaluate_barrier(field, v_obs, s, config, 0.05);
     const double dt = 1e-6;
     const UnicycleState next = unicycle_step(s, u, dt);
@@ -106,10 +106,47 @@ TEST(Barrier, RowsMatchFiniteDifferencesOfH) {
   for (int i = 0; i < 80; ++i) pts.row(i) << 1.5 + 0.7 * std::cos(2 * M_PI * i / 80), 0.3 + 0.5 * std::sin(2 * M_PI * i / 80);
   const Gpdf gpdf(pts);
   const CircleField person({-0.8, 0.2}, 0.3);
-  for (const BarrierForm form : {BarrierForm::LookAhead, BarrierForm::HeadingAugmented}) {
-    expect_barrier_derivative(gpdf, Vec2::Zero(), form);
-    expect_barrier_derivative(person, Vec2(0.6, -0.4), form);
+  for (const BarrierDistance distance : {BarrierDistance::Field, BarrierDistance::Clearance}) {
+    for (const BarrierForm form : {BarrierForm::LookAhead, BarrierForm::HeadingAugmented}) {
+      BarrierConfig config;
+      config.form = form;
+      config.distance = distance;
+      config.heading_weight = 0.1;
+      // The clearance's Hessian is zero by design (the boundary taken as flat, not as the
+      // nearest sample point's circle), so with a heading term only turning is exact there.
+      const bool curvature_ignored = distance == BarrierDistance::Clearance && form == BarrierForm::HeadingAugmented;
+      if (curvature_ignored) {
+        expect_barrier_derivative(gpdf, Vec2::Zero(), config, {{0.0, 1.5}, {0.0, -1.0}});
+        config.heading_weight = 0.0;
+      }
+      expect_barrier_derivative(gpdf, Vec2::Zero(), config);
+      expect_barrier_derivative(person, Vec2(0.6, -0.4), config);
+    }
   }
+}
+
+TEST(Barrier, TheClearanceSeesTheWholeAisleTheGpdfDistanceDoesNot) {
+  // A 0.91 m aisle: two 4 m walls of one point set, 0.05 m apart along each, joined at one
+  // end as shelves are by the wall behind them.
+  PointsXY pts(0, 2);
+  auto add = [&pts](double x, double y) {
+    pts.conservativeResize(pts.rows() + 1, 2);
+    pts.row(pts.rows() - 1) << x, y;
+  };
+  for (int i = 0; i <= 80; ++i) {
+    add(0.05 * i, 0.455);
+    add(0.05 * i, -0.455);
+  }
+  for (int i = 1; i < 18; ++i) add(4.0, -0.455 + 0.05 * i);
+  const Gpdf gpdf(pts);
+  BarrierConfig config;  // robot radius 0.25 m
+  const UnicycleState centre{2.0, 0.0, 0.0};
+  config.distance = BarrierDistance::Field;
+  EXPECT_LT(evaluate_barrier(gpdf, Vec2::Zero(), centre, config, 0.0).h, -0.05);
+  config.distance = BarrierDistance::Clearance;
+  const double h = evaluate_barrier(gpdf, Vec2::Zero(), centre, config, 0.0).h;
+  EXPECT_GT(h, 0.2);
+  EXPECT_LE(h, 0.455 - 0.25);
 }
 
 }  // namespace

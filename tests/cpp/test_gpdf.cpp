@@ -1,8 +1,11 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
+#include "memnav/core/random.hpp"
 #include "memnav/field/circle_field.hpp"
 #include "memnav/field/gpdf.hpp"
 
@@ -198,6 +201,51 @@ TEST(Gpdf, RejectsBadInput) {
   GpdfConfig config;
   config.length_scale = 0.0;
   EXPECT_THROW(Gpdf(circle_points(5, 1.0), config), std::invalid_argument);
+}
+
+// Distance from q to the closed polygon through `corners` [m].
+double distance_to_polygon(const Vec2& q, const std::vector<Vec2>& corners) {
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < corners.size(); ++i) {
+    const Vec2 a = corners[i];
+    const Vec2 b = corners[(i + 1) % corners.size()];
+    const double t = std::clamp((q - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
+    best = std::min(best, (q - (a + t * (b - a))).norm());
+  }
+  return best;
+}
+
+TEST(Gpdf, ClearanceIsALowerBoundOnTheDistanceToTheSampledOutline) {
+  // A 2 x 1 m box sampled 0.1 m apart along its outline, corners included.
+  const std::vector<Vec2> corners{{0.0, 0.0}, {2.0, 0.0}, {2.0, 1.0}, {0.0, 1.0}};
+  PointsXY pts(60, 2);
+  for (int i = 0; i < 60; ++i) {
+    const double s = 0.1 * i;  // arc length from (0, 0), counter-clockwise
+    if (s < 2.0) pts.row(i) << s, 0.0;
+    else if (s < 3.0) pts.row(i) << 2.0, s - 2.0;
+    else if (s < 5.0) pts.row(i) << 5.0 - s, 1.0;
+    else pts.row(i) << 0.0, 6.0 - s;
+  }
+  const Gpdf f(pts);
+  EXPECT_NEAR(f.largest_gap(), 0.1, 1e-12);
+  Rng rng(7);
+  double worst_slack = 0.0;
+  for (int k = 0; k < 4000; ++k) {
+    const Vec2 q(-1.5 + 5.0 * rng.uniform(), -1.5 + 4.0 * rng.uniform());
+    const bool inside = q.x() > 0.0 && q.x() < 2.0 && q.y() > 0.0 && q.y() < 1.0;
+    if (inside) continue;
+    const double truth = distance_to_polygon(q, corners);
+    const double c = f.clearance(q).distance;
+    ASSERT_LE(c, truth + 1e-12) << "at " << q.transpose();
+    if (truth > 0.2) worst_slack = std::max(worst_slack, truth - c);
+  }
+  // Beyond 0.2 m it is within the sampling's sag of the truth: sqrt(r^2 + 0.05^2) - r.
+  EXPECT_LT(worst_slack, 0.0065);
+  // Its gradient is the unit direction away from the nearest point once the gap is small.
+  const FieldValue beside = f.clearance(Vec2(1.0, -0.5));
+  EXPECT_NEAR(beside.gradient.x(), 0.0, 1e-12);
+  EXPECT_LT(beside.gradient.y(), -1.0);  // (q - p) / c with c < r
+  EXPECT_NEAR(beside.hessian.norm(), 0.0, 1e-15);
 }
 
 TEST(CircleField, DistanceGradientHessian) {

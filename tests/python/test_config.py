@@ -184,16 +184,18 @@ def test_controller_config_carries_every_setting_to_cpp():
             x, y = getattr(a, name), getattr(b, name)
             if isinstance(y, (bool, int, float)):
                 assert x == pytest.approx(y), f"{path}.{name}"
-            elif isinstance(y, _core.BarrierForm):
+            elif isinstance(y, (_core.BarrierForm, _core.BarrierDistance)):
                 assert x == y, f"{path}.{name}"
             else:
                 same(x, y, f"{path}.{name}")
 
     same(ours, theirs, "controller")
-    cfg = MemnavConfig.from_dict({"control": {"barrier": "look_ahead", "use_modulation": False},
+    cfg = MemnavConfig.from_dict({"control": {"barrier": "look_ahead", "barrier_distance": "field",
+                                              "use_modulation": False},
                                   "stages": {"narrow_gain": 3.0}, "robot": {"radius": 0.3}})
     core = cfg.controller_config()
     assert core.barrier.form == _core.BarrierForm.LOOK_AHEAD and not core.use_modulation
+    assert core.barrier.distance == _core.BarrierDistance.FIELD
     assert core.stages.narrow_gain == 3.0 and core.barrier.robot_radius == 0.3
     _core.McbfController(core)  # the C++ side accepts it
 

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from memnav import _core
-from memnav.control import ControlOutcome, QpStatus
+from memnav.control import BarrierDistance, ControlOutcome, QpStatus
 from memnav.eval.control_scenarios import polyline_fields, run_static
 
 DT = 0.05
@@ -16,9 +16,11 @@ WALL_AHEAD = [[(1.0, -3.0), (1.0, 3.0)]]  # across the way, 1 m in front of the 
 
 
 def controller(max_iterations=None):
-    """The default controller; ``max_iterations`` caps ProxQP at that many outer iterations
-    and one inner iteration each."""
+    """The default controller with its barriers on the GPDF distance, which the situations
+    below are set for; ``max_iterations`` caps ProxQP at that many outer iterations and one
+    inner iteration each."""
     cfg = _core.ControllerConfig()
+    cfg.barrier.distance = BarrierDistance.FIELD
     if max_iterations is not None:
         cfg.qp.max_iterations = max_iterations
         cfg.qp.max_inner_iterations = 1

@@ -5,14 +5,18 @@ import numpy as np
 import pytest
 
 from memnav import _core
-from memnav.control import BarrierForm, ControlOutcome, QpStatus, Stage
+from memnav.control import BarrierDistance, BarrierForm, ControlOutcome, QpStatus, Stage
 from memnav.eval.control_scenarios import (CORRIDOR, PERSON_RADIUS, STATIC_SCENARIOS, TRAP_SCENARIOS, min_clearance,
                                            polyline_fields, run_head_on, run_static)
 
 
-def config(form=BarrierForm.HEADING_AUGMENTED, modulation=True, stages=True, yielding=True):
+def config(form=BarrierForm.HEADING_AUGMENTED, modulation=True, stages=True, yielding=True,
+           distance=BarrierDistance.FIELD):
+    """The paper's MCBF-QP, its barriers on the GPDF distance (as ``--method mcbf`` runs
+    it), unless ``distance`` says otherwise."""
     cfg = _core.ControllerConfig()
     cfg.barrier.form = form
+    cfg.barrier.distance = distance
     cfg.use_modulation = modulation
     cfg.use_stages = stages
     cfg.yielding.enabled = yielding
@@ -50,6 +54,17 @@ def test_the_way_to_a_temporary_target_is_blocked_by_a_wall_but_not_through_the_
     assert not _core.way_blocked(fields, inside, np.array([2.8, 0.0]), 0.25)   # out through the door
     assert _core.way_blocked(fields, inside, np.array([-2.8, 0.0]), 0.25)      # through the west wall
     assert _core.way_blocked(fields, inside, np.array([2.8, 0.9]), 0.25)       # grazing the door jamb
+
+
+def test_a_dead_end_aisle_is_left_on_the_clearance_and_not_on_the_gpdf_distance():
+    # 0.91 m wide, walls of one outline: the GPDF reads its middle as 0.17 m from the walls,
+    # below the robot's radius, so no command there is safe; the clearance reads 0.455 m.
+    polylines = STATIC_SCENARIOS["aisle"].polylines
+    ours, _ = run_static("aisle", config(distance=BarrierDistance.CLEARANCE))
+    assert ours.reached, f"stopped at {ours.states[-1].round(2)}"
+    assert min_clearance(ours, polylines) > 0.0
+    paper, _ = run_static("aisle", config())
+    assert not paper.reached
 
 
 def test_goal_inside_a_room():
@@ -158,7 +173,8 @@ def test_recorded_controller_qps_match_osqp():
 
 @pytest.mark.parametrize("name", [*STATIC_SCENARIOS, "head_on"])
 def test_static_barriers_stay_non_negative_along_trajectories(name):
-    cfg = config()
+    # The aisle has no safe point on the GPDF distance; it is run on the clearance.
+    cfg = config(distance=BarrierDistance.CLEARANCE) if name == "aisle" else config()
     if name == "head_on":
         ep, _, fields = run_head_on(0.1, 1.2, cfg)
     else:

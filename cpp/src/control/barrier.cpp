@@ -5,6 +5,16 @@
 
 namespace memnav {
 
+namespace {
+
+// The field's value that h is built on (BarrierDistance).
+FieldValue barrier_field(const DistanceField& field, const Vec2& q, const BarrierConfig& config, bool with_hessian) {
+  if (config.distance == BarrierDistance::Clearance) return field.clearance(q);
+  return with_hessian ? field.evaluate(q) : field.first_order(q);
+}
+
+}  // namespace
+
 BarrierValue evaluate_barrier(const DistanceField& field, const Vec2& obstacle_velocity, const UnicycleState& s,
                               const BarrierConfig& config, double margin) {
   const Vec2 e(std::cos(s.theta), std::sin(s.theta));
@@ -12,14 +22,15 @@ BarrierValue evaluate_barrier(const DistanceField& field, const Vec2& obstacle_v
   BarrierValue out;
   if (config.form == BarrierForm::LookAhead) {
     const double a = config.lookahead;
-    const FieldValue f = field.first_order(s.position() + a * e);
+    const Vec2 p_a = s.position() + a * e;
+    const FieldValue f = barrier_field(field, p_a, config, /*with_hessian=*/false);
     out.h = f.distance - (config.robot_radius + a) - margin;
     // d p_a / dt = [e, a e_perp] u; the obstacle moving at v_o moves the field with it.
     out.lg_h << f.gradient.dot(e), a * f.gradient.dot(e_perp);
     out.drift = -f.gradient.dot(obstacle_velocity);
     return out;
   }
-  const FieldValue f = field.evaluate(s.position());
+  const FieldValue f = barrier_field(field, s.position(), config, /*with_hessian=*/true);
   const double norm = std::max(f.gradient.norm(), 1e-12);
   const Vec2 n = f.gradient / norm;
   // dn/dp = (I - n n^T) H / |grad d|

@@ -32,6 +32,19 @@ struct FitScratch {
 };
 thread_local FitScratch scratch;
 
+// The largest distance from a point to its nearest neighbour, from the packed lower
+// triangle of the distance matrix (column j holds r_jj = 0, then r_(j+1)j ... r_(n-1)j).
+double largest_nearest_neighbour_distance(const Eigen::ArrayXd& packed, Eigen::Index n) {
+  if (n < 2) return 0.0;
+  Eigen::ArrayXd nearest = Eigen::ArrayXd::Constant(n, std::numeric_limits<double>::infinity());
+  for (Eigen::Index j = 0, at = 0; j + 1 < n; at += n - j, ++j) {
+    const auto below = packed.segment(at + 1, n - j - 1);
+    nearest[j] = std::min(nearest[j], below.minCoeff());
+    nearest.tail(n - j - 1) = nearest.tail(n - j - 1).min(below);
+  }
+  return nearest.maxCoeff();
+}
+
 }  // namespace
 
 Eigen::VectorXd solve_with_jitter(const Eigen::MatrixXd& kernel, double noise, GpdfFitReport& report) {
@@ -108,6 +121,7 @@ Gpdf::Gpdf(const Eigen::Ref<const PointsXY>& points, const GpdfConfig& config) :
     const Eigen::Index m = n - j;
     packed.segment(at, m) = ((px_.tail(m) - px_[j]).square() + (py_.tail(m) - py_[j]).square()).sqrt();
   }
+  largest_gap_ = largest_nearest_neighbour_distance(packed, n);
   packed = (-inv_l * packed).exp();
   Eigen::MatrixXd& kernel = scratch.kernel;
   kernel.resize(n, n);
@@ -140,6 +154,23 @@ double Gpdf::distance(const Vec2& q) const {
   // interior points; the nearest-point distance is then the only sound answer.
   if (!(t.sum > 0.0)) return t.r.minCoeff() + config_.offset;
   return t.shift - config_.length_scale * std::log(t.sum) + config_.offset;
+}
+
+FieldValue Gpdf::clearance(const Vec2& q) const {
+  Eigen::Index nearest = 0;
+  const double r2_min = ((q.x() - px_).square() + (q.y() - py_).square()).minCoeff(&nearest);
+  const Vec2 from(q.x() - px_[nearest], q.y() - py_[nearest]);
+  const double half_gap = 0.5 * largest_gap_;
+  const double c = std::sqrt(std::max(r2_min - half_gap * half_gap, 0.0));
+  FieldValue v;
+  v.distance = c + config_.offset;
+  if (c > kMinRange) {
+    v.gradient = from / c;
+  } else {
+    const double r = std::sqrt(r2_min);
+    v.gradient = r > kMinRange ? Vec2(from / r) : Vec2::UnitX();
+  }
+  return v;
 }
 
 FieldValue Gpdf::evaluate(const Vec2& q) const { return evaluate_at(q, true); }

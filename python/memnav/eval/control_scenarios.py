@@ -64,6 +64,9 @@ STATIC_SCENARIOS: dict[str, Scenario] = {
     "confined": Scenario(_ROOM, (-0.5, 0.0, np.pi), (-6.0, 0.0), 90.0),
     # Goal inside that room.
     "goal_in_room": Scenario(_ROOM, (5.0, 3.0, np.pi), (-0.5, 0.5), 90.0),
+    # A 0.91 m dead-end aisle between two shelves joined by the wall behind them (one
+    # outline, as the warehouse's are): start at its closed end facing the wall, goal out.
+    "aisle": Scenario([[(0.0, 0.455), (4.0, 0.455), (4.0, -0.455), (0.0, -0.455)]], (3.3, 0.0, 0.0), (-2.5, 0.0), 60.0),
 }
 
 # The local traps of the hospital runs, drawn as outlines (the perception's fragmentation and

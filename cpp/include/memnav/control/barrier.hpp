@@ -8,6 +8,11 @@
 //  - HeadingAugmented (the paper's f_other): h = d(p) + w <e, n(p)> - r - delta with
 //    e = (cos theta, sin theta) and n the field's unit normal. Its derivative needs the
 //    field's Hessian (through dn/dp).
+// Either form takes d, with its derivatives, from the field's distance (the paper's GPDF)
+// or from the field's clearance, a lower bound on the Euclidean distance (BarrierDistance).
+// The log-GPDF underestimates by 0.1-0.15 m at 0.25-0.5 m from a wall, and by up to L ln 2
+// more between two walls of one cluster, where its gradient also shrinks toward zero: with
+// it a 0.91 m aisle has no safe point for a robot of 0.25 m radius.
 // delta is subtracted, so the paper's ordering delta_dyn >= delta_normal >= delta_narrow
 // means more clearance from people and less in narrow passages.
 
@@ -19,9 +24,11 @@
 namespace memnav {
 
 enum class BarrierForm { LookAhead, HeadingAugmented };
+enum class BarrierDistance { Field, Clearance };
 
 struct BarrierConfig {
   BarrierForm form = BarrierForm::HeadingAugmented;  // chosen by the closed-loop results, docs/control.md
+  BarrierDistance distance = BarrierDistance::Clearance;
   double robot_radius = 0.25;
   double lookahead = 0.2;
   double heading_weight = 0.05;
@@ -36,6 +43,11 @@ inline const Settings<BarrierConfig>& BarrierConfig::settings() {
               "barrier form: the look-ahead point's h = d(p + a e) - (r + a) - delta, or the paper's "
               "h = d + w <e, n> - r - delta")
       .as("control", "barrier")
+      .choice(MEMNAV_MEMBER(BarrierConfig, distance), {"field", "clearance"},
+              "d in h, with its derivatives: the field's distance (the paper's GPDF distance, which "
+              "underestimates, most between two walls of one cluster), or its clearance, a lower bound on the "
+              "Euclidean distance from the nearest of its points (docs/fields.md)")
+      .as("control", "barrier_distance")
       .real(MEMNAV_MEMBER(BarrierConfig, robot_radius), "m", Range().gt(0.0).le(5.0),
             "r: radius of the disc covering the footprint")
       .as("robot", "radius")

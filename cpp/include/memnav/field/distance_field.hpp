@@ -28,6 +28,11 @@ class DistanceField {
     return v;
   }
   virtual double distance(const Vec2& q) const = 0;
+  /// The clearance: a lower bound on the Euclidean distance [m] from q to the obstacle the
+  /// field stands for, with its gradient and Hessian. A field whose distance is exact
+  /// returns evaluate(); the GPDF, whose distance underestimates by a shape-dependent
+  /// amount, bounds it from its nearest point.
+  virtual FieldValue clearance(const Vec2& q) const { return evaluate(q); }
   /// Distance and gradient for each row of `queries`.
   virtual void distance_gradient(const Eigen::Ref<const PointsXY>& queries, Eigen::VectorXd& distance,
                                  PointsXY& gradient) const = 0;

@@ -61,6 +61,16 @@ class Gpdf final : public DistanceField {
   double distance(const Vec2& q) const override;
   void distance_gradient(const Eigen::Ref<const PointsXY>& queries, Eigen::VectorXd& distance,
                          PointsXY& gradient) const override;
+  /// From the nearest training point p at r_min, assuming the boundary runs between
+  /// neighbouring points: c = sqrt(r_min^2 - (gap / 2)^2) + offset, gap = largest_gap().
+  /// The nearest point of a segment between two points lies within gap / 2 of one of them,
+  /// so c never exceeds the distance to that polyline. Gradient (q - p) / c (within gap / 2
+  /// of p, where c = offset, the direction from p). The Hessian is zero: c is a minimum over
+  /// points, and the curvature of its pieces, 1 / c, is the sampling's, not the
+  /// boundary's; along a wall the nearest point moves on and the normal stays.
+  FieldValue clearance(const Vec2& q) const override;
+  /// The largest distance from a training point to its nearest neighbour [m].
+  double largest_gap() const { return largest_gap_; }
   /// The gradient's direction. At or next to a training point, where the terms that give
   /// the direction vanish, it falls back to the direction from the nearest other point.
   Vec2 normal(const Vec2& q) const override;
@@ -86,6 +96,7 @@ class Gpdf final : public DistanceField {
   Eigen::VectorXd weights_;
   Vec2 box_min_, box_max_;  ///< bounding box of the points [m]
   bool box_shift_ = true;   ///< whether the box gives a safe log-sum-exp shift
+  double largest_gap_ = 0.0;  ///< see largest_gap()
 };
 
 }  // namespace memnav
