@@ -126,9 +126,15 @@ TEST(PinholeCamera, ProjectsByTheFormulaAndDropsPointsBehindOrOutside) {
 }
 
 TEST(CrossValidation, APersonOnTheSeamOfTwoCamerasIsOneDetection) {
-  PerceptionScene scene;
   const Vec2 person(2.5, 2.5);  // 45 degrees: the edge of camera 0 and of camera 1
+  // By a wall 0.1 m behind them, a LiDAR with rings to +-15 degrees sees the person's side
+  // of the wall only as one cluster with it, and the masks recover the person; the default
+  // rings, up to +45 degrees, see the torso above the legs and find the circle.
+  for (const double top_ring : {LidarConfig{}.elevation_max, 0.2618}) {
   for (bool by_a_wall : {false, true}) {
+    PerceptionScene scene;
+    scene.lidar.elevation_max = top_ring;
+    const bool recovered = by_a_wall && top_ring < 0.5;
     std::vector<Prism> prisms;
     if (by_a_wall) prisms.push_back(test::wall(Vec2(2.9, 0.5), Vec2(2.9, 5.0)));
     const PolygonWorld world(prisms);
@@ -137,8 +143,9 @@ TEST(CrossValidation, APersonOnTheSeamOfTwoCamerasIsOneDetection) {
     ASSERT_EQ(masks.size(), 2u);
     EXPECT_NE(masks[0].camera(), masks[1].camera());
     const Outcome fused = perceive(scene, world, people, masks);
-    ASSERT_EQ(fused.result.detections.size(), 1u) << (by_a_wall ? "recovered" : "geometric");
-    EXPECT_EQ(fused.result.detections[0].source, by_a_wall ? DetectionSource::Recovered : DetectionSource::Fused);
+    ASSERT_EQ(fused.result.detections.size(), 1u) << (by_a_wall ? "by a wall" : "in the open") << ", " << top_ring;
+    EXPECT_EQ(fused.result.detections[0].source, recovered ? DetectionSource::Recovered : DetectionSource::Fused)
+        << (by_a_wall ? "by a wall" : "in the open") << ", top ring " << top_ring;
     EXPECT_LT((fused.result.detections[0].position - person).norm(), 0.15);
     // ...and one track.
     PeoplePerception perception;
@@ -149,6 +156,7 @@ TEST(CrossValidation, APersonOnTheSeamOfTwoCamerasIsOneDetection) {
                                  masks, 0.1 * k);
     EXPECT_EQ(tracks.size(), 1u);
     EXPECT_EQ(perception.tracker().all().size(), 1u);
+  }
   }
 }
 

@@ -41,24 +41,28 @@ std::vector<Cylinder> walker(const Vec2& center) {
 }
 
 TEST(LidarDetector, AWalkerOnLegsIsOneCircleWhereItStandsNearAndFar) {
-  // At 1.2 m the rings pass under the torso: only the two legs are seen. At 3 m the torso's
-  // front arc hides the legs behind it at the heights where both are seen.
+  // With rings to +-15 degrees, at 1.2 m they pass under the torso: only the two legs are
+  // seen. At 3 m the torso's front arc hides the legs behind it at the heights where both
+  // are seen. The default rings, up to +45 degrees, see the torso from 1.2 m on.
+  for (const double top_ring : {LidarConfig{}.elevation_max, 0.2618}) {
   for (const double range : {1.2, 3.0, 5.0}) {
     PerceptionScene scene;
+    scene.lidar.elevation_max = top_ring;
     Rng rng(5);
     const Vec2 center(range, 0.2);
     const LidarScan scan = scene.scan(PolygonWorld({}), walker(center), rng);
     LidarDetector detector;
     const LidarDetections& out = detector.detect(scan.points, scene.sensor_to_world());
     const std::vector<int> c = out.candidates();
-    ASSERT_EQ(c.size(), 1u) << "range " << range;
+    ASSERT_EQ(c.size(), 1u) << "range " << range << ", top ring " << top_ring;
     EXPECT_LT((out.clusters[static_cast<std::size_t>(c[0])].circle.center - center).norm(), 0.15) << "range " << range;
-    if (range < 1.5) {
+    if (range < 1.5 && top_ring < 0.5) {
       // Without leg pairs the two legs alone are no person.
       LidarDetectorConfig single_arcs;
       single_arcs.leg_gap_max = 0.0;
       EXPECT_TRUE(LidarDetector(single_arcs).detect(scan.points, scene.sensor_to_world()).candidates().empty());
     }
+  }
   }
 }
 

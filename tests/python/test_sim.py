@@ -127,12 +127,13 @@ def test_the_runner_puts_people_on_legs_when_asked(hospital):
 
 def test_the_body_is_hit_over_its_whole_height():
     # Under a warehouse shelf, between its post frames: the body starts 0.735 m up, so a robot
-    # 0.5 m tall passes beneath it and one 1 m tall (bench/tall_robot.yaml) is inside it.
+    # 0.5 m tall (bench/short_robot.yaml) passes beneath it and one 1 m tall (the default) is
+    # inside it.
     world = SimWorld.builtin("warehouse")
     under_shelf = (5.235, -1.245)
-    assert world.clearance(under_shelf, 0.5) > MemnavConfig().robot.radius
-    tall = MemnavConfig.from_yaml(Path(__file__).parents[2] / "bench" / "tall_robot.yaml")
-    assert tall.robot.height == 1.0 and world.clearance(under_shelf, tall.robot.height) < 0.0
+    short = MemnavConfig.from_yaml(Path(__file__).parents[2] / "bench" / "short_robot.yaml")
+    assert world.clearance(under_shelf, short.robot.height) > short.robot.radius
+    assert MemnavConfig().robot.height == 1.0 and world.clearance(under_shelf, MemnavConfig().robot.height) < 0.0
 
 
 def test_a_wall_contact_ends_the_episode(hospital, monkeypatch):
@@ -284,13 +285,28 @@ def test_static_sanity_memnav_reaches_the_goal_without_people(world_name, scenar
 
 @pytest.mark.slow
 def test_a_robot_1_m_tall_keeps_off_the_desks_of_h2(hospital):
-    # bench/tall_robot.yaml: the body up to the camera mount, the grid's column rule. The
-    # 0.5 m robot's way through H2 passes under geometry a 1 m body would hit (0.19 m deep).
-    tall = MemnavConfig.from_yaml(Path(__file__).parents[2] / "bench" / "tall_robot.yaml")
-    ep = run_episode(hospital, "H2", people=False, perception="sim-truth", config=tall.replace("sim.timeout", 120.0))
+    # The default body reaches the camera mount, and the grid keeps what overhangs. The 0.5 m
+    # robot's way through H2 passes under geometry a 1 m body would hit (0.19 m deep).
+    ep = run_episode(hospital, "H2", people=False, perception="sim-truth", config=short(120.0))
     m = ep.metrics
     assert m["success"] and m["static_collisions"] == 0, f"stopped at {ep.states[-1].round(2)}"
     assert ep.clearance.min() > 0.0  # over the whole 1 m body
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("scenario", ["W1", "W2"])
+def test_a_robot_1_m_tall_drives_the_warehouse_aisles(scenario):
+    # It cannot drive under the shelf bodies (0.735 m up): W1 ends in, and W2 starts in, a
+    # 0.91-0.94 m aisle between two of them, 0.2 m a side for its 0.5 m width.
+    world = SimWorld.builtin("warehouse")
+    ep = run_episode(world, scenario, seed=1, people=False, perception="sim-truth", config=short(120.0))
+    m = ep.metrics
+    assert m["success"] and m["static_collisions"] == 0, f"stopped at {ep.states[-1].round(2)}"
+    assert ep.clearance.min() > 0.0
+    end_in_aisle = ep.states[-1] if scenario == "W1" else ep.states[0]
+    aisle_x = end_in_aisle[0]
+    # The aisle's point is east of the shelves' west ends (x = 2.8 m), between two of them.
+    assert aisle_x > 3.5 and world.clearance(end_in_aisle[:2], 1.0) < 0.5
 
 
 def test_track_delay_and_noise_reach_the_navigator(hospital):
@@ -304,11 +320,11 @@ def test_track_delay_and_noise_reach_the_navigator(hospital):
 
 
 def test_metrics_agree_with_the_episode_records(hospital):
-    ep = run_episode(hospital, "H6", seed=0, config=short(3.0))
+    ep = run_episode(hospital, "H6", seed=0, config=short(5.0))
     m, xy = ep.metrics, ep.states[:, :2]
     assert (m["world"], m["scenario"], m["method"], m["seed"], m["people"]) == ("hospital", "H6", "memnav", 0, 20)
-    assert not m["success"] and m["time_to_goal"] is None  # 3 s is not enough for H6
-    assert m["steps"] == len(ep.commands) == len(ep.states) == 60
+    assert not m["success"] and m["time_to_goal"] is None  # 5 s is not enough for H6
+    assert m["steps"] == len(ep.commands) == len(ep.states) == 100
     path = np.sum(np.hypot(*np.diff(xy, axis=0).T))
     assert path > 0.5 and m["path_length"] == pytest.approx(path)
     assert m["tortuosity"] == pytest.approx(path / np.linalg.norm(xy[-1] - xy[0]))
@@ -322,7 +338,7 @@ def test_metrics_agree_with_the_episode_records(hospital):
     assert m["min_person_distance"] == pytest.approx(gaps.min())
     assert m["close_fraction"] == pytest.approx(np.mean(gaps.min(axis=1) < 0.2))
     assert m["control_step_ms"]["median"] == pytest.approx(np.median(ep.step_ms))
-    assert m["scan_ms"]["median"] == pytest.approx(np.median(ep.scan_ms)) and len(ep.scan_ms) == 30
+    assert m["scan_ms"]["median"] == pytest.approx(np.median(ep.scan_ms)) and len(ep.scan_ms) == 50  # 10 Hz
     # Every control step has exactly one outcome and one solver status.
     assert set(m["outcome_steps"]) == {"nominal", "constrained", "least_violation", "braking"}
     assert sum(m["outcome_steps"].values()) == m["steps"] == sum(m["solver_status_steps"].values())

@@ -44,8 +44,8 @@ struct GridConfig {
   // How a scan becomes beams.
   int num_beams = 720;
   double z_min = 0.1;
-  double z_max = 0.7;
-  int z_slabs = 1;
+  double z_max = 1.0;
+  int z_slabs = 4;
   double min_range = 0.2;
   double max_range = 10.0;
   int min_scan_points = 30;
@@ -78,7 +78,8 @@ inline const Settings<GridConfig>& GridConfig::settings() {
             "block it: the robot passes under a lintel)")
       .integer(MEMNAV_MEMBER(GridConfig, z_slabs), "", Range().ge(1).le(64),
                "height slabs of [z_min, z_max]: a beam clears a cell only where its rays crossed every slab there "
-               "(a ray under a table top does not clear the top); 1 is the planar rule of a 2-D LiDAR")
+               "(a ray under a table top does not clear the top): 4 slabs of 0.225 m to 1 m; 1 is the planar rule of a "
+               "2-D LiDAR, the paper's")
       .real(MEMNAV_MEMBER(GridConfig, min_range), "m", Range().ge(0.0),
             "planar returns nearer than this are the robot itself", "< grid.max_range")
       .real(MEMNAV_MEMBER(GridConfig, max_range), "m", Range().gt(0.0).le(100.0),
