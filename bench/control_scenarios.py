@@ -1,6 +1,7 @@
-"""Closed-loop scenario tables of docs/control.md: each barrier form with and without stage
-adaptation on the four static scenarios, and the head-on person with and without yield
-rows. Kinematic unicycle at 20 Hz, radius 0.25 m, GPDFs of the outlines.
+"""Closed-loop scenario tables of docs/control.md: each barrier form on each barrier
+distance, with and without stage adaptation, on the static scenarios, and the head-on
+person with and without yield rows. Kinematic unicycle at 20 Hz, radius 0.25 m, GPDFs of
+the outlines.
 
     .venv/bin/python bench/control_scenarios.py
 """
@@ -11,13 +12,14 @@ import numpy as np
 from tqdm import tqdm
 
 from memnav import _core
-from memnav.control import BarrierForm, ControlOutcome
+from memnav.control import BarrierDistance, BarrierForm, ControlOutcome
 from memnav.eval.control_scenarios import CORRIDOR, STATIC_SCENARIOS, min_clearance, run_head_on, run_static
 
 
-def config(form, stages=True, yielding=True):
+def config(form, stages=True, yielding=True, distance=BarrierDistance.CLEARANCE):
     cfg = _core.ControllerConfig()
     cfg.barrier.form = form
+    cfg.barrier.distance = distance
     cfg.use_stages = stages
     cfg.yielding.enabled = yielding
     return cfg
@@ -29,17 +31,19 @@ def fallback_steps(ep):
 
 
 def static_table():
-    print("| form | stages | " + " | ".join(STATIC_SCENARIOS) + " |")
-    print("|---|---|" + "---|" * len(STATIC_SCENARIOS))
-    runs = [(f, s) for f in (BarrierForm.LOOK_AHEAD, BarrierForm.HEADING_AUGMENTED) for s in (True, False)]
-    for form, stages in tqdm(runs, desc="static scenarios", leave=False):
+    print("| distance | form | stages | " + " | ".join(STATIC_SCENARIOS) + " |")
+    print("|---|---|---|" + "---|" * len(STATIC_SCENARIOS))
+    runs = [(d, f, s) for d in (BarrierDistance.FIELD, BarrierDistance.CLEARANCE)
+            for f in (BarrierForm.LOOK_AHEAD, BarrierForm.HEADING_AUGMENTED) for s in (True, False)]
+    for distance, form, stages in tqdm(runs, desc="static scenarios", leave=False):
         cells = []
         for name, sc in STATIC_SCENARIOS.items():
-            ep, _ = run_static(name, config(form, stages))
+            ep, _ = run_static(name, config(form, stages, distance=distance))
             clearance = min_clearance(ep, sc.polylines)
             cells.append(f"ok {ep.steps * 0.05:.1f} s, {clearance:+.2f} m" if ep.reached else "fail")
         label = "look-ahead" if form == BarrierForm.LOOK_AHEAD else "heading-augmented"
-        print(f"| {label} | {'on' if stages else 'off'} | " + " | ".join(cells) + " |")
+        kind = "GPDF" if distance == BarrierDistance.FIELD else "clearance"
+        print(f"| {kind} | {label} | {'on' if stages else 'off'} | " + " | ".join(cells) + " |")
 
 
 def head_on_table():

@@ -5,6 +5,9 @@
 // and a mask confirms only what lies at its person's depth.
 #include <gtest/gtest.h>
 
+#include <utility>
+#include <vector>
+
 #include "memnav/perception/cross_validation.hpp"
 #include "memnav/perception/people_perception.hpp"
 #include "perception_scene.hpp"
@@ -130,8 +133,11 @@ TEST(CrossValidation, APersonOnTheSeamOfTwoCamerasIsOneDetection) {
   // By a wall 0.1 m behind them, a LiDAR with rings to +-15 degrees sees the person's side
   // of the wall only as one cluster with it, and the masks recover the person; the default
   // rings, up to +45 degrees, see the torso above the legs and find the circle.
+  std::vector<std::pair<double, bool>> cases;  // (top ring [rad], by a wall)
   for (const double top_ring : {LidarConfig{}.elevation_max, 0.2618}) {
-  for (bool by_a_wall : {false, true}) {
+    for (const bool by_a_wall : {false, true}) cases.emplace_back(top_ring, by_a_wall);
+  }
+  for (const auto& [top_ring, by_a_wall] : cases) {
     PerceptionScene scene;
     scene.lidar.elevation_max = top_ring;
     const bool recovered = by_a_wall && top_ring < 0.5;
@@ -156,7 +162,6 @@ TEST(CrossValidation, APersonOnTheSeamOfTwoCamerasIsOneDetection) {
                                  masks, 0.1 * k);
     EXPECT_EQ(tracks.size(), 1u);
     EXPECT_EQ(perception.tracker().all().size(), 1u);
-  }
   }
 }
 

@@ -8,6 +8,8 @@
 
 #include <map>
 #include <random>
+#include <utility>
+#include <vector>
 
 #include "memnav/perception/lidar_detector.hpp"
 #include "memnav/sim/person_body.hpp"
@@ -44,8 +46,11 @@ TEST(LidarDetector, AWalkerOnLegsIsOneCircleWhereItStandsNearAndFar) {
   // With rings to +-15 degrees, at 1.2 m they pass under the torso: only the two legs are
   // seen. At 3 m the torso's front arc hides the legs behind it at the heights where both
   // are seen. The default rings, up to +45 degrees, see the torso from 1.2 m on.
+  std::vector<std::pair<double, double>> cases;  // (top ring [rad], range [m])
   for (const double top_ring : {LidarConfig{}.elevation_max, 0.2618}) {
-  for (const double range : {1.2, 3.0, 5.0}) {
+    for (const double range : {1.2, 3.0, 5.0}) cases.emplace_back(top_ring, range);
+  }
+  for (const auto& [top_ring, range] : cases) {
     PerceptionScene scene;
     scene.lidar.elevation_max = top_ring;
     Rng rng(5);
@@ -62,7 +67,6 @@ TEST(LidarDetector, AWalkerOnLegsIsOneCircleWhereItStandsNearAndFar) {
       single_arcs.leg_gap_max = 0.0;
       EXPECT_TRUE(LidarDetector(single_arcs).detect(scan.points, scene.sensor_to_world()).candidates().empty());
     }
-  }
   }
 }
 
