@@ -134,6 +134,34 @@ TEST(OccupancyGrid, VacateResetsAStandingPersonAtOnceRayTracingAloneDoesNot) {
   EXPECT_FLOAT_EQ(with_tracks.logodds(near_side.x(), near_side.y()), with_tracks.config().l_min);
 }
 
+TEST(OccupancyGrid, VacateResetsTheCellsOfAPersonsSurfaceOutsideTheirDisc) {
+  // A return on the edge of a person's disc lies in a cell whose centre can be outside the
+  // disc. Under the column rule nothing near the robot clears it again, so the vacate reset
+  // must take every cell the disc reaches into.
+  const Vec2 person(2.0, 0.3);
+  const double radius = 0.3;
+  OccupancyGrid probe;
+  const double res = probe.config().resolution;
+  Vec2 surface = person;
+  for (int k = 0; k < 90; ++k) {  // a surface point whose cell centre lies outside the disc
+    const double a = M_PI + k * M_PI / 180.0;
+    const Vec2 p = person + radius * Vec2(std::cos(a), std::sin(a));
+    const Eigen::Vector2i c = probe.cell_of(p);
+    if ((Vec2((c.x() + 0.5) * res, (c.y() + 0.5) * res) - person).norm() > radius + 0.01) {
+      surface = p;
+      break;
+    }
+  }
+  ASSERT_NE(surface, person);
+  OccupancyGrid grid;
+  const Tracks present = {Track{1, person, {0, 0}, radius}};
+  for (int k = 0; k < 3; ++k) grid.integrate(single_point(surface.x(), surface.y()), sensor_pose({0, 0}), present);
+  const Eigen::Vector2i c = grid.cell_of(surface);
+  ASSERT_TRUE(grid.occupied(c.x(), c.y()));
+  grid.integrate(single_point(5.0, -3.0), sensor_pose({0, 0}), {});  // the person has gone
+  EXPECT_FLOAT_EQ(grid.logodds(c.x(), c.y()), grid.config().l_min);
+}
+
 TEST(OccupancyGrid, HitInAJustVacatedCellCountsFromLinit) {
   // A track leaves a cell that the same scan sees occupied (a wall the person stood at):
   // the cell is occupied right away instead of climbing from l_min.

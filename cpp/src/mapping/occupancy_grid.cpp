@@ -87,9 +87,12 @@ std::size_t OccupancyGrid::update_tracks(const Tracks& tracks) {
       throw std::invalid_argument("track " + std::to_string(track.id) +
                                   ": position and radius must be finite and radius >= 0");
     }
-    const Eigen::Vector2i lo = cell_of(track.position.array() - track.radius);
-    const Eigen::Vector2i hi = cell_of(track.position.array() + track.radius);
-    const double r2 = track.radius * track.radius;
+    // Every cell the disc reaches into, not only those whose centre it covers: a return on
+    // the person's surface lies in a cell whose centre can be up to res / sqrt(2) outside.
+    const double reach = track.radius + res * M_SQRT1_2;
+    const Eigen::Vector2i lo = cell_of(track.position.array() - reach);
+    const Eigen::Vector2i hi = cell_of(track.position.array() + reach);
+    const double r2 = reach * reach;
     for (int cy = lo.y(); cy <= hi.y(); ++cy) {
       for (int cx = lo.x(); cx <= hi.x(); ++cx) {
         const double dx = (cx + 0.5) * res - track.position.x();
