@@ -59,9 +59,9 @@ def hospital_scans(n_scans: int, channels: int = 32, rays: int = 1024):
     return scans, sensors
 
 
-# The grid's two clearing rules: the planar rule of a 0.5 m robot (bench/short_robot.yaml), and
-# the defaults' column rule.
-RULES = {"planar rule": {"z_max": 0.7, "z_slabs": 1}, "column rule, 4 slabs to 1 m": {}}
+# The grid's two clearing rules: the defaults' planar rule, and the column rule of a robot 1 m
+# tall (bench/tall_robot.yaml).
+RULES = {"planar rule": {}, "column rule, 4 slabs to 1 m": {"z_max": 1.0, "z_slabs": 4}}
 
 
 def bench_integrate(repeats: int, scans: list, sensors: list, rule: str):

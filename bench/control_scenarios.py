@@ -16,7 +16,7 @@ from memnav.control import BarrierDistance, BarrierForm, ControlOutcome
 from memnav.eval.control_scenarios import CORRIDOR, STATIC_SCENARIOS, min_clearance, run_head_on, run_static
 
 
-def config(form, stages=True, yielding=True, distance=BarrierDistance.CLEARANCE):
+def config(form, stages=True, yielding=True, distance=BarrierDistance.FIELD):
     cfg = _core.ControllerConfig()
     cfg.barrier.form = form
     cfg.barrier.distance = distance

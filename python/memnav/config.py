@@ -132,10 +132,9 @@ def _py(section: str, key: str, default: Any, unit: str, doc: str, *, ge=None, g
 
 
 _PYTHON_SETTINGS = (
-    _py("robot", "height", 1.0, "m", "top of the robot's body, by default its camera mount (1 m): static "
-        "geometry that starts below it can be hit, so grid.z_max must reach it; the simulator collides the body "
-        "over this height (bench/short_robot.yaml: a 0.5 m body, which drives under shelves and desk tops)",
-        gt=0.0, le=10.0),
+    _py("robot", "height", 0.5, "m", "top of the robot's body: static geometry that starts below it can be hit, so "
+        "grid.z_max must reach it; the simulator collides the body over this height (bench/tall_robot.yaml: a body "
+        "up to the camera mount, 1 m, with the grid's column rule)", gt=0.0, le=10.0),
     _py("control", "controller", "mcbf", "", "the local controller the navigator runs (memnav.controllers): mcbf, "
         "the paper's stage-adaptive MCBF-QP on memnav's fields; dwa, the dynamic window approach as Nav2's DWB "
         "with its default critics on the remembered grid; ce-cbf, the circulation-embedded CBF-QP on a GP "

@@ -130,11 +130,11 @@ TEST(PinholeCamera, ProjectsByTheFormulaAndDropsPointsBehindOrOutside) {
 
 TEST(CrossValidation, APersonOnTheSeamOfTwoCamerasIsOneDetection) {
   const Vec2 person(2.5, 2.5);  // 45 degrees: the edge of camera 0 and of camera 1
-  // By a wall 0.1 m behind them, a LiDAR with rings to +-15 degrees sees the person's side
-  // of the wall only as one cluster with it, and the masks recover the person; the default
-  // rings, up to +45 degrees, see the torso above the legs and find the circle.
+  // By a wall 0.1 m behind them, a LiDAR with rings to +-15 degrees (the default) sees the
+  // person's side of the wall only as one cluster with it, and the masks recover the
+  // person; rings up to +45 degrees see the torso above the legs and find the circle.
   std::vector<std::pair<double, bool>> cases;  // (top ring [rad], by a wall)
-  for (const double top_ring : {LidarConfig{}.elevation_max, 0.2618}) {
+  for (const double top_ring : {0.7854, 0.2618}) {
     for (const bool by_a_wall : {false, true}) cases.emplace_back(top_ring, by_a_wall);
   }
   for (const auto& [top_ring, by_a_wall] : cases) {

@@ -43,11 +43,11 @@ std::vector<Cylinder> walker(const Vec2& center) {
 }
 
 TEST(LidarDetector, AWalkerOnLegsIsOneCircleWhereItStandsNearAndFar) {
-  // With rings to +-15 degrees, at 1.2 m they pass under the torso: only the two legs are
-  // seen. At 3 m the torso's front arc hides the legs behind it at the heights where both
-  // are seen. The default rings, up to +45 degrees, see the torso from 1.2 m on.
+  // With rings to +-15 degrees (the default), at 1.2 m they pass under the torso: only the
+  // two legs are seen. At 3 m the torso's front arc hides the legs behind it at the heights
+  // where both are seen. Rings up to +45 degrees see the torso from 1.2 m on.
   std::vector<std::pair<double, double>> cases;  // (top ring [rad], range [m])
-  for (const double top_ring : {LidarConfig{}.elevation_max, 0.2618}) {
+  for (const double top_ring : {0.7854, 0.2618}) {
     for (const double range : {1.2, 3.0, 5.0}) cases.emplace_back(top_ring, range);
   }
   for (const auto& [top_ring, range] : cases) {

@@ -137,7 +137,8 @@ TEST(OccupancyGrid, VacateResetsAStandingPersonAtOnceRayTracingAloneDoesNot) {
 TEST(OccupancyGrid, VacateResetsTheCellsOfAPersonsSurfaceOutsideTheirDisc) {
   // A return on the edge of a person's disc lies in a cell whose centre can be outside the
   // disc. Under the column rule nothing near the robot clears it again, so the vacate reset
-  // must take every cell the disc reaches into.
+  // takes every cell the disc reaches into; those of the rim lose only their occupancy, so
+  // that a wall there comes back at its next return.
   const Vec2 person(2.0, 0.3);
   const double radius = 0.3;
   OccupancyGrid probe;
@@ -153,13 +154,24 @@ TEST(OccupancyGrid, VacateResetsTheCellsOfAPersonsSurfaceOutsideTheirDisc) {
     }
   }
   ASSERT_NE(surface, person);
-  OccupancyGrid grid;
+  GridConfig config;
+  config.vacate_rim = true;
+  OccupancyGrid grid(config);
   const Tracks present = {Track{1, person, {0, 0}, radius}};
   for (int k = 0; k < 3; ++k) grid.integrate(single_point(surface.x(), surface.y()), sensor_pose({0, 0}), present);
   const Eigen::Vector2i c = grid.cell_of(surface);
   ASSERT_TRUE(grid.occupied(c.x(), c.y()));
   grid.integrate(single_point(5.0, -3.0), sensor_pose({0, 0}), {});  // the person has gone
-  EXPECT_FLOAT_EQ(grid.logodds(c.x(), c.y()), grid.config().l_min);
+  EXPECT_FALSE(grid.occupied(c.x(), c.y()));
+  EXPECT_FLOAT_EQ(grid.logodds(c.x(), c.y()), grid.config().l_init);
+  // Had it been a wall beside the person, one return marks it again.
+  grid.integrate(single_point(surface.x(), surface.y()), sensor_pose({0, 0}), {});
+  EXPECT_TRUE(grid.occupied(c.x(), c.y()));
+  // The paper's reset takes the disc alone: the surface cell is left to the rays.
+  OccupancyGrid paper;
+  for (int k = 0; k < 3; ++k) paper.integrate(single_point(surface.x(), surface.y()), sensor_pose({0, 0}), present);
+  paper.integrate(single_point(5.0, -3.0), sensor_pose({0, 0}), {});
+  EXPECT_TRUE(paper.occupied(c.x(), c.y()));
 }
 
 TEST(OccupancyGrid, HitInAJustVacatedCellCountsFromLinit) {

@@ -125,7 +125,7 @@ def test_beam_config_comes_from_the_grid():
 
 
 def test_the_grid_band_must_reach_the_robot_height():
-    with pytest.raises(ConfigError, match=r"grid.z_max \(1 m\) is below robot.height \(1.2 m\)"):
+    with pytest.raises(ConfigError, match=r"grid.z_max \(0.7 m\) is below robot.height \(1.2 m\)"):
         MemnavConfig().with_overrides({"robot.height": 1.2})
     assert MemnavConfig().with_overrides({"robot.height": 1.2, "grid.z_max": 1.3}).grid.z_max == 1.3
 

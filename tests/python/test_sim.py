@@ -44,6 +44,11 @@ def short(timeout, **sim):
     return MemnavConfig.from_dict({"sim": {"timeout": timeout, **sim}})
 
 
+def tall():
+    """bench/tall_robot.yaml: a 1 m robot with the grid's column rule."""
+    return MemnavConfig.from_yaml(Path(__file__).parents[2] / "bench" / "tall_robot.yaml")
+
+
 def test_builtin_worlds_load_from_the_package(hospital):
     assert hospital.geometry.num_prisms > 400
     assert set(hospital.scenarios) == {"H1", "H2", "H3", "H4", "H5", "H6"}
@@ -127,13 +132,11 @@ def test_the_runner_puts_people_on_legs_when_asked(hospital):
 
 def test_the_body_is_hit_over_its_whole_height():
     # Under a warehouse shelf, between its post frames: the body starts 0.735 m up, so a robot
-    # 0.5 m tall (bench/short_robot.yaml) passes beneath it and one 1 m tall (the default) is
-    # inside it.
+    # 0.5 m tall passes beneath it and one 1 m tall (bench/tall_robot.yaml) is inside it.
     world = SimWorld.builtin("warehouse")
     under_shelf = (5.235, -1.245)
-    short = MemnavConfig.from_yaml(Path(__file__).parents[2] / "bench" / "short_robot.yaml")
-    assert world.clearance(under_shelf, short.robot.height) > short.robot.radius
-    assert MemnavConfig().robot.height == 1.0 and world.clearance(under_shelf, MemnavConfig().robot.height) < 0.0
+    assert world.clearance(under_shelf, 0.5) > MemnavConfig().robot.radius
+    assert world.clearance(under_shelf, tall().robot.height) < 0.0 and tall().robot.height == 1.0
 
 
 def test_a_wall_contact_ends_the_episode(hospital, monkeypatch):
@@ -285,9 +288,9 @@ def test_static_sanity_memnav_reaches_the_goal_without_people(world_name, scenar
 
 @pytest.mark.slow
 def test_a_robot_1_m_tall_keeps_off_the_desks_of_h2(hospital):
-    # The default body reaches the camera mount, and the grid keeps what overhangs. The 0.5 m
-    # robot's way through H2 passes under geometry a 1 m body would hit (0.19 m deep).
-    ep = run_episode(hospital, "H2", people=False, perception="sim-truth", config=short(120.0))
+    # bench/tall_robot.yaml: the body up to the camera mount, the grid's column rule. The
+    # 0.5 m robot's way through H2 passes under geometry a 1 m body would hit (0.19 m deep).
+    ep = run_episode(hospital, "H2", people=False, perception="sim-truth", config=tall().replace("sim.timeout", 120.0))
     m = ep.metrics
     assert m["success"] and m["static_collisions"] == 0, f"stopped at {ep.states[-1].round(2)}"
     assert ep.clearance.min() > 0.0  # over the whole 1 m body
@@ -299,7 +302,8 @@ def test_a_robot_1_m_tall_drives_the_warehouse_aisles(scenario):
     # It cannot drive under the shelf bodies (0.735 m up): W1 ends in, and W2 starts in, a
     # 0.91-0.94 m aisle between two of them, 0.2 m a side for its 0.5 m width.
     world = SimWorld.builtin("warehouse")
-    ep = run_episode(world, scenario, seed=1, people=False, perception="sim-truth", config=short(120.0))
+    ep = run_episode(world, scenario, seed=1, people=False, perception="sim-truth",
+                     config=tall().replace("sim.timeout", 120.0))
     m = ep.metrics
     assert m["success"] and m["static_collisions"] == 0, f"stopped at {ep.states[-1].round(2)}"
     assert ep.clearance.min() > 0.0

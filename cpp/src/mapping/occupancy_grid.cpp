@@ -79,46 +79,69 @@ void OccupancyGrid::set_logodds(int cx, int cy, float value) {
   tile_for_cell(cx, cy, nullptr)[cell_index(cx, cy)] = clamp(value);
 }
 
-std::size_t OccupancyGrid::update_tracks(const Tracks& tracks) {
-  std::vector<std::uint64_t> masked;
+OccupancyGrid::TrackCells OccupancyGrid::track_cells(const Tracks& tracks) const {
+  TrackCells out;
   const double res = config_.resolution;
   for (const Track& track : tracks) {
     if (!track.position.allFinite() || !std::isfinite(track.radius) || track.radius < 0.0) {
       throw std::invalid_argument("track " + std::to_string(track.id) +
                                   ": position and radius must be finite and radius >= 0");
     }
-    // Every cell the disc reaches into, not only those whose centre it covers: a return on
-    // the person's surface lies in a cell whose centre can be up to res / sqrt(2) outside.
-    const double reach = track.radius + res * M_SQRT1_2;
+    // The rim: cells the disc reaches into without covering their centre. A return on the
+    // person's surface can lie in one, up to res / sqrt(2) from the disc.
+    const double reach = track.radius + (config_.vacate_rim ? res * M_SQRT1_2 : 0.0);
     const Eigen::Vector2i lo = cell_of(track.position.array() - reach);
     const Eigen::Vector2i hi = cell_of(track.position.array() + reach);
-    const double r2 = reach * reach;
+    const double r2 = track.radius * track.radius;
+    const double reach2 = reach * reach;
     for (int cy = lo.y(); cy <= hi.y(); ++cy) {
       for (int cx = lo.x(); cx <= hi.x(); ++cx) {
         const double dx = (cx + 0.5) * res - track.position.x();
         const double dy = (cy + 0.5) * res - track.position.y();
-        if (dx * dx + dy * dy <= r2) masked.push_back(cell_key(cx, cy));
+        const double d2 = dx * dx + dy * dy;
+        if (d2 <= r2) {
+          out.disc.push_back(cell_key(cx, cy));
+        } else if (d2 <= reach2) {
+          out.rim.push_back(cell_key(cx, cy));
+        }
       }
     }
   }
-  std::sort(masked.begin(), masked.end());
-  masked.erase(std::unique(masked.begin(), masked.end()), masked.end());
+  for (auto* keys : {&out.disc, &out.rim}) {
+    std::sort(keys->begin(), keys->end());
+    keys->erase(std::unique(keys->begin(), keys->end()), keys->end());
+  }
+  std::vector<std::uint64_t> rim_only;  // a cell in one track's disc is no rim cell
+  std::set_difference(out.rim.begin(), out.rim.end(), out.disc.begin(), out.disc.end(), std::back_inserter(rim_only));
+  out.rim = std::move(rim_only);
+  return out;
+}
 
+std::size_t OccupancyGrid::update_tracks(const Tracks& tracks) {
+  TrackCells now = track_cells(tracks);
+  std::vector<std::uint64_t> covered_now, covered_last;
+  std::set_union(now.disc.begin(), now.disc.end(), now.rim.begin(), now.rim.end(), std::back_inserter(covered_now));
+  std::set_union(track_cells_.disc.begin(), track_cells_.disc.end(), track_cells_.rim.begin(), track_cells_.rim.end(),
+                 std::back_inserter(covered_last));
   vacated_now_.clear();
-  std::set_difference(masked_cells_.begin(), masked_cells_.end(), masked.begin(), masked.end(),
+  std::set_difference(covered_last.begin(), covered_last.end(), covered_now.begin(), covered_now.end(),
                       std::back_inserter(vacated_now_));
   const float l_min = static_cast<float>(config_.l_min);
+  const float l_init = static_cast<float>(config_.l_init);
   std::size_t reset = 0;
   for (const std::uint64_t key : vacated_now_) {
     const int cx = static_cast<int>(static_cast<std::uint32_t>(key >> 32));
     const int cy = static_cast<int>(static_cast<std::uint32_t>(key & 0xffffffffULL));
     // A cell whose tile was never allocated was never observed: there is nothing to clear.
-    if (Tile* tile = find_tile(floor_div_tile(cx), floor_div_tile(cy))) {
-      (*tile)[cell_index(cx, cy)] = l_min;
-      ++reset;
-    }
+    Tile* tile = find_tile(floor_div_tile(cx), floor_div_tile(cy));
+    if (tile == nullptr) continue;
+    float& l = (*tile)[cell_index(cx, cy)];
+    // The disc's cells were the person's (the paper's reset to l_min). A rim cell may hold a
+    // wall the person brushed: it only loses its occupancy, and its next return restores it.
+    l = std::binary_search(track_cells_.disc.begin(), track_cells_.disc.end(), key) ? l_min : std::min(l, l_init);
+    ++reset;
   }
-  masked_cells_ = std::move(masked);
+  track_cells_ = std::move(now);
   return reset;
 }
 
@@ -330,7 +353,7 @@ std::size_t OccupancyGrid::memory_bytes() const {
 void OccupancyGrid::clear() {
   nearest_proof_ = 0.0;
   tiles_.clear();
-  masked_cells_.clear();
+  track_cells_ = TrackCells{};
   vacated_now_.clear();
 }
 

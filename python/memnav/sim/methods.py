@@ -9,8 +9,8 @@ from ..config import MemnavConfig
 __all__ = ["METHODS", "method_config"]
 
 METHODS = {
-    "memnav": ("memnav's full stack: the MCBF-QP, its barriers on the clearance, steering to the waypoint of the "
-               "route over the remembered grid, with yield rows against moving people", {}),
+    "memnav": ("memnav's full stack: the MCBF-QP steering to the waypoint of the route over the remembered grid, "
+               "with yield rows against moving people", {}),
     "mcbf": ("the paper's stage-adaptive MCBF-QP as written: barriers on the GPDF distance, no route, no yield rows",
              {"route.enabled": False, "yielding.enabled": False, "control.barrier_distance": "field"}),
     "cbf": ("the paper's Adaptive CBF ablation: mcbf without the guidance row",

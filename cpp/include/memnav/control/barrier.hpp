@@ -28,7 +28,7 @@ enum class BarrierDistance { Field, Clearance };
 
 struct BarrierConfig {
   BarrierForm form = BarrierForm::HeadingAugmented;  // chosen by the closed-loop results, docs/control.md
-  BarrierDistance distance = BarrierDistance::Clearance;
+  BarrierDistance distance = BarrierDistance::Field;
   double robot_radius = 0.25;
   double lookahead = 0.2;
   double heading_weight = 0.05;

@@ -44,11 +44,12 @@ struct GridConfig {
   // How a scan becomes beams.
   int num_beams = 720;
   double z_min = 0.1;
-  double z_max = 1.0;
-  int z_slabs = 4;
+  double z_max = 0.7;
+  int z_slabs = 1;
   double min_range = 0.2;
   double max_range = 10.0;
   int min_scan_points = 30;
+  bool vacate_rim = false;
 
   BeamScanConfig beam_config() const {
     return {num_beams, z_min, z_max, z_slabs, min_range, max_range, min_scan_points};
@@ -78,8 +79,11 @@ inline const Settings<GridConfig>& GridConfig::settings() {
             "block it: the robot passes under a lintel)")
       .integer(MEMNAV_MEMBER(GridConfig, z_slabs), "", Range().ge(1).le(64),
                "height slabs of [z_min, z_max]: a beam clears a cell only where its rays crossed every slab there "
-               "(a ray under a table top does not clear the top): 4 slabs of 0.225 m to 1 m; 1 is the planar rule of a "
-               "2-D LiDAR, the paper's")
+               "(a ray under a table top does not clear the top); 1 is the planar rule of a 2-D LiDAR, the paper's")
+      .flag(MEMNAV_MEMBER(GridConfig, vacate_rim),
+            "the vacate reset also takes the rim of a person's disc, the cells it reaches into without covering "
+            "their centre, where returns on the person's surface lie; they lose only their occupancy (to l_init). "
+            "Under the column rule nothing near the sensor clears them otherwise (false: the paper's disc alone)")
       .real(MEMNAV_MEMBER(GridConfig, min_range), "m", Range().ge(0.0),
             "planar returns nearer than this are the robot itself", "< grid.max_range")
       .real(MEMNAV_MEMBER(GridConfig, max_range), "m", Range().gt(0.0).le(100.0),
@@ -143,8 +147,11 @@ class OccupancyGrid {
   /// so cells closer to it are cleared only from farther away. 0 under the planar rule.
   double nearest_proof() const { return nearest_proof_; }
 
-  /// Vacate reset alone: cells inside a track's disc last call and inside none now are
-  /// reset to l_min. Returns the number of reset cells. integrate() calls it.
+  /// Vacate reset alone: cells inside a track's disc last call and reached by none now are
+  /// reset to l_min (the paper's reset); cells only in a disc's rim last call (reached into,
+  /// their centre outside) and reached by none now lose their occupancy (to at most
+  /// l_init), as a wall the person brushed may lie there. Returns the number of reset
+  /// cells. integrate() calls it.
   std::size_t update_tracks(const Tracks& tracks);
 
   // ---- cells -------------------------------------------------------------------------
@@ -207,7 +214,13 @@ class OccupancyGrid {
   GridConfig config_;
   std::vector<Vec2> beam_directions_;  ///< unit vector of each beam's centre bearing
   std::unordered_map<std::uint64_t, std::unique_ptr<Tile>> tiles_;
-  std::vector<std::uint64_t> masked_cells_;  ///< sorted keys of cells in last call's track discs
+  /// Sorted keys of the cells of last call's tracks: in a disc (centre covered), and in its
+  /// rim (reached into, centre outside).
+  struct TrackCells {
+    std::vector<std::uint64_t> disc, rim;
+  };
+  TrackCells track_cells(const Tracks& tracks) const;
+  TrackCells track_cells_;
   std::vector<std::uint64_t> vacated_now_;   ///< sorted keys reset in the current integrate()
   double nearest_proof_ = 0.0;
 

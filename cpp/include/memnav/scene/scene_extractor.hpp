@@ -21,7 +21,7 @@ struct SceneConfig {
   int n_s = 200;
   double jitter_sigma = 0.01;
   std::uint64_t seed = 0;
-  bool fill_pockets = true;
+  bool fill_pockets = false;
 
   static const Settings<SceneConfig>& settings();
   /// Throws std::invalid_argument naming the first bad key, its value and the allowed range.
