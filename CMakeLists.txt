@@ -49,7 +49,6 @@ add_library(memnav_core STATIC
   cpp/src/control/mcbf_controller.cpp
   cpp/src/control/nominal.cpp
   cpp/src/control/stage.cpp
-  cpp/src/control/stopping.cpp
   cpp/src/control/unicycle.cpp
   cpp/src/control/yield.cpp
   cpp/src/control/qp_solver.cpp

@@ -5,9 +5,7 @@
 # aisles, which it can only on barriers built on the clearance (the GPDF reads the middle
 # of such an aisle as 0.17 m from its walls), and it needs LiDAR rings that look up to
 # +45 degrees to see a shelf body it starts beside. Near the sensor the column rule proves
-# nothing free, so the vacate reset also takes the rim of a person's disc. At full speed
-# beside shelves and desks, a corner ahead can come within braking distance before any
-# barrier row holds it, so the speed is held to stopping within the free run ahead.
+# nothing free, so the vacate reset also takes the rim of a person's disc.
 # memnav bench --config bench/tall_robot.yaml ...
 robot:
   height: 1.0
@@ -19,6 +17,5 @@ scene:
   fill_pockets: true
 control:
   barrier_distance: clearance
-  stop_within_free_run: true
 sim:
   lidar_elevation_max: 0.7854

@@ -15,7 +15,6 @@ add_executable(memnav_tests
   test_ce_cbf.cpp
   test_field_set.cpp
   test_control_basics.cpp
-  test_stopping.cpp
   test_guidance.cpp
   test_command_polygon.cpp
   test_qp_solver.cpp

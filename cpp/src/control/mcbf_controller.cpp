@@ -3,7 +3,6 @@
 #include <chrono>
 
 #include "memnav/control/command_polygon.hpp"
-#include "memnav/control/stopping.hpp"
 
 namespace memnav {
 
@@ -22,20 +21,6 @@ void set_command_bounds(QpProblem& q, Eigen::Index n, const CommandBox& box) {
   q.x_upper = Eigen::VectorXd::Constant(n, kSlackBound);
   q.x_lower.head<2>() << box.v_lo, box.omega_lo;
   q.x_upper.head<2>() << box.v_hi, box.omega_hi;
-}
-
-// `box` held to stopping within the free run ahead and behind, less the stage's margin and
-// the period's travel at the last speed (the command acts a period late).
-CommandBox held_to_free_run(CommandBox box, const UnicycleState& s, const Command& last, const FieldSet& fields,
-                            const ControllerConfig& config, double margin) {
-  const UnicycleLimits& limits = config.limits;
-  const Vec2 e(std::cos(s.theta), std::sin(s.theta));
-  const double slack = margin + std::abs(last.v) * config.dt;
-  const double r = config.barrier.robot_radius;
-  const auto horizon = [&](double v) { return v * v / (2.0 * limits.accel_max) + slack; };
-  const double ahead = free_run(fields, s.position(), e, r, horizon(limits.v_max));
-  const double behind = free_run(fields, s.position(), -e, r, horizon(-limits.v_min));
-  return held_to_stopping_distance(box, ahead, behind, limits.accel_max, slack);
 }
 
 double micros_since(std::chrono::steady_clock::time_point t0) {
@@ -221,10 +206,7 @@ ControlOutput McbfController::step(const UnicycleState& s, const Command& last, 
   out.rows = cbf_rows(fields, s, config_.barrier, config_.stages.params(out.stage));
   out.yield_rows = yield_rows(fields, s, last, config_.barrier, config_.yielding);
 
-  CommandBox box = admissible_commands(config_.limits, last, config_.dt);
-  if (config_.stop_within_free_run) {
-    box = held_to_free_run(box, s, last, fields, config_, config_.stages.params(out.stage).margin);
-  }
+  const CommandBox box = admissible_commands(config_.limits, last, config_.dt);
   const bool with_guidance = config_.use_modulation && out.guidance.defined;
   // One QP: the soft rows carry slacks of large penalty, so they hold (to about
   // 1 / penalty) whenever the safety rows allow and give way when they do not; a failed

@@ -64,7 +64,6 @@ struct ControllerConfig {
   QpSettings qp;
   bool use_modulation = true;
   bool use_stages = true;
-  bool stop_within_free_run = false;
   double dt = 0.05;
   double weight_v = 1.0;
   double weight_omega = 0.05;
@@ -79,11 +78,6 @@ inline const Settings<ControllerConfig>& ControllerConfig::settings() {
       .real(MEMNAV_MEMBER(ControllerConfig, dt), "s", Range().gt(0.0).le(1.0), "control period")
       .flag(MEMNAV_MEMBER(ControllerConfig, use_modulation), "false: no guidance row (the paper's Adaptive CBF ablation)")
       .flag(MEMNAV_MEMBER(ControllerConfig, use_stages), "false: always the normal stage, no temporary targets")
-      .flag(MEMNAV_MEMBER(ControllerConfig, stop_within_free_run),
-            "hold the speed to what stops, at robot.accel_max, within the free run straight ahead (or behind) "
-            "less the stage's margin and one period's travel (control/stopping.hpp): a barrier row holds only "
-            "its field's nearest point, and the part of a cluster ahead enters no row until it is the nearest, "
-            "then maybe within braking distance (false: the paper's command box)")
       .real(MEMNAV_MEMBER(ControllerConfig, weight_v), "1/(m/s)^2", Range().gt(0.0).le(1e6),
             "QP weight on (v - v_nom)^2")
       .real(MEMNAV_MEMBER(ControllerConfig, weight_omega), "1/(rad/s)^2", Range().gt(0.0).le(1e6),
