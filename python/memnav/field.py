@@ -58,7 +58,7 @@ class _FieldQueries:
     def clearance(self, q):
         """A lower bound on the Euclidean distance to the obstacle [m], at one point (float)
         or a batch ((m,) array): the distance itself for a circle; for a GPDF, from its
-        nearest training point (``memnav.control`` builds the barriers on it by default)."""
+        nearest training point (the barriers' d with ``control.barrier_distance: clearance``)."""
         a, single = _as_queries(q)
         if single:
             return self.core.clearance(a).distance

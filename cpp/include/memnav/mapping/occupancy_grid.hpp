@@ -214,13 +214,13 @@ class OccupancyGrid {
   GridConfig config_;
   std::vector<Vec2> beam_directions_;  ///< unit vector of each beam's centre bearing
   std::unordered_map<std::uint64_t, std::unique_ptr<Tile>> tiles_;
-  /// Sorted keys of the cells of last call's tracks: in a disc (centre covered), and in its
-  /// rim (reached into, centre outside).
+  /// Sorted keys of the cells of some tracks: in a disc (centre covered), and only in a rim
+  /// (reached into, centre outside; empty without grid.vacate_rim).
   struct TrackCells {
     std::vector<std::uint64_t> disc, rim;
   };
   TrackCells track_cells(const Tracks& tracks) const;
-  TrackCells track_cells_;
+  TrackCells track_cells_;  ///< of last call's tracks
   std::vector<std::uint64_t> vacated_now_;   ///< sorted keys reset in the current integrate()
   double nearest_proof_ = 0.0;
 
