@@ -44,7 +44,7 @@ def main():
 
 
 def print_clearance_table():
-    """The clearance (the barrier's distance) at the same probes, and between two walls of
+    """The clearance (what barriers can be built on) at the same probes, and between two walls of
     one set, where the GPDF reads least."""
     print("\nClearance [m] at the same probes (n_s = 200), and in the middle of an aisle between two "
           "3.2 m walls of one set:\n")
