@@ -1,6 +1,6 @@
 """Control step cost of every method of Table I, in one run.
 
-    .venv/bin/python bench/bench_controllers.py [--scenarios H6 W1] [--timeout 30]
+    .venv/bin/python bench/bench_controllers.py [--scenarios H6 W1] [--timeout 30] [--methods mcbf cbf]
 
 Each method (``memnav.sim.methods.METHODS``) drives the same scenarios with people (seed
 0, ground-truth tracks, so that the perception's cost stays out) for up to ``--timeout``
@@ -69,10 +69,13 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--scenarios", nargs="+", default=["H6", "W1"])
     ap.add_argument("--timeout", type=float, default=30.0)
+    ap.add_argument("--methods", nargs="+", default=list(METHODS), choices=list(METHODS),
+                    help="methods to time; mcbf is always among them, as the ratios' reference")
     args = ap.parse_args()
     worlds = {"H": SimWorld.builtin("hospital"), "W": SimWorld.builtin("warehouse")}
     scenarios = [(worlds[s[0]], s) for s in args.scenarios]
-    rows = {m: time_method(m, scenarios, args.timeout) for m in METHODS}
+    methods = [m for m in METHODS if m in args.methods or m == "mcbf"]
+    rows = {m: time_method(m, scenarios, args.timeout) for m in methods}
     base = np.median(rows["mcbf"][0])
     print(f"control step per method, {', '.join(args.scenarios)} with people, seed 0, sim-truth, "
           f"up to {args.timeout:g} s each\n")

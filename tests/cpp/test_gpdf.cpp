@@ -248,6 +248,45 @@ TEST(Gpdf, ClearanceIsALowerBoundOnTheDistanceToTheSampledOutline) {
   EXPECT_NEAR(beside.hessian.norm(), 0.0, 1e-15);
 }
 
+// The smallest distance() over `samples` points evenly along a -> b, ends included.
+double sampled_minimum(const DistanceField& f, const Vec2& a, const Vec2& b, int samples) {
+  double lowest = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < samples; ++k) lowest = std::min(lowest, f.distance(a + (b - a) * k / (samples - 1.0)));
+  return lowest;
+}
+
+TEST(Gpdf, DistanceBoundIsBelowTheDistanceAlongTheWholeSegment) {
+  // An outline (positive weights) and a filled patch (interior points give negative
+  // weights, and a latent mean that is not positive far away).
+  PointsXY patch(49, 2);
+  for (int i = 0; i < 49; ++i) patch.row(i) << 3.0 + 0.1 * (i % 7), 0.1 * (i / 7);
+  const std::vector<Gpdf> fields{Gpdf(l_shape(20)), Gpdf(circle_points(40, 0.8, {1.0, 1.0})), Gpdf(patch)};
+  ASSERT_LT(fields[2].weights().minCoeff(), 0.0);
+  Rng rng(11);
+  double short_worst_slack = 0.0;
+  for (const Gpdf& f : fields) {
+    for (int k = 0; k < 600; ++k) {
+      const Vec2 a(-2.0 + 7.0 * rng.uniform(), -2.0 + 5.0 * rng.uniform());
+      const double length = 0.02 + 3.0 * rng.uniform(), heading = 2.0 * M_PI * rng.uniform();
+      const Vec2 b = a + length * Vec2(std::cos(heading), std::sin(heading));
+      const double lowest = sampled_minimum(f, a, b, 400);
+      const double bound = f.distance_bound(a, b);
+      ASSERT_LE(bound, lowest + 1e-12) << a.transpose() << " -> " << b.transpose();
+      if (length < 0.3 && lowest > 0.3) short_worst_slack = std::max(short_worst_slack, lowest - bound);
+    }
+    EXPECT_LE(f.distance_bound(Vec2(9.0, 9.0), Vec2(9.0, 9.0)), f.distance(Vec2(9.0, 9.0)) + 1e-12);
+  }
+  // On short pieces it is close enough to skip what lies well clear of the shape.
+  EXPECT_LT(short_worst_slack, 0.3);
+}
+
+TEST(CircleField, DistanceBoundIsTheExactMinimumAlongTheSegment) {
+  const CircleField c({1.0, 2.0}, 0.3);
+  EXPECT_NEAR(c.distance_bound({0.0, 3.0}, {2.0, 3.0}), 0.7, 1e-15);   // passes above the centre
+  EXPECT_NEAR(c.distance_bound({2.0, 2.0}, {3.0, 2.0}), 0.7, 1e-15);   // nearest at its end
+  EXPECT_NEAR(c.distance_bound({4.0, 6.0}, {4.0, 6.0}), 4.7, 1e-15);   // a point
+}
+
 TEST(CircleField, DistanceGradientHessian) {
   const CircleField c({1.0, 2.0}, 0.3);
   EXPECT_NEAR(c.distance({2.0, 2.0}), 0.7, 1e-15);

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <vector>
+
 #include "memnav/control/guidance.hpp"
 
 namespace memnav {
@@ -44,6 +46,34 @@ TEST(Guidance, NarrowStagePhiHoldsItsDirectionAlongAWallAboveTheZeroIsoline) {
     // cycle (the paper's projection, the default).
     EXPECT_GT(narrow_reversals(fields, GuidanceConfig{}.narrow_level), 40) << "spacing " << spacing;
   }
+}
+
+// The outline of an axis-aligned box, sampled every 0.1 m.
+PointsXY box_outline(const Vec2& lo, const Vec2& hi) {
+  std::vector<Vec2> pts;
+  for (double x = lo.x(); x < hi.x(); x += 0.1) pts.emplace_back(x, lo.y()), pts.emplace_back(x, hi.y());
+  for (double y = lo.y(); y <= hi.y() + 1e-9; y += 0.1) pts.emplace_back(lo.x(), y), pts.emplace_back(hi.x(), y);
+  PointsXY out(static_cast<Eigen::Index>(pts.size()), 2);
+  for (std::size_t i = 0; i < pts.size(); ++i) out.row(static_cast<Eigen::Index>(i)) = pts[i].transpose();
+  return out;
+}
+
+TEST(Guidance, TheObstructingClusterIsTheNearestThatTheStraightWayPassesTooClose) {
+  // A 6 x 6 m room (one cluster, its box holds the whole way) and a 2 x 0.4 m desk inside it.
+  FieldSet fields;
+  fields.add_gpdf(FieldKind::Environment, 0, box_outline({0.0, 0.0}, {6.0, 6.0}), 24.0, Vec2::Zero(), GpdfConfig{});
+  fields.add_gpdf(FieldKind::Environment, 1, box_outline({3.0, 2.8}, {5.0, 3.2}), 4.8, Vec2::Zero(), GpdfConfig{});
+  const Guidance guidance;
+  // Across the middle of the room, clear of the desk: nothing obstructs.
+  EXPECT_EQ(guidance.obstructing_field(fields, {1.5, 1.5}, {4.5, 1.5}), -1);
+  // Into the desk: the desk, though the room's west wall is as near the robot.
+  EXPECT_EQ(guidance.obstructing_field(fields, {1.5, 3.0}, {4.5, 3.0}), 1);
+  // Along the room's wall at 0.2 m: the wall.
+  EXPECT_EQ(guidance.obstructing_field(fields, {1.0, 0.2}, {5.0, 0.2}), 0);
+  // Out through the wall to a goal outside: the wall, the nearer of the two to the robot.
+  EXPECT_EQ(guidance.obstructing_field(fields, {5.5, 3.0}, {8.0, 3.0}), 0);
+  // Beyond the activation range of both: nothing.
+  EXPECT_EQ(guidance.obstructing_field(fields, {12.0, 3.0}, {-6.0, 3.0}), -1);
 }
 
 }  // namespace

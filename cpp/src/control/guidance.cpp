@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
+#include <vector>
 
 
 namespace memnav {
@@ -13,6 +15,8 @@ constexpr double kSampleSpacing = 0.1;  // along the straight segment [m]
 constexpr double kReach = 0.3;          // GPDF distance error allowance near a cluster [m]
 constexpr int kCorrections = 2;         // Newton steps back onto the isoline per rollout step
 constexpr double kMinStep = 0.02;       // rollout step on the shortest boundaries [m]
+constexpr int kLeafSamples = 4;         // pieces of the segment this short are sampled, not bounded
+constexpr double kBoundRoundoff = 1e-9; // a bound this close to the clearance is not trusted [m]
 
 }  // namespace
 
@@ -30,20 +34,44 @@ Vec2 project_to_isoline(const DistanceField& field, Vec2 x, double level, int st
 
 Guidance::Guidance(const GuidanceConfig& config) : config_(config) { config_.validate(); }
 
+namespace {
+
+// Whether any of the samples k0..k1 (inclusive) of `at` lies closer than `clearance` to
+// `f`. A piece whose distance bound is above it holds none and is not sampled; others are
+// halved down to a few samples. The answer is the one sampling all of them gives: the
+// bound only skips samples that cannot block.
+template <typename At>
+bool any_sample_within(const DistanceField& f, const At& at, int k0, int k1, double clearance) {
+  if (k1 - k0 < kLeafSamples) {
+    for (int k = k0; k <= k1; ++k) {
+      if (f.distance(at(k)) < clearance) return true;
+    }
+    return false;
+  }
+  if (f.distance_bound(at(k0), at(k1)) >= clearance + kBoundRoundoff) return false;
+  const int mid = (k0 + k1) / 2;
+  return any_sample_within(f, at, k0, mid, clearance) || any_sample_within(f, at, mid + 1, k1, clearance);
+}
+
+}  // namespace
+
 int Guidance::obstructing_field(const FieldSet& fields, const Vec2& robot, const Vec2& goal) const {
   const Vec2 segment = goal - robot;
-  int best = -1;
-  double best_distance = std::numeric_limits<double>::infinity();
+  // Nearest first: the first cluster found obstructing is the answer.
   const auto& entries = fields.entries();
+  std::vector<std::pair<double, int>> near;
   for (std::size_t i = 0; i < entries.size(); ++i) {
     if (entries[i].kind != FieldKind::Environment || entries[i].points.rows() == 0) continue;
-    const DistanceField& f = *entries[i].field;
-    const double at_robot = f.distance(robot);
-    if (at_robot > config_.activation_range || at_robot >= best_distance) continue;
+    const double at_robot = entries[i].field->distance(robot);
+    if (at_robot <= config_.activation_range) near.emplace_back(at_robot, static_cast<int>(i));
+  }
+  std::stable_sort(near.begin(), near.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (const auto& [at_robot, i] : near) {
+    const FieldEntry& entry = entries[static_cast<std::size_t>(i)];
     // Only the part of the segment near the cluster can pass within `clearance` of it:
     // clip it to the points' bounding box grown by clearance plus a field-error allowance.
-    const Vec2 lo = entries[i].points_lo.array() - kReach - config_.clearance;
-    const Vec2 hi = entries[i].points_hi.array() + kReach + config_.clearance;
+    const Vec2 lo = entry.points_lo.array() - kReach - config_.clearance;
+    const Vec2 hi = entry.points_hi.array() + kReach + config_.clearance;
     // From one sample spacing ahead: the robot's own clearance is the CBF's business.
     double t0 = std::min(1.0, kSampleSpacing / std::max(segment.norm(), 1e-12)), t1 = 1.0;
     for (int axis = 0; axis < 2 && t0 <= t1; ++axis) {
@@ -57,16 +85,10 @@ int Guidance::obstructing_field(const FieldSet& fields, const Vec2& robot, const
     }
     if (t0 > t1) continue;
     const int samples = std::max(2, static_cast<int>(std::ceil((t1 - t0) * segment.norm() / kSampleSpacing)) + 1);
-    bool blocks = false;
-    for (int k = 0; k < samples && !blocks; ++k) {
-      blocks = f.distance(robot + segment * (t0 + (t1 - t0) * k / (samples - 1))) < config_.clearance;
-    }
-    if (blocks) {
-      best = static_cast<int>(i);
-      best_distance = at_robot;
-    }
+    const auto at = [&](int k) -> Vec2 { return robot + segment * (t0 + (t1 - t0) * k / (samples - 1)); };
+    if (any_sample_within(*entry.field, at, 0, samples - 1, config_.clearance)) return i;
   }
-  return best;
+  return -1;
 }
 
 namespace {

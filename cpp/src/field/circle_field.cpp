@@ -1,5 +1,6 @@
 #include "memnav/field/circle_field.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace memnav {
@@ -16,6 +17,13 @@ CircleField::CircleField(const Vec2& center, double radius) : center_(center), r
 }
 
 double CircleField::distance(const Vec2& q) const { return (q - center_).norm() - radius_; }
+
+double CircleField::distance_bound(const Vec2& a, const Vec2& b) const {
+  const Vec2 ab = b - a;
+  const double length2 = ab.squaredNorm();
+  const double t = length2 > 0.0 ? std::clamp((center_ - a).dot(ab) / length2, 0.0, 1.0) : 0.0;
+  return distance(a + t * ab);
+}
 
 Vec2 CircleField::normal(const Vec2& q) const {
   const Vec2 d = q - center_;

@@ -173,6 +173,21 @@ FieldValue Gpdf::clearance(const Vec2& q) const {
   return v;
 }
 
+double Gpdf::distance_bound(const Vec2& a, const Vec2& b) const {
+  const Vec2 ab = b - a;
+  const double length2 = ab.squaredNorm();
+  const Eigen::ArrayXd t = length2 > 0.0
+      ? Eigen::ArrayXd((((px_ - a.x()) * ab.x() + (py_ - a.y()) * ab.y()) / length2).max(0.0).min(1.0))
+      : Eigen::ArrayXd::Zero(px_.size());
+  const Eigen::ArrayXd reach = ((px_ - a.x() - t * ab.x()).square() + (py_ - a.y() - t * ab.y()).square()).sqrt();
+  const double nearest = reach.minCoeff();
+  // Shifted by the nearest reach, as in a query, so that no term underflows.
+  const double sum = (weights_.array().max(0.0) * ((nearest - reach) / config_.length_scale).exp()).sum();
+  const double from_terms = sum > 0.0 ? nearest - config_.length_scale * std::log(sum)
+                                      : std::numeric_limits<double>::infinity();
+  return std::min(from_terms, nearest) + config_.offset;
+}
+
 FieldValue Gpdf::evaluate(const Vec2& q) const { return evaluate_at(q, true); }
 
 FieldValue Gpdf::first_order(const Vec2& q) const { return evaluate_at(q, false); }
@@ -193,14 +208,15 @@ FieldValue Gpdf::evaluate_at(const Vec2& q, bool with_hessian) const {
   }
   const double l = config_.length_scale;
   const double inv_s = 1.0 / t.sum;
-  const Eigen::ArrayXd ux = t.dx * t.inv_r;
-  const Eigen::ArrayXd uy = t.dy * t.inv_r;
   v.distance = t.shift - l * std::log(t.sum) + config_.offset;
-  // grad d = sum a_i u_i / S
-  v.gradient = Vec2((t.a * ux).sum(), (t.a * uy).sum()) * inv_s;
+  // grad d = sum a_i u_i / S, with u_i = (q - p_i) / r_i; the per-point expressions are
+  // reduced as they are formed, into no array of their own (the rollouts' hot path).
+  v.gradient = Vec2((t.a * (t.dx * t.inv_r)).sum(), (t.a * (t.dy * t.inv_r)).sum()) * inv_s;
   if (!with_hessian) return v;
   // H = M / S + g g^T / L, M = sum a_i [(-1/L - 1/r_i) u_i u_i^T + I / r_i]
-  const Eigen::ArrayXd c = t.a * (-1.0 / l - t.inv_r);
+  const auto ux = t.dx * t.inv_r;
+  const auto uy = t.dy * t.inv_r;
+  const auto c = t.a * (-1.0 / l - t.inv_r);
   const double mxx = (c * ux.square()).sum() + (t.a * t.inv_r).sum();
   const double myy = (c * uy.square()).sum() + (t.a * t.inv_r).sum();
   const double mxy = (c * ux * uy).sum();

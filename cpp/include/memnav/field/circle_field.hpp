@@ -13,6 +13,8 @@ class CircleField final : public DistanceField {
 
   FieldValue evaluate(const Vec2& q) const override;
   double distance(const Vec2& q) const override;
+  /// Exact: the centre's distance to the segment, less the radius.
+  double distance_bound(const Vec2& a, const Vec2& b) const override;
   void distance_gradient(const Eigen::Ref<const PointsXY>& queries, Eigen::VectorXd& distance,
                          PointsXY& gradient) const override;
   /// At the centre itself, where no direction exists, +x.

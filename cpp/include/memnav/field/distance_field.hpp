@@ -2,6 +2,7 @@
 // The interface the controller sees obstacles through: a distance and its derivatives.
 
 #include <Eigen/Core>
+#include <limits>
 
 #include "memnav/core/types.hpp"
 
@@ -33,6 +34,14 @@ class DistanceField {
   /// returns evaluate(); the GPDF, whose distance underestimates by a shape-dependent
   /// amount, bounds it from its nearest point.
   virtual FieldValue clearance(const Vec2& q) const { return evaluate(q); }
+  /// A lower bound on distance() at every point of the segment from a to b [m], at the cost
+  /// of about one distance() call: a caller that needs to know whether the segment comes
+  /// within some distance skips the samples of every piece whose bound is above it. A field
+  /// that knows no bound returns -inf.
+  virtual double distance_bound(const Vec2& a, const Vec2& b) const {
+    (void)a, (void)b;
+    return -std::numeric_limits<double>::infinity();
+  }
   /// Distance and gradient for each row of `queries`.
   virtual void distance_gradient(const Eigen::Ref<const PointsXY>& queries, Eigen::VectorXd& distance,
                                  PointsXY& gradient) const = 0;

@@ -69,6 +69,11 @@ class Gpdf final : public DistanceField {
   /// points, and the curvature of its pieces, 1 / c, is the sampling's, not the
   /// boundary's; along a wall the nearest point moves on and the normal stays.
   FieldValue clearance(const Vec2& q) const override;
+  /// With D_i the distance from training point i to the segment, every r_i on it is at
+  /// least D_i and every term's weight at most max(w_i, 0), so the latent mean there is at
+  /// most sum max(w_i, 0) exp(-D_i / L): d >= -L ln of that + offset. Where the latent mean
+  /// is not positive, d is r_min + offset >= min D_i + offset; the bound is the smaller.
+  double distance_bound(const Vec2& a, const Vec2& b) const override;
   /// The largest distance from a training point to its nearest neighbour [m].
   double largest_gap() const { return largest_gap_; }
   /// The gradient's direction. At or next to a training point, where the terms that give
