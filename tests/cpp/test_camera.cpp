@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "memnav/sim/camera.hpp"
 
@@ -62,6 +63,40 @@ TEST(Camera, PersonBehindAWallIsHiddenAndBesideItIsSeen) {
   cfg.yaw_offset = M_PI;
   const CameraImage rear = Camera(cfg).render(world, {Cylinder{Vec2(5.0, 3.0), 0.3, 1.7, 1}}, Vec2::Zero(), 0.0);
   EXPECT_EQ(person_pixels(rear, 1, &u0, &u1, &v0, &v1), 0);
+}
+
+TEST(RayFan, AMonotonicFanGivesTheHitsOfTheSameRaysTriedOneByOne) {
+  // A desk (0.7-0.75 m), a shelf body above the floor (0.735-1.8 m), a wall, a person on
+  // legs and one whole; the fan looks across all of them. Sorted elevations take the
+  // bisected runs of rays, the same elevations shuffled try every ray.
+  const PolygonWorld world({Prism{{{2.0, -0.5}, {2.8, -0.5}, {2.8, 0.5}, {2.0, 0.5}}, 0.7, 0.75},
+                            Prism{{{4.0, -1.0}, {4.6, -1.0}, {4.6, 1.0}, {4.0, 1.0}}, 0.735, 1.8},
+                            Prism{{{7.0, -3.0}, {7.3, -3.0}, {7.3, 3.0}, {7.0, 3.0}}, 0.0, 2.5}});
+  const std::vector<Cylinder> people{{{3.4, 0.1}, 0.09, 0.85, 1, 0.0}, {{3.4, -0.1}, 0.09, 0.85, 1, 0.0},
+                                     {{3.4, 0.0}, 0.2, 1.7, 1, 0.85}, {{5.5, 0.3}, 0.3, 1.7, 2, 0.0}};
+  std::vector<double> sorted_tan, max_range;
+  for (int v = 0; v < 240; ++v) sorted_tan.push_back(0.8 - 1.6 * v / 239.0), max_range.push_back(20.0);
+  std::vector<std::size_t> order(sorted_tan.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = (i * 97) % order.size();  // 97 is prime to 240
+  std::vector<double> shuffled_tan;
+  for (const std::size_t i : order) shuffled_tan.push_back(sorted_tan[i]);
+  int kinds_seen[4] = {0, 0, 0, 0};
+  for (int k = 0; k < 41; ++k) {
+    const double bearing = -0.4 + 0.02 * k;
+    const Vec2 dir(std::cos(bearing), std::sin(bearing));
+    std::vector<FanHit> fast, slow;
+    cast_fan(world, people, Vec2::Zero(), 1.0, dir, sorted_tan, max_range, fast);
+    cast_fan(world, people, Vec2::Zero(), 1.0, dir, shuffled_tan, max_range, slow);
+    for (std::size_t j = 0; j < order.size(); ++j) {
+      const FanHit& a = fast[order[j]];
+      const FanHit& b = slow[j];
+      ASSERT_EQ(a.kind, b.kind) << "bearing " << bearing << " ray " << order[j];
+      ASSERT_EQ(a.object, b.object);
+      ASSERT_EQ(a.horizontal, b.horizontal);
+      ++kinds_seen[static_cast<int>(a.kind)];
+    }
+  }
+  for (const int seen : kinds_seen) EXPECT_GT(seen, 0);  // floor, static, person and nothing all met
 }
 
 }  // namespace

@@ -98,3 +98,15 @@ def test_detector_masks_miss_a_mostly_hidden_person_and_jitter_the_edge():
     changed = ragged.masks[0] ^ exact
     assert changed.any() and not (changed & ~(dilate(exact, 1) & dilate(~exact, 1))).any()
     assert 0.0 < ragged.scores[0] < 1.0
+
+
+def test_jitter_with_the_masks_bounds_given_draws_the_same_edge_as_with_them_found():
+    from memnav.sim.detector_masks import DetectorMasks
+
+    detector = DetectorMasks.from_config(SimConfig(camera_masks="detector", camera_edge_jitter_px=2))
+    mask = np.zeros((60, 80), dtype=bool)
+    mask[10:31, 50:79] = True  # up to one column from the image's right edge
+    mask[30, 40:50] = True
+    found = detector.jitter(mask, np.random.default_rng(3))
+    given = detector.jitter(mask, np.random.default_rng(3), bounds=(10, 31, 40, 79))
+    assert np.array_equal(found, given) and not np.array_equal(found, mask)

@@ -125,29 +125,41 @@ class CameraRig:
             kind, obj, depth = np.asarray(img.kind), np.asarray(img.object), np.asarray(img.depth)
             frame = CameraFrame(self.intrinsics(cfg), self.extrinsics(cfg, x, y, yaw), [], [], kind, obj, depth)
             person = kind == int(_core.HitKind.PERSON)
-            frame.truth_ids = sorted(int(i) for i in np.unique(obj[person]))
+            # Each person's pixels are found once per frame; their masks are built within
+            # their bounding boxes, a small part of the image.
+            vs, us = np.nonzero(person)
+            ids = obj[vs, us]
+            frame.truth_ids = sorted(int(i) for i in np.unique(ids))
+            world_to_camera = np.linalg.inv(frame.camera_to_world)
             for pid in frame.truth_ids:
-                self._add_person_mask(frame, person, pid, people, rng)
-            static = kind == int(_core.HitKind.STATIC)
-            if rng.uniform() < self.noise.p_false and static.any():
-                frame.masks.append(self._false_mask(static, obj, depth, cfg, rng))
-                frame.ids.append(-1)
-                frame.scores.append(1.0)
+                mine = ids == pid
+                bounds = (int(vs[mine].min()), int(vs[mine].max()) + 1, int(us[mine].min()), int(us[mine].max()) + 1)
+                self._add_person_mask(frame, person, pid, bounds, world_to_camera, people, rng)
+            if rng.uniform() < self.noise.p_false:
+                static = kind == int(_core.HitKind.STATIC)
+                if static.any():
+                    frame.masks.append(self._false_mask(static, obj, depth, cfg, rng))
+                    frame.ids.append(-1)
+                    frame.scores.append(1.0)
             frames.append(frame)
         return frames
 
-    def _add_person_mask(self, frame: CameraFrame, person: np.ndarray, pid: int, people: list,
-                         rng: np.random.Generator) -> None:
-        """Person ``pid``'s mask in ``frame`` through the noise model, unless it is missed."""
+    def _add_person_mask(self, frame: CameraFrame, person: np.ndarray, pid: int, bounds: tuple,
+                         world_to_camera: np.ndarray, people: list, rng: np.random.Generator) -> None:
+        """Person ``pid``'s mask in ``frame`` through the noise model, unless it is missed;
+        ``bounds`` = (top, bottom, left, right), the rows and columns [px, end exclusive]
+        that hold all its pixels."""
         n = self.noise
         if rng.uniform() < n.p_miss:
             return
-        m = person & (frame.object == pid)
+        top, bottom, left, right = bounds
+        m = np.zeros(person.shape, dtype=bool)
+        m[top:bottom, left:right] = person[top:bottom, left:right] & (frame.object[top:bottom, left:right] == pid)
         score = 1.0
         if self.detector is not None:
-            box = person_box([c for c in people if c.id == pid], frame.camera_to_world, frame.K, m.shape)
-            score = self.detector.score(m, box, rng)
-            m = self.detector.jitter(m, rng)
+            box = person_box([c for c in people if c.id == pid], world_to_camera, frame.K, m.shape)
+            score = self.detector.score(m[top:bottom, left:right], box, rng)
+            m = self.detector.jitter(m, rng, bounds)
         if rng.uniform() < n.p_bleed:
             m = dilate(m, n.bleed_px) & ~(person & (frame.object != pid))
         frame.masks.append(m)

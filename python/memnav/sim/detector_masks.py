@@ -31,11 +31,10 @@ from ..raster import dilate
 __all__ = ["DetectorMasks", "person_box"]
 
 
-def person_box(cylinders: list, camera_to_world: np.ndarray, K: np.ndarray, shape: tuple) -> tuple | None:
+def person_box(cylinders: list, world_to_camera: np.ndarray, K: np.ndarray, shape: tuple) -> tuple | None:
     """The unoccluded image box of one person's cylinders: (height_px, rows, cols), the
     full apparent height [px] and the rows and columns the box spans inside the image; None
-    when the person is behind the camera."""
-    world_to_camera = np.linalg.inv(camera_to_world)
+    when the person is behind the camera. ``world_to_camera``: the camera's pose inverted."""
     f, cx, cy = K[0, 0], K[0, 2], K[1, 2]
     u_lo = v_lo = np.inf
     u_hi = v_hi = -np.inf
@@ -68,8 +67,9 @@ class DetectorMasks:
                    sim.camera_edge_jitter_px)
 
     def score(self, mask: np.ndarray, box: tuple | None, rng: np.random.Generator) -> float:
-        """The detector's score in (0, 1) of a person seen as ``mask`` whose unoccluded box is
-        ``box`` (``person_box``)."""
+        """The detector's score in (0, 1) of a person seen as ``mask`` (the whole image, or a
+        part of it that holds all the mask's pixels) whose unoccluded box is ``box``
+        (``person_box``)."""
         if box is None or not mask.any():
             return 0.0
         full_height, rows, cols = box
@@ -80,15 +80,19 @@ class DetectorMasks:
         z += rng.normal(0.0, self.noise) if self.noise else 0.0
         return float(1.0 / (1.0 + np.exp(-z)))
 
-    def jitter(self, mask: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+    def jitter(self, mask: np.ndarray, rng: np.random.Generator, bounds: tuple | None = None) -> np.ndarray:
         """The mask with each pixel within ``edge_jitter_px`` of its edge, inside or out, set
-        at random (half of them on)."""
+        at random (half of them on). ``bounds`` (top, bottom, left, right) [px, end
+        exclusive], where the caller knows them, are the rows and columns that hold all of
+        the mask's pixels, and spare a search of the whole image."""
         r = self.edge_jitter_px
-        if r == 0 or not mask.any():
+        if r == 0 or (bounds is None and not mask.any()):
             return mask
-        rows, cols = np.nonzero(mask)
-        top, left = max(rows.min() - r, 0), max(cols.min() - r, 0)
-        bottom, right = rows.max() + r + 1, cols.max() + r + 1
+        if bounds is None:
+            rows, cols = np.nonzero(mask)
+            bounds = (rows.min(), rows.max() + 1, cols.min(), cols.max() + 1)
+        top, left = max(bounds[0] - r, 0), max(bounds[2] - r, 0)
+        bottom, right = bounds[1] + r, bounds[3] + r
         window = mask[top:bottom, left:right]
         band = dilate(window, r) & dilate(~window, r)
         ragged = np.where(band, rng.uniform(size=window.shape) < 0.5, window)
