@@ -69,6 +69,7 @@ void bind_mapping(py::module_& m) {
       .def_readonly("beams_blocked", &ScanStats::beams_blocked)
       .def_readonly("beams_unseen", &ScanStats::beams_unseen)
       .def_readonly("seeing", &ScanStats::seeing)
+      .def_readonly("covering", &ScanStats::covering)
       .def_readonly("blinded", &ScanStats::blinded);
 
   py::class_<IntegrateStats>(m, "IntegrateStats")

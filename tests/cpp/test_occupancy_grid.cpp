@@ -161,7 +161,9 @@ TEST(OccupancyGrid, VacateResetsTheCellsOfAPersonsSurfaceOutsideTheirDisc) {
   for (int k = 0; k < 3; ++k) grid.integrate(single_point(surface.x(), surface.y()), sensor_pose({0, 0}), present);
   const Eigen::Vector2i c = grid.cell_of(surface);
   ASSERT_TRUE(grid.occupied(c.x(), c.y()));
-  grid.integrate(single_point(5.0, -3.0), sensor_pose({0, 0}), {});  // the person has gone
+  // The person has gone; a scan of one return (whose other beams, which no ray covered, do
+  // not clear: the rim cell is left to the reset).
+  grid.integrate(single_point(5.0, -3.0), sensor_pose({0, 0}), {}, /*empty_beams_clear=*/false);
   EXPECT_FALSE(grid.occupied(c.x(), c.y()));
   EXPECT_FLOAT_EQ(grid.logodds(c.x(), c.y()), grid.config().l_init);
   // Had it been a wall beside the person, one return marks it again.
@@ -170,7 +172,7 @@ TEST(OccupancyGrid, VacateResetsTheCellsOfAPersonsSurfaceOutsideTheirDisc) {
   // The paper's reset takes the disc alone: the surface cell is left to the rays.
   OccupancyGrid paper;
   for (int k = 0; k < 3; ++k) paper.integrate(single_point(surface.x(), surface.y()), sensor_pose({0, 0}), present);
-  paper.integrate(single_point(5.0, -3.0), sensor_pose({0, 0}), {});
+  paper.integrate(single_point(5.0, -3.0), sensor_pose({0, 0}), {}, /*empty_beams_clear=*/false);
   EXPECT_TRUE(paper.occupied(c.x(), c.y()));
 }
 
@@ -318,6 +320,40 @@ TEST(OccupancyGrid, ABlindedSensorClearsNothingButOneSeeingOnlyFloorClears) {
   EXPECT_FALSE(stats.scan.blinded);
   EXPECT_GT(stats.scan.seeing, 1000u);
   EXPECT_FALSE(grid.occupied(wall.x(), wall.y()));
+}
+
+// `n` planar returns `radius` [m] from the sensor, evenly over bearings [from, to) [rad].
+PointsXYZ arc(double radius, double from, double to, int n) {
+  PointsXYZ p(n, 3);
+  for (int i = 0; i < n; ++i) {
+    const double a = from + (to - from) * i / n;
+    p.row(i) << radius * std::cos(a), radius * std::sin(a), 0.0;
+  }
+  return p;
+}
+
+TEST(OccupancyGrid, FewReturnsAreOpenSpaceUnlessMoreStandNearerThanMinRange) {
+  // A planar LiDAR in a hall: ten returns from a pillar 4 m away, nothing else within range.
+  // Open space, not a blinded sensor: the beams without a return clear (the wall the robot
+  // remembers at 2 m, which this scan does not see, goes).
+  Eigen::Vector2i wall;
+  OccupancyGrid grid = walled_in(GridConfig{}, &wall);
+  ASSERT_TRUE(grid.occupied(wall.x(), wall.y()));
+  const PointsXYZ pillar = arc(4.0, -2.0, -1.9, 10);
+  IntegrateStats stats;
+  for (int k = 0; k < 20; ++k) stats = grid.integrate(pillar, sensor_pose({0.01, 0.01}), {});
+  EXPECT_FALSE(stats.scan.blinded);
+  EXPECT_EQ(stats.scan.seeing, 10u);
+  EXPECT_FALSE(grid.occupied(wall.x(), wall.y()));
+  // The same ten returns beside a hundred nearer than min_range (something over the
+  // sensor hides the rest): blinded, the wall stays.
+  grid = walled_in(GridConfig{}, &wall);
+  PointsXYZ covered(110, 3);
+  covered << pillar, arc(0.1, -M_PI, M_PI, 100);
+  for (int k = 0; k < 20; ++k) stats = grid.integrate(covered, sensor_pose({0.01, 0.01}), {});
+  EXPECT_TRUE(stats.scan.blinded);
+  EXPECT_EQ(stats.scan.covering, 100u);
+  EXPECT_TRUE(grid.occupied(wall.x(), wall.y()));
 }
 
 TEST(OccupancyGrid, BeamsNoRayCoveredClearNothingWhenAskedFor) {

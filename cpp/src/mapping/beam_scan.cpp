@@ -204,6 +204,7 @@ class PointBinner {
     const float wz = c.z[j], r2 = c.r2[j];
     const bool beyond_min = r2 >= min_range2_;
     stats.seeing += beyond_min;
+    stats.covering += !beyond_min;
     const bool in_band = wz >= z_min_ && wz <= z_max_;
     // Points outside the band still cross it on their way (the floor's, the ceiling's).
     if (!in_band && !bin_every_point_) {
@@ -294,7 +295,9 @@ BeamScan project_to_beams(const Scalar* xyz, std::size_t n, std::size_t stride,
     transform_chunk(xyz + base * stride, m, stride, rotation, translation, config.num_beams, chunk);
     for (std::size_t j = 0; j < m; ++j) binner.add(chunk, j);
   }
-  scan.stats.blinded = scan.stats.seeing < static_cast<std::size_t>(config.min_scan_points);
+  const ScanStats& st = scan.stats;
+  scan.stats.blinded = st.seeing < static_cast<std::size_t>(config.min_scan_points) &&
+                       (st.covering > st.seeing || st.seeing + st.covering == 0);
   binner.finish();
   finish_beams(scan, config, find_unseen);
   return scan;

@@ -40,7 +40,7 @@ class NumpyGrid:
         nearest = _nearest_per_beam(beam[returns], r[returns], np.flatnonzero(returns))
         slab_hits = _slab_hits(cfg, world[returns], r[returns], beam[returns])
         proven = _clear_intervals(cfg, world[far, 2], r[far], beam[far], origin[2], seen)
-        blinded = far.sum() < cfg.min_scan_points
+        blinded = far.sum() < cfg.min_scan_points and ((~far).sum() > far.sum() or len(r) == 0)
 
         free, hit = [], []
         for b in range(n):

@@ -48,8 +48,13 @@ struct ScanStats {
   std::size_t beams_unseen = 0;
   /// Returns at any height at least min_range away, in the band or not (the floor counts).
   std::size_t seeing = 0;
-  /// Fewer than min_scan_points seeing returns: something covers the sensor (a person
-  /// walking through the robot), so no beam without a return clears anything.
+  /// Returns at any height nearer than min_range: the robot's own body, or something that
+  /// covers the sensor.
+  std::size_t covering = 0;
+  /// Something covers the sensor (a person walking through the robot), so no beam without a
+  /// return clears anything: fewer than min_scan_points seeing returns, and more covering
+  /// ones or no finite point at all. Few returns and fewer covering is open space, whose
+  /// beams without a return clear.
   bool blinded = false;
 };
 

@@ -89,8 +89,9 @@ inline const Settings<GridConfig>& GridConfig::settings() {
       .real(MEMNAV_MEMBER(GridConfig, max_range), "m", Range().gt(0.0).le(100.0),
             "returns beyond this only clear space", "<= 4000 cells (4000 x grid.resolution)")
       .integer(MEMNAV_MEMBER(GridConfig, min_scan_points), "", Range().ge(0).le(1e7),
-               "a scan with fewer returns (any height, beyond min_range) is a blinded sensor and clears nothing "
-               "(a person covering the LiDAR)");
+               "a scan with fewer returns than this (any height, beyond min_range) and more returns nearer than "
+               "min_range, or with no finite point, is a blinded sensor (a person covering the LiDAR) and clears "
+               "nothing; few returns and none that near is open space");
   return table;
 }
 
