@@ -226,6 +226,11 @@ _PYTHON_SETTINGS = (
         gt=0.0, le=100.0),
     _py("sim", "encounter_hysteresis", 0.5, "m", "and ends when they are farther apart than encounter_radius + this",
         ge=0.0, le=100.0),
+    _py("sim", "ghost_cell_distance", 0.2, "m", "a ghost cell is an occupied grid cell farther than this from all "
+        "static geometry in the grid's band, and from where a person stood (radius + this) within ghost_cell_after",
+        gt=0.0, le=10.0),
+    _py("sim", "ghost_cell_after", 2.0, "s", "a person's cells count as ghosts once the person has been gone this long",
+        ge=0.0, le=60.0),
     _py("sim", "localisation_noise_xy", 0.0, "m", "standard deviation of the position estimate", ge=0.0, le=10.0),
     _py("sim", "localisation_noise_yaw", 0.0, "rad", "standard deviation of the heading estimate", ge=0.0, le=3.2),
     _py("sim", "track_noise", 0.0, "m", "standard deviation of ground-truth track positions", ge=0.0, le=10.0),

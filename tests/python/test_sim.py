@@ -345,6 +345,8 @@ def test_metrics_agree_with_the_episode_records(hospital):
     assert m["outcome_steps"] == {k.lower(): sum(o == v for o in ep.outcomes)
                                   for k, v in _core.ControlOutcome.__members__.items()}
     assert sum(m["outcome_fraction"].values()) == pytest.approx(1.0)
+    # Ghost cells were counted, the last count being the end's.
+    assert m["ghost_cells"]["max"] >= m["ghost_cells"]["end"] >= 0
     assert json.loads(json.dumps(m)) == m
 
 

@@ -93,7 +93,7 @@ def failed_record(task: EpisodeTask, error: str, details: str = "") -> dict:
     return {**task.identity(), "success": False, "end": "error", "timeout": False, "error": error, "traceback": details,
             "encounters": 0, "collisions": 0, "collisions_per_encounter": 0.0, "person_collision": False,
             "static_collisions": 0, "first_static_contact": None, "tortuosity": None, "path_length": None, "time_to_goal": None,
-            "min_person_distance": None, "close_fraction": None, "min_clearance": None,
+            "min_person_distance": None, "close_fraction": None, "min_clearance": None, "ghost_cells": None,
             "control_step_ms": {"median": None, "p99": None}, "steps": 0, "spl": 0.0, "npz": None}
 
 

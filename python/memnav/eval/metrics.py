@@ -33,6 +33,10 @@
   the first contact stops the robot, as a wall would) or "timeout".
 - timeout: the episode ran out of time short of the goal; time_to_goal [s] (None unless
   a success), path_length [m], control_step_ms (median, p99 of the navigator's control call).
+- ghost_cells (beyond the paper, counted by the simulator once a second, see
+  ``eval.ghost_cells``): occupied grid cells farther than 0.2 m from all static geometry
+  in the grid's band and from where a person stood in the last 2 s: {"max" over the
+  episode, "end": the last count}.
 - spl (``spl()``, for a caller that knows l, the shortest path length from start to goal
   on the true map for the robot's disc, see ``eval.shortest_path``): success weighted by
   path length (Anderson et al. 2018), S l / max(p, l) with S the success (0 or 1) and p

@@ -22,6 +22,7 @@ from tqdm import tqdm
 from .. import _core
 from ..config import MemnavConfig
 from ..eval.detection_score import DetectionScore
+from ..eval.ghost_cells import GhostCells
 from ..eval.metrics import episode_metrics
 from ..eval.perception_variants import PerceptionVariants
 from .methods import method_config
@@ -127,6 +128,7 @@ class _Records:
     fallback_scans: int = 0                         # fusion scans that ran on the LiDAR alone
     frames: list = field(default_factory=list)      # snapshots for the animation
     last_hits: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))  # the last scan's, world frame
+    ghost_cells: list = field(default_factory=list)  # the grid's ghost cells, once a second
     camera_snapshot: list | None = None             # the CameraFrames that saw the most people
     camera_seen: int = -1                           # how many people they saw
 
@@ -163,6 +165,9 @@ class _EpisodeRun:
         self.reached = False
         self.stopped_by_contact = False
         self.rec = _Records()
+        self.ghosts = GhostCells(world.geometry, cfg.grid.z_min, cfg.grid.z_max, sim.ghost_cell_distance,
+                                 sim.ghost_cell_after)
+        self.ghost_every = max(1, int(round(sim.sensor_rate)))  # scans between two counts: once a second
 
     def step(self, k: int) -> bool:
         """Control period k: record the truth, stop at the goal (returns False), else scan
@@ -222,6 +227,15 @@ class _EpisodeRun:
         if self.perception != "sim-truth":
             self._score_perception(scan, update, pos, people_now, sensor_pose, t, sweep)
         self.rec.last_hits = _world_hits(scan, pos, self.state.theta)
+        if (len(self.rec.scan_ms) - 1) % self.ghost_every == 0:
+            self._count_ghost_cells()
+
+    def _count_ghost_cells(self) -> None:
+        """The grid's ghost cells now, against where the people were over the last
+        ``sim.ghost_cell_after`` seconds."""
+        recent = self.rec.people[-(int(round(self.cfg.sim.ghost_cell_after / self.dt)) + 1):]
+        people = np.asarray(recent, dtype=float).reshape(len(recent), len(self.walkers), 2)
+        self.rec.ghost_cells.append(self.ghosts.count(self.nav.grid, people, np.array([w.radius for w in self.walkers])))
 
     def _lidar_scan(self, t: float, pos: np.ndarray, cylinders: list, people_now: list):
         """The LiDAR's scan at t, and the Sweep the navigator de-skews it with: with
@@ -307,8 +321,10 @@ class _EpisodeRun:
                                   outcomes=rec.outcomes, solver_statuses=rec.solver_statuses,
                                   encounter_radius=sim.encounter_radius,
                                   encounter_hysteresis=sim.encounter_hysteresis)
+        ghosts = rec.ghost_cells or [0]
         metrics.update({"world": self.world.name, "scenario": self.sc.id, "method": self.method, "seed": self.seed,
-                        "people": len(self.walkers), "scan_ms": _median_p99(rec.scan_ms),
+                        "people": len(self.walkers), "ghost_cells": {"max": int(max(ghosts)), "end": int(ghosts[-1])},
+                        "scan_ms": _median_p99(rec.scan_ms),
                         "route_plan_ms": _median_p99(rec.plan_ms), "perception": self.perception})
         if self.perception != "sim-truth":
             metrics["detection"] = {**self.score.summary(), "perception_ms": _median_p99(rec.perception_ms),

@@ -1,0 +1,67 @@
+"""Ghost cells: obstacles in the robot's memory where the world has none.
+
+A ghost cell is an occupied cell of the occupancy grid whose centre lies farther than
+``distance`` [m] (``sim.ghost_cell_distance``, 0.2) from all static geometry in the grid's
+height band, and farther than a person's radius plus ``distance`` from where any person's
+true centre was over the last ``after`` seconds (``sim.ghost_cell_after``, 2): a
+person's returns that the vacate reset did not take back, a person become a wall. Cells still near a person who is passing are not counted; once they
+have been gone ``after`` seconds every one of their cells counts.
+
+The static distance of each cell is asked of the world once and kept: the world does not
+change within an episode.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..mapping import OccupancyGrid
+
+__all__ = ["GhostCells"]
+
+
+class GhostCells:
+    """Counts the ghost cells of a grid against the true world and the people's recent
+    positions.
+
+    ``geometry``: the world's ``_core.PolygonWorld``; ``z_min``, ``z_max`` [m]: the grid's
+    height band (prisms outside it explain no cell).
+    """
+
+    def __init__(self, geometry, z_min: float, z_max: float, distance: float = 0.2, after: float = 2.0):
+        if not distance > 0.0 or not after >= 0.0:
+            raise ValueError(f"ghost cells: distance ({distance}) must be > 0 and after ({after}) >= 0")
+        self.geometry, self.z_min, self.z_max = geometry, float(z_min), float(z_max)
+        self.distance, self.after = float(distance), float(after)
+        self._static: dict = {}  # (cx, cy) -> whether static geometry explains the cell
+
+    def count(self, grid: OccupancyGrid, recent_people: np.ndarray, radii: np.ndarray) -> int:
+        """The ghost cells of ``grid`` now. ``recent_people`` (K, P, 2): the people's true
+        centres [m] at the steps of the last ``after`` seconds; ``radii`` (P,) [m]."""
+        cells = self._occupied_cells(grid)
+        if len(cells) == 0:
+            return 0
+        res = grid.resolution
+        centres = (cells + 0.5) * res
+        unexplained = np.array([not self._explained(int(cx), int(cy), c) for (cx, cy), c in zip(cells, centres)])
+        ghosts = centres[unexplained]
+        people = np.asarray(recent_people, dtype=float)
+        if len(ghosts) and people.size:
+            steps, persons = people.shape[:2]
+            reach = np.tile(np.asarray(radii, dtype=float) + self.distance, steps)  # per (step, person)
+            d = np.linalg.norm(ghosts[:, None, :] - people.reshape(steps * persons, 2)[None, :, :], axis=2)
+            ghosts = ghosts[~(d < reach[None, :]).any(axis=1)]
+        return int(len(ghosts))
+
+    def _occupied_cells(self, grid: OccupancyGrid) -> np.ndarray:
+        """(N, 2) integer cell indices (cx, cy) of the occupied cells."""
+        a = grid.to_array()
+        rows, cols = np.nonzero(a.known & (a.logodds > grid.config.l_thr))
+        return np.stack([cols + a.x_min, rows + a.y_min], axis=1)
+
+    def _explained(self, cx: int, cy: int, centre: np.ndarray) -> bool:
+        key = (cx, cy)
+        if key not in self._static:
+            gap = self.geometry.clearance(centre, self.z_min, self.z_max, self.distance + 0.1)
+            self._static[key] = gap <= self.distance
+        return self._static[key]
