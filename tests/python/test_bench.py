@@ -130,10 +130,11 @@ def test_spl_and_its_mean():
     def run(success, tort, spl_value=None, error=False):
         r = {"success": success, "timeout": not success and not error, "encounters": 2, "collisions": 1,
              "person_collision": True, "static_collisions": 0, "tortuosity": tort, "time_to_goal": 10.0,
-             "min_person_distance": 0.1, "close_fraction": 0.2}
+             "min_person_distance": 0.1, "close_fraction": 0.2, "ghost_cells": {"max": 3 if tort == 3.5 else 1, "end": 1}}
         if error:
             r.update(error="RuntimeError: boom", encounters=0, collisions=0, person_collision=False,
-                     tortuosity=None, time_to_goal=None, min_person_distance=None, close_fraction=None)
+                     tortuosity=None, time_to_goal=None, min_person_distance=None, close_fraction=None,
+                     ghost_cells=None)
         if spl_value is not None:
             r["spl"] = spl_value
         return r
@@ -142,6 +143,7 @@ def test_spl_and_its_mean():
     assert t["spl"] == pytest.approx(0.8 / 3) and t["errors"] == 1 and t["runs"] == 3
     assert t["tortuosity"] == pytest.approx(2.5) and t["close_fraction"] == pytest.approx(0.2)
     assert (t["encounters"], t["collisions"], t["timeouts"]) == (4, 2, 1)
+    assert (t["ghost_cells_max"], t["ghost_cells_end"]) == (3, 1.0)  # the run that raised counted none
     assert summarize([run(True, 1.5)])["spl"] is None  # episodes without l have no SPL
 
 
@@ -169,7 +171,8 @@ def test_smoke_writes_the_table_the_csv_and_the_figure(smoke):
     assert [(r["method"], r["scenario"]) for r in rows] == [("memnav", "W1"), ("memnav", "all"), ("mcbf", "W1"),
                                                            ("mcbf", "all")]
     assert {"spl", "timeout_share", "min_person_distance", "close_fraction", "control_step_ms_median",
-            "control_step_ms_p99", "collision_rate", "tortuosity_of_successes"} <= set(rows[0])
+            "control_step_ms_p99", "collision_rate", "tortuosity_of_successes", "ghost_cells_max"} <= set(rows[0])
+    assert rows[0]["ghost_cells_max"] == "0"  # no people, a known world: nothing unexplained
     assert float(rows[0]["timeout_share"]) == 1.0 and float(rows[0]["spl"]) == 0.0 and rows[0]["runs"] == "1"
     assert Path(smoke, "paths.png").stat().st_size > 0
 

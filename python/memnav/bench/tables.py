@@ -32,7 +32,9 @@ LEGEND = """\
 - An episode that raised counts as a failure with no encounters and no tortuosity; "k raised" says how many did.
 - table.csv has more per cell: SPL (success weighted by the shortest path on the true map over the path driven),
   the timeout share, time to goal and tortuosity of the successes, CrowdNav's collision rate, the smallest
-  person distance, the close fraction, and the median and worst p99 of the episodes' control step times.
+  person distance, the close fraction, the ghost cells (occupied cells that no static geometry and no person of the
+  last 2 s explain: the most in any episode, and the mean at the episodes' ends), and the median and worst p99 of
+  the episodes' control step times.
 """
 
 
@@ -132,7 +134,8 @@ def write_table_md(records: list[dict], path: str | Path) -> Path:
 CSV_FIELDS = ["method", "perception", "world", "scenario", "runs", "successes", "success_rate", "reached_rate", "timeouts",
               "timeout_share", "errors", "encounters", "collisions", "collisions_per_encounter", "collision_rate",
               "static_collisions", "tortuosity", "tortuosity_of_successes", "time_to_goal_of_successes", "spl",
-              "min_person_distance", "close_fraction", "control_step_ms_median", "control_step_ms_p99"]
+              "min_person_distance", "close_fraction", "ghost_cells_max", "ghost_cells_end", "control_step_ms_median",
+              "control_step_ms_p99"]
 
 
 def write_table_csv(records: list[dict], path: str | Path) -> Path:

@@ -46,7 +46,8 @@ collisions per encounter as the ratio of the summed collisions and encounters (T
 "18/215"); CrowdNav's collision rate, the share of episodes with a person collision;
 tortuosity averaged over all runs, failures included, as Table I does, with the mean over
 the successful runs beside it; time to goal over the successful runs; spl averaged over
-all runs when every run has one. A run that raised (an ``error`` entry, no trajectory)
+all runs when every run has one; the most ghost cells of any run at any count, and the
+mean of the runs' last counts. A run that raised (an ``error`` entry, no trajectory)
 counts as a failure without encounters and has no tortuosity or close fraction.
 
 - outcome_steps, outcome_fraction: control steps, and their fraction of all steps, per
@@ -222,6 +223,7 @@ def summarize(runs: list[dict]) -> dict:
     spls = [m.get("spl") for m in runs]
     encounters, collisions = sum(m["encounters"] for m in runs), sum(m["collisions"] for m in runs)
     nearest = [m["min_person_distance"] for m in runs if m["min_person_distance"] is not None]
+    counted = [m["ghost_cells"] for m in runs if m.get("ghost_cells")]
     return {
         "runs": len(runs),
         "successes": len(ok),
@@ -240,4 +242,6 @@ def summarize(runs: list[dict]) -> dict:
         "spl": None if None in spls else float(np.mean(spls)),
         "min_person_distance": min(nearest) if nearest else None,
         "close_fraction": _mean_or_none([m["close_fraction"] for m in runs if m["close_fraction"] is not None]),
+        "ghost_cells_max": max(ghosts["max"] for ghosts in counted) if counted else None,
+        "ghost_cells_end": _mean_or_none([ghosts["end"] for ghosts in counted]),
     }
