@@ -260,10 +260,10 @@ class Navigator:
             due = self._route_goal is None or not np.array_equal(goal, self._route_goal)
         if not due:
             return None
-        self._route_goal = np.array(goal, dtype=float)
-        self._route_stamp = stamp
-        route = self.route_planner.plan(self.grid.core, np.asarray(start, dtype=float), self._route_goal,
-                                        self._tracks_at(stamp))
+        goal = np.array(goal, dtype=float)
+        # A plan refused (a goal beyond route.max_extent) keeps the last goal and its route.
+        route = self.route_planner.plan(self.grid.core, np.asarray(start, dtype=float), goal, self._tracks_at(stamp))
+        self._route_goal, self._route_stamp = goal, stamp
         if route.found:  # as Nav2's controller keeps its path when the planner fails
             self.controller.follow(np.asarray(route.path, dtype=float).reshape(-1, 2))
         return route
@@ -281,12 +281,27 @@ class Navigator:
         if not self._observed:
             raise RuntimeError("Navigator.control() before the first update_scan(): there is nothing to steer by")
         t0 = time.perf_counter()
-        goal = np.asarray(goal, dtype=float)
-        stamp = float(stamp)
-        self._position = np.asarray(pose[:2], dtype=float)
+        # Checked before anything is kept: a bad call leaves the navigator as it was.
+        pose = _finite(pose, 3, "pose", "(x [m], y [m], yaw [rad])")
+        velocity = _finite(velocity, 2, "velocity", "(v [m/s], omega [rad/s])")
+        goal = _finite(goal, 2, "goal", "(x [m], y [m])")
+        stamp = float(_finite([stamp], 1, "stamp", "[s]")[0])
+        self._position = pose[:2].copy()
         target = goal
         if self.route_planner is not None:
             self._replan_if_due(self._position, goal, stamp, at_scan=False)
             target = self.route_planner.waypoint(self._position, goal)
         step = self.controller.step(pose, velocity, target, stamp)
         return NavCommand.of(step, (time.perf_counter() - t0) * 1e3, np.asarray(target))
+
+
+def _finite(values, size: int, name: str, meaning: str) -> np.ndarray:
+    """``values`` as a float array of ``size`` finite numbers, or ValueError naming them."""
+    try:
+        out = np.asarray(values, dtype=float).reshape(-1)
+    except (TypeError, ValueError):
+        out = np.full(0, np.nan)
+    if out.size != size or not np.all(np.isfinite(out)):
+        raise ValueError(f"Navigator.control: {name} must be {size} finite number{'s' if size > 1 else ''} "
+                         f"{meaning}, got {values!r}")
+    return out

@@ -1,5 +1,11 @@
 #include <gtest/gtest.h>
 
+#include <string>
+
+#include <stdexcept>
+
+#include <limits>
+
 #include <algorithm>
 #include <cmath>
 
@@ -233,6 +239,31 @@ TEST(RoutePlanner, CellsNearerThanTheSensorCanProveAreNoShadows) {
   EXPECT_TRUE(RoutePlanner().plan(grid, {2.4, 0.5}, goal, {}).found);
   // From 1.2 m below the gap it could have seen both: a shadow.
   EXPECT_FALSE(RoutePlanner().plan(grid, {2.4, -0.2}, goal, {}).found);
+}
+
+TEST(RoutePlanner, RefusesANonFiniteOrTooFarPlanAndKeepsItsRoute) {
+  OccupancyGrid grid;
+  observe_free(grid, -1.0, -1.0, 6.0, 1.0);
+  RoutePlanner planner;
+  ASSERT_TRUE(planner.plan(grid, {0.0, 0.0}, {5.0, 0.0}, {}).found);
+  const double length = planner.route().length;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(planner.plan(grid, {nan, 0.0}, {5.0, 0.0}, {}), std::invalid_argument);
+  EXPECT_THROW(planner.plan(grid, {0.0, 0.0}, {5.0, std::numeric_limits<double>::infinity()}, {}),
+               std::invalid_argument);
+  // 1e8 m away: refused at once, before any raster is allocated; so is 1 km at the default 400 m.
+  EXPECT_THROW(planner.plan(grid, {0.0, 0.0}, {1e8, 0.0}, {}), std::invalid_argument);
+  try {
+    planner.plan(grid, {0.0, 0.0}, {1000.0, 0.0}, {});
+    ADD_FAILURE() << "a 1 km plan was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("route.max_extent = 400"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(planner.route().found);
+  EXPECT_EQ(planner.route().length, length);
+  RouteConfig wide;
+  wide.max_extent = 1100.0;
+  EXPECT_TRUE(RoutePlanner(wide).plan(grid, {0.0, 0.0}, {1000.0, 0.0}, {}).found);
 }
 
 TEST(RoutePlanner, RejectsBadConfig) {

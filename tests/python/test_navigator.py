@@ -62,3 +62,27 @@ def test_the_route_is_planned_for_a_new_goal_at_once_and_replanned_only_at_scans
     assert nav.route.path[0] == pytest.approx(there, abs=0.1)
     nav.control((*there, 0.0), (0.0, 0.0), b, 0.65)  # a new goal at once, within the period
     assert nav.route.path[-1] == pytest.approx(b, abs=0.1)
+
+
+def test_a_bad_control_call_is_refused_and_leaves_the_navigator_as_it_was(scan, room_walls):
+    nav = memnav.Navigator(memnav.MemnavConfig.from_dict({"perception": {"mode": "external"}}))
+    nav.update_tracks([], 0.0)
+    nav.update_scan(scan((0.0, 0.0), room_walls), memnav.pose_matrix(0.0, 0.0, 0.5, 0.0), 0.0)
+    good = nav.control((0.0, 0.0, 0.0), (0.0, 0.0), (2.0, 1.0), 0.05)
+    route = np.array(nav.route.path)
+    nan = float("nan")
+    for pose, velocity, goal, stamp, what in [((nan, 0.0, 0.0), (0.0, 0.0), (2.0, 1.0), 0.1, "pose"),
+                                              ((0.0, 0.0), (0.0, 0.0), (2.0, 1.0), 0.1, "pose"),
+                                              ((0.0, 0.0, 0.0), (0.0, float("inf")), (2.0, 1.0), 0.1, "velocity"),
+                                              ((0.0, 0.0, 0.0), (0.0, 0.0), (nan, 1.0), 0.1, "goal"),
+                                              ((0.0, 0.0, 0.0), (0.0, 0.0), (2.0, 1.0), nan, "stamp")]:
+        with pytest.raises(ValueError, match=what):
+            nav.control(pose, velocity, goal, stamp)
+    # A goal a hundred million metres away is refused by the planner at once, not searched for.
+    with pytest.raises(ValueError, match="route.max_extent"):
+        nav.control((0.0, 0.0, 0.0), (0.0, 0.0), (1e8, 0.0), 0.1)
+    # The next scan and call go on from the state before the bad calls.
+    nav.update_scan(scan((0.0, 0.0), room_walls), memnav.pose_matrix(0.0, 0.0, 0.5, 0.0), 0.6)
+    np.testing.assert_array_equal(np.array(nav.route.path)[-1], route[-1])
+    again = nav.control((0.0, 0.0, 0.0), (0.0, 0.0), (2.0, 1.0), 0.65)
+    assert np.isfinite([again.v, again.omega]).all() and again.waypoint == pytest.approx(good.waypoint, abs=0.2)

@@ -5,6 +5,9 @@
 #include <cmath>
 #include <limits>
 #include <queue>
+#include <iomanip>
+#include <sstream>
+#include <stdexcept>
 #include <unordered_set>
 
 #include "memnav/planning/distance_transform.hpp"
@@ -82,19 +85,21 @@ void RoutePlanner::remember_position(const Vec2& position) {
   if (visited_.empty() || (visited_.back() - position).norm() >= 2.0 * config_.resolution) visited_.push_back(position);
 }
 
-std::vector<std::uint8_t> RoutePlanner::build_raster(const OccupancyGrid& grid, const Vec2& start, const Vec2& goal,
-                                                     const Tracks& tracks) {
-  const double res = config_.resolution;
-  const double grid_res = grid.resolution();
-  // The explored area, the start and the goal, with a margin; aligned to `res`.
+std::pair<Vec2, Vec2> RoutePlanner::raster_bounds(const OccupancyGrid& grid, const Vec2& start, const Vec2& goal) const {
   Vec2 lo = start.cwiseMin(goal), hi = start.cwiseMax(goal);
   const CellBox explored = grid.allocated_bounds();
   if (!explored.empty()) {
-    lo = lo.cwiseMin(grid_res * Vec2(explored.x_min, explored.y_min));
-    hi = hi.cwiseMax(grid_res * Vec2(explored.x_max + 1, explored.y_max + 1));
+    lo = lo.cwiseMin(grid.resolution() * Vec2(explored.x_min, explored.y_min));
+    hi = hi.cwiseMax(grid.resolution() * Vec2(explored.x_max + 1, explored.y_max + 1));
   }
-  lo.array() -= config_.margin;
-  hi.array() += config_.margin;
+  return {lo.array() - config_.margin, hi.array() + config_.margin};
+}
+
+std::vector<std::uint8_t> RoutePlanner::build_raster(const OccupancyGrid& grid, const Vec2& start, const Vec2& goal,
+                                                     const Tracks& tracks) {
+  const double res = config_.resolution;
+  const CellBox explored = grid.allocated_bounds();
+  const auto [lo, hi] = raster_bounds(grid, start, goal);
   origin_ = res * Vec2(std::floor(lo.x() / res), std::floor(lo.y() / res));
   width_ = std::max(1, static_cast<int>(std::ceil((hi.x() - origin_.x()) / res)));
   height_ = std::max(1, static_cast<int>(std::ceil((hi.y() - origin_.y()) / res)));
@@ -219,6 +224,16 @@ void RoutePlanner::search(std::vector<std::uint8_t>& occupied, const Vec2& start
 
 const Route& RoutePlanner::plan(const OccupancyGrid& grid, const Vec2& start, const Vec2& goal, const Tracks& tracks) {
   const auto t0 = std::chrono::steady_clock::now();
+  if (!start.allFinite() || !goal.allFinite()) {
+    throw std::invalid_argument("route plan: the start and the goal must be finite");
+  }
+  const auto [lo, hi] = raster_bounds(grid, start, goal);
+  if ((hi - lo).maxCoeff() > config_.max_extent) {
+    std::ostringstream msg;
+    msg << std::setprecision(6) << "route plan: the start, the goal and the explored area span " << (hi - lo).maxCoeff()
+        << " m, more than route.max_extent = " << config_.max_extent << " m: is the goal that far, or the pose wrong?";
+    throw std::invalid_argument(msg.str());
+  }
   route_ = Route{};
   arc_.clear();
   remember_position(start);

@@ -22,6 +22,7 @@
 // nearest_proof away (a LiDAR low on a tall robot cannot see the band's top beside itself).
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "memnav/core/raster.hpp"
@@ -42,6 +43,7 @@ struct RouteConfig {
   double lookahead = 3.0;
   double person_clearance = 0.2;
   double probe_radius = 1.5;
+  double max_extent = 400.0;
   static const Settings<RouteConfig>& settings();
   void validate() const;
 };
@@ -67,7 +69,11 @@ inline const Settings<RouteConfig>& RouteConfig::settings() {
             "occupied cells this far beyond a track's radius are not walls")
       .real(MEMNAV_MEMBER(RouteConfig, probe_radius), "m", Range().ge(0.0).le(10.0),
             "never-observed cells this close to where the robot has been (and no nearer than its sensor proves the "
-            "band free) count as wall: shadows it could not see into");
+            "band free) count as wall: shadows it could not see into")
+      .real(MEMNAV_MEMBER(RouteConfig, max_extent), "m", Range().gt(0.0).le(10000.0),
+            "the largest side of the search raster (start, goal and explored area with the margin); a plan that "
+            "needs more is refused: the goal is too far, or the pose wrong (the raster's memory grows with its "
+            "square: about 18 bytes per planning cell)");
   return table;
 }
 
@@ -108,7 +114,9 @@ class RoutePlanner {
   Vec2 center_of(int ix, int iy) const;
   /// Clearance from which a cell is free of the tight cost [m].
   double free_floor() const { return config_.robot_radius - config_.tolerance; }
-  /// Sizes the raster around the explored area, the start and the goal; fills known_ and
+  /// The corners [m] of the explored area, the start and the goal, with the margin.
+  std::pair<Vec2, Vec2> raster_bounds(const OccupancyGrid& grid, const Vec2& start, const Vec2& goal) const;
+  /// Sizes the raster to raster_bounds, aligned to the resolution; fills known_ and
   /// clearance_; returns the wall cells (shadows included).
   std::vector<std::uint8_t> build_raster(const OccupancyGrid& grid, const Vec2& start, const Vec2& goal,
                                          const Tracks& tracks);
