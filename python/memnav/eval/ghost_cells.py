@@ -33,7 +33,9 @@ class GhostCells:
             raise ValueError(f"ghost cells: distance ({distance}) must be > 0 and after ({after}) >= 0")
         self.geometry, self.z_min, self.z_max = geometry, float(z_min), float(z_max)
         self.distance, self.after = float(distance), float(after)
-        self._static: dict = {}  # (cx, cy) -> whether static geometry explains the cell
+        # Cells asked about so far, as sorted keys, and whether static geometry explains each.
+        self._keys = np.zeros(0, dtype=np.int64)
+        self._explained = np.zeros(0, dtype=bool)
 
     def count(self, grid: OccupancyGrid, recent_people: np.ndarray, radii: np.ndarray) -> int:
         """The ghost cells of ``grid`` now. ``recent_people`` (K, P, 2): the people's true
@@ -41,10 +43,8 @@ class GhostCells:
         cells = self._occupied_cells(grid)
         if len(cells) == 0:
             return 0
-        res = grid.resolution
-        centres = (cells + 0.5) * res
-        unexplained = np.array([not self._explained(int(cx), int(cy), c) for (cx, cy), c in zip(cells, centres)])
-        ghosts = centres[unexplained]
+        centres = (cells + 0.5) * grid.resolution
+        ghosts = centres[~self._static_explains(cells, centres)]
         people = np.asarray(recent_people, dtype=float)
         if len(ghosts) and people.size:
             steps, persons = people.shape[:2]
@@ -59,9 +59,15 @@ class GhostCells:
         rows, cols = np.nonzero(a.known & (a.logodds > grid.config.l_thr))
         return np.stack([cols + a.x_min, rows + a.y_min], axis=1)
 
-    def _explained(self, cx: int, cy: int, centre: np.ndarray) -> bool:
-        key = (cx, cy)
-        if key not in self._static:
-            gap = self.geometry.clearance(centre, self.z_min, self.z_max, self.distance + 0.1)
-            self._static[key] = gap <= self.distance
-        return self._static[key]
+    def _static_explains(self, cells: np.ndarray, centres: np.ndarray) -> np.ndarray:
+        """Per cell, whether static geometry in the band lies within ``distance`` of its
+        centre; the world is asked only about cells it was not asked about before."""
+        keys = (cells[:, 0].astype(np.int64) << 32) + (cells[:, 1].astype(np.int64) & 0xFFFFFFFF)
+        new = ~np.isin(keys, self._keys)
+        if new.any():
+            near = np.array([self.geometry.clearance(c, self.z_min, self.z_max, self.distance + 0.1) <= self.distance
+                             for c in centres[new]])
+            keys_all = np.concatenate([self._keys, keys[new]])
+            order = np.argsort(keys_all, kind="stable")
+            self._keys, self._explained = keys_all[order], np.concatenate([self._explained, near])[order]
+        return self._explained[np.searchsorted(self._keys, keys)]
