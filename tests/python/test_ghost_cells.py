@@ -24,7 +24,7 @@ def grid_with(occupied_xy):
 
 
 def test_a_cell_is_a_ghost_when_no_wall_in_the_band_and_no_recent_person_explains_it():
-    ghosts = GhostCells(WORLD, z_min=0.1, z_max=0.7, distance=0.2, after=2.0)
+    ghosts = GhostCells(WORLD, z_min=0.1, z_max=0.7, distance=0.2)
     no_people = np.zeros((0, 0, 2))
     # On the box's face, and 0.15 m out from it: walls. 1.5 m from it: a ghost.
     assert ghosts.count(grid_with([(1.98, 0.5), (1.85, 0.5)]), no_people, np.zeros(0)) == 0
@@ -42,7 +42,8 @@ def test_a_persons_cells_count_once_they_have_been_gone_for_the_whole_window():
     # the one 1.45 m away is a ghost.
     window = np.array([[[0.5, 0.45]], [[0.9, 0.45]], [[1.3, 0.45]]])
     assert ghosts.count(grid, window, radius) == 1
-    # Once every step of the window has them at least radius + 0.2 m away, both count.
+    # Once every step of the window (the caller's last 2 s) has them at least radius + 0.2 m
+    # away, both count.
     assert ghosts.count(grid, window[1:] + [0.3, 0.0], radius) == 2
     with pytest.raises(ValueError, match="distance"):
         GhostCells(WORLD, 0.1, 0.7, distance=0.0)

@@ -3,9 +3,10 @@
 A ghost cell is an occupied cell of the occupancy grid whose centre lies farther than
 ``distance`` [m] (``sim.ghost_cell_distance``, 0.2) from all static geometry in the grid's
 height band, and farther than a person's radius plus ``distance`` from where any person's
-true centre was over the last ``after`` seconds (``sim.ghost_cell_after``, 2): a
-person's returns that the vacate reset did not take back, a person become a wall. Cells still near a person who is passing are not counted; once they
-have been gone ``after`` seconds every one of their cells counts.
+true centre was within a window the caller gives (the runner's: the last
+``sim.ghost_cell_after`` seconds, 2): a person's returns that the vacate reset did not
+take back, a person become a wall. Cells near a person who is passing are not counted;
+once the person has been gone for the whole window, every one of their cells counts.
 
 The static distance of each cell is asked of the world once and kept: the world does not
 change within an episode.
@@ -28,18 +29,18 @@ class GhostCells:
     height band (prisms outside it explain no cell).
     """
 
-    def __init__(self, geometry, z_min: float, z_max: float, distance: float = 0.2, after: float = 2.0):
-        if not distance > 0.0 or not after >= 0.0:
-            raise ValueError(f"ghost cells: distance ({distance}) must be > 0 and after ({after}) >= 0")
-        self.geometry, self.z_min, self.z_max = geometry, float(z_min), float(z_max)
-        self.distance, self.after = float(distance), float(after)
+    def __init__(self, geometry, z_min: float, z_max: float, distance: float = 0.2):
+        if not distance > 0.0:
+            raise ValueError(f"ghost cells: distance ({distance}) must be > 0")
+        self.geometry, self.z_min, self.z_max, self.distance = geometry, float(z_min), float(z_max), float(distance)
         # Cells asked about so far, as sorted keys, and whether static geometry explains each.
         self._keys = np.zeros(0, dtype=np.int64)
         self._explained = np.zeros(0, dtype=bool)
 
     def count(self, grid: OccupancyGrid, recent_people: np.ndarray, radii: np.ndarray) -> int:
         """The ghost cells of ``grid`` now. ``recent_people`` (K, P, 2): the people's true
-        centres [m] at the steps of the last ``after`` seconds; ``radii`` (P,) [m]."""
+        centres [m] at the steps of the window (the last ``sim.ghost_cell_after`` seconds);
+        ``radii`` (P,) [m]."""
         cells = self._occupied_cells(grid)
         if len(cells) == 0:
             return 0

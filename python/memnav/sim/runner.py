@@ -165,8 +165,7 @@ class _EpisodeRun:
         self.reached = False
         self.stopped_by_contact = False
         self.rec = _Records()
-        self.ghosts = GhostCells(world.geometry, cfg.grid.z_min, cfg.grid.z_max, sim.ghost_cell_distance,
-                                 sim.ghost_cell_after)
+        self.ghosts = GhostCells(world.geometry, cfg.grid.z_min, cfg.grid.z_max, sim.ghost_cell_distance)
         self.ghost_every = max(1, int(round(sim.sensor_rate)))  # scans between two counts: once a second
 
     def step(self, k: int) -> bool:
