@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iomanip>
 #include <limits>
 #include <queue>
-#include <iomanip>
 #include <sstream>
 #include <stdexcept>
 #include <unordered_set>
