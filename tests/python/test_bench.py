@@ -127,10 +127,10 @@ def test_spl_and_its_mean():
     with pytest.raises(ValueError):
         spl(True, 0.0, 1.0)
 
-    def run(success, tort, spl_value=None, error=False):
+    def run(success, tort, spl_value=None, error=False, ghosts=1):
         r = {"success": success, "timeout": not success and not error, "encounters": 2, "collisions": 1,
              "person_collision": True, "static_collisions": 0, "tortuosity": tort, "time_to_goal": 10.0,
-             "min_person_distance": 0.1, "close_fraction": 0.2, "ghost_cells": {"max": 3 if tort == 3.5 else 1, "end": 1}}
+             "min_person_distance": 0.1, "close_fraction": 0.2, "ghost_cells": {"max": ghosts, "end": 1}}
         if error:
             r.update(error="RuntimeError: boom", encounters=0, collisions=0, person_collision=False,
                      tortuosity=None, time_to_goal=None, min_person_distance=None, close_fraction=None,
@@ -139,7 +139,7 @@ def test_spl_and_its_mean():
             r["spl"] = spl_value
         return r
 
-    t = summarize([run(True, 1.5, 0.8), run(False, 3.5, 0.0), run(False, None, 0.0, error=True)])
+    t = summarize([run(True, 1.5, 0.8), run(False, 3.5, 0.0, ghosts=3), run(False, None, 0.0, error=True)])
     assert t["spl"] == pytest.approx(0.8 / 3) and t["errors"] == 1 and t["runs"] == 3
     assert t["tortuosity"] == pytest.approx(2.5) and t["close_fraction"] == pytest.approx(0.2)
     assert (t["encounters"], t["collisions"], t["timeouts"]) == (4, 2, 1)
