@@ -6,7 +6,7 @@ import argparse
 import sys
 
 from . import __version__
-from .sim.methods import METHODS
+from .sim.methods import KNOWN_METHODS, METHODS
 from .sim.runner import PERCEPTIONS
 
 
@@ -93,13 +93,15 @@ def _bench(args: argparse.Namespace) -> int:
 
     jobs = _whole_number("--jobs", args.jobs)
     check_backend(args.backend, jobs, args.ray_address)
+    if args.suite and args.timeout is not None:
+        raise ValueError(f"--suite {args.suite} fixes the time limit of its protocol: drop --timeout")
     # With --map, --scenarios is the scenarios file, then the ids to run from it.
     scenarios = args.scenarios or []
     scenarios_yaml, ids = (scenarios[0] if scenarios else None, scenarios[1:]) if args.map else (None, scenarios)
     plan = make_plan(methods=args.methods, worlds=args.world, scenario_ids=ids, map_yaml=args.map,
                      obstacles=args.obstacles, scenarios_yaml=scenarios_yaml,
                      seeds=_whole_number("--seeds", args.seeds), perception=args.perception,
-                     config=_config_from(args), people=not args.no_people, out=args.out)
+                     config=_config_from(args), people=not args.no_people, out=args.out, suite=args.suite)
     result = run_bench(plan, args.out, resume=args.resume, jobs=jobs, backend=args.backend,
                        ray_address=args.ray_address, progress=not args.no_progress)
     print(f"ran {result.ran} episodes ({result.succeeded} reached the goal, {result.raised} raised), skipped "
@@ -107,7 +109,7 @@ def _bench(args: argparse.Namespace) -> int:
     grid = table_grid(result.records)
     for row in grid.rows:
         print(f"  {grid.row_label(row)}: {cell_text(cell_summary(grid.of_row(row)))}")
-    print(f"wrote table.md, table.csv and paths.png to {args.out}")
+    print(f"wrote {', '.join(result.written)} to {args.out}")
     return 0
 
 
@@ -132,8 +134,8 @@ def _worlds(args: argparse.Namespace) -> int:
 def _episode_options(p, out_default: str) -> None:
     """The options of one episode, shared by demo and run."""
     p.add_argument("--out", default=out_default, help="output folder (default: %(default)s)")
-    p.add_argument("--method", default="memnav", choices=list(METHODS),
-                   help="; ".join(f"{name}: {text}" for name, (text, _) in METHODS.items())
+    p.add_argument("--method", default="memnav", choices=list(KNOWN_METHODS),
+                   help="; ".join(f"{name}: {text}" for name, (text, _) in KNOWN_METHODS.items())
                    + " (default: %(default)s)")
     p.add_argument("--perception", default="fusion", choices=list(PERCEPTIONS),
                    help="how the robot finds people: LiDAR + camera masks, LiDAR alone, or ground truth "
@@ -164,10 +166,18 @@ def _add_demo_and_run(sub) -> None:
 
 
 def _add_bench(sub) -> None:
+    from .bench.plan import SUITES
+
     bench = sub.add_parser("bench", help="the paper's Table I: methods x scenarios x seeds, in parallel, to "
-                                         "episodes.jsonl, table.md, table.csv and paths.png")
+                                         "episodes.jsonl, table.md, table.csv and paths.png; or a suite's protocol")
+    bench.add_argument("--suite", choices=list(SUITES),
+                       help="crowdnav: CrowdNav's circle-crossing protocol in open space (its own world, settings "
+                            "and time limit; default methods " + ", ".join(SUITES["crowdnav"].methods) +
+                            f", {SUITES['crowdnav'].seeds} episodes, {SUITES['crowdnav'].perception} perception), "
+                            "to crowdnav.md as well")
     bench.add_argument("--methods", nargs="+", metavar="M",
-                       help="methods to compare (default: all: " + ", ".join(METHODS) + ")")
+                       help="methods to compare (default: all of Table I: " + ", ".join(METHODS) + "; also: " +
+                            ", ".join(m for m in KNOWN_METHODS if m not in METHODS) + ")")
     bench.add_argument("--world", action="append", metavar="W",
                        help="a built-in world, or all (repeat for several; default: all)")
     bench.add_argument("--scenarios", nargs="+", metavar="S",
@@ -175,10 +185,11 @@ def _add_bench(sub) -> None:
                             "scenarios YAML, then optionally the ids to run from it")
     bench.add_argument("--map", help="a ROS map YAML of your own building, instead of --world")
     bench.add_argument("--obstacles", help="optional polygons with heights for --map (obstacles.json schema)")
-    bench.add_argument("--seeds", default="5", metavar="N",
-                       help="seeds 0..N-1 per method and scenario (default: %(default)s)")
-    bench.add_argument("--perception", default="fusion", choices=list(PERCEPTIONS),
-                       help="how the robot finds people (default: %(default)s; fusion renders the cameras)")
+    bench.add_argument("--seeds", metavar="N",
+                       help="seeds 0..N-1 per method and scenario (default: 5, or the suite's episodes)")
+    bench.add_argument("--perception", choices=list(PERCEPTIONS),
+                       help="how the robot finds people (default: fusion, or the suite's; fusion renders the "
+                            "cameras)")
     bench.add_argument("--jobs", metavar="N",
                        help="episodes at once (default: 1 locally; with Ray as many as the cluster runs)")
     bench.add_argument("--backend", default="local", metavar="local|ray",

@@ -33,7 +33,7 @@ from . import _core
 
 __all__ = ["ConfigError", "Setting", "RobotConfig", "GridConfig", "SceneConfig", "FieldsConfig", "ControlConfig",
            "GuidanceConfig", "StagesConfig", "YieldingConfig", "RouteConfig", "PerceptionConfig", "QpConfig",
-           "DwaConfig", "CeCbfConfig", "MpcCbfConfig", "SimConfig", "MemnavConfig", "settings", "describe"]
+           "DwaConfig", "CeCbfConfig", "MpcCbfConfig", "OrcaConfig", "SimConfig", "MemnavConfig", "settings", "describe"]
 
 
 class ConfigError(ValueError):
@@ -139,7 +139,18 @@ _PYTHON_SETTINGS = (
         "the paper's stage-adaptive MCBF-QP on memnav's fields; dwa, the dynamic window approach as Nav2's DWB "
         "with its default critics on the remembered grid; ce-cbf, the circulation-embedded CBF-QP on a GP "
         "of the current scan (section ce_cbf); mpc-cbf, the MPC-CBF baseline on ellipses of the current "
-        "scan (needs memnav[baselines])", choices=("mcbf", "dwa", "ce-cbf", "mpc-cbf")),
+        "scan (needs memnav[baselines]); orca, an ORCA robot among the people's tracks that ignores static "
+        "geometry, the reference of CrowdNav's protocol (section orca; needs memnav[baselines])",
+        choices=("mcbf", "dwa", "ce-cbf", "mpc-cbf", "orca")),
+    _py("orca", "neighbor_dist", 10.0, "m", "people farther than this are ignored (CrowdNav's ORCA)", gt=0.0,
+        le=1000.0),
+    _py("orca", "max_neighbors", 10, "", "at most this many people are taken into account", ge=1, le=1000),
+    _py("orca", "time_horizon", 5.0, "s", "the chosen velocity stays collision-free with the people, were they "
+        "to keep theirs, for this long", gt=0.0, le=100.0),
+    _py("orca", "safety_space", 0.0, "m", "added to the robot's radius in ORCA (CrowdNav's safety_space)",
+        ge=0.0, le=5.0),
+    _py("orca", "heading_gain", 3.0, "1/s", "the unicycle turns toward ORCA's velocity at this many rad/s per rad "
+        "of heading error (held to robot.omega_max)", gt=0.0, le=1000.0),
     *(_py("mpc_cbf", *row[:4], **row[4]) for row in (
         # The baseline's code (jianzhuozhuTHU/MPC-D-CBF) gives every value unless the doc says otherwise.
         ("horizon", 25, "steps", "N: states of the MPC horizon (local_planner.py)", {"ge": 3, "le": 200}),
@@ -219,6 +230,9 @@ _PYTHON_SETTINGS = (
         "it (memnav.sweep); false: the whole scan at one instant"),
     _py("sim", "contact_ends_episode", True, "", "the first static collision ends the episode as a failure, as a "
         "wall stops a real base (people still pass through the robot); false: the disc drives on through"),
+    _py("sim", "person_contact_ends_episode", False, "", "the first contact with a person ends the episode as a "
+        "collision (CrowdNav's protocol); false: people pass through the robot, as Gazebo's actors do, and each "
+        "contact is counted"),
     _py("sim", "person_height", 1.7, "m", "people are this tall", gt=0.0, le=10.0),
     _py("sim", "person_legs", True, "", "people as a torso on two legs that swing with the gait (the "
         "sim.person_* shape keys), as a 3-D LiDAR sees them; false: one cylinder of the person's radius"),
@@ -294,6 +308,9 @@ _SECTIONS = {
     "mpc_cbf": "The MPC-CBF baseline (Table I, [mpc_cbf_ellipse_lidar]; values from its code, "
                "jianzhuozhuTHU/MPC-D-CBF): ellipses of the current scan, their Kalman tracks, an MPC "
                "with discrete CBF rows solved by IPOPT.",
+    "orca": "The ORCA robot (control.controller: orca; van den Berg et al. 2011, RVO2 from pyrvo), the "
+            "reference row of CrowdNav's protocol: the holonomic velocity ORCA picks among the people's tracks, "
+            "followed by the unicycle.",
     "sim": "The simulator and the runner (paper Sec. IV-A): sensors, cameras, people, noise, timing.",
 }
 
@@ -483,6 +500,11 @@ class MpcCbfConfig(_Section):
     pass
 
 
+@_section("orca")
+class OrcaConfig(_Section):
+    pass
+
+
 @_section("sim")
 class SimConfig(_Section):
     def lidar_config(self) -> _core.LidarConfig:
@@ -519,6 +541,7 @@ class MemnavConfig:
     dwa: DwaConfig = field(default_factory=DwaConfig)
     ce_cbf: CeCbfConfig = field(default_factory=CeCbfConfig)
     mpc_cbf: MpcCbfConfig = field(default_factory=MpcCbfConfig)
+    orca: OrcaConfig = field(default_factory=OrcaConfig)
     sim: SimConfig = field(default_factory=SimConfig)
 
     def __post_init__(self) -> None:

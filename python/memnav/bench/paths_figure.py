@@ -19,6 +19,7 @@ from ..io.ros_map import read_ros_map  # noqa: E402
 from ..sim.scenarios import load_world  # noqa: E402
 from ..viz.grid_plot import draw_truth  # noqa: E402
 from .tables import table_grid  # noqa: E402
+from .task import GENERATED_WORLDS  # noqa: E402
 
 __all__ = ["plot_paths", "FRAME_COLOUR"]
 
@@ -30,7 +31,13 @@ _METHOD_COLOURS = ("tab:blue", "tab:orange", "tab:purple", "tab:brown", "tab:cya
 
 
 def _truth_of(record: dict, cache: dict):
-    """The true map of the episode's world: its own map file, or the built-in world's."""
+    """The true map of the episode's world: its own map file, a world made in code, or the
+    built-in world's."""
+    if record["world"] in GENERATED_WORLDS and not record["map_yaml"]:
+        path = record["world"]
+        if path not in cache:
+            cache[path] = GENERATED_WORLDS[path]().truth
+        return cache[path]
     path = record["map_yaml"] or str(load_world(record["world"]).map_yaml)
     if path not in cache:
         cache[path] = read_ros_map(path)

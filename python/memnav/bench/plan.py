@@ -1,6 +1,11 @@
 """What a benchmark run will do, checked before any episode runs: the methods, worlds,
 scenarios and seeds, each scenario's shortest path for SPL, and the episode tasks.
 
+A run is the paper's Table I (built-in worlds or one map, the methods of ``METHODS``) or
+a suite: ``crowdnav``, CrowdNav's circle-crossing protocol (``memnav.sim.circle_crossing``;
+by default ``memnav`` and the ORCA robot, 500 episodes, ground-truth tracks), whose
+settings go over the configuration given.
+
 Every bad input is a ValueError, KeyError or FileNotFoundError naming it (an unknown
 method or world with the known ones, a scenario id not in the file with its ids, a
 missing map file, a seed count below one)."""
@@ -15,12 +20,29 @@ import yaml
 
 from ..config import MemnavConfig
 from ..eval.shortest_path import shortest_path
-from ..sim.methods import METHODS, method_config
+from ..sim.circle_crossing import CROWDNAV_SETTINGS, CROWDNAV_WORLD
+from ..sim.methods import KNOWN_METHODS, METHODS, method_config
 from ..sim.runner import PERCEPTIONS
 from ..sim.scenarios import list_worlds
 from .task import EpisodeTask, WorldSource
 
-__all__ = ["BenchPlan", "make_plan", "world_sources", "config_digest"]
+__all__ = ["BenchPlan", "make_plan", "world_sources", "config_digest", "SUITES"]
+
+
+@dataclass(frozen=True)
+class Suite:
+    """A benchmark protocol of its own: its world, default methods, episodes and perception,
+    and the settings it fixes over the configuration."""
+
+    world: WorldSource
+    methods: tuple
+    seeds: int
+    perception: str
+    settings: dict
+
+
+SUITES = {"crowdnav": Suite(WorldSource(CROWDNAV_WORLD, generated=True), ("memnav", "orca"), 500, "sim-truth",
+                            CROWDNAV_SETTINGS)}
 
 
 @dataclass(frozen=True)
@@ -39,13 +61,13 @@ def config_digest(config: MemnavConfig) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:12]
 
 
-def _check_methods(methods: list[str] | None) -> list[str]:
-    methods = list(METHODS) if methods is None else list(dict.fromkeys(methods))
+def _check_methods(methods: list[str] | None, default: tuple) -> list[str]:
+    methods = list(default) if methods is None else list(dict.fromkeys(methods))
     for m in methods:
-        if m not in METHODS:
-            raise ValueError(f"unknown method '{m}' (known: {', '.join(METHODS)})")
+        if m not in KNOWN_METHODS:
+            raise ValueError(f"unknown method '{m}' (known: {', '.join(KNOWN_METHODS)})")
     if not methods:
-        raise ValueError("no method given (known: " + ", ".join(METHODS) + ")")
+        raise ValueError("no method given (known: " + ", ".join(KNOWN_METHODS) + ")")
     return methods
 
 
@@ -88,19 +110,40 @@ def _scenarios_of(sources: list[WorldSource], ids: list[str] | None) -> list[tup
     return [(s, sid) for s, sid in available if sid in ids]
 
 
+def _suite_sources(suite: str, *chosen_worlds) -> tuple[Suite, list[WorldSource]]:
+    """The suite and its world; ValueError for an unknown suite or one given worlds or scenarios too."""
+    if suite not in SUITES:
+        raise ValueError(f"unknown suite '{suite}' (known: {', '.join(SUITES)})")
+    if any(chosen_worlds):
+        raise ValueError(f"--suite {suite} runs its own world: drop --world, --map and --scenarios")
+    return SUITES[suite], [SUITES[suite].world]
+
+
 def make_plan(*, methods: list[str] | None = None, worlds: list[str] | None = None,
               scenario_ids: list[str] | None = None, map_yaml: str | None = None, obstacles: str | None = None,
-              scenarios_yaml: str | None = None, seeds: int = 5, perception: str = "fusion",
-              config: MemnavConfig | None = None, people: bool = True, out: str | Path = "memnav_bench") -> BenchPlan:
+              scenarios_yaml: str | None = None, seeds: int | None = None, perception: str | None = None,
+              config: MemnavConfig | None = None, people: bool = True, out: str | Path = "memnav_bench",
+              suite: str | None = None) -> BenchPlan:
     """The plan of a run: every method x scenario x seed 0..seeds-1 (see ``world_sources``
-    for the worlds); ``out`` is the benchmark folder the tasks write to."""
-    methods = _check_methods(methods)
+    for the worlds), or the ``suite``'s (see ``SUITES``); ``out`` is the benchmark folder
+    the tasks write to. Unset, ``methods`` are every method of Table I (a suite's own),
+    ``seeds`` 5 (a suite's episodes) and ``perception`` fusion (a suite's)."""
+    config = config if config is not None else MemnavConfig()
+    if suite is not None:
+        chosen, sources = _suite_sources(suite, worlds, map_yaml, obstacles, scenarios_yaml, scenario_ids)
+        config = config.with_overrides(chosen.settings)
+        default_methods, default_seeds, default_perception = chosen.methods, chosen.seeds, chosen.perception
+    else:
+        sources = world_sources(worlds, map_yaml, obstacles, scenarios_yaml)
+        default_methods, default_seeds, default_perception = tuple(METHODS), 5, "fusion"
+    methods = _check_methods(methods, default_methods)
+    seeds = default_seeds if seeds is None else seeds
+    perception = default_perception if perception is None else perception
     if isinstance(seeds, bool) or not isinstance(seeds, int) or seeds < 1:
         raise ValueError(f"the number of seeds must be a whole number >= 1, got {seeds!r}")
     if perception not in PERCEPTIONS:
         raise ValueError(f"unknown perception '{perception}' (known: {', '.join(PERCEPTIONS)})")
-    config = config if config is not None else MemnavConfig()
-    pairs = _scenarios_of(world_sources(worlds, map_yaml, obstacles, scenarios_yaml), scenario_ids)
+    pairs = _scenarios_of(sources, scenario_ids)
     settings = {"people_on": bool(people), "timeout_s": config.sim.timeout, "config_digest": config_digest(config)}
     lengths: dict = {}
     tasks = []

@@ -1,6 +1,7 @@
 """A benchmark run: the plan's episodes not yet in ``episodes.jsonl`` run on a backend
 under one progress bar, each line appended as it finishes; then ``table.md``,
-``table.csv`` and ``paths.png`` are made again from every line of the file."""
+``table.csv`` and ``paths.png`` (and a suite's ``crowdnav.md``) are made again from every
+line of the file."""
 
 from __future__ import annotations
 
@@ -11,6 +12,8 @@ from tqdm import tqdm
 
 from .paths_figure import plot_paths
 from .backends import BACKENDS, import_ray, run_local, run_ray
+from .crowdnav_table import write_crowdnav_md
+from ..sim.circle_crossing import CROWDNAV_WORLD
 from .plan import BenchPlan
 from .store import EpisodeStore
 from .tables import write_table_csv, write_table_md
@@ -21,13 +24,15 @@ __all__ = ["BenchResult", "run_bench", "write_outputs", "check_backend"]
 @dataclass(frozen=True)
 class BenchResult:
     """What a run did: episodes ``ran`` now, ``skipped`` (already in the file), how many of
-    those run now ``raised`` and ``succeeded``, and every line of the file afterwards."""
+    those run now ``raised`` and ``succeeded``, every line of the file afterwards, and the
+    output files ``written`` from them."""
 
     ran: int
     skipped: int
     raised: int
     succeeded: int
     records: list
+    written: list
 
 
 def check_backend(backend: str, jobs: int | None, ray_address: str | None) -> None:
@@ -44,12 +49,17 @@ def check_backend(backend: str, jobs: int | None, ray_address: str | None) -> No
 
 
 def write_outputs(records: list[dict], out: str | Path) -> list[str]:
-    """table.md, table.csv and paths.png in ``out`` from the episodes.jsonl lines."""
+    """table.md, table.csv and paths.png in ``out`` from the episodes.jsonl lines, and
+    crowdnav.md when some are of the crowdnav suite."""
     out = Path(out)
     write_table_md(records, out / "table.md")
     write_table_csv(records, out / "table.csv")
     plot_paths(records, out, out / "paths.png")
-    return ["table.md", "table.csv", "paths.png"]
+    written = ["table.md", "table.csv", "paths.png"]
+    if any(r["world"] == CROWDNAV_WORLD for r in records):
+        write_crowdnav_md(records, out / "crowdnav.md")
+        written.append("crowdnav.md")
+    return written
 
 
 def run_bench(plan: BenchPlan, out: str | Path, *, resume: bool = False, jobs: int | None = None,
@@ -76,6 +86,5 @@ def run_bench(plan: BenchPlan, out: str | Path, *, resume: bool = False, jobs: i
                                 refresh=False)
             bar.update(1)
     records = store.records()
-    if records:
-        write_outputs(records, out)
-    return BenchResult(len(todo), len(plan.tasks) - len(todo), raised, succeeded, records)
+    written = write_outputs(records, out) if records else []
+    return BenchResult(len(todo), len(plan.tasks) - len(todo), raised, succeeded, records, written)

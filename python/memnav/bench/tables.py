@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from ..eval.metrics import summarize
-from ..sim.methods import METHODS
+from ..sim.methods import KNOWN_METHODS
 
 __all__ = ["TableGrid", "table_grid", "cell_summary", "cell_text", "write_table_md", "write_table_csv"]
 
@@ -45,7 +45,7 @@ def _natural(text: str) -> list:
 
 @dataclass(frozen=True)
 class TableGrid:
-    """``rows`` (method, perception) in METHODS order, ``cols`` (world, scenario), and the
+    """``rows`` (method, perception) in KNOWN_METHODS order, ``cols`` (world, scenario), and the
     episodes of each (row, col) that has any."""
 
     rows: list
@@ -61,7 +61,7 @@ class TableGrid:
 
 
 def table_grid(records: list[dict]) -> TableGrid:
-    order = {m: k for k, m in enumerate(METHODS)}
+    order = {m: k for k, m in enumerate(KNOWN_METHODS)}
     cells: dict = {}
     for r in records:
         cells.setdefault(((r["method"], r["perception"]), (r["world"], r["scenario"])), []).append(r)

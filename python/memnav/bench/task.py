@@ -15,23 +15,29 @@ from pathlib import Path
 from ..config import MemnavConfig
 from ..eval.metrics import spl
 from ..eval.trajectory_record import write_trajectory
+from ..sim.circle_crossing import CROWDNAV_WORLD, crowdnav_world
 from ..sim.methods import method_config
 from ..sim.runner import run_episode
 from ..sim.world import SimWorld
 
-__all__ = ["WorldSource", "EpisodeTask", "run_task", "failed_record", "episode_key"]
+__all__ = ["WorldSource", "EpisodeTask", "run_task", "failed_record", "episode_key", "GENERATED_WORLDS"]
+
+# Worlds made in code, by name: a suite's open floor.
+GENERATED_WORLDS = {CROWDNAV_WORLD: crowdnav_world}
 
 
 @dataclass(frozen=True)
 class WorldSource:
-    """Where a world comes from: a built-in world's ``name``, or a ROS ``map_yaml`` with
+    """Where a world comes from: a built-in world's ``name``, a ROS ``map_yaml`` with
     optional ``obstacles`` polygons and a ``scenarios`` file (absolute paths; ``name`` is
-    the map's file stem, as ``SimWorld.from_files`` names it)."""
+    the map's file stem, as ``SimWorld.from_files`` names it), or, ``generated``, the world
+    of ``GENERATED_WORLDS`` that ``name`` names."""
 
     name: str
     map_yaml: str | None = None
     obstacles: str | None = None
     scenarios: str | None = None
+    generated: bool = False
 
     def load(self) -> SimWorld:
         return _load_world(self)
@@ -40,6 +46,8 @@ class WorldSource:
 @functools.lru_cache(maxsize=4)
 def _load_world(source: WorldSource) -> SimWorld:
     """The world, loaded once per process."""
+    if source.generated:
+        return GENERATED_WORLDS[source.name]()
     if source.map_yaml is None:
         return SimWorld.builtin(source.name)
     return SimWorld.from_files(source.map_yaml, source.obstacles, source.scenarios)

@@ -1,5 +1,5 @@
 """memnav's local controllers behind one interface (``memnav.controllers.base``): the
-paper's MCBF-QP and the baselines of its Table I. ``control.controller`` names the one a
+paper's MCBF-QP, the baselines of its Table I, and the ORCA robot of CrowdNav's protocol. ``control.controller`` names the one a
 navigator runs."""
 
 from __future__ import annotations
@@ -9,6 +9,7 @@ from .ce_cbf import CeCbfLocalController
 from .dwa import DwaLocalController
 from .mcbf import McbfLocalController
 from .mpc_cbf import MpcCbfLocalController
+from .orca import OrcaLocalController
 
 __all__ = ["CONTROLLERS", "make_controller", "ControlStep", "LocalController", "SensorView"]
 
@@ -18,6 +19,7 @@ CONTROLLERS = {
     "dwa": DwaLocalController,
     "ce-cbf": CeCbfLocalController,
     "mpc-cbf": MpcCbfLocalController,
+    "orca": OrcaLocalController,
 }
 
 

@@ -30,7 +30,9 @@
 - first_static_contact: where and when the robot's disc first entered that geometry
   ({"time" [s], "xy" [m]}), or None.
 - end: why the episode ended: "goal", "static_collision" (with ``sim.contact_ends_episode``
-  the first contact stops the robot, as a wall would) or "timeout".
+  the first contact stops the robot, as a wall would), "person_collision" (with
+  ``sim.person_contact_ends_episode``, CrowdNav's protocol: the first contact with a person
+  ends the episode) or "timeout".
 - timeout: the episode ran out of time short of the goal; time_to_goal [s] (None unless
   a success), path_length [m], control_step_ms (median, p99 of the navigator's control call).
 - ghost_cells (beyond the paper, counted by the simulator once a second, see
@@ -121,6 +123,9 @@ def robot_approach_speeds(robot_xy: np.ndarray, people_xy: np.ndarray, encounter
     for e in encounters:
         if e.first_contact is None:
             continue
+        if len(robot_xy) < 2:  # a contact at the first record, with no step before it
+            speeds.append(0.0)
+            continue
         k = max(1, e.first_contact)
         towards = people_xy[k, e.person] - robot_xy[k]
         towards /= max(np.linalg.norm(towards), 1e-12)
@@ -174,16 +179,18 @@ def _path_metrics(robot_xy: np.ndarray, clearance: np.ndarray, dt: float) -> dic
 def episode_metrics(*, reached: bool, dt: float, steps: int, robot_xy: np.ndarray, people_xy: np.ndarray,
                     people_radius: np.ndarray, robot_radius: float, clearance: np.ndarray, step_ms: np.ndarray,
                     outcomes: list, solver_statuses: list, encounter_radius: float,
-                    encounter_hysteresis: float, stopped_by_contact: bool = False) -> dict:
+                    encounter_hysteresis: float, stopped_by_contact: bool = False,
+                    stopped_by_person: bool = False) -> dict:
     """The metrics of one episode from its records (true positions): ``robot_xy`` (K, 2),
     ``people_xy`` (K, P, 2) and ``people_radius`` (P,) [m], ``clearance`` (K,) [m],
     ``step_ms`` [ms]; ``outcomes`` and ``solver_statuses`` hold each control step's
     ``ControlOutcome`` and ``QpStatus``; ``stopped_by_contact``: the episode ended at its
-    first static contact."""
+    first static contact; ``stopped_by_person``: at its first contact with a person."""
     outcome_steps = count_by_name(outcomes, _core.ControlOutcome)
     path = _path_metrics(robot_xy, clearance, dt)
     success = bool(reached) and path["static_collisions"] == 0
-    end = "goal" if reached else "static_collision" if stopped_by_contact else "timeout"
+    end = "goal" if reached else "static_collision" if stopped_by_contact else \
+        "person_collision" if stopped_by_person else "timeout"
     return {
         "success": success,
         "reached": bool(reached),

@@ -1,12 +1,14 @@
-"""The navigation methods an episode can run, each a row of the paper's Table I: what it
-is, and the settings that make it from the configuration given (dotted keys of
-``memnav.MemnavConfig``)."""
+"""The navigation methods an episode can run: what each is, and the settings that make it
+from the configuration given (dotted keys of ``memnav.MemnavConfig``). ``METHODS`` are the
+rows of the paper's Table I, the default of ``memnav bench``; ``REFERENCE_METHODS`` are the
+reference rows of other protocols (CrowdNav's ORCA robot), which can be named but are not
+run by default."""
 
 from __future__ import annotations
 
 from ..config import MemnavConfig
 
-__all__ = ["METHODS", "method_config"]
+__all__ = ["METHODS", "REFERENCE_METHODS", "KNOWN_METHODS", "method_config"]
 
 METHODS = {
     "memnav": ("memnav's full stack: the MCBF-QP steering to the waypoint of the route over the remembered grid, "
@@ -28,8 +30,16 @@ METHODS = {
 }
 
 
+REFERENCE_METHODS = {
+    "orca": ("a robot driven by ORCA among the people's tracks, blind to static geometry: CrowdNav's reference row "
+             "(needs memnav[baselines])",
+             {"control.controller": "orca", "route.enabled": False, "yielding.enabled": False}),
+}
+KNOWN_METHODS = {**METHODS, **REFERENCE_METHODS}
+
+
 def method_config(method: str, config: MemnavConfig) -> MemnavConfig:
-    """``config`` with ``method``'s settings; ValueError for a method not in METHODS."""
-    if method not in METHODS:
-        raise ValueError(f"unknown method '{method}' (known: {', '.join(METHODS)})")
-    return config.with_overrides(METHODS[method][1])
+    """``config`` with ``method``'s settings; ValueError for a method not in KNOWN_METHODS."""
+    if method not in KNOWN_METHODS:
+        raise ValueError(f"unknown method '{method}' (known: {', '.join(KNOWN_METHODS)})")
+    return config.with_overrides(KNOWN_METHODS[method][1])

@@ -1,5 +1,5 @@
 """People walking their scenario routes, ignoring the robot and each other (as in the
-paper's experiments). Each starts at a seeded random point of its loop; how it turns at the
+paper's experiments), or a scenario's crowd (``people_of``). Each starts at a seeded random point of its loop; how it turns at the
 waypoints and how its pace wanders are ``sim.person_turn_time`` and
 ``sim.person_speed_*`` (memnav/sim/person_walk.hpp)."""
 
@@ -10,7 +10,7 @@ import numpy as np
 from .. import _core
 from .scenarios import Human
 
-__all__ = ["Walker", "walkers_for"]
+__all__ = ["Walker", "walkers_for", "people_of"]
 
 
 class Walker:
@@ -54,3 +54,14 @@ def walkers_for(humans, seed: int, enabled: bool = True, walk: _core.PersonWalkC
     rng = np.random.default_rng(seed)
     starts = [float(rng.uniform()) for _ in humans]
     return [Walker(h, k, start, walk, seed=(int(seed) * 1000003 + k) % 2**64) for k, (h, start) in enumerate(zip(humans, starts))]
+
+
+def people_of(scenario, seed: int, enabled: bool, walk: _core.PersonWalkConfig, robot_radius: float,
+              dt: float) -> list:
+    """The people of one episode of ``scenario``: its crowd's, stepped every ``dt`` [s], or
+    one Walker per route (``walkers_for``); none when not ``enabled``."""
+    if not enabled:
+        return []
+    if scenario.crowd is not None:
+        return scenario.crowd.people(seed, robot_radius, dt)
+    return walkers_for(scenario.humans, seed, walk=walk)

@@ -31,7 +31,7 @@ from ..navigator import Navigator
 from ..sweep import Sweep, deskewed
 from ..vision.sim_segmenter import SimSegmenter
 from .cameras import CameraRig
-from .people import walkers_for
+from .people import people_of
 from .world import SimWorld
 
 __all__ = ["Episode", "run_episode", "PERCEPTIONS"]
@@ -151,7 +151,7 @@ class _EpisodeRun:
         self.rng = np.random.default_rng(seed)  # localisation, track and camera noise
         self.lidar_rng = _core.Rng(int(seed) * 7919 + 17)
         self.lidar = _core.Lidar(sim.lidar_config())
-        self.walkers = walkers_for(sc.humans, seed, enabled=people, walk=sim.person_walk_config())
+        self.walkers = people_of(sc, seed, people, sim.person_walk_config(), cfg.robot.radius, self.dt)
         self.nav = Navigator(cfg, segmenter=SimSegmenter(cfg.perception.person_class, cfg.perception.segmenter_conf)
                              if perception == "fusion" else None)
         self.pinholes = cameras.pinhole_cameras(sim.lidar_height) if cameras is not None else []
@@ -164,17 +164,22 @@ class _EpisodeRun:
         self.estimates: list = []      # the poses given to the navigator, back to the last scan
         self.reached = False
         self.stopped_by_contact = False
+        self.stopped_by_person = False
         self.rec = _Records()
         self.ghosts = GhostCells(world.geometry, cfg.grid.z_min, cfg.grid.z_max, sim.ghost_cell_distance)
         self.ghost_every = max(1, int(round(sim.sensor_rate)))  # scans between two counts: once a second
 
     def step(self, k: int) -> bool:
-        """Control period k: record the truth, stop at the goal (returns False), else scan
+        """Control period k: record the truth, stop at a person contact that ends the episode,
+        at the goal or at a static contact (returns False), else scan
         when due, ask the navigator for a command and move the robot (returns True)."""
         t = k * self.dt
         pos = np.array([self.state.x, self.state.y])
         people_now = [w.state(t) for w in self.walkers]
         self._record_truth(pos, people_now)
+        if self.cfg.sim.person_contact_ends_episode and self._touches_a_person(pos, people_now):
+            self.stopped_by_person = True  # before the goal, as in CrowdNav: a collision at the goal is one
+            return False
         if np.linalg.norm(pos - self.goal) < self.cfg.sim.goal_tolerance:
             self.reached = True
             return False
@@ -199,6 +204,10 @@ class _EpisodeRun:
         self.rec.states.append((self.state.x, self.state.y, self.state.theta))
         self.rec.people.append([p for p, _ in people_now])
         self.rec.clearance.append(self.world.clearance(pos, self.cfg.robot.height) - self.cfg.robot.radius)
+
+    def _touches_a_person(self, pos: np.ndarray, people_now: list) -> bool:
+        return any(np.linalg.norm(p - pos) < w.radius + self.cfg.robot.radius
+                   for w, (p, _) in zip(self.walkers, people_now))
 
     def _localise(self) -> tuple:
         """The pose the navigator is given: truth, or truth plus Gaussian noise (x, y [m], yaw [rad])."""
@@ -313,7 +322,8 @@ class _EpisodeRun:
 
     def _metrics(self, states: np.ndarray, people_xy: np.ndarray, people_radius: np.ndarray) -> dict:
         rec, sim = self.rec, self.cfg.sim
-        metrics = episode_metrics(reached=self.reached, stopped_by_contact=self.stopped_by_contact, dt=self.dt,
+        metrics = episode_metrics(reached=self.reached, stopped_by_contact=self.stopped_by_contact,
+                                  stopped_by_person=self.stopped_by_person, dt=self.dt,
                                   steps=len(rec.commands), robot_xy=states[:, :2],
                                   people_xy=people_xy, people_radius=people_radius, robot_radius=self.cfg.robot.radius,
                                   clearance=np.asarray(rec.clearance), step_ms=np.asarray(rec.step_ms),

@@ -31,7 +31,11 @@ class Human:
 
 @dataclass(frozen=True)
 class Scenario:
-    """A start pose, a goal, a reference path and the people, in the world frame [m, rad]."""
+    """A start pose, a goal, a reference path and the people, in the world frame [m, rad].
+
+    The people walk the routes of ``humans``, or, where ``crowd`` is set, they are the
+    crowd's (an object whose ``people(seed, robot_radius, dt)`` gives the walkers of an
+    episode, e.g. ``memnav.sim.circle_crossing.CircleCrossing``)."""
 
     id: str
     start: tuple[float, float, float]
@@ -40,6 +44,7 @@ class Scenario:
     reference_path: np.ndarray  # (K, 2) A* waypoints [m]
     humans: tuple  # of Human
     raw: dict  # the scenario's full YAML entry (checks, ...)
+    crowd: object | None = None
 
 
 @dataclass(frozen=True)
