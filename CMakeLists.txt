@@ -48,6 +48,7 @@ add_library(memnav_core STATIC
   cpp/src/control/guidance.cpp
   cpp/src/control/mcbf_controller.cpp
   cpp/src/control/nominal.cpp
+  cpp/src/control/people_preview.cpp
   cpp/src/control/stage.cpp
   cpp/src/control/unicycle.cpp
   cpp/src/control/yield.cpp

@@ -192,6 +192,23 @@ void bind_control(py::module_& m) {
 
   bind_settings<YieldConfig>(m, "YieldConfig");
 
+  bind_settings<PreviewConfig>(m, "PreviewConfig");
+
+  py::class_<PreviewDecision>(m, "PreviewDecision")
+      .def_readonly("active", &PreviewDecision::active, "a person was within preview.range")
+      .def_readonly("replaced", &PreviewDecision::replaced, "a candidate replaced the nominal law's command")
+      .def_readonly("command", &PreviewDecision::command)
+      .def_readonly("heading_offset", &PreviewDecision::heading_offset,
+                    "the chosen candidate's heading from the way to the target [rad]")
+      .def_readonly("speed", &PreviewDecision::speed, "the chosen candidate's speed [m/s]")
+      .def_readonly("contact_time", &PreviewDecision::contact_time,
+                    "the nominal motion's first predicted contact [s]; -1: none")
+      .def_readonly("cost", &PreviewDecision::cost, "the chosen candidate's cost [s]");
+
+  m.def("preview_nominal", &preview_nominal, py::arg("state"), py::arg("last"), py::arg("target"),
+        py::arg("nominal"), py::arg("fields"), py::arg("limits"), py::arg("law"), py::arg("robot_radius"),
+        py::arg("config"), "The people preview's nominal command (memnav/control/people_preview.hpp).");
+
   py::class_<SweptDistance>(m, "SweptDistance")
       .def_readonly("distance", &SweptDistance::distance)
       .def_readonly("tau", &SweptDistance::tau)
@@ -243,6 +260,7 @@ void bind_control(py::module_& m) {
       .def_readwrite("guidance", &ControllerConfig::guidance)
       .def_readwrite("stages", &ControllerConfig::stages)
       .def_readwrite("yielding", &ControllerConfig::yielding)
+      .def_readwrite("preview", &ControllerConfig::preview)
       .def_readwrite("qp", &ControllerConfig::qp);
 
   py::class_<GuidanceResult>(m, "GuidanceResult")
@@ -266,7 +284,9 @@ void bind_control(py::module_& m) {
 
   py::class_<ControlOutput>(m, "ControlOutput")
       .def_readonly("command", &ControlOutput::command)
-      .def_readonly("nominal", &ControlOutput::nominal)
+      .def_readonly("nominal", &ControlOutput::nominal,
+                    "the nominal command the QP was given (the preview's, when it replaced the law's)")
+      .def_readonly("preview", &ControlOutput::preview)
       .def_readonly("outcome", &ControlOutput::outcome, "ControlOutcome: what the controller did with the QP")
       .def_readonly("solver_status", &ControlOutput::solver_status,
                     "QpStatus of the MCBF QP (PRIMAL_INFEASIBLE also when the command polygon was empty and "

@@ -32,7 +32,7 @@ import yaml
 from . import _core
 
 __all__ = ["ConfigError", "Setting", "RobotConfig", "GridConfig", "SceneConfig", "FieldsConfig", "ControlConfig",
-           "GuidanceConfig", "StagesConfig", "YieldingConfig", "RouteConfig", "PerceptionConfig", "QpConfig",
+           "GuidanceConfig", "StagesConfig", "YieldingConfig", "PreviewSettings", "RouteConfig", "PerceptionConfig", "QpConfig",
            "DwaConfig", "CeCbfConfig", "MpcCbfConfig", "OrcaConfig", "SimConfig", "MemnavConfig", "settings", "describe"]
 
 
@@ -295,6 +295,8 @@ _SECTIONS = {
     "guidance": "Geodesic tangential guidance phi (paper Eq. geo_approx).",
     "stages": "Stage selection and adaptation (paper Sec. III-E.2, III-E.3).",
     "yielding": "Yield rows: stepping out of a moving obstacle's predicted sweep (beyond the paper).",
+    "preview": "The people preview: the nominal command chosen by rolling candidate motions out a few seconds "
+               "against the people's predicted discs (beyond the paper; docs/control.md).",
     "route": "Memory-aware route: A* over the remembered grid, optimistic about unseen cells, and a waypoint "
              "on it for the controller (beyond the paper; docs/route.md).",
     "perception": "People perception (paper Sec. III-B): the LiDAR branch, the cross-checks with the camera "
@@ -458,6 +460,11 @@ class YieldingConfig(_Section):
         return self._core("YieldConfig")
 
 
+@_section("preview")
+class PreviewSettings(_Section):
+    pass
+
+
 @_section("route")
 class RouteConfig(_Section):
     def to_core(self, robot: RobotConfig) -> _core.RouteConfig:
@@ -535,6 +542,7 @@ class MemnavConfig:
     guidance: GuidanceConfig = field(default_factory=GuidanceConfig)
     stages: StagesConfig = field(default_factory=StagesConfig)
     yielding: YieldingConfig = field(default_factory=YieldingConfig)
+    preview: PreviewSettings = field(default_factory=PreviewSettings)
     route: RouteConfig = field(default_factory=RouteConfig)
     perception: PerceptionConfig = field(default_factory=PerceptionConfig)
     qp: QpConfig = field(default_factory=QpConfig)
@@ -565,11 +573,11 @@ class MemnavConfig:
 
     def controller_config(self) -> _core.ControllerConfig:
         """The C++ controller's configuration: robot limits and radius, and the control,
-        guidance, stages, yielding and qp sections."""
+        guidance, stages, yielding, preview and qp sections."""
         out = self._core("ControllerConfig")
         for member, owner in (("limits", "UnicycleLimits"), ("barrier", "BarrierConfig"), ("nominal", "NominalConfig"),
                               ("guidance", "GuidanceConfig"), ("stages", "StageConfig"), ("yielding", "YieldConfig"),
-                              ("qp", "QpSettings")):
+                              ("preview", "PreviewConfig"), ("qp", "QpSettings")):
             setattr(out, member, self._core(owner))
         return out
 

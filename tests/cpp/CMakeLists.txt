@@ -19,6 +19,7 @@ add_executable(memnav_tests
   test_command_polygon.cpp
   test_qp_solver.cpp
   test_yield.cpp
+  test_people_preview.cpp
   test_lidar.cpp
   test_deskew.cpp
   test_person_body.cpp

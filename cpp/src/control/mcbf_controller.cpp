@@ -46,6 +46,7 @@ void ControllerConfig::validate() const {
   guidance.validate();
   stages.validate();
   yielding.validate();
+  preview.validate();
   qp.validate();
   settings().check(*this);
 }
@@ -201,6 +202,9 @@ ControlOutput McbfController::step(const UnicycleState& s, const Command& last, 
   }
   last_phi_ = out.guidance.defined ? std::optional<Vec2>(out.guidance.phi) : std::nullopt;
   out.nominal = nominal_command(s, target, config_.nominal, config_.limits);
+  out.preview = preview_nominal(s, last, target, out.nominal, fields, config_.limits, config_.nominal,
+                                config_.barrier.robot_radius, config_.preview);
+  out.nominal = out.preview.command;
 
   // Every row takes the active stage's class-K gain and margin.
   out.rows = cbf_rows(fields, s, config_.barrier, config_.stages.params(out.stage));

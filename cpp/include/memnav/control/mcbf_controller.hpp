@@ -30,6 +30,7 @@
 #include "memnav/control/barrier.hpp"
 #include "memnav/control/guidance.hpp"
 #include "memnav/control/nominal.hpp"
+#include "memnav/control/people_preview.hpp"
 #include "memnav/control/qp_solver.hpp"
 #include "memnav/control/stage.hpp"
 #include "memnav/control/yield.hpp"
@@ -61,6 +62,7 @@ struct ControllerConfig {
   GuidanceConfig guidance;
   StageConfig stages;
   YieldConfig yielding;
+  PreviewConfig preview;
   QpSettings qp;
   bool use_modulation = true;
   bool use_stages = true;
@@ -89,7 +91,8 @@ inline const Settings<ControllerConfig>& ControllerConfig::settings() {
 
 struct ControlOutput {
   Command command;
-  Command nominal;
+  Command nominal;                     ///< the nominal command the QP was given (the preview's, when it replaced the law's)
+  PreviewDecision preview;             ///< what the people preview saw and chose
   ControlOutcome outcome = ControlOutcome::Nominal;
   /// The MCBF QP's status; PrimalInfeasible also when the command polygon found the safety
   /// rows infeasible and ProxQP was not run.

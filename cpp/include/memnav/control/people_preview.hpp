@@ -1,0 +1,82 @@
+#pragma once
+// The people preview (beyond the paper): a nominal command chosen by looking a few seconds
+// ahead at where the people will be.
+//
+// The CBF rows react to the distances of now. Among people who converge on the robot from
+// several sides, that is too late for a unicycle under acceleration limits: the rows of the
+// people ahead ask it to slow, those of the people behind or beside ask it to go on, no
+// command meets them all, and the people walk into it (docs/people.md). The preview sees
+// the convergence coming. While a person is within `range`, it rolls out a fan of
+// candidate motions (a heading held relative to the way to the target, at one of several
+// speeds, reached under the robot's acceleration limits and steered by the nominal law's
+// turn gain) over `horizon`, against each person moving on at their velocity with a disc
+// that grows by `spread` per second (the prediction's uncertainty), and against the
+// environment fields. A candidate's cost is the time it would still need to the target
+// after the horizon, plus a heavy cost for a predicted contact (earlier contacts cost
+// more) and a cost for each second spent nearer than `margin` to a person. The nominal
+// law's own command is kept while its motion stays clear by `margin`; otherwise the
+// cheapest candidate's first command becomes the QP's nominal command. The CBF rows still
+// keep the robot safe; the preview only chooses where to go.
+
+#include <vector>
+
+#include "memnav/control/nominal.hpp"
+#include "memnav/control/unicycle.hpp"
+#include "memnav/field/field_set.hpp"
+
+namespace memnav {
+
+struct PreviewConfig {
+  bool enabled = true;
+  double horizon = 4.0;
+  double step = 0.2;
+  double range = 6.0;
+  double spread = 0.2;
+  double margin = 0.3;
+  int speeds = 5;
+  int headings = 9;
+  double heading_span = 1.5707963267948966;
+  static const Settings<PreviewConfig>& settings();
+  void validate() const { settings().check(*this); }
+};
+
+inline const Settings<PreviewConfig>& PreviewConfig::settings() {
+  static const auto table = Settings<PreviewConfig>("preview", "PreviewConfig")
+      .flag(MEMNAV_MEMBER(PreviewConfig, enabled), "false: the nominal law alone, as in the paper")
+      .real(MEMNAV_MEMBER(PreviewConfig, horizon), "s", Range().gt(0.0).le(20.0), "how far ahead the motions are rolled out")
+      .real(MEMNAV_MEMBER(PreviewConfig, step), "s", Range().gt(0.0).le(2.0), "time step of the rollouts")
+      .real(MEMNAV_MEMBER(PreviewConfig, range), "m", Range().gt(0.0).le(100.0),
+            "the preview runs while a person is this near; people farther away are left out")
+      .real(MEMNAV_MEMBER(PreviewConfig, spread), "m/s", Range().ge(0.0).le(5.0),
+            "a person's predicted disc grows by this per second ahead")
+      .real(MEMNAV_MEMBER(PreviewConfig, margin), "m", Range().ge(0.0).le(5.0),
+            "clearance from the predicted discs below which a motion counts as too close")
+      .integer(MEMNAV_MEMBER(PreviewConfig, speeds), "", Range().ge(2).le(50),
+               "candidate speeds, evenly from 0 to robot.v_max")
+      .integer(MEMNAV_MEMBER(PreviewConfig, headings), "", Range().ge(1).le(99),
+               "candidate headings, evenly across heading_span either side of the way to the target (odd: "
+               "the way itself is one)")
+      .real(MEMNAV_MEMBER(PreviewConfig, heading_span), "rad", Range().ge(0.0).le(3.1416),
+            "the farthest candidate heading from the way to the target");
+  return table;
+}
+
+/// What the preview saw and chose in one step.
+struct PreviewDecision {
+  bool active = false;          ///< a person was within range: the fan was rolled out
+  bool replaced = false;        ///< a candidate replaced the nominal law's command
+  Command command;              ///< the nominal command the QP is given
+  double heading_offset = 0.0;  ///< the chosen candidate's heading from the way to the target [rad]
+  double speed = 0.0;           ///< the chosen candidate's speed [m/s]
+  double contact_time = -1.0;   ///< the nominal motion's first predicted contact [s]; -1: none
+  double cost = 0.0;            ///< the chosen candidate's cost [s]
+};
+
+/// The preview's nominal command for the robot at `s` that applied `last`, steering to
+/// `target`; `nominal` is the nominal law's command there. Returns `nominal` unchanged
+/// (active false) with no dynamic field within range.
+PreviewDecision preview_nominal(const UnicycleState& s, const Command& last, const Vec2& target,
+                                const Command& nominal, const FieldSet& fields, const UnicycleLimits& limits,
+                                const NominalConfig& law, double robot_radius, const PreviewConfig& config);
+
+}  // namespace memnav

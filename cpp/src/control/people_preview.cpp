@@ -1,0 +1,144 @@
+#include "memnav/control/people_preview.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+
+namespace memnav {
+
+namespace {
+
+// A predicted contact costs this much [s], and as much again when it comes at once: it
+// outweighs any difference in the time still to go (at most the horizon's reach).
+constexpr double kContactCost = 20.0;
+
+struct Previewed {
+  const FieldEntry* entry;
+  bool person;
+};
+
+// The time a motion still needs to the target after the horizon, and what it meets.
+struct MotionRisk {
+  double contact_time = -1.0;  // [s]; -1: none
+  double close_time = 0.0;     // [s] nearer than the margin to a predicted person
+};
+
+double box_distance(const FieldEntry& e, const Vec2& q) {
+  const Vec2 lo = e.is_circle ? Vec2(e.center.array() - e.radius) : e.points_lo;
+  const Vec2 hi = e.is_circle ? Vec2(e.center.array() + e.radius) : e.points_hi;
+  const Vec2 out = (lo - q).cwiseMax(q - hi).cwiseMax(Vec2::Zero());
+  return out.norm();
+}
+
+double move_toward(double value, double target, double max_change) {
+  return value + std::clamp(target - value, -max_change, max_change);
+}
+
+// The fields the preview looks at: people within range, and the environment the robot can
+// reach within the horizon.
+std::vector<Previewed> previewed_fields(const FieldSet& fields, const Vec2& p, double reach,
+                                        const PreviewConfig& config) {
+  std::vector<Previewed> out;
+  for (const FieldEntry& e : fields.entries()) {
+    if (e.kind == FieldKind::Dynamic) {
+      if (e.field->distance(p) < config.range) out.push_back({&e, true});
+    } else if (box_distance(e, p) < reach) {
+      out.push_back({&e, false});
+    }
+  }
+  return out;
+}
+
+// The positions of a motion every config.step over the horizon: `steer` gives the wanted
+// command at each state, reached under the acceleration limits. The motion ends where it
+// comes within `arrived` of the target: what happens after the robot's arrival is not its
+// path's to answer for.
+std::vector<Vec2> roll_out(UnicycleState x, Command u, const std::function<Command(const UnicycleState&)>& steer,
+                           const Vec2& target, double arrived, const UnicycleLimits& limits,
+                           const PreviewConfig& config) {
+  const int steps = std::max(1, static_cast<int>(std::ceil(config.horizon / config.step - 1e-9)));
+  std::vector<Vec2> out;
+  out.reserve(static_cast<std::size_t>(steps));
+  for (int k = 0; k < steps; ++k) {
+    const Command want = steer(x);
+    u.v = move_toward(u.v, want.v, limits.accel_max * config.step);
+    u.omega = move_toward(u.omega, want.omega, limits.alpha_max * config.step);
+    x = unicycle_step(x, u, config.step);
+    out.push_back(x.position());
+    if ((x.position() - target).norm() < arrived) break;
+  }
+  return out;
+}
+
+MotionRisk risk_of(const std::vector<Vec2>& motion, const std::vector<Previewed>& seen, double robot_radius,
+                   const PreviewConfig& config) {
+  MotionRisk risk;
+  for (std::size_t k = 0; k < motion.size(); ++k) {
+    const double t = config.step * static_cast<double>(k + 1);
+    bool close = false;
+    for (const Previewed& f : seen) {
+      if (f.person) {
+        const double c = f.entry->field->distance(motion[k] - t * f.entry->velocity) - robot_radius - config.spread * t;
+        if (c < 0.0) return risk.contact_time = t, risk;
+        close = close || c < config.margin;
+      } else if (box_distance(*f.entry, motion[k]) < robot_radius &&
+                 f.entry->field->distance(motion[k]) < robot_radius) {
+        return risk.contact_time = t, risk;
+      }
+    }
+    if (close) risk.close_time += config.step;
+  }
+  return risk;
+}
+
+double cost_of(const std::vector<Vec2>& motion, const MotionRisk& risk, const Vec2& target, double v_max,
+               const PreviewConfig& config) {
+  double cost = (motion.back() - target).norm() / v_max + risk.close_time;
+  if (risk.contact_time >= 0.0) cost += kContactCost * (2.0 - risk.contact_time / config.horizon);
+  return cost;
+}
+
+}  // namespace
+
+PreviewDecision preview_nominal(const UnicycleState& s, const Command& last, const Vec2& target,
+                                const Command& nominal, const FieldSet& fields, const UnicycleLimits& limits,
+                                const NominalConfig& law, double robot_radius, const PreviewConfig& config) {
+  PreviewDecision out;
+  out.command = nominal;
+  if (!config.enabled) return out;
+  const Vec2 p = s.position();
+  const std::vector<Previewed> seen = previewed_fields(fields, p, limits.v_max * config.horizon + robot_radius, config);
+  if (std::none_of(seen.begin(), seen.end(), [](const Previewed& f) { return f.person; })) return out;
+  out.active = true;
+
+  const auto nominal_motion = roll_out(
+      s, last, [&](const UnicycleState& x) { return nominal_command(x, target, law, limits); }, target,
+      robot_radius, limits, config);
+  const MotionRisk nominal_risk = risk_of(nominal_motion, seen, robot_radius, config);
+  out.contact_time = nominal_risk.contact_time;
+  out.cost = cost_of(nominal_motion, nominal_risk, target, limits.v_max, config);
+  if (nominal_risk.contact_time < 0.0 && nominal_risk.close_time == 0.0) return out;
+
+  const Vec2 to_target = target - p;
+  const double way = to_target.norm() > 1e-9 ? std::atan2(to_target.y(), to_target.x()) : s.theta;
+  for (int i = 0; i < config.headings; ++i) {
+    const double offset = config.headings == 1 ? 0.0
+        : config.heading_span * (2.0 * i / (config.headings - 1) - 1.0);
+    for (int j = 0; j < config.speeds; ++j) {
+      const double speed = limits.v_max * j / (config.speeds - 1);
+      const auto steer = [&](const UnicycleState& x) {
+        const double error = std::remainder(way + offset - x.theta, 2.0 * M_PI);
+        return Command{speed * std::max(0.0, std::cos(error)),
+                       std::clamp(law.k_omega * error, -limits.omega_max, limits.omega_max)};
+      };
+      const auto motion = roll_out(s, last, steer, target, robot_radius, limits, config);
+      const double cost = cost_of(motion, risk_of(motion, seen, robot_radius, config), target, limits.v_max, config);
+      if (cost < out.cost) {
+        out.cost = cost, out.replaced = true, out.command = steer(s), out.heading_offset = offset, out.speed = speed;
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace memnav
