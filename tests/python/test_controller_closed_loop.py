@@ -11,10 +11,12 @@ from memnav.eval.control_scenarios import (CORRIDOR, PERSON_RADIUS, STATIC_SCENA
 
 
 def config(form=BarrierForm.HEADING_AUGMENTED, modulation=True, stages=True, yielding=True,
-           distance=BarrierDistance.FIELD):
+           distance=BarrierDistance.FIELD, preview=False):
     """The paper's MCBF-QP, its barriers on the GPDF distance (as ``--method mcbf`` runs
-    it), unless ``distance`` says otherwise."""
+    it), unless ``distance`` says otherwise; with the yield rows, and without the people
+    preview unless asked."""
     cfg = _core.ControllerConfig()
+    cfg.preview.enabled = preview
     cfg.barrier.form = form
     cfg.barrier.distance = distance
     cfg.use_modulation = modulation
@@ -91,6 +93,16 @@ def test_without_yield_rows_the_head_on_person_is_only_braked_against():
     # slower than the person walks and is caught.
     _, centre, _ = run_head_on(0.0, 1.2, config(yielding=False))
     assert centre < 0.25 + PERSON_RADIUS
+
+
+@pytest.mark.parametrize("offset,speed", [(0.0, 0.8), (0.0, 1.2), (0.1, 1.2), (-0.1, 1.5)])
+def test_the_people_preview_alone_gets_out_of_the_head_on_persons_way(offset, speed):
+    # Without the yield rows, the preview's choice of where to go is all that differs from
+    # the paper's CBF rows, which alone let the person catch the robot (above).
+    ep, centre, _ = run_head_on(offset, speed, config(yielding=False, preview=True))
+    assert ep.reached
+    assert centre > 0.25 + PERSON_RADIUS, f"closest centre distance {centre:.3f} m"
+    assert min_clearance(ep, CORRIDOR) >= -0.02
 
 
 def least_violation_osqp(rows, box, brake, weights):

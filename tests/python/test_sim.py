@@ -13,7 +13,7 @@ from PIL import Image
 import memnav
 from memnav import _core
 from memnav.config import MemnavConfig
-from memnav.sim.methods import METHODS, method_config
+from memnav.sim.methods import KNOWN_METHODS, method_config
 from memnav.eval.episode_outputs import write_episode
 from memnav.eval.metrics import (count_people_events, encounters_of, episode_metrics, robot_approach_speeds,
                                  summarize)
@@ -356,10 +356,12 @@ def test_each_method_is_its_settings_over_the_configuration():
     base = MemnavConfig().replace("robot.radius", 0.3)
     full, paper, ablation = (method_config(m, base) for m in ("memnav", "mcbf", "cbf"))
     assert full == base and full.route.enabled and full.yielding.enabled and full.control.use_modulation
+    assert full.preview.enabled
     assert not paper.route.enabled and not paper.yielding.enabled and paper.control.use_modulation
+    assert not paper.preview.enabled
     assert ablation == paper.replace("control.use_modulation", False)
     assert paper.robot.radius == 0.3  # the user's settings stay
-    known = ", ".join(METHODS)
+    known = ", ".join(KNOWN_METHODS)
     with pytest.raises(ValueError, match=rf"unknown method 'teleport' \(known: {known}\)"):
         method_config("teleport", base)
 
