@@ -1,0 +1,3 @@
+# memnav without the people preview: the nominal law alone chooses where to go (docs/people.md).
+preview:
+  enabled: false
