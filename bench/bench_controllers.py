@@ -1,6 +1,7 @@
 """Control step cost of every method of Table I, in one run.
 
     .venv/bin/python bench/bench_controllers.py [--scenarios H6 W1] [--timeout 30] [--methods mcbf cbf]
+        [--set preview.enabled=false ...]
 
 Each method (``memnav.sim.methods.METHODS``) drives the same scenarios with people (seed
 0, ground-truth tracks, so that the perception's cost stays out) for up to ``--timeout``
@@ -25,6 +26,7 @@ from memnav.sim.runner import run_episode
 from memnav.sim.world import SimWorld
 
 from controller_probe import ControllerProbe, probed
+from setting_overrides import add_set_option, overrides_of
 
 
 class _Timed(ControllerProbe):
@@ -49,9 +51,9 @@ class _Timed(ControllerProbe):
         return out
 
 
-def time_method(method: str, scenarios: list, timeout: float) -> tuple[list, list, list]:
+def time_method(method: str, scenarios: list, timeout: float, overrides: dict) -> tuple[list, list, list]:
     steps, observes, inside = [], [], []
-    config = MemnavConfig().replace("sim.timeout", timeout)
+    config = MemnavConfig().with_overrides(overrides).replace("sim.timeout", timeout)
     with probed(lambda controller: _Timed(controller, steps, observes, inside)):
         for world, scenario in scenarios:
             run_episode(world, scenario, method=method, seed=0, config=config, perception="sim-truth")
@@ -71,14 +73,16 @@ def main() -> None:
     ap.add_argument("--timeout", type=float, default=30.0)
     ap.add_argument("--methods", nargs="+", default=list(METHODS), choices=list(METHODS),
                     help="methods to time; mcbf is always among them, as the ratios' reference")
+    add_set_option(ap)
     args = ap.parse_args()
+    overrides = overrides_of(args.set)
     worlds = {"H": SimWorld.builtin("hospital"), "W": SimWorld.builtin("warehouse")}
     scenarios = [(worlds[s[0]], s) for s in args.scenarios]
     methods = [m for m in METHODS if m in args.methods or m == "mcbf"]
-    rows = {m: time_method(m, scenarios, args.timeout) for m in methods}
+    rows = {m: time_method(m, scenarios, args.timeout, overrides) for m in methods}
     base = np.median(rows["mcbf"][0])
     print(f"control step per method, {', '.join(args.scenarios)} with people, seed 0, sim-truth, "
-          f"up to {args.timeout:g} s each\n")
+          f"up to {args.timeout:g} s each" + (f", {overrides}" if overrides else "") + "\n")
     print("| method | steps | step median [us] | step p99 [us] | median / mcbf | C++ step median [us] | C++ step p99 [us] "
           "| observe median [us] | observe p99 [us] |")
     print("|---|---|---|---|---|---|---|---|---|")

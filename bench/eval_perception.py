@@ -21,10 +21,11 @@ import os
 from multiprocessing import Pool
 
 import numpy as np
-import yaml
 from tqdm import tqdm
 
 from memnav.eval.detection_score import pooled
+
+from setting_overrides import add_set_option, overrides_of
 
 PERCEPTIONS = ("fusion", "lidar", "sim-truth")
 
@@ -88,8 +89,7 @@ def main() -> None:
     ap.add_argument("--scenarios", default="H1,H2,H3,H4,H5,H6")
     ap.add_argument("--perceptions", nargs="+", default=list(PERCEPTIONS), choices=PERCEPTIONS)
     ap.add_argument("--config", help="YAML file of settings over the defaults (--set applies over it)")
-    ap.add_argument("--set", nargs="+", default=[], metavar="KEY=VALUE",
-                    help="config overrides, e.g. sim.person_legs=true (values are YAML)")
+    add_set_option(ap)
     ap.add_argument("--json", help="also write the raw results here")
     ap.add_argument("--from-bench", nargs="+", metavar="DIR", help="table these memnav bench folders instead of running")
     ap.add_argument("--method", default="memnav", help="with --from-bench: whose episodes (default: %(default)s)")
@@ -97,7 +97,7 @@ def main() -> None:
     if args.from_bench:
         print(table(from_bench(args.from_bench, args.method)))
         return
-    overrides = {key: yaml.safe_load(value) for key, value in (item.split("=", 1) for item in args.set)}
+    overrides = overrides_of(args.set)
     tasks = [(sc, seed, p, args.config, overrides) for sc in args.scenarios.split(",") for seed in range(args.seeds)
              for p in args.perceptions]
     tasks.sort(key=lambda t: t[2] != "fusion")  # the slow ones first, so the pool ends together

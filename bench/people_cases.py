@@ -13,12 +13,13 @@ from __future__ import annotations
 import argparse
 
 import numpy as np
-import yaml
 from tqdm import tqdm
 
 from memnav.config import MemnavConfig
 from memnav.eval.people_cases import CASE_SETTINGS, ENCOUNTER_CASES
 from memnav.sim.runner import PERCEPTIONS, run_episode
+
+from setting_overrides import add_set_option, overrides_of
 
 
 def main() -> None:
@@ -27,9 +28,9 @@ def main() -> None:
     parser.add_argument("--perception", default="lidar", choices=PERCEPTIONS)
     parser.add_argument("--method", default="memnav")
     parser.add_argument("--cases", nargs="+", default=list(ENCOUNTER_CASES), choices=list(ENCOUNTER_CASES))
-    parser.add_argument("--set", nargs="*", default=[], metavar="KEY=VALUE", help="settings over the defaults")
+    add_set_option(parser)
     args = parser.parse_args()
-    overrides = {k: yaml.safe_load(v) for k, v in (item.split("=", 1) for item in args.set)}
+    overrides = overrides_of(args.set)
     config = MemnavConfig().with_overrides(CASE_SETTINGS).with_overrides(overrides)
     print(f"method {args.method}, perception {args.perception}, seeds 0-{args.seeds - 1}"
           + (f", {overrides}" if overrides else ""))

@@ -14,13 +14,13 @@ import argparse
 import collections
 
 import numpy as np
-import yaml
 
 from memnav.config import MemnavConfig
 from memnav.sim.runner import run_episode
 from memnav.sim.world import SimWorld
 
 from controller_probe import ControllerProbe, probed
+from setting_overrides import add_set_option, overrides_of
 
 
 class _Recorded(ControllerProbe):
@@ -56,9 +56,9 @@ def main() -> None:
     ap.add_argument("--scenarios", nargs="+", default=["H1", "H3"])
     ap.add_argument("--method", default="memnav")
     ap.add_argument("--seed", type=int, default=0)
-    ap.add_argument("--set", nargs="+", default=[], metavar="KEY=VALUE", help="config overrides (values are YAML)")
+    add_set_option(ap)
     args = ap.parse_args()
-    config = MemnavConfig().with_overrides({k: yaml.safe_load(v) for k, v in (s.split("=", 1) for s in args.set)})
+    config = MemnavConfig().with_overrides(overrides_of(args.set))
     print(f"{args.method}, seed {args.seed}, no people, sim-truth{', ' + ' '.join(args.set) if args.set else ''}\n")
     print("| scenario | reached | stage | cycles | phi reversals | driving backwards |")
     print("|---|---|---|---|---|---|")

@@ -111,8 +111,9 @@ ENCOUNTER_CASES = {
     # Across the corridor at right angles at 1 m/s: on the robot's line at x = 5 when the
     # robot, at full speed from its start, would be there.
     "crossing": corridor(Script((((4.1, 5.0, -1.4), (6.9, 5.0, 1.4)),))),
-    # Starts 2 m behind the robot at 1.6 m/s, on its line, and walks on past its goal.
-    "overtaking": corridor(Script((((0.0, -1.5, 0.0), (14.375, 21.5, 0.0)),))),
+    # Sets off behind the robot 3 s after it, at 1.6 m/s on its line, catches it up about
+    # 6 s later and walks on past its goal.
+    "overtaking": corridor(Script((((3.0, -1.9, 0.0), (17.625, 21.5, 0.0)),))),
     # Three abreast, 0.65 m apart, toward the robot at 1 m/s, leaving 0.9 m free on its left.
     "group of three": corridor(Script(tuple(((0.0, 14.0, y), (16.0, -2.0, y)) for y in (-1.0, -0.35, 0.3)))),
     # Through the door at x = 8 toward the robot, stops in it for 4 s, then walks on.
