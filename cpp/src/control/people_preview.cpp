@@ -117,7 +117,7 @@ PreviewDecision preview_nominal(const UnicycleState& s, const Command& last, con
   const MotionRisk nominal_risk = risk_of(nominal_motion, seen, robot_radius, config);
   out.contact_time = nominal_risk.contact_time;
   out.cost = cost_of(nominal_motion, nominal_risk, target, limits.v_max, config);
-  if (nominal_risk.contact_time < 0.0 && nominal_risk.close_time == 0.0) return out;
+  if (nominal_risk.contact_time < 0.0) return out;
 
   const Vec2 to_target = target - p;
   const double way = to_target.norm() > 1e-9 ? std::atan2(to_target.y(), to_target.x()) : s.theta;
@@ -132,8 +132,12 @@ PreviewDecision preview_nominal(const UnicycleState& s, const Command& last, con
                        std::clamp(law.k_omega * error, -limits.omega_max, limits.omega_max)};
       };
       const auto motion = roll_out(s, last, steer, target, robot_radius, limits, config);
-      const double cost = cost_of(motion, risk_of(motion, seen, robot_radius, config), target, limits.v_max, config);
-      if (cost < out.cost) {
+      const MotionRisk risk = risk_of(motion, seen, robot_radius, config);
+      const double cost = cost_of(motion, risk, target, limits.v_max, config);
+      // Only a motion clear of every predicted disc replaces the law's: where every motion
+      // meets someone, the prediction is too uncertain to choose between them, and
+      // waiting for the latest contact is freezing.
+      if (risk.contact_time < 0.0 && cost < out.cost) {
         out.cost = cost, out.replaced = true, out.command = steer(s), out.heading_offset = offset, out.speed = speed;
       }
     }
