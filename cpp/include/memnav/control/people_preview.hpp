@@ -14,9 +14,11 @@
 // environment fields. A candidate's cost is the time it would still need to the target
 // after the horizon, plus a heavy cost for a predicted contact (earlier contacts cost
 // more) and a cost for each second spent nearer than `margin` to a person. The nominal
-// law's own command is kept while its motion stays clear by `margin`; otherwise the
-// cheapest candidate's first command becomes the QP's nominal command. The CBF rows still
-// keep the robot safe; the preview only chooses where to go.
+// law's own command is kept while its motion has no predicted contact; otherwise the
+// first command of the cheapest candidate without one becomes the QP's nominal command.
+// Where every candidate meets someone, the law's command stays: the prediction is then
+// too uncertain to choose between contacts, and waiting for the latest one is freezing.
+// The CBF rows still keep the robot safe; the preview only chooses where to go.
 
 #include <vector>
 
