@@ -17,26 +17,16 @@ from __future__ import annotations
 import argparse
 from multiprocessing import get_context
 
-import yaml
 from tqdm import tqdm
 
 from memnav.eval.detection_score import pooled
 
-
-def parse_overrides(items) -> dict:
-    """KEY=VALUE strings (values as YAML) to a dict."""
-    out = {}
-    for item in items:
-        key, sep, value = item.partition("=")
-        if not sep:
-            raise SystemExit(f"expected KEY=VALUE, got '{item}'")
-        out[key] = yaml.safe_load(value)
-    return out
+from setting_overrides import overrides_of
 
 
 def parse_variant(spec: str) -> tuple[str, dict]:
     name, _, body = spec.partition(":")
-    return name, parse_overrides([x for x in body.split(",") if x])
+    return name, overrides_of([x for x in body.split(",") if x])
 
 
 def _one(task):
@@ -72,7 +62,7 @@ def main() -> None:
     ap.add_argument("--set", nargs="+", default=[], metavar="KEY=VALUE", help="overrides of every run")
     ap.add_argument("--variant", action="append", required=True, metavar="NAME:KEY=VALUE,...")
     args = ap.parse_args()
-    base = parse_overrides(args.set)
+    base = overrides_of(args.set)
     variants = [parse_variant(v) for v in args.variant]
     tasks = [(sc, seed, base, variants, args.timeout) for sc in args.scenarios.split(",") for seed in range(args.seeds)]
     with get_context("spawn").Pool(args.jobs) as pool:
