@@ -32,8 +32,9 @@ import yaml
 from . import _core
 
 __all__ = ["ConfigError", "Setting", "RobotConfig", "GridConfig", "SceneConfig", "FieldsConfig", "ControlConfig",
-           "GuidanceConfig", "StagesConfig", "YieldingConfig", "PreviewSettings", "RouteConfig", "PerceptionConfig", "QpConfig",
-           "DwaConfig", "CeCbfConfig", "MpcCbfConfig", "OrcaConfig", "SimConfig", "MemnavConfig", "settings", "describe"]
+           "GuidanceConfig", "StagesConfig", "YieldingConfig", "PeoplePreviewConfig", "RouteConfig",
+           "PerceptionConfig", "QpConfig", "DwaConfig", "CeCbfConfig", "MpcCbfConfig", "OrcaConfig", "SimConfig",
+           "MemnavConfig", "settings", "describe"]
 
 
 class ConfigError(ValueError):
@@ -461,7 +462,7 @@ class YieldingConfig(_Section):
 
 
 @_section("preview")
-class PreviewSettings(_Section):
+class PeoplePreviewConfig(_Section):
     pass
 
 
@@ -542,7 +543,7 @@ class MemnavConfig:
     guidance: GuidanceConfig = field(default_factory=GuidanceConfig)
     stages: StagesConfig = field(default_factory=StagesConfig)
     yielding: YieldingConfig = field(default_factory=YieldingConfig)
-    preview: PreviewSettings = field(default_factory=PreviewSettings)
+    preview: PeoplePreviewConfig = field(default_factory=PeoplePreviewConfig)
     route: RouteConfig = field(default_factory=RouteConfig)
     perception: PerceptionConfig = field(default_factory=PerceptionConfig)
     qp: QpConfig = field(default_factory=QpConfig)

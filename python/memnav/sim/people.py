@@ -1,7 +1,7 @@
 """People walking their scenario routes, ignoring the robot and each other (as in the
-paper's experiments), or a scenario's crowd (``people_of``). Each starts at a seeded random point of its loop; how it turns at the
-waypoints and how its pace wanders are ``sim.person_turn_time`` and
-``sim.person_speed_*`` (memnav/sim/person_walk.hpp)."""
+paper's experiments), or a scenario's own crowd (``people_of``). Each walker starts at a
+seeded random point of its loop; how it turns at the waypoints and how its pace wanders
+are ``sim.person_turn_time`` and ``sim.person_speed_*`` (memnav/sim/person_walk.hpp)."""
 
 from __future__ import annotations
 

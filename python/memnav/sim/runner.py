@@ -1,6 +1,7 @@
 """The closed-loop runner: a robot with no map drives a scenario among walking people.
 
-Each control period (20 Hz by default) the people move along their routes, the navigator
+Each control period (20 Hz by default) the people move along their routes (or as the
+scenario's crowd moves them, ``memnav.sim.people.people_of``), the navigator
 computes a command from its current fields, and the robot (a unicycle held to its velocity
 and acceleration limits) moves. At the sensor rate (10 Hz) the LiDAR scans the true world
 and the navigator integrates the scan. The people reach it by one of three perceptions:
@@ -170,9 +171,9 @@ class _EpisodeRun:
         self.ghost_every = max(1, int(round(sim.sensor_rate)))  # scans between two counts: once a second
 
     def step(self, k: int) -> bool:
-        """Control period k: record the truth, stop at a person contact that ends the episode,
-        at the goal or at a static contact (returns False), else scan
-        when due, ask the navigator for a command and move the robot (returns True)."""
+        """Control period k: record the truth; stop (returns False) at a person contact that
+        ends the episode, at the goal or at a static contact; else scan when due, ask the
+        navigator for a command and move the robot (returns True)."""
         t = k * self.dt
         pos = np.array([self.state.x, self.state.y])
         people_now = [w.state(t) for w in self.walkers]
