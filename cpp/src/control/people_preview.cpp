@@ -12,12 +12,13 @@ namespace {
 // outweighs any difference in the time still to go (at most the horizon's reach).
 constexpr double kContactCost = 20.0;
 
+// A field the preview looks at: a person, moving on at their velocity, or the environment.
 struct Previewed {
   const FieldEntry* entry;
   bool person;
 };
 
-// The time a motion still needs to the target after the horizon, and what it meets.
+// What a motion meets along the horizon.
 struct MotionRisk {
   double contact_time = -1.0;  // [s]; -1: none
   double close_time = 0.0;     // [s] nearer than the margin to a predicted person
