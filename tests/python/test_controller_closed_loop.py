@@ -79,9 +79,11 @@ def test_goal_inside_a_room():
 
 # A walker at 1.2 m/s 0.1 m off the robot's line, the exact tie, both sides, a slow and a
 # fast walker.
+# With the people preview too, as memnav runs: it must not undo what the yield rows do.
+@pytest.mark.parametrize("preview", [False, True])
 @pytest.mark.parametrize("offset,speed", [(0.1, 1.2), (0.0, 1.2), (-0.3, 1.2), (0.1, 0.8), (-0.1, 1.5)])
-def test_person_head_on_in_a_corridor(offset, speed):
-    ep, centre, _ = run_head_on(offset, speed, config())
+def test_person_head_on_in_a_corridor(offset, speed, preview):
+    ep, centre, _ = run_head_on(offset, speed, config(preview=preview))
     assert ep.reached
     assert Stage.DYNAMIC in ep.stages
     assert centre > 0.25 + PERSON_RADIUS, f"closest centre distance {centre:.3f} m"
@@ -93,16 +95,6 @@ def test_without_yield_rows_the_head_on_person_is_only_braked_against():
     # slower than the person walks and is caught.
     _, centre, _ = run_head_on(0.0, 1.2, config(yielding=False))
     assert centre < 0.25 + PERSON_RADIUS
-
-
-@pytest.mark.parametrize("offset,speed", [(0.0, 0.8), (0.0, 1.2), (0.1, 1.2), (-0.1, 1.5)])
-def test_the_people_preview_alone_gets_out_of_the_head_on_persons_way(offset, speed):
-    # Without the yield rows, the preview's choice of where to go is all that differs from
-    # the paper's CBF rows, which alone let the person catch the robot (above).
-    ep, centre, _ = run_head_on(offset, speed, config(yielding=False, preview=True))
-    assert ep.reached
-    assert centre > 0.25 + PERSON_RADIUS, f"closest centre distance {centre:.3f} m"
-    assert min_clearance(ep, CORRIDOR) >= -0.02
 
 
 def least_violation_osqp(rows, box, brake, weights):
