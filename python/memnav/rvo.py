@@ -8,7 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["OrcaAgentParams", "import_pyrvo", "preferred_velocity"]
+__all__ = ["OrcaAgentParams", "import_pyrvo", "preferred_velocity", "add_agent"]
 
 
 @dataclass(frozen=True)
@@ -35,6 +35,15 @@ def import_pyrvo():
     except ImportError as e:
         raise RuntimeError("ORCA needs the PyPI package pyrvo: pip install 'memnav[baselines]'") from e
     return pyrvo
+
+
+def add_agent(sim, params: OrcaAgentParams, position, velocity, radius: float, max_speed: float) -> int:
+    """Adds an agent of ``radius`` [m] (RVO2 gets it plus ``params.radius_pad``) at
+    ``position`` [m] moving at ``velocity`` [m/s], at most ``max_speed`` [m/s], to the RVO2
+    simulator ``sim``; returns its index."""
+    return sim.add_agent(tuple(map(float, position)), params.neighbor_dist, params.max_neighbors,
+                         params.time_horizon, params.time_horizon_obst, radius + params.radius_pad, max_speed,
+                         tuple(map(float, velocity)))
 
 
 def preferred_velocity(position: np.ndarray, goal: np.ndarray, speed: float) -> np.ndarray:

@@ -24,7 +24,7 @@ import math
 import numpy as np
 
 from .. import _core
-from ..rvo import OrcaAgentParams, import_pyrvo, preferred_velocity
+from ..rvo import OrcaAgentParams, add_agent, import_pyrvo, preferred_velocity
 from .base import ControlStep, SensorView
 
 __all__ = ["OrcaLocalController"]
@@ -37,11 +37,10 @@ class OrcaLocalController:
     def __init__(self, config):
         self.pyrvo = import_pyrvo()
         self.settings, self.robot, self.dt = config.orca, config.robot, config.control.dt
-        pad = OrcaAgentParams().radius_pad
         self.params = OrcaAgentParams(neighbor_dist=self.settings.neighbor_dist,
                                       max_neighbors=self.settings.max_neighbors,
                                       time_horizon=self.settings.time_horizon,
-                                      time_horizon_obst=self.settings.time_horizon, radius_pad=pad)
+                                      time_horizon_obst=self.settings.time_horizon)
         self.reset()
 
     def reset(self) -> None:
@@ -64,23 +63,19 @@ class OrcaLocalController:
         outcome = _core.ControlOutcome.CONSTRAINED if changed else _core.ControlOutcome.NOMINAL
         return ControlStep(v, omega, outcome, None, None, False, chosen)
 
-    def _agent(self, sim, position, velocity, radius: float, max_speed: float) -> int:
-        p = self.params
-        return sim.add_agent(tuple(map(float, position)), p.neighbor_dist, p.max_neighbors, p.time_horizon,
-                             p.time_horizon_obst, radius + p.radius_pad, max_speed, tuple(map(float, velocity)))
-
     def _orca_velocity(self, position: np.ndarray, velocity: np.ndarray, preferred: np.ndarray,
                        stamp: float) -> np.ndarray:
         """The robot's velocity [m/s] that ORCA picks among the tracks, moved on to ``stamp``."""
         sim = self.pyrvo.RVOSimulator()
         sim.set_time_step(self.dt)
-        robot = self._agent(sim, position, velocity, self.robot.radius + self.settings.safety_space, self.robot.v_max)
+        robot = add_agent(sim, self.params, position, velocity, self.robot.radius + self.settings.safety_space,
+                          self.robot.v_max)
         sim.set_agent_pref_velocity(robot, tuple(map(float, preferred)))
         ahead = max(0.0, stamp - self.track_stamp)
         for track in self.tracks:
             v = np.asarray(track.velocity, float)
-            person = self._agent(sim, np.asarray(track.position, float) + v * ahead, v, float(track.radius),
-                                 max(float(np.linalg.norm(v)), 1e-3))
+            person = add_agent(sim, self.params, np.asarray(track.position, float) + v * ahead, v,
+                               float(track.radius), max(float(np.linalg.norm(v)), 1e-3))
             sim.set_agent_pref_velocity(person, tuple(map(float, v)))
         sim.do_step()
         return np.array(sim.get_agent_velocity(robot).to_tuple(), dtype=float)

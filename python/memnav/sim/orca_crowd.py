@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from .. import _core
-from ..rvo import OrcaAgentParams, import_pyrvo, preferred_velocity
+from ..rvo import OrcaAgentParams, add_agent, import_pyrvo, preferred_velocity
 
 __all__ = ["OrcaCrowd", "OrcaPerson"]
 
@@ -38,8 +38,7 @@ class OrcaCrowd:
         self.sim = import_pyrvo().RVOSimulator()
         self.sim.set_time_step(self.dt)
         for start in self.starts:
-            self.sim.add_agent(tuple(start), params.neighbor_dist, params.max_neighbors, params.time_horizon,
-                               params.time_horizon_obst, self.radius + params.radius_pad, self.speed, (0.0, 0.0))
+            add_agent(self.sim, params, start, (0.0, 0.0), self.radius, self.speed)
         self.steps = 0
         self.positions = self.starts.copy()
         self.velocities = np.zeros_like(self.starts)
