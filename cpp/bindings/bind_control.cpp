@@ -150,7 +150,8 @@ void bind_control(py::module_& m) {
 
   py::enum_<BarrierForm>(m, "BarrierForm")
       .value("LOOK_AHEAD", BarrierForm::LookAhead)
-      .value("HEADING_AUGMENTED", BarrierForm::HeadingAugmented);
+      .value("HEADING_AUGMENTED", BarrierForm::HeadingAugmented)
+      .value("HEADING_BOUNDED", BarrierForm::HeadingBounded);
   py::enum_<BarrierDistance>(m, "BarrierDistance")
       .value("FIELD", BarrierDistance::Field)
       .value("CLEARANCE", BarrierDistance::Clearance);

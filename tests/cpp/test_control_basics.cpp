@@ -1,11 +1,13 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <initializer_list>
 
 #include "memnav/control/barrier.hpp"
 #include "memnav/control/qp_solver.hpp"
 #include "memnav/control/unicycle.hpp"
+#include "memnav/field/gpdf.hpp"
 
 namespace memnav {
 namespace {
@@ -107,14 +109,14 @@ TEST(Barrier, RowsMatchFiniteDifferencesOfH) {
   const Gpdf gpdf(pts);
   const CircleField person({-0.8, 0.2}, 0.3);
   for (const BarrierDistance distance : {BarrierDistance::Field, BarrierDistance::Clearance}) {
-    for (const BarrierForm form : {BarrierForm::LookAhead, BarrierForm::HeadingAugmented}) {
+    for (const BarrierForm form : {BarrierForm::LookAhead, BarrierForm::HeadingAugmented, BarrierForm::HeadingBounded}) {
       BarrierConfig config;
       config.form = form;
       config.distance = distance;
       config.heading_weight = 0.1;
       // The clearance's Hessian is zero by design (the boundary taken as flat, not as the
       // nearest sample point's circle), so with a heading term only turning is exact there.
-      const bool curvature_ignored = distance == BarrierDistance::Clearance && form == BarrierForm::HeadingAugmented;
+      const bool curvature_ignored = distance == BarrierDistance::Clearance && form != BarrierForm::LookAhead;
       if (curvature_ignored) {
         expect_barrier_derivative(gpdf, Vec2::Zero(), config, {{0.0, 1.5}, {0.0, -1.0}});
         config.heading_weight = 0.0;
@@ -123,6 +125,81 @@ TEST(Barrier, RowsMatchFiniteDifferencesOfH) {
       expect_barrier_derivative(person, Vec2(0.6, -0.4), config);
     }
   }
+}
+
+// The robot backs straight toward a disc it faces away from, as fast as its one CBF row
+// allows (omega = 0): the distance from the disc's edge where it comes to rest.
+double rest_distance_backing_toward(const BarrierConfig& config) {
+  const CircleField disc({0.0, 0.0}, 0.5);
+  const BarrierParams narrow{2.0, 0.0};
+  UnicycleState s{1.5, 0.0, 0.0};  // facing +x, away from the disc
+  for (int k = 0; k < 400; ++k) {
+    const BarrierValue b = evaluate_barrier(disc, Vec2::Zero(), s, config, narrow.margin);
+    // a0 v >= -gain h - drift with a0 = <grad d, e> = 1 here.
+    const double v = std::max(-0.5, (-narrow.gain * b.h - b.drift) / b.lg_h[0]);
+    s = unicycle_step(s, {v, 0.0}, 0.05);
+  }
+  return disc.distance(s.position());
+}
+
+TEST(Barrier, TheBoundedHeadingTermKeepsABackingRobotOffTheObstacle) {
+  BarrierConfig config;
+  config.heading_weight = 0.05;
+  config.form = BarrierForm::HeadingAugmented;
+  // The paper's term adds w facing away: backing, the disc (r = 0.25) ends w inside.
+  EXPECT_NEAR(rest_distance_backing_toward(config), config.robot_radius - config.heading_weight, 1e-3);
+  config.form = BarrierForm::HeadingBounded;
+  EXPECT_NEAR(rest_distance_backing_toward(config), config.robot_radius, 1e-3);
+  // Facing the obstacle the two forms are one.
+  const CircleField disc({0.0, 0.0}, 0.5);
+  const UnicycleState facing{1.5, 0.3, M_PI - 0.4};
+  const BarrierValue bounded = evaluate_barrier(disc, Vec2::Zero(), facing, config, 0.05);
+  config.form = BarrierForm::HeadingAugmented;
+  const BarrierValue paper = evaluate_barrier(disc, Vec2::Zero(), facing, config, 0.05);
+  EXPECT_DOUBLE_EQ(bounded.h, paper.h);
+  EXPECT_DOUBLE_EQ(bounded.lg_h[1], paper.lg_h[1]);
+  EXPECT_LT(bounded.h, disc.distance(facing.position()) - config.robot_radius - 0.05);
+}
+
+// A robot driving at 1 m/s straight at a wall 3 m ahead, each period at the fastest speed
+// its rows allow (or braking at the limit when none is admissible): the smallest true
+// distance from the wall's line to the robot's centre on the way.
+double closest_approach_to_a_wall(const BarrierConfig& config, const BarrierParams& params) {
+  PointsXY wall(121, 2);
+  for (int i = 0; i <= 120; ++i) wall.row(i) << 3.0, -3.0 + 0.05 * i;
+  FieldSet fields;
+  fields.add_gpdf(FieldKind::Environment, 1, wall, 6.0, Vec2::Zero(), GpdfConfig{});
+  const UnicycleLimits limits;
+  const double dt = 0.05;
+  UnicycleState s{0.0, 0.0, 0.0};
+  Command last{1.0, 0.0};
+  double closest = 3.0;
+  for (int k = 0; k < 200; ++k) {
+    std::vector<CbfRow> rows = cbf_rows(fields, s, config, params);
+    const std::vector<CbfRow> stopping = stopping_rows(fields, s, last, config, params, limits.accel_max, dt);
+    rows.insert(rows.end(), stopping.begin(), stopping.end());
+    const CommandBox box = admissible_commands(limits, last, dt);
+    double v = box.v_hi;
+    for (const CbfRow& row : rows) {
+      if (row.a[0] < 0.0) v = std::min(v, row.b / row.a[0]);  // omega = 0
+    }
+    last = {std::clamp(v, box.v_lo, box.v_hi), 0.0};
+    s = unicycle_step(s, last, dt);
+    closest = std::min(closest, 3.0 - s.x);
+  }
+  return closest;
+}
+
+TEST(Barrier, StoppingRowsBrakeInTimeForAWallAhead) {
+  BarrierConfig config;
+  const BarrierParams brisk{4.0, 0.0};  // a class-K gain that closes faster than the robot can brake
+  config.stopping_rows = false;
+  const double first_order = closest_approach_to_a_wall(config, brisk);
+  config.stopping_rows = true;
+  const double with_stopping = closest_approach_to_a_wall(config, brisk);
+  EXPECT_LT(first_order, config.robot_radius);  // the first-order rows alone: into the wall (0.21 m)
+  EXPECT_GE(with_stopping, config.robot_radius);
+  EXPECT_LT(with_stopping, config.robot_radius + 0.25);  // and it still drives up to the wall (0.44 m)
 }
 
 TEST(Barrier, TheClearanceSeesTheWholeAisleTheGpdfDistanceDoesNot) {

@@ -43,6 +43,30 @@ TEST(OccupancyGrid, RayClearsCellsAndMarksEndpoint) {
   EXPECT_FLOAT_EQ(grid.logodds(beyond.x(), beyond.y()), config.l_init);
 }
 
+TEST(OccupancyGrid, ReturnsAtMaxRangeAreNoReturnsAndClearTheWay) {
+  // A driver reports a beam that saw nothing as a return at its range_max: a ring of such
+  // readings, one per beam, at exactly grid.max_range (and a few beyond it).
+  GridConfig config;
+  config.num_beams = 360;
+  OccupancyGrid grid(config);
+  PointsXYZ ring(720, 3);
+  for (int i = 0; i < 720; ++i) {
+    const double a = -M_PI + (i + 0.5) * M_PI / 360.0;
+    const double r = i % 7 == 0 ? config.max_range + 0.5 : config.max_range;
+    ring.row(i) << r * std::cos(a), r * std::sin(a), 0.0;
+  }
+  const IntegrateStats stats = grid.integrate(ring, sensor_pose({0.0, 0.0}), {});
+  EXPECT_EQ(stats.cells_occupied, 0u);
+  EXPECT_EQ(stats.scan.beams_hit, 0u);
+  EXPECT_GT(stats.cells_free, 1000u);
+  const Eigen::Vector2i mid = grid.cell_of({5.0, 0.02});
+  EXPECT_FLOAT_EQ(grid.logodds(mid.x(), mid.y()), config.l_free);
+  // A return 5 cm inside max_range is a return.
+  const double a = 0.5 * M_PI / 180.0;
+  const double r = config.max_range - 0.05;
+  EXPECT_EQ(grid.integrate(single_point(r * std::cos(a), r * std::sin(a)), sensor_pose({0.0, 0.0}), {}).cells_occupied, 1u);
+}
+
 TEST(OccupancyGrid, RepeatedHitsSaturateAtLmaxAndFreesAtLmin) {
   GridConfig config;
   config.num_beams = 360;

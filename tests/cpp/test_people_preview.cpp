@@ -1,6 +1,6 @@
 // The people preview: it keeps the nominal law's command while the nominal motion stays
 // clear of the predicted people, and replaces it with a motion that avoids a predicted
-// contact when there is one.
+// contact with a person when there is one.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -93,6 +93,25 @@ TEST(PeoplePreview, TheChosenMotionKeepsOutOfAWall) {
   EXPECT_TRUE(d.replaced);
   EXPECT_LT(d.cost, 20.0);
   EXPECT_GE(d.heading_offset, 0.0);  // not into the wall
+}
+
+TEST(PeoplePreview, AWallOnTheLawsWayIsLeftToTheBarriers) {
+  // The target lies behind a wall 1.5 m ahead: the law's motion runs into it. A person in
+  // range walks away to the side, clear of every motion. The wall is the barriers' and the
+  // route's business: the law keeps its command, where replacing it would stop the robot
+  // whenever anyone is near.
+  const Scene scene;
+  FieldSet fields;
+  fields.add_circle(Track{1, Vec2(-2.0, 3.0), Vec2(-1.0, 0.5), 0.3});
+  PointsXY wall(41, 2);
+  for (int i = 0; i <= 40; ++i) wall.row(i) << 1.5, -2.0 + 0.1 * i;
+  fields.add_gpdf(FieldKind::Environment, 7, wall, 4.0, Vec2::Zero(), GpdfConfig{});
+  const PreviewDecision d = scene.decide(fields);
+  EXPECT_TRUE(d.active);
+  EXPECT_FALSE(d.replaced);
+  EXPECT_DOUBLE_EQ(d.contact_time, -1.0);
+  EXPECT_EQ(d.command.v, scene.nominal().v);
+  EXPECT_EQ(d.command.omega, scene.nominal().omega);
 }
 
 }  // namespace

@@ -65,7 +65,7 @@ TEST(Settings, DefaultsComeFromTheStructAndKeysFromTheTable) {
     }
     if (info.member == "form") {
       EXPECT_EQ(info.name(), "control.barrier");
-      EXPECT_EQ(std::get<std::string>(info.default_value), "heading_augmented");
+      EXPECT_EQ(std::get<std::string>(info.default_value), "heading_bounded");
     }
   }
   EXPECT_TRUE(found);

@@ -13,6 +13,11 @@ FieldValue barrier_field(const DistanceField& field, const Vec2& q, const Barrie
   return with_hessian ? field.evaluate(q) : field.first_order(q);
 }
 
+// The share of the deceleration limit the stopping point is computed with: braking at the
+// full limit then brings p_s back by (1 / share - 1) v dt per period, which covers the
+// period's own discretisation (about decel_max dt^2).
+constexpr double kStoppingDecelShare = 0.8;
+
 }  // namespace
 
 BarrierValue evaluate_barrier(const DistanceField& field, const Vec2& obstacle_velocity, const UnicycleState& s,
@@ -35,7 +40,9 @@ BarrierValue evaluate_barrier(const DistanceField& field, const Vec2& obstacle_v
   const Vec2 n = f.gradient / norm;
   // dn/dp = (I - n n^T) H / |grad d|
   const Eigen::Matrix2d dn_dp = (Eigen::Matrix2d::Identity() - n * n.transpose()) * f.hessian / norm;
-  const double w = config.heading_weight;
+  // The bounded form drops the term where it would add to h (facing away).
+  const bool bounded_away = config.form == BarrierForm::HeadingBounded && e.dot(n) > 0.0;
+  const double w = bounded_away ? 0.0 : config.heading_weight;
   out.h = f.distance + w * e.dot(n) - config.robot_radius - margin;
   // p moves along e with v; e turns with omega; the field moves with the obstacle.
   out.lg_h << f.gradient.dot(e) + w * e.dot(dn_dp * e), w * e_perp.dot(n);
@@ -54,6 +61,35 @@ std::vector<CbfRow> cbf_rows(const FieldSet& fields, const UnicycleState& s, con
     if (e.field->distance(s.position()) > config.sensing_range) continue;
     const BarrierValue b = evaluate_barrier(*e.field, e.velocity, s, config, params.margin);
     rows.push_back({b.lg_h, -params.gain * b.h - b.drift, static_cast<int>(i), b.h});
+  }
+  return rows;
+}
+
+std::vector<CbfRow> stopping_rows(const FieldSet& fields, const UnicycleState& s, const Command& last,
+                                  const BarrierConfig& config, const BarrierParams& params, double decel_max,
+                                  double dt) {
+  std::vector<CbfRow> rows;
+  if (!config.stopping_rows) return rows;
+  const double b = kStoppingDecelShare * decel_max;
+  const Vec2 e(std::cos(s.theta), std::sin(s.theta));
+  const Vec2 e_perp(-e.y(), e.x());
+  const double sigma = last.v * std::abs(last.v) / (2.0 * b);
+  const Vec2 p_s = s.position() + sigma * e;
+  const double stretch = std::abs(last.v) / (b * dt);  // d sigma / d v' over one period, per dt
+  const auto& entries = fields.entries();
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    const FieldEntry& entry = entries[i];
+    if (entry.kind != FieldKind::Environment) continue;
+    if (entry.field->distance(s.position()) > config.sensing_range) continue;
+    const FieldValue f = barrier_field(*entry.field, p_s, config, /*with_hessian=*/false);
+    const double h = f.distance - config.robot_radius - params.margin;
+    const double along = f.gradient.dot(e);
+    CbfRow row;
+    row.a << along * (1.0 + stretch), sigma * f.gradient.dot(e_perp);
+    row.b = -params.gain * h + along * stretch * last.v;
+    row.field_index = static_cast<int>(i);
+    row.h = h;
+    rows.push_back(row);
   }
   return rows;
 }

@@ -207,7 +207,11 @@ ControlOutput McbfController::step(const UnicycleState& s, const Command& last, 
   out.nominal = out.preview.command;
 
   // Every row takes the active stage's class-K gain and margin.
-  out.rows = cbf_rows(fields, s, config_.barrier, config_.stages.params(out.stage));
+  const BarrierParams params = config_.stages.params(out.stage);
+  out.rows = cbf_rows(fields, s, config_.barrier, params);
+  const std::vector<CbfRow> stopping = stopping_rows(fields, s, last, config_.barrier, params,
+                                                     config_.limits.accel_max, config_.dt);
+  out.rows.insert(out.rows.end(), stopping.begin(), stopping.end());
   out.yield_rows = yield_rows(fields, s, last, config_.barrier, config_.yielding);
 
   const CommandBox box = admissible_commands(config_.limits, last, config_.dt);

@@ -18,9 +18,11 @@ struct Previewed {
   bool person;
 };
 
-// What a motion meets along the horizon.
+// What a motion meets along the horizon: the first predicted contact, with a person or
+// with the environment, whichever comes first.
 struct MotionRisk {
   double contact_time = -1.0;  // [s]; -1: none
+  bool person_contact = false;  // the contact is with a person
   double close_time = 0.0;     // [s] nearer than the margin to a predicted person
 };
 
@@ -80,7 +82,7 @@ MotionRisk risk_of(const std::vector<Vec2>& motion, const std::vector<Previewed>
     for (const Previewed& f : seen) {
       if (f.person) {
         const double c = f.entry->field->distance(motion[k] - t * f.entry->velocity) - robot_radius - config.spread * t;
-        if (c < 0.0) return risk.contact_time = t, risk;
+        if (c < 0.0) return risk.contact_time = t, risk.person_contact = true, risk;
         close = close || c < config.margin;
       } else if (box_distance(*f.entry, motion[k]) < robot_radius &&
                  f.entry->field->distance(motion[k]) < robot_radius) {
@@ -116,9 +118,11 @@ PreviewDecision preview_nominal(const UnicycleState& s, const Command& last, con
       s, last, [&](const UnicycleState& x) { return nominal_command(x, target, law, limits); }, target,
       robot_radius, limits, config);
   const MotionRisk nominal_risk = risk_of(nominal_motion, seen, robot_radius, config);
+  // The law is blind to the walls, which the barriers and the route answer for: only a
+  // predicted person contact of its motion is the preview's business.
+  if (!nominal_risk.person_contact) return out;
   out.contact_time = nominal_risk.contact_time;
   out.cost = cost_of(nominal_motion, nominal_risk, target, limits.v_max, config);
-  if (nominal_risk.contact_time < 0.0) return out;
 
   const Vec2 to_target = target - p;
   const double way = to_target.norm() > 1e-9 ? std::atan2(to_target.y(), to_target.x()) : s.theta;

@@ -253,7 +253,6 @@ class PointBinner {
 // Each beam's range from squared to planar [m], and the beams counted by what they saw.
 void finish_beams(BeamScan& scan, const BeamScanConfig& config, bool find_unseen) {
   ScanStats& stats = scan.stats;
-  const float max_range = static_cast<float>(config.max_range);
   for (Beam& beam : scan.beams) {
     if (!beam.has_return()) {
       if (beam.blocked) {
@@ -266,7 +265,7 @@ void finish_beams(BeamScan& scan, const BeamScanConfig& config, bool find_unseen
       continue;
     }
     beam.range = std::sqrt(beam.range);
-    if (beam.range <= max_range) {
+    if (within_max_range(beam.range, config.max_range)) {
       ++stats.beams_hit;
     } else {
       ++stats.beams_clear;

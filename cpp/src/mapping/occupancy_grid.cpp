@@ -208,7 +208,7 @@ void OccupancyGrid::trace_beams(const BeamScan& scan, const Eigen::Vector2i& sen
     // ray went (unseen, when asked for).
     const bool unseen = scan.unseen_found && !beam.seen;
     if (!beam.has_return() && (beam.blocked || scan.stats.blinded || unseen)) continue;
-    const bool hit = beam.has_return() && beam.range <= config_.max_range;
+    const bool hit = beam.has_return() && within_max_range(beam.range, config_.max_range);
     const bool proves = !scan.column_rule() || scan.clear_begin[i + 1] > scan.clear_begin[i];
     if (scan.column_rule() && proves && beam.seen) {
       nearest_proof = std::min(nearest_proof, scan.clear[scan.clear_begin[i]].lo);
@@ -240,7 +240,7 @@ void OccupancyGrid::trace_beam(const BeamScan& scan, std::size_t i, bool hit, co
   // Each slab's own nearest return is a return too (the beam's nearest is one of them).
   for (int k = 0; k < scan.slabs && !scan.slab_hits.empty(); ++k) {
     const SlabHit& h = scan.slab_hit(i, k);
-    if (h.range <= config_.max_range) {
+    if (within_max_range(h.range, config_.max_range)) {
       const Eigen::Vector2i c = cell_of(Vec2(h.x, h.y));
       mark(win, c.x(), c.y(), kHit);
     }

@@ -47,7 +47,7 @@ class NumpyGrid:
             i = nearest.get(b)
             if i is None and (blocked[b] or blinded):
                 continue
-            is_hit = i is not None and r[i] <= cfg.max_range
+            is_hit = i is not None and _within_max_range(r[i], cfg)
             if not is_hit and not proven[b]:
                 continue
             reach = min(cfg.max_range, proven[b][-1][1]) if proven[b] else cfg.max_range
@@ -93,6 +93,12 @@ class NumpyGrid:
             self.cells[iy, ix] = np.clip(self.cells[iy, ix] + delta, cfg.l_min, cfg.l_max)
 
 
+def _within_max_range(r: float, cfg: GridConfig) -> bool:
+    """A return marks its cell only nearer than max_range: one at max_range (to 1 mm, a
+    driver's range_max for no return) or beyond only clears."""
+    return r < cfg.max_range - 1e-3
+
+
 def _nearest_per_beam(beam: np.ndarray, r: np.ndarray, index: np.ndarray) -> dict:
     """Beam -> index (into the scan) of its nearest return."""
     order = np.lexsort((r, beam))
@@ -108,7 +114,7 @@ def _slab_hits(cfg: GridConfig, world: np.ndarray, r: np.ndarray, beam: np.ndarr
     slab = np.minimum(cfg.z_slabs - 1, ((world[:, 2] - cfg.z_min) * cfg.z_slabs / (cfg.z_max - cfg.z_min)).astype(int))
     out: dict = {}
     for k in _nearest_per_beam(beam * cfg.z_slabs + slab, r, np.arange(len(r))).values():
-        if r[k] <= cfg.max_range:
+        if _within_max_range(r[k], cfg):
             out.setdefault(int(beam[k]), []).append(tuple(np.floor(world[k, :2] / cfg.resolution).astype(int)))
     return out
 

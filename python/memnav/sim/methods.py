@@ -13,12 +13,15 @@ __all__ = ["METHODS", "REFERENCE_METHODS", "KNOWN_METHODS", "method_config"]
 METHODS = {
     "memnav": ("memnav's full stack: the MCBF-QP steering to the waypoint of the route over the remembered grid, "
                "with yield rows against moving people and the people preview choosing its nominal command", {}),
-    "mcbf": ("the paper's stage-adaptive MCBF-QP as written: barriers on the GPDF distance, no route, no yield rows",
+    "mcbf": ("the paper's stage-adaptive MCBF-QP as written: its heading-augmented barriers on the GPDF distance "
+             "and no others, no route, no yield rows",
              {"route.enabled": False, "yielding.enabled": False, "preview.enabled": False,
-              "control.barrier_distance": "field"}),
+              "control.barrier_distance": "field", "control.barrier": "heading_augmented",
+              "control.stopping_rows": False}),
     "cbf": ("the paper's Adaptive CBF ablation: mcbf without the guidance row",
             {"route.enabled": False, "yielding.enabled": False, "preview.enabled": False,
-             "control.use_modulation": False, "control.barrier_distance": "field"}),
+             "control.use_modulation": False, "control.barrier_distance": "field",
+             "control.barrier": "heading_augmented", "control.stopping_rows": False}),
     "dwa": ("the dynamic window approach (Fox et al. 1997) as Nav2's DWB with its default critics on the "
             "remembered grid, following the route planned over that grid as Nav2's planner server gives DWB a path",
             {"control.controller": "dwa", "yielding.enabled": False}),

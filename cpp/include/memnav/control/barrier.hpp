@@ -7,12 +7,22 @@
 //    point p_a moves with full rank in u, and the margin r + a covers the whole body.
 //  - HeadingAugmented (the paper's f_other): h = d(p) + w <e, n(p)> - r - delta with
 //    e = (cos theta, sin theta) and n the field's unit normal. Its derivative needs the
-//    field's Hessian (through dn/dp).
+//    field's Hessian (through dn/dp). Facing away from the obstacle (<e, n> > 0) the term
+//    adds to h: h >= 0 then allows d down to r + delta - w, and a robot that backs toward
+//    the obstacle (v < 0) can reach it with the margin below w.
+//  - HeadingBounded: the heading term only takes distance away, h = d(p) + w min(0, <e, n>)
+//    - r - delta, so h >= 0 keeps d >= r + delta at every heading, backing included.
+//    Facing the obstacle it is the paper's form; facing away it is the plain distance.
 // Either form takes d, with its derivatives, from the field's distance (the paper's GPDF)
 // or from the field's clearance, a lower bound on the Euclidean distance (BarrierDistance).
 // The log-GPDF underestimates by 0.1-0.15 m at 0.25-0.5 m from a wall, and by up to L ln 2
 // more between two walls of one cluster, where its gradient also shrinks toward zero: with
 // it a 0.91 m aisle has no safe point for a robot of 0.25 m radius.
+// Stopping rows (beyond the paper, `control.stopping_rows`) add, for each environment field,
+// the barrier of the point where the robot would come to rest if it braked now along its
+// heading (stopping_rows below): the first-order rows above bound the rate at which the
+// robot closes on the distance of now, and a robot driving fast at a corner or a jamb that
+// the field only starts to show near it cannot then decelerate within its limits.
 // delta is subtracted, so the paper's ordering delta_dyn >= delta_normal >= delta_narrow
 // means more clearance from people and less in narrow passages.
 
@@ -23,25 +33,27 @@
 
 namespace memnav {
 
-enum class BarrierForm { LookAhead, HeadingAugmented };
+enum class BarrierForm { LookAhead, HeadingAugmented, HeadingBounded };
 enum class BarrierDistance { Field, Clearance };
 
 struct BarrierConfig {
-  BarrierForm form = BarrierForm::HeadingAugmented;  // chosen by the closed-loop results, docs/control.md
+  BarrierForm form = BarrierForm::HeadingBounded;  // docs/control.md; mcbf and cbf take heading_augmented
   BarrierDistance distance = BarrierDistance::Field;
   double robot_radius = 0.25;
   double lookahead = 0.2;
   double heading_weight = 0.05;
   double sensing_range = 3.0;
+  bool stopping_rows = true;  // false for mcbf and cbf, as in the paper
   static const Settings<BarrierConfig>& settings();
   void validate() const { settings().check(*this); }
 };
 
 inline const Settings<BarrierConfig>& BarrierConfig::settings() {
   static const auto table = Settings<BarrierConfig>("control", "BarrierConfig")
-      .choice(MEMNAV_MEMBER(BarrierConfig, form), {"look_ahead", "heading_augmented"},
-              "barrier form: the look-ahead point's h = d(p + a e) - (r + a) - delta, or the paper's "
-              "h = d + w <e, n> - r - delta")
+      .choice(MEMNAV_MEMBER(BarrierConfig, form), {"look_ahead", "heading_augmented", "heading_bounded"},
+              "barrier form: the look-ahead point's h = d(p + a e) - (r + a) - delta, the paper's "
+              "h = d + w <e, n> - r - delta, or h = d + w min(0, <e, n>) - r - delta, whose heading term never "
+              "lets the robot nearer than r + delta")
       .as("control", "barrier")
       .choice(MEMNAV_MEMBER(BarrierConfig, distance), {"field", "clearance"},
               "d in h, with its derivatives: the field's distance (the paper's GPDF distance, which "
@@ -53,9 +65,13 @@ inline const Settings<BarrierConfig>& BarrierConfig::settings() {
       .as("robot", "radius")
       .real(MEMNAV_MEMBER(BarrierConfig, lookahead), "m", Range().gt(0.0).le(2.0),
             "a: look-ahead distance (look_ahead form, guidance and yield rows)")
-      .real(MEMNAV_MEMBER(BarrierConfig, heading_weight), "m", Range().ge(0.0).le(1.0), "w of the heading_augmented form")
+      .real(MEMNAV_MEMBER(BarrierConfig, heading_weight), "m", Range().ge(0.0).le(1.0), "w of the heading_augmented and heading_bounded forms")
       .real(MEMNAV_MEMBER(BarrierConfig, sensing_range), "m", Range().gt(0.0).le(50.0),
-            "fields farther than this give no CBF row");
+            "fields farther than this give no CBF row")
+      .flag(MEMNAV_MEMBER(BarrierConfig, stopping_rows),
+            "one more hard row per environment field: the barrier at the point where the robot would stop, "
+            "braking along its heading (false: the paper's rows alone)")
+      .as("control", "stopping_rows");
   return table;
 }
 
@@ -87,5 +103,16 @@ struct CbfRow {
 
 std::vector<CbfRow> cbf_rows(const FieldSet& fields, const UnicycleState& s, const BarrierConfig& config,
                              const BarrierParams& params);
+
+/// The stopping rows: for each environment field within sensing range, a row on the barrier
+/// h_s = d(p_s) - r - delta of the stopping point p_s = p + sigma e, sigma = v |v| / (2 b),
+/// with v the command applied during the last period (`last`) and b a share of
+/// `decel_max` [m/s^2] (so that braking at the limit moves p_s back, and the row can always
+/// be met by braking). The command u = (v', omega) moves p_s over one period `dt` [s] by
+/// e (v' + |v| (v' - v) / (b dt)) dt + sigma omega dt e_perp, and the row asks
+/// dh_s/dt >= -gain h_s of it. Empty unless config.stopping_rows.
+std::vector<CbfRow> stopping_rows(const FieldSet& fields, const UnicycleState& s, const Command& last,
+                                  const BarrierConfig& config, const BarrierParams& params, double decel_max,
+                                  double dt);
 
 }  // namespace memnav

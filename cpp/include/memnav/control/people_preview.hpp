@@ -14,8 +14,10 @@
 // environment fields. A candidate's cost is the time it would still need to the target
 // after the horizon, plus a heavy cost for a predicted contact (earlier contacts cost
 // more) and a cost for each second spent nearer than `margin` to a person. The nominal
-// law's own command is kept while its motion has no predicted contact; otherwise the
-// first command of the cheapest candidate without one becomes the QP's nominal command.
+// law's own command is kept while its motion has no predicted person contact (the law is
+// blind to the walls, which the barriers and the route answer for); otherwise the first
+// command of the cheapest candidate with no predicted contact, with a person or the
+// environment, becomes the QP's nominal command.
 // Where every candidate meets someone, the law's command stays: the prediction is then
 // too uncertain to choose between contacts, and waiting for the latest one is freezing.
 // The CBF rows still keep the robot safe; the preview only chooses where to go.
@@ -70,7 +72,7 @@ struct PreviewDecision {
   Command command;              ///< the nominal command the QP is given
   double heading_offset = 0.0;  ///< the chosen candidate's heading from the way to the target [rad]
   double speed = 0.0;           ///< the chosen candidate's speed [m/s]
-  double contact_time = -1.0;   ///< the nominal motion's first predicted contact [s]; -1: none
+  double contact_time = -1.0;   ///< the nominal motion's first predicted contact [s] when it meets a person; -1: none
   double cost = 0.0;            ///< the chosen candidate's cost [s]
 };
 

@@ -72,6 +72,11 @@ struct Beam {
   static constexpr float kNoReturn = 3.0e38f;
 };
 
+/// Whether a return at planar `range` [m] marks its cell: only nearer than `max_range`.
+/// One at max_range (to 1 mm) is how a driver reports that the beam saw nothing (its
+/// range_max); like one beyond it, it only clears the way.
+inline bool within_max_range(float range, double max_range) { return range < max_range - 1e-3; }
+
 /// Planar ranges lo <= s < hi from the sensor [m].
 struct RangeInterval {
   float lo = 0.0f, hi = 0.0f;

@@ -87,7 +87,8 @@ inline const Settings<GridConfig>& GridConfig::settings() {
       .real(MEMNAV_MEMBER(GridConfig, min_range), "m", Range().ge(0.0),
             "planar returns nearer than this are the robot itself", "< grid.max_range")
       .real(MEMNAV_MEMBER(GridConfig, max_range), "m", Range().gt(0.0).le(100.0),
-            "returns beyond this only clear space", "<= 4000 cells (4000 x grid.resolution)")
+            "returns at this planar range or beyond only clear space (set it to the LiDAR's range_max, "
+            "which drivers report for no return)", "<= 4000 cells (4000 x grid.resolution)")
       .integer(MEMNAV_MEMBER(GridConfig, min_scan_points), "", Range().ge(0).le(1e7),
                "a scan with fewer returns than this (any height, beyond min_range) and more returns nearer than "
                "min_range, or with no finite point, is a blinded sensor (a person covering the LiDAR) and clears "
