@@ -146,7 +146,8 @@ TEST(Barrier, TheBoundedHeadingTermKeepsABackingRobotOffTheObstacle) {
   BarrierConfig config;
   config.heading_weight = 0.05;
   config.form = BarrierForm::HeadingAugmented;
-  // The paper's term adds w facing away: backing, the disc (r = 0.25) ends w inside.
+  // The paper's term adds w facing away: backing in the narrow stage (margin 0), the disc
+  // (r = 0.25) ends w inside.
   EXPECT_NEAR(rest_distance_backing_toward(config), config.robot_radius - config.heading_weight, 1e-3);
   config.form = BarrierForm::HeadingBounded;
   EXPECT_NEAR(rest_distance_backing_toward(config), config.robot_radius, 1e-3);
@@ -159,6 +160,15 @@ TEST(Barrier, TheBoundedHeadingTermKeepsABackingRobotOffTheObstacle) {
   EXPECT_DOUBLE_EQ(bounded.h, paper.h);
   EXPECT_DOUBLE_EQ(bounded.lg_h[1], paper.lg_h[1]);
   EXPECT_LT(bounded.h, disc.distance(facing.position()) - config.robot_radius - 0.05);
+  // Facing away with a margin above w (a person's 0.2 m) they are one too; with none
+  // the bounded term is gone.
+  const UnicycleState away{1.5, 0.3, 0.2};
+  config.form = BarrierForm::HeadingBounded;
+  const double bounded_person = evaluate_barrier(disc, Vec2::Zero(), away, config, 0.2).h;
+  const double bounded_narrow = evaluate_barrier(disc, Vec2::Zero(), away, config, 0.0).h;
+  config.form = BarrierForm::HeadingAugmented;
+  EXPECT_DOUBLE_EQ(bounded_person, evaluate_barrier(disc, Vec2::Zero(), away, config, 0.2).h);
+  EXPECT_DOUBLE_EQ(bounded_narrow, disc.distance(away.position()) - config.robot_radius);
 }
 
 // A robot driving at 1 m/s straight at a wall 3 m ahead, each period at the fastest speed

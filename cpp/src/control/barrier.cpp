@@ -40,10 +40,12 @@ BarrierValue evaluate_barrier(const DistanceField& field, const Vec2& obstacle_v
   const Vec2 n = f.gradient / norm;
   // dn/dp = (I - n n^T) H / |grad d|
   const Eigen::Matrix2d dn_dp = (Eigen::Matrix2d::Identity() - n * n.transpose()) * f.hessian / norm;
-  // The bounded form drops the term where it would add to h (facing away).
-  const bool bounded_away = config.form == BarrierForm::HeadingBounded && e.dot(n) > 0.0;
-  const double w = bounded_away ? 0.0 : config.heading_weight;
-  out.h = f.distance + w * e.dot(n) - config.robot_radius - margin;
+  // The bounded form caps the term at the margin (facing away, it may take the margin back
+  // but no more): held constant there, it drops out of the derivative.
+  const double term = config.heading_weight * e.dot(n);
+  const bool capped = config.form == BarrierForm::HeadingBounded && term > margin;
+  const double w = capped ? 0.0 : config.heading_weight;
+  out.h = f.distance + (capped ? margin : term) - config.robot_radius - margin;
   // p moves along e with v; e turns with omega; the field moves with the obstacle.
   out.lg_h << f.gradient.dot(e) + w * e.dot(dn_dp * e), w * e_perp.dot(n);
   out.drift = -(f.gradient.dot(obstacle_velocity) + w * e.dot(dn_dp * obstacle_velocity));

@@ -119,7 +119,8 @@ PreviewDecision preview_nominal(const UnicycleState& s, const Command& last, con
       robot_radius, limits, config);
   const MotionRisk nominal_risk = risk_of(nominal_motion, seen, robot_radius, config);
   // The law is blind to the walls, which the barriers and the route answer for: only a
-  // predicted person contact of its motion is the preview's business.
+  // predicted person contact of its motion is the preview's business. Its motion ends at
+  // a wall it meets first, as the robot would.
   if (!nominal_risk.person_contact) return out;
   out.contact_time = nominal_risk.contact_time;
   out.cost = cost_of(nominal_motion, nominal_risk, target, limits.v_max, config);

@@ -10,9 +10,10 @@
 //    field's Hessian (through dn/dp). Facing away from the obstacle (<e, n> > 0) the term
 //    adds to h: h >= 0 then allows d down to r + delta - w, and a robot that backs toward
 //    the obstacle (v < 0) can reach it with the margin below w.
-//  - HeadingBounded: the heading term only takes distance away, h = d(p) + w min(0, <e, n>)
-//    - r - delta, so h >= 0 keeps d >= r + delta at every heading, backing included.
-//    Facing the obstacle it is the paper's form; facing away it is the plain distance.
+//  - HeadingBounded: the heading term is capped at the margin, h = d(p) + min(w <e, n>,
+//    delta) - r - delta, so h >= 0 keeps d >= r at every heading, backing included. Where
+//    delta >= w (people, the normal stage) it is the paper's form; in the narrow stage
+//    (delta = 0) the term only takes distance away.
 // Either form takes d, with its derivatives, from the field's distance (the paper's GPDF)
 // or from the field's clearance, a lower bound on the Euclidean distance (BarrierDistance).
 // The log-GPDF underestimates by 0.1-0.15 m at 0.25-0.5 m from a wall, and by up to L ln 2
@@ -52,8 +53,8 @@ inline const Settings<BarrierConfig>& BarrierConfig::settings() {
   static const auto table = Settings<BarrierConfig>("control", "BarrierConfig")
       .choice(MEMNAV_MEMBER(BarrierConfig, form), {"look_ahead", "heading_augmented", "heading_bounded"},
               "barrier form: the look-ahead point's h = d(p + a e) - (r + a) - delta, the paper's "
-              "h = d + w <e, n> - r - delta, or h = d + w min(0, <e, n>) - r - delta, whose heading term never "
-              "lets the robot nearer than r + delta")
+              "h = d + w <e, n> - r - delta, or h = d + min(w <e, n>, delta) - r - delta, whose heading term never "
+              "lets the robot's disc touch the obstacle")
       .as("control", "barrier")
       .choice(MEMNAV_MEMBER(BarrierConfig, distance), {"field", "clearance"},
               "d in h, with its derivatives: the field's distance (the paper's GPDF distance, which "
