@@ -109,7 +109,8 @@ TEST(Barrier, RowsMatchFiniteDifferencesOfH) {
   const Gpdf gpdf(pts);
   const CircleField person({-0.8, 0.2}, 0.3);
   for (const BarrierDistance distance : {BarrierDistance::Field, BarrierDistance::Clearance}) {
-    for (const BarrierForm form : {BarrierForm::LookAhead, BarrierForm::HeadingAugmented, BarrierForm::HeadingBounded}) {
+    for (const BarrierForm form :
+         {BarrierForm::LookAhead, BarrierForm::HeadingAugmented, BarrierForm::HeadingBounded}) {
       BarrierConfig config;
       config.form = form;
       config.distance = distance;

@@ -64,7 +64,8 @@ TEST(OccupancyGrid, ReturnsAtMaxRangeAreNoReturnsAndClearTheWay) {
   // A return 5 cm inside max_range is a return.
   const double a = 0.5 * M_PI / 180.0;
   const double r = config.max_range - 0.05;
-  EXPECT_EQ(grid.integrate(single_point(r * std::cos(a), r * std::sin(a)), sensor_pose({0.0, 0.0}), {}).cells_occupied, 1u);
+  const PointsXYZ inside = single_point(r * std::cos(a), r * std::sin(a));
+  EXPECT_EQ(grid.integrate(inside, sensor_pose({0.0, 0.0}), {}).cells_occupied, 1u);
 }
 
 TEST(OccupancyGrid, RepeatedHitsSaturateAtLmaxAndFreesAtLmin) {

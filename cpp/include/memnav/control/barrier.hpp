@@ -66,7 +66,8 @@ inline const Settings<BarrierConfig>& BarrierConfig::settings() {
       .as("robot", "radius")
       .real(MEMNAV_MEMBER(BarrierConfig, lookahead), "m", Range().gt(0.0).le(2.0),
             "a: look-ahead distance (look_ahead form, guidance and yield rows)")
-      .real(MEMNAV_MEMBER(BarrierConfig, heading_weight), "m", Range().ge(0.0).le(1.0), "w of the heading_augmented and heading_bounded forms")
+      .real(MEMNAV_MEMBER(BarrierConfig, heading_weight), "m", Range().ge(0.0).le(1.0),
+            "w of the heading_augmented and heading_bounded forms")
       .real(MEMNAV_MEMBER(BarrierConfig, sensing_range), "m", Range().gt(0.0).le(50.0),
             "fields farther than this give no CBF row")
       .flag(MEMNAV_MEMBER(BarrierConfig, stopping_rows),
