@@ -152,24 +152,25 @@ TEST(Barrier, TheBoundedHeadingTermKeepsABackingRobotOffTheObstacle) {
   EXPECT_NEAR(rest_distance_backing_toward(config), config.robot_radius - config.heading_weight, 1e-3);
   config.form = BarrierForm::HeadingBounded;
   EXPECT_NEAR(rest_distance_backing_toward(config), config.robot_radius, 1e-3);
-  // Facing the obstacle the two forms are one.
+  // Facing the obstacle the two forms are one (to the smooth minimum's 1e-6 there).
   const CircleField disc({0.0, 0.0}, 0.5);
   const UnicycleState facing{1.5, 0.3, M_PI - 0.4};
   const BarrierValue bounded = evaluate_barrier(disc, Vec2::Zero(), facing, config, 0.05);
   config.form = BarrierForm::HeadingAugmented;
   const BarrierValue paper = evaluate_barrier(disc, Vec2::Zero(), facing, config, 0.05);
-  EXPECT_DOUBLE_EQ(bounded.h, paper.h);
-  EXPECT_DOUBLE_EQ(bounded.lg_h[1], paper.lg_h[1]);
+  EXPECT_NEAR(bounded.h, paper.h, 1e-6);
+  EXPECT_NEAR(bounded.lg_h[1], paper.lg_h[1], 1e-6);
   EXPECT_LT(bounded.h, disc.distance(facing.position()) - config.robot_radius - 0.05);
   // Facing away with a margin above w (a person's 0.2 m) they are one too; with none
-  // the bounded term is gone.
+  // the bounded term is gone (to its smooth corner's 1e-4, and never above the distance).
   const UnicycleState away{1.5, 0.3, 0.2};
   config.form = BarrierForm::HeadingBounded;
   const double bounded_person = evaluate_barrier(disc, Vec2::Zero(), away, config, 0.2).h;
   const double bounded_narrow = evaluate_barrier(disc, Vec2::Zero(), away, config, 0.0).h;
   config.form = BarrierForm::HeadingAugmented;
-  EXPECT_DOUBLE_EQ(bounded_person, evaluate_barrier(disc, Vec2::Zero(), away, config, 0.2).h);
-  EXPECT_DOUBLE_EQ(bounded_narrow, disc.distance(away.position()) - config.robot_radius);
+  EXPECT_NEAR(bounded_person, evaluate_barrier(disc, Vec2::Zero(), away, config, 0.2).h, 1e-4);
+  EXPECT_NEAR(bounded_narrow, disc.distance(away.position()) - config.robot_radius, 1e-4);
+  EXPECT_LE(bounded_narrow, disc.distance(away.position()) - config.robot_radius);
 }
 
 // A robot driving at 1 m/s straight at a wall 3 m ahead, each period at the fastest speed

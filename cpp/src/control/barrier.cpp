@@ -13,6 +13,22 @@ FieldValue barrier_field(const DistanceField& field, const Vec2& q, const Barrie
   return with_hessian ? field.evaluate(q) : field.first_order(q);
 }
 
+// The bounded form's heading term s(x) of x = <e, n>, with its slope: a smooth minimum of x
+// and the cap c = delta / w, c - softplus(k (c - x)) / k, which never exceeds min(x, c)
+// (softplus(y) >= max(0, y)) and lies within ln(2) / k of it. A hard minimum would switch
+// the row's turn coefficient on and off as the robot's heading crosses the cap, which in
+// a narrow aisle (c = 0, the heading parallel to the walls) it does every step.
+struct HeadingTerm {
+  double value, slope;
+};
+constexpr double kHeadingSharpness = 10.0;  // k: 3.5 mm below the hard minimum at its corner, for w = 0.05 m
+
+HeadingTerm capped_heading(double x, double cap) {
+  const double y = kHeadingSharpness * (cap - x);
+  const double softplus = y > 30.0 ? y : std::log1p(std::exp(y));
+  return {cap - softplus / kHeadingSharpness, 1.0 / (1.0 + std::exp(-y))};
+}
+
 // The share of the deceleration limit the stopping point is computed with: braking at the
 // full limit then brings p_s back by (1 / share - 1) v dt per period, which covers the
 // period's own discretisation (about decel_max dt^2).
@@ -40,15 +56,14 @@ BarrierValue evaluate_barrier(const DistanceField& field, const Vec2& obstacle_v
   const Vec2 n = f.gradient / norm;
   // dn/dp = (I - n n^T) H / |grad d|
   const Eigen::Matrix2d dn_dp = (Eigen::Matrix2d::Identity() - n * n.transpose()) * f.hessian / norm;
-  // The bounded form caps the term at the margin (facing away, it may take the margin back
-  // but no more): held constant there, it drops out of the derivative.
-  const double term = config.heading_weight * e.dot(n);
-  const bool capped = config.form == BarrierForm::HeadingBounded && term > margin;
-  const double w = capped ? 0.0 : config.heading_weight;
-  out.h = f.distance + (capped ? margin : term) - config.robot_radius - margin;
+  const double w = config.heading_weight;
+  const bool capped = config.form == BarrierForm::HeadingBounded && w > 0.0;
+  const HeadingTerm t = capped ? capped_heading(e.dot(n), margin / w) : HeadingTerm{e.dot(n), 1.0};
+  out.h = f.distance + w * t.value - config.robot_radius - margin;
   // p moves along e with v; e turns with omega; the field moves with the obstacle.
-  out.lg_h << f.gradient.dot(e) + w * e.dot(dn_dp * e), w * e_perp.dot(n);
-  out.drift = -(f.gradient.dot(obstacle_velocity) + w * e.dot(dn_dp * obstacle_velocity));
+  const double ws = w * t.slope;
+  out.lg_h << f.gradient.dot(e) + ws * e.dot(dn_dp * e), ws * e_perp.dot(n);
+  out.drift = -(f.gradient.dot(obstacle_velocity) + ws * e.dot(dn_dp * obstacle_velocity));
   return out;
 }
 
