@@ -10,20 +10,22 @@
 //    field's Hessian (through dn/dp). Facing away from the obstacle (<e, n> > 0) the term
 //    adds to h: h >= 0 then allows d down to r + delta - w, and a robot that backs toward
 //    the obstacle (v < 0) can reach it with the margin below w.
-//  - HeadingBounded: the heading term is capped at the margin, h = d(p) + min(w <e, n>,
-//    delta) - r - delta, so h >= 0 keeps d >= r at every heading, backing included. Where
-//    delta >= w (people, the normal stage) it is the paper's form; in the narrow stage
-//    (delta = 0) the term only takes distance away.
+//  - HeadingBounded: the heading term is capped at the margin, h = d(p) + w s(<e, n>) - r
+//    - delta with s a smooth minimum of <e, n> and delta / w (never above either), so
+//    h >= 0 keeps d >= r at every heading, backing included. Where delta >= w (people,
+//    the normal stage) it is the paper's form; in the narrow stage (delta = 0) the term
+//    only takes distance away.
 // Either form takes d, with its derivatives, from the field's distance (the paper's GPDF)
 // or from the field's clearance, a lower bound on the Euclidean distance (BarrierDistance).
 // The log-GPDF underestimates by 0.1-0.15 m at 0.25-0.5 m from a wall, and by up to L ln 2
 // more between two walls of one cluster, where its gradient also shrinks toward zero: with
 // it a 0.91 m aisle has no safe point for a robot of 0.25 m radius.
-// Stopping rows (beyond the paper, `control.stopping_rows`, off by default) add, for each environment field,
-// the barrier of the point where the robot would come to rest if it braked now along its
-// heading (stopping_rows below): the first-order rows above bound the rate at which the
-// robot closes on the distance of now, and a robot driving fast at a corner or a jamb that
-// the field only starts to show near it cannot then decelerate within its limits.
+// Stopping rows (beyond the paper, `control.stopping_rows`, off by default) add, for each
+// environment field, the barrier of the point where the robot would come to rest if it
+// braked now along its heading (stopping_rows below): the first-order rows above bound
+// the rate at which the robot closes on the distance of now, and a robot driving fast at
+// a corner or a jamb that the field only starts to show near it cannot then decelerate
+// within its limits.
 // delta is subtracted, so the paper's ordering delta_dyn >= delta_normal >= delta_narrow
 // means more clearance from people and less in narrow passages.
 
@@ -53,8 +55,8 @@ inline const Settings<BarrierConfig>& BarrierConfig::settings() {
   static const auto table = Settings<BarrierConfig>("control", "BarrierConfig")
       .choice(MEMNAV_MEMBER(BarrierConfig, form), {"look_ahead", "heading_augmented", "heading_bounded"},
               "barrier form: the look-ahead point's h = d(p + a e) - (r + a) - delta, the paper's "
-              "h = d + w <e, n> - r - delta, or h = d + min(w <e, n>, delta) - r - delta, whose heading term never "
-              "lets the robot's disc touch the obstacle")
+              "h = d + w <e, n> - r - delta, or that with w <e, n> capped at delta (a smooth minimum), whose "
+              "heading term never lets the robot's disc touch the obstacle")
       .as("control", "barrier")
       .choice(MEMNAV_MEMBER(BarrierConfig, distance), {"field", "clearance"},
               "d in h, with its derivatives: the field's distance (the paper's GPDF distance, which "
