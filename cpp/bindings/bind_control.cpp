@@ -147,6 +147,7 @@ void bind_control(py::module_& m) {
       .def_readonly("omega_lo", &CommandBox::omega_lo)
       .def_readonly("omega_hi", &CommandBox::omega_hi);
   m.def("admissible_commands", &admissible_commands, py::arg("limits"), py::arg("last"), py::arg("dt"));
+  m.def("braking_command", &braking_command, py::arg("limits"), py::arg("last"), py::arg("dt"));
 
   py::enum_<BarrierForm>(m, "BarrierForm")
       .value("LOOK_AHEAD", BarrierForm::LookAhead)

@@ -143,6 +143,9 @@ _PYTHON_SETTINGS = (
         "scan (needs memnav[baselines]); orca, an ORCA robot among the people's tracks that ignores static "
         "geometry, the reference of CrowdNav's protocol (section orca; needs memnav[baselines])",
         choices=("mcbf", "dwa", "ce-cbf", "mpc-cbf", "orca")),
+    _py("control", "sensor_timeout", 0.5, "s", "the navigator drives only on a view this recent: with no scan (and, "
+        "with perception.mode external, no tracks) for longer, control() brakes to a stop at the robot's limits and "
+        "says why (NavCommand.fault) until they come again", gt=0.0, le=60.0),
     _py("orca", "neighbor_dist", 10.0, "m", "people farther than this are ignored (CrowdNav's ORCA)", gt=0.0,
         le=1000.0),
     _py("orca", "max_neighbors", 10, "", "at most this many people are taken into account", ge=1, le=1000),

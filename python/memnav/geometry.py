@@ -73,7 +73,7 @@ def as_tracks(tracks) -> list:
     if not isinstance(tracks, np.ndarray):
         items = list(tracks)
         if all(isinstance(t, Track) for t in items):
-            return items
+            return [_checked(t) for t in items]
         try:
             tracks = np.asarray(items, dtype=np.float64)
         except (TypeError, ValueError):
@@ -83,12 +83,18 @@ def as_tracks(tracks) -> list:
         return []
     if a.ndim != 2 or a.shape[1] not in (3, 5):
         raise ValueError(f"tracks as an array must have shape (K, 3) [x, y, r] or (K, 5) [x, y, vx, vy, r], got {a.shape}")
-    if not np.all(np.isfinite(a)):
-        raise ValueError("tracks contain NaN or Inf")
-    if np.any(a[:, -1] < 0):
-        raise ValueError("track radii must be >= 0")
     vel = a[:, 2:4] if a.shape[1] == 5 else np.zeros((len(a), 2))
-    return [Track(i, a[i, :2], vel[i], float(a[i, -1])) for i in range(len(a))]
+    return [_checked(Track(i, a[i, :2], vel[i], float(a[i, -1]))) for i in range(len(a))]
+
+
+def _checked(track: Track) -> Track:
+    """``track``, or ValueError naming the track and the part of it that is wrong."""
+    for name, values in (("position", track.position), ("velocity", track.velocity), ("radius", [track.radius])):
+        if not np.all(np.isfinite(values)):
+            raise ValueError(f"track {track.id}: {name} must be finite, got {np.asarray(values).tolist()}")
+    if track.radius < 0:
+        raise ValueError(f"track {track.id}: radius must be >= 0, got {track.radius}")
+    return track
 
 
 def sample_path(waypoints: np.ndarray, step: float) -> np.ndarray:

@@ -27,6 +27,7 @@ With ``perception.mode: external`` the people come from your own tracker instead
 
 from __future__ import annotations
 
+import logging
 import time
 from dataclasses import dataclass, field
 
@@ -44,6 +45,11 @@ from .sweep import Sweep, deskewed
 
 __all__ = ["Navigator", "NavCommand", "ScanUpdate", "ImageUpdate", "as_pinhole_cameras"]
 
+_log = logging.getLogger(__name__)
+# [s] a view exactly control.sensor_timeout old is still recent, whatever the rounding of
+# stamps summed from periods
+_STAMP_TOLERANCE = 1e-9
+
 
 @dataclass
 class NavCommand:
@@ -55,7 +61,10 @@ class NavCommand:
     whether a temporary target steered the step, and the controller's own record as
     ``diagnostics`` (the MCBF's ``ControlOutput``); ``step_ms`` is the wall time of the
     whole ``control`` call [ms]; ``waypoint`` the point on the route the controller steered
-    to (x, y) [m] (the goal itself with ``route.enabled: false``)."""
+    to (x, y) [m] (the goal itself with ``route.enabled: false``). ``fault`` says why the
+    navigator braked without asking the controller (its view of the world is older than
+    ``control.sensor_timeout``; ``outcome`` BRAKING, no solver status, stage or
+    diagnostics), and is None on every other step."""
 
     v: float
     omega: float
@@ -66,6 +75,7 @@ class NavCommand:
     diagnostics: object
     step_ms: float
     waypoint: np.ndarray | None = None
+    fault: str | None = None
 
     @classmethod
     def of(cls, step: ControlStep, step_ms: float, waypoint: np.ndarray) -> "NavCommand":
@@ -148,20 +158,27 @@ class Navigator:
         self.fields: FieldSet | None = None    # None too while the controller uses no fields
         self._observed = False                 # the controller has seen a scan
         self._tracks: list = []                # _core.Track in use, world frame
-        self._tracks_stamp = 0.0               # [s] when they were estimated
+        self._tracks_stamp = -np.inf           # [s] when they were estimated
         self._route_goal: np.ndarray | None = None  # (x, y) [m] the route was last planned to
         self._route_stamp = -np.inf            # [s] of that plan
         self._position: np.ndarray | None = None    # (x, y) [m] at the last control call
+        self._scan_stamp = -np.inf             # [s] of the last scan
+        self._control_stamp = -np.inf          # [s] of the last control call
+        self._fault: str | None = None         # why the last control call braked, if it did
 
     def update_tracks(self, tracks, stamp: float) -> None:
         """The people (``memnav.Track`` or (id, (x, y), (vx, vy), radius) tuples, world
         frame) as estimated at ``stamp`` [s], from a tracker of your own: only with
-        ``perception.mode: external``."""
+        ``perception.mode: external``. Once tracks have come, give them at least every
+        ``control.sensor_timeout`` (an empty list when no one is there): older tracks make
+        ``control`` brake, as a tracker that stopped would leave the robot blind to people.
+        Raises ValueError for a stamp that is not finite or older than the last tracks'."""
         if self.perception is not None:
             raise RuntimeError(f"perception.mode is '{self.config.perception.mode}': the navigator tracks the people "
                                f"itself; set perception.mode: external to give it tracks")
+        stamp = _stamp("update_tracks", stamp, self._tracks_stamp, "the last tracks'", repeat_ok=True)
         self._tracks = as_tracks(tracks)
-        self._tracks_stamp = float(stamp)
+        self._tracks_stamp = stamp
 
     def update_images(self, images, cameras, stamp: float, sensor_pose=None) -> ImageUpdate:
         """Segments one image per camera taken at ``stamp`` [s] and hands the masks to the
@@ -171,7 +188,8 @@ class Navigator:
         pose in the world when the images were taken; with it, a later scan is projected
         into the cameras where they were, not where they are (the robot may have turned
         since). Raises RuntimeError without a segmenter and ValueError for a count mismatch
-        or a stamp older than the last images'."""
+        or a stamp that is not finite or older than the last images'."""
+        stamp = _stamp("update_images", stamp, -np.inf, "")
         if self.segmenter is None:
             raise RuntimeError("Navigator.update_images() needs a segmenter: Navigator(config, segmenter=...)")
         cameras = as_pinhole_cameras(cameras)
@@ -213,11 +231,13 @@ class Navigator:
         fields around the sensor. Tracks are moved to ``stamp`` first. With a ``sweep``
         (``memnav.sweep.Sweep``) each point is in the sensor frame of its own stamp, and is
         de-skewed into the frame of ``sensor_pose`` first; a sector no ray of the sweep
-        covered (the robot turned against the spin) then clears nothing."""
+        covered (the robot turned against the spin) then clears nothing. Raises ValueError,
+        with the navigator unchanged, for a stamp that is not finite or not after the last
+        scan's."""
         t0 = time.perf_counter()
         pose = as_pose_matrix(sensor_pose)
         points = as_points_xyz(points_xyz, "points_xyz")
-        stamp = float(stamp)
+        stamp = _stamp("update_scan", stamp, self._scan_stamp, "the last scan's", repeat_ok=False)
         if sweep is not None:
             points = deskewed(points, pose, stamp, sweep)
         perception_ms = 0.0
@@ -233,6 +253,7 @@ class Navigator:
         self.controller.observe(SensorView(stamp, pose, self._obstacle_points(points, pose), self.grid, tracks,
                                            self.fields))
         self._observed = True
+        self._scan_stamp = stamp
         start = self._position if self._position is not None else pose[:2, 3]
         route = self._replan_if_due(start, self._route_goal, stamp, at_scan=True)
         fitted, reused = (self.fields.core.stats.fitted, self.fields.core.stats.reused) if self.fields else (0, 0)
@@ -277,7 +298,12 @@ class Navigator:
     def control(self, pose, velocity, goal, stamp: float) -> NavCommand:
         """The command for the robot at ``pose`` (x [m], y [m], yaw [rad]) that applied
         ``velocity`` (v [m/s], omega [rad/s]) during the last period, toward ``goal``
-        (x, y) [m], at ``stamp`` [s]. Raises RuntimeError before the first scan."""
+        (x, y) [m], at ``stamp`` [s]. Raises RuntimeError before the first scan, and
+        ValueError, with the navigator unchanged, for values that are not finite or a stamp
+        before the last call's. While the view is stale (no scan, or in external mode no
+        tracks, for longer than ``control.sensor_timeout``) the command brakes to a stop at
+        the robot's deceleration limits, and its ``fault`` says why; in external mode the
+        tracks count once the first have come."""
         if not self._observed:
             raise RuntimeError("Navigator.control() before the first update_scan(): there is nothing to steer by")
         t0 = time.perf_counter()
@@ -285,7 +311,10 @@ class Navigator:
         pose = _finite(pose, 3, "pose", "(x [m], y [m], yaw [rad])")
         velocity = _finite(velocity, 2, "velocity", "(v [m/s], omega [rad/s])")
         goal = _finite(goal, 2, "goal", "(x [m], y [m])")
-        stamp = float(_finite([stamp], 1, "stamp", "[s]")[0])
+        stamp = _stamp("control", stamp, self._control_stamp, "the last call's", repeat_ok=True)
+        self._control_stamp = stamp
+        if (fault := self._stale_view(stamp)) is not None:
+            return self._brake(velocity, fault, t0)
         self._position = pose[:2].copy()
         target = goal
         if self.route_planner is not None:
@@ -293,6 +322,46 @@ class Navigator:
             target = self.route_planner.waypoint(self._position, goal)
         step = self.controller.step(pose, velocity, target, stamp)
         return NavCommand.of(step, (time.perf_counter() - t0) * 1e3, np.asarray(target))
+
+    def _stale_view(self, stamp: float) -> str | None:
+        """Why the view at ``stamp`` [s] is too old to drive by, or None; logs the change
+        once, not at every call."""
+        timeout = self.config.control.sensor_timeout + _STAMP_TOLERANCE
+        fault = None
+        if stamp - self._scan_stamp > timeout:
+            fault = f"no scan for {stamp - self._scan_stamp:.2f} s (control.sensor_timeout {timeout:.3g} s)"
+        elif self.perception is None and np.isfinite(self._tracks_stamp) and stamp - self._tracks_stamp > timeout:
+            fault = (f"no tracks for {stamp - self._tracks_stamp:.2f} s (control.sensor_timeout {timeout:.3g} s; "
+                     "perception.mode external: give update_tracks at least this often)")
+        if fault is not None and self._fault is None:
+            _log.warning("braking to a stop: %s", fault)
+        elif fault is None and self._fault is not None:
+            _log.info("the view is recent again: driving on")
+        self._fault = fault
+        return fault
+
+    def _brake(self, velocity: np.ndarray, fault: str, t0: float) -> NavCommand:
+        """The command that brakes from ``velocity`` (v, omega) to a stop at the robot's
+        deceleration limits."""
+        limits = self.config.robot.to_core_limits()
+        stop = _core.braking_command(limits, _core.Command(*velocity), self.config.control.dt)
+        return NavCommand(stop.v, stop.omega, _core.ControlOutcome.BRAKING, None, None, False, None,
+                          (time.perf_counter() - t0) * 1e3, None, fault)
+
+
+def _stamp(method: str, stamp, last: float, last_name: str, repeat_ok: bool = True) -> float:
+    """``stamp`` [s] as a float, or ValueError when it is not finite or goes back before
+    ``last`` (or repeats it, unless ``repeat_ok``)."""
+    try:
+        value = float(stamp)
+    except (TypeError, ValueError):
+        value = float("nan")
+    if not np.isfinite(value):
+        raise ValueError(f"Navigator.{method}: stamp must be a finite time [s], got {stamp!r}")
+    if value < last or (value == last and not repeat_ok):
+        raise ValueError(f"Navigator.{method}: stamp {value!r} s is not after {last_name} ({last!r} s): time must "
+                         "go forward")
+    return value
 
 
 def _finite(values, size: int, name: str, meaning: str) -> np.ndarray:

@@ -76,8 +76,8 @@ def test_tracks_in_every_accepted_form_vacate_the_same_cells():
 
 
 @pytest.mark.parametrize("tracks, message", [
-    (np.array([[1.0, np.nan, 0.3]]), "NaN"),
-    (np.array([[1.0, 0.0, -0.3]]), "radii"),
+    (np.array([[1.0, np.nan, 0.3]]), "track 0: position must be finite"),
+    (np.array([[1.0, 0.0, -0.3]]), "track 0: radius must be >= 0"),
     (np.zeros((2, 4)), "shape"),
     (["person"], "Track"),
 ])

@@ -49,6 +49,7 @@ def test_the_route_is_planned_for_a_new_goal_at_once_and_replanned_only_at_scans
     a, b = np.array([2.0, 1.0]), np.array([-2.0, -1.0])
 
     def scan_at(xy, t):
+        nav.update_tracks([], t)  # no one there, as an external tracker says before each scan
         return nav.update_scan(scan(xy, room_walls), memnav.pose_matrix(*xy, 0.5, 0.0), t).route
 
     assert scan_at(here, 0.0) is None  # no goal yet
@@ -82,6 +83,7 @@ def test_a_bad_control_call_is_refused_and_leaves_the_navigator_as_it_was(scan, 
     with pytest.raises(ValueError, match="route.max_extent"):
         nav.control((0.0, 0.0, 0.0), (0.0, 0.0), (1e8, 0.0), 0.1)
     # The next scan and call go on from the state before the bad calls.
+    nav.update_tracks([], 0.6)
     nav.update_scan(scan((0.0, 0.0), room_walls), memnav.pose_matrix(0.0, 0.0, 0.5, 0.0), 0.6)
     np.testing.assert_array_equal(np.array(nav.route.path)[-1], route[-1])
     again = nav.control((0.0, 0.0, 0.0), (0.0, 0.0), (2.0, 1.0), 0.65)

@@ -1,5 +1,7 @@
 """ROS map_server import and export."""
 
+import tracemalloc
+
 import numpy as np
 import pytest
 
@@ -88,3 +90,78 @@ def test_missing_and_malformed_files_say_what_is_wrong(tmp_path):
 def test_export_of_an_empty_grid_is_empty():
     rosmap = grid_to_ros_map(memnav.OccupancyGrid())
     assert rosmap.occupancy.size == 0
+
+
+def _pgm(path, header: bytes, pixels: bytes = b"") -> None:
+    path.write_bytes(header + pixels)
+
+
+def _map_yaml(tmp_path, name="m", image="m.pgm", **keys):
+    values = {"image": image, "resolution": 0.05, "origin": "[0, 0, 0]", **keys}
+    (tmp_path / f"{name}.yaml").write_text("".join(f"{k}: {v}\n" for k, v in values.items()))
+    return tmp_path / f"{name}.yaml"
+
+
+@pytest.mark.parametrize("keys, message", [
+    ({"resolution": ".inf"}, "resolution must be a finite number"),
+    ({"resolution": ".nan"}, "resolution must be a finite number"),
+    ({"resolution": "fine"}, "resolution must be a finite number"),
+    ({"resolution": "-0.05"}, "resolution must be > 0"),
+    ({"origin": "[.nan, 0, 0]"}, "x must be a finite number"),
+    ({"origin": "[0, 0, .inf]"}, "yaw must be a finite number"),
+    ({"origin": "[1]"}, r"origin must be \[x, y\] or \[x, y, yaw\]"),
+    ({"origin": "here"}, r"origin must be \[x, y\] or \[x, y, yaw\]"),
+    ({"negate": "2"}, "negate must be 0 or 1"),
+    ({"free_thresh": "0.7"}, "free_thresh < occupied_thresh"),
+    ({"occupied_thresh": ".nan"}, "occupied_thresh must be a finite number"),
+    ({"mode": "fancy"}, "unknown mode 'fancy'"),
+])
+def test_malformed_map_values_name_the_file_and_the_key(tmp_path, keys, message):
+    _pgm(tmp_path / "m.pgm", b"P5\n2 1\n255\n", bytes([0, 254]))
+    path = _map_yaml(tmp_path, **keys)
+    with pytest.raises(ValueError, match=message) as e:
+        read_ros_map(path)
+    assert str(path) in str(e.value)
+
+
+@pytest.mark.parametrize("header, pixels, message", [
+    (b"P5\n2 1\n0\n", bytes([0, 0]), "maxval 0 outside 1..65535"),
+    (b"P5\n0 0\n255\n", b"", "0 x 0 pixels"),
+    (b"P5\n3 0\n255\n", b"", "3 x 0 pixels"),
+    (b"P5\n2 1", b"", "truncated PNM header"),
+    (b"P5\n2 x\n255\n", bytes([0, 0]), "malformed PNM header"),
+    (b"P5\n4 1\n255\n", bytes([0, 0]), r"truncated image \(2 of 4 pixels\)"),
+    (b"P2\n2 1\n100\n", b"0 200", "exceeds the header's maxval 100"),
+    (b"P6\n2 1\n255\n", bytes(6), "unsupported PNM type P6"),
+])
+def test_malformed_images_say_what_is_wrong(tmp_path, header, pixels, message):
+    _pgm(tmp_path / "m.pgm", header, pixels)
+    with pytest.raises(ValueError, match=message):
+        read_ros_map(_map_yaml(tmp_path))
+
+
+def test_sixteen_bit_and_ascii_images_read_as_their_eight_bit_twin(tmp_path):
+    eight = np.array([[0, 100, 205, 254]], dtype=np.uint8)
+    _pgm(tmp_path / "a.pgm", b"P5\n4 1\n255\n", eight.tobytes())
+    _pgm(tmp_path / "b.pgm", b"P5\n4 1\n65535\n", (eight.astype(">u2") * 257).tobytes())
+    _pgm(tmp_path / "c.pgm", b"P2\n# a comment\n4 1\n255\n", b"0 100 205 254\n")
+    got = [read_ros_map(_map_yaml(tmp_path, n, f"{n}.pgm", mode="scale")).occupancy for n in "abc"]
+    assert got[0].tolist() == [[100, 90, 0, 0]]
+    np.testing.assert_array_equal(got[1], got[0])
+    np.testing.assert_array_equal(got[2], got[0])
+
+
+def test_a_large_map_loads_in_a_few_bytes_per_pixel(tmp_path):
+    # A 20000 x 20000 map once needed about 100 bytes per pixel of temporaries (40 GB).
+    n = 3000
+    pixels = np.full((n, n), 254, dtype=np.uint8)
+    pixels[::40] = 0
+    _pgm(tmp_path / "m.pgm", b"P5\n%d %d\n255\n" % (n, n), pixels.tobytes())
+    tracemalloc.start()
+    try:
+        grid = load_ros_map(_map_yaml(tmp_path))
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert peak < 4 * n * n + 40e6  # the file, its occupancy and that in world order, and one band of cells
+    assert grid.occupied(0.025, (n - 1) * 0.05 + 0.025) and not grid.occupied(0.025, (n - 2) * 0.05 + 0.025)

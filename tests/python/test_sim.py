@@ -400,10 +400,10 @@ def test_navigator_needs_a_scan_and_moves_people_to_the_control_time():
     nav.update_tracks([memnav.Track(1, (3.0, 0.0), (-1.0, 0.0), 0.3)], 0.0)
     nav.update_scan(np.zeros((0, 3)), memnav.pose_matrix(0, 0, 0.5, 0), 0.0)
     t0 = time.perf_counter()
-    cmd = nav.control((0.0, 0.0, 0.0), (0.0, 0.0), (5.0, 0.0), 1.0)
+    cmd = nav.control((0.0, 0.0, 0.0), (0.0, 0.0), (5.0, 0.0), 0.4)
     call_ms = (time.perf_counter() - t0) * 1e3
     circles = [r for r in cmd.diagnostics.rows]
-    assert circles and abs(circles[0].h - (2.0 - 0.3 - 0.25 - 0.05)) < 0.1  # the person is 2 m away at t = 1
+    assert circles and abs(circles[0].h - (2.6 - 0.3 - 0.25 - 0.05)) < 0.1  # the person is 2.6 m away at t = 0.4
     # step_ms [ms] is the whole call: it holds the controller's own step [us] and fits in the caller's timing.
     assert cmd.diagnostics.total_us * 1e-3 <= cmd.step_ms <= call_ms
 

@@ -55,50 +55,129 @@ class RosMap:
         return self.occupancy >= 50
 
 
-def _read_pnm(path: Path) -> np.ndarray:
-    data = path.read_bytes()
+def _pnm_header(data: bytes, path: Path) -> tuple[bytes, int, int, int, int]:
+    """(magic, width, height, maxval, offset of the first pixel byte) of a PNM file."""
     tokens: list[bytes] = []
     pos = 0
     while len(tokens) < 4:
         while pos < len(data) and data[pos:pos + 1].isspace():
             pos += 1
+        if pos >= len(data):
+            raise ValueError(f"{path}: truncated PNM header")
         if data[pos:pos + 1] == b"#":
-            pos = data.index(b"\n", pos) + 1
+            pos = data.find(b"\n", pos) + 1 or len(data)
             continue
         start = pos
         while pos < len(data) and not data[pos:pos + 1].isspace():
             pos += 1
         tokens.append(data[start:pos])
-    magic, width, height, maxval = tokens[0], int(tokens[1]), int(tokens[2]), int(tokens[3])
-    if magic == b"P5":
-        dtype = np.uint8 if maxval < 256 else np.dtype(">u2")
-        count = width * height
-        pixels = np.frombuffer(data, dtype=dtype, count=count, offset=pos + 1)
-    elif magic == b"P2":
-        pixels = np.array(data[pos:].split()[: width * height], dtype=np.int64)
-    else:
+    magic = tokens[0]
+    if magic not in (b"P2", b"P5"):
         raise ValueError(f"{path}: unsupported PNM type {magic.decode(errors='replace')} (P2 and P5 are read)")
-    if pixels.size != width * height:
-        raise ValueError(f"{path}: truncated image ({pixels.size} of {width * height} pixels)")
-    scaled = pixels.astype(np.float64) * (255.0 / maxval)
-    return scaled.reshape(height, width)
+    try:
+        width, height, maxval = (int(t) for t in tokens[1:])
+    except ValueError:
+        raise ValueError(f"{path}: malformed PNM header {b' '.join(tokens).decode(errors='replace')!r}") from None
+    if width < 1 or height < 1:
+        raise ValueError(f"{path}: the image is {width} x {height} pixels: a map needs at least one")
+    if not 1 <= maxval <= 65535:
+        raise ValueError(f"{path}: PNM maxval {maxval} outside 1..65535")
+    return magic, width, height, maxval, pos + 1
 
 
-def _read_image(path: Path) -> np.ndarray:
-    """Grey values 0..255 as float, row 0 = top of the image."""
-    if path.suffix.lower() in (".pgm", ".pnm", ".ppm"):
-        return _read_pnm(path)
+def _read_pnm(path: Path) -> tuple[np.ndarray, int]:
+    """The pixel values (height, width), row 0 = top of the image, as stored (no float
+    copy: a map of 20000 x 20000 pixels takes 400 MB as uint8), and the maxval."""
+    data = path.read_bytes()
+    magic, width, height, maxval, pos = _pnm_header(data, path)
+    count = width * height
+    if magic == b"P5":
+        dtype = np.dtype(np.uint8) if maxval < 256 else np.dtype(">u2")
+        available = max(0, (len(data) - pos) // dtype.itemsize)
+        pixels = np.frombuffer(data, dtype=dtype, count=min(count, available), offset=min(pos, len(data)))
+    else:
+        pixels = np.array(data[pos - 1:].split()[:count], dtype=np.int64)
+    if pixels.size != count:
+        raise ValueError(f"{path}: truncated image ({pixels.size} of {count} pixels)")
+    if pixels.max(initial=0) > maxval:
+        raise ValueError(f"{path}: a pixel value exceeds the header's maxval {maxval}")
+    return pixels.reshape(height, width), maxval
+
+
+def _read_grey(path: Path) -> np.ndarray:
+    """Grey values 0..255 as float, row 0 = top of the image, from an image Pillow reads."""
     from PIL import Image  # Pillow comes with matplotlib
 
     with Image.open(path) as im:
         a = np.asarray(im.convert("RGBA") if im.mode in ("P", "LA") else im, dtype=np.float64)
     if a.ndim == 3:  # map_server averages the colour channels and ignores alpha
         a = a[..., :3].mean(axis=2) if a.shape[2] >= 3 else a[..., 0]
+    if a.size == 0:
+        raise ValueError(f"{path}: the image is {a.shape[1]} x {a.shape[0]} pixels: a map needs at least one")
     return a
 
 
+@dataclass(frozen=True)
+class _Interpretation:
+    """How grey values become occupancy (map_server's mode, negate and thresholds)."""
+
+    mode: str
+    negate: bool
+    occupied_thresh: float
+    free_thresh: float
+
+    def occupancy(self, grey: np.ndarray) -> np.ndarray:
+        """Occupancy (int8: -1, or 0..100) of grey values 0..255 (float)."""
+        if self.mode == "raw":
+            return np.where((grey >= 0) & (grey <= 100), grey, UNKNOWN).astype(np.int8)
+        p = grey / 255.0 if self.negate else (255.0 - grey) / 255.0
+        occupancy = np.full(grey.shape, UNKNOWN, dtype=np.int8)
+        occupancy[p > self.occupied_thresh] = OCCUPIED
+        occupancy[p < self.free_thresh] = FREE
+        if self.mode == "scale":
+            middle = (p >= self.free_thresh) & (p <= self.occupied_thresh)
+            span = self.occupied_thresh - self.free_thresh
+            occupancy[middle] = np.round(99.0 * (p[middle] - self.free_thresh) / span).astype(np.int8)
+        return occupancy
+
+
+def _number(meta: dict, key: str, yaml_path: Path, default=None) -> float:
+    value = meta.get(key, default)
+    try:
+        out = float(value)
+    except (TypeError, ValueError):
+        out = math.nan
+    if not math.isfinite(out) or isinstance(value, bool):
+        raise ValueError(f"{yaml_path}: {key} must be a finite number, got {value!r}")
+    return out
+
+
+def _interpretation(meta: dict, yaml_path: Path) -> _Interpretation:
+    mode = meta.get("mode", "trinary")
+    if mode not in ("trinary", "scale", "raw"):
+        raise ValueError(f"{yaml_path}: unknown mode '{mode}' (trinary, scale or raw)")
+    negate = _number(meta, "negate", yaml_path, 0)
+    if negate not in (0, 1):
+        raise ValueError(f"{yaml_path}: negate must be 0 or 1, got {meta.get('negate')!r}")
+    occ_th = _number(meta, "occupied_thresh", yaml_path, 0.65)
+    free_th = _number(meta, "free_thresh", yaml_path, 0.196)
+    if not 0.0 <= free_th < occ_th <= 1.0:
+        raise ValueError(f"{yaml_path}: thresholds must satisfy 0 <= free_thresh < occupied_thresh <= 1, got "
+                         f"free_thresh {free_th:g} and occupied_thresh {occ_th:g}")
+    return _Interpretation(mode, bool(negate), occ_th, free_th)
+
+
+def _origin(meta: dict, yaml_path: Path) -> tuple[float, float, float]:
+    values = meta["origin"]
+    if not isinstance(values, (list, tuple)) or len(values) not in (2, 3):
+        raise ValueError(f"{yaml_path}: origin must be [x, y] or [x, y, yaw], got {values!r}")
+    named = dict(zip(("x", "y", "yaw"), values))
+    return tuple(_number(named, k, yaml_path, 0.0) for k in ("x", "y", "yaw"))
+
+
 def read_ros_map(yaml_path: str | Path) -> RosMap:
-    """Reads a map_server YAML file and its image."""
+    """Reads a map_server YAML file and its image. Raises FileNotFoundError for a missing
+    file and ValueError, naming the file and the value, for anything malformed."""
     yaml_path = Path(yaml_path)
     if not yaml_path.is_file():
         raise FileNotFoundError(f"map file not found: {yaml_path}")
@@ -108,34 +187,23 @@ def read_ros_map(yaml_path: str | Path) -> RosMap:
     for key in ("image", "resolution", "origin"):
         if key not in meta:
             raise ValueError(f"{yaml_path}: missing key '{key}'")
-    image_path = Path(meta["image"])
+    image_path = Path(str(meta["image"]))
     if not image_path.is_absolute():
         image_path = yaml_path.parent / image_path
     if not image_path.is_file():
         raise FileNotFoundError(f"{yaml_path}: image not found: {image_path}")
-    resolution = float(meta["resolution"])
+    resolution = _number(meta, "resolution", yaml_path)
     if not resolution > 0:
         raise ValueError(f"{yaml_path}: resolution must be > 0, got {resolution}")
-    origin = tuple(float(v) for v in meta["origin"]) + (0.0,) * (3 - len(meta["origin"]))
-    mode = meta.get("mode", "trinary")
-    negate = int(meta.get("negate", 0))
-    occ_th = float(meta.get("occupied_thresh", 0.65))
-    free_th = float(meta.get("free_thresh", 0.196))
-
-    grey = _read_image(image_path)[::-1]  # world order: row 0 = lowest y
-    if mode == "raw":
-        occupancy = np.where((grey >= 0) & (grey <= 100), grey, UNKNOWN).astype(np.int8)
-    elif mode in ("trinary", "scale"):
-        p = grey / 255.0 if negate else (255.0 - grey) / 255.0
-        occupancy = np.full(grey.shape, UNKNOWN, dtype=np.int8)
-        occupancy[p > occ_th] = OCCUPIED
-        occupancy[p < free_th] = FREE
-        if mode == "scale":
-            middle = (p >= free_th) & (p <= occ_th)
-            occupancy[middle] = np.round(99.0 * (p[middle] - free_th) / (occ_th - free_th)).astype(np.int8)
+    origin = _origin(meta, yaml_path)
+    how = _interpretation(meta, yaml_path)
+    if image_path.suffix.lower() in (".pgm", ".pnm", ".ppm"):
+        # Each stored value once through the rule, then looked up: one byte per pixel.
+        pixels, maxval = _read_pnm(image_path)
+        occupancy = how.occupancy(np.arange(maxval + 1) * (255.0 / maxval))[pixels]
     else:
-        raise ValueError(f"{yaml_path}: unknown mode '{mode}' (trinary, scale or raw)")
-    return RosMap(occupancy, resolution, origin[:3])
+        occupancy = how.occupancy(_read_grey(image_path))
+    return RosMap(np.ascontiguousarray(occupancy[::-1]), resolution, origin)  # world order: row 0 = lowest y
 
 
 def write_ros_map(rosmap: RosMap, yaml_path: str | Path) -> Path:
@@ -181,13 +249,14 @@ def save_ros_map(grid: OccupancyGrid, yaml_path: str | Path) -> Path:
     return write_ros_map(grid_to_ros_map(grid), yaml_path)
 
 
-def ros_map_into_grid(rosmap: RosMap, grid: OccupancyGrid) -> int:
+def ros_map_into_grid(rosmap: RosMap, grid: OccupancyGrid, band_cells: int = 1 << 18) -> int:
     """Writes a map into a grid, cell by cell at the grid's resolution (nearest pixel to
     each cell centre, so any resolution, offset and yaw work). Occupancy 0..100 becomes
     log-odds through the logit, so 0 gives ``l_min`` and 100 gives ``l_max``; unknown
-    pixels leave cells untouched. Returns the number of cells written."""
-    cfg = grid.config
-    res = cfg.resolution
+    pixels leave cells untouched. The cells go in bands of whole grid rows, about
+    ``band_cells`` at a time, so the temporaries stay small beside a large map (some 100
+    bytes per cell of a band). Returns the number of cells written."""
+    res = grid.config.resolution
     h, w = rosmap.shape
     x0, y0, yaw = rosmap.origin
     corners = np.array([[0, 0], [w, 0], [0, h], [w, h]], dtype=np.float64) * rosmap.resolution
@@ -195,20 +264,27 @@ def ros_map_into_grid(rosmap: RosMap, grid: OccupancyGrid) -> int:
     world = corners @ np.array([[c, s], [-s, c]]) + (x0, y0)
     cx0, cy0 = np.floor(world.min(axis=0) / res).astype(int)
     cx1, cy1 = np.floor(world.max(axis=0) / res).astype(int)
+    logodds = _logodds_of_occupancy(grid.config)
     xs = (np.arange(cx0, cx1 + 1) + 0.5) * res
-    ys = (np.arange(cy0, cy1 + 1) + 0.5) * res
-    gx, gy = np.meshgrid(xs, ys)
-    pix = rosmap.world_to_pixel(np.stack([gx.ravel(), gy.ravel()], axis=1))
-    inside = (pix[:, 0] >= 0) & (pix[:, 0] < w) & (pix[:, 1] >= 0) & (pix[:, 1] < h)
-    values = np.full(gx.size, np.nan, dtype=np.float32)
-    occ = rosmap.occupancy[pix[inside, 1], pix[inside, 0]].astype(np.float64)
-    known = occ >= 0
-    p = np.clip(occ / 100.0, 1e-6, 1 - 1e-6)
-    logodds = np.clip(np.log(p / (1 - p)), cfg.l_min, cfg.l_max)
-    sampled = np.where(known, logodds, np.nan).astype(np.float32)
-    values[inside] = sampled
-    grid.write_array(values.reshape(gx.shape), int(cx0), int(cy0))
-    return int(np.count_nonzero(~np.isnan(values)))
+    band_rows = max(1, band_cells // xs.size)
+    written = 0
+    for row0 in range(int(cy0), int(cy1) + 1, band_rows):
+        ys = (np.arange(row0, min(row0 + band_rows, int(cy1) + 1)) + 0.5) * res
+        gx, gy = np.meshgrid(xs, ys)
+        pix = rosmap.world_to_pixel(np.stack([gx.ravel(), gy.ravel()], axis=1))
+        inside = (pix[:, 0] >= 0) & (pix[:, 0] < w) & (pix[:, 1] >= 0) & (pix[:, 1] < h)
+        values = np.full(gx.size, np.nan, dtype=np.float32)
+        values[inside] = logodds[rosmap.occupancy[pix[inside, 1], pix[inside, 0]].astype(np.int64) + 1]
+        grid.write_array(values.reshape(gx.shape), int(cx0), row0)
+        written += int(np.count_nonzero(~np.isnan(values)))
+    return written
+
+
+def _logodds_of_occupancy(cfg: GridConfig) -> np.ndarray:
+    """Log-odds (float32) of occupancy -1..100, at index occupancy + 1; NaN for unknown."""
+    p = np.clip(np.arange(101) / 100.0, 1e-6, 1 - 1e-6)
+    known = np.clip(np.log(p / (1 - p)), cfg.l_min, cfg.l_max)
+    return np.concatenate([[np.nan], known]).astype(np.float32)
 
 
 def load_ros_map(yaml_path: str | Path, config: GridConfig | None = None) -> OccupancyGrid:

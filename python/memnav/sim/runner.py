@@ -21,7 +21,7 @@ import numpy as np
 from tqdm import tqdm
 
 from .. import _core
-from ..config import MemnavConfig
+from ..config import ConfigError, MemnavConfig
 from ..eval.detection_score import DetectionScore
 from ..eval.ghost_cells import GhostCells
 from ..eval.metrics import episode_metrics
@@ -134,6 +134,22 @@ class _Records:
     camera_seen: int = -1                           # how many people they saw
 
 
+def control_steps_per_scan(cfg: MemnavConfig) -> int:
+    """How many control periods one scan period spans; ConfigError where the simulator
+    could not keep to its settings: scans come on control steps, and often enough (with
+    the tracks' delay) for the navigator to drive (``control.sensor_timeout``)."""
+    per_scan = 1.0 / (cfg.sim.sensor_rate * cfg.control.dt)
+    if per_scan < 1.0 - 1e-9 or abs(per_scan - round(per_scan)) > 1e-6:
+        raise ConfigError(f"sim.sensor_rate ({cfg.sim.sensor_rate:g} Hz) must divide the control rate "
+                          f"(1 / control.dt = {1.0 / cfg.control.dt:g} Hz): the simulator scans on control steps")
+    oldest = 1.0 / cfg.sim.sensor_rate + cfg.sim.track_delay
+    if oldest >= cfg.control.sensor_timeout:
+        raise ConfigError(f"the scan period (1 / sim.sensor_rate) plus sim.track_delay ({oldest:g} s) must be shorter "
+                          f"than control.sensor_timeout ({cfg.control.sensor_timeout:g} s), or the navigator brakes "
+                          "between the simulator's scans")
+    return int(round(per_scan))
+
+
 class _EpisodeRun:
     """One episode in progress: the simulated robot, people, LiDAR and cameras, the
     navigator under test, and the records. ``step(k)`` runs control period k."""
@@ -145,7 +161,7 @@ class _EpisodeRun:
         self.perception, self.cameras, self.variants = perception, cameras, variants
         sim = cfg.sim
         self.dt = cfg.control.dt
-        self.scan_every = max(1, int(round(1.0 / (sim.sensor_rate * self.dt))))
+        self.scan_every = control_steps_per_scan(cfg)
         self.steps = int(math.ceil(sim.timeout / self.dt))
         self.delay_steps = int(round(sim.track_delay / self.dt))
         self.frame_steps = max(1, int(round(frame_every / self.dt))) if frame_every else 0

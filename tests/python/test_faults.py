@@ -1,0 +1,150 @@
+"""Sensor faults: the navigator never drives on a view of the world that has stopped
+updating, and refuses stamps that go back in time, leaving its state as it was."""
+
+import logging
+
+import numpy as np
+import pytest
+
+import memnav
+from memnav import _core
+from memnav.config import ConfigError
+from memnav.sim.runner import control_steps_per_scan
+from memnav.vision import SimSegmenter
+
+DT = 0.05   # control period [s], the default control.dt
+GOAL = (2.5, 0.0)
+
+
+def drive(nav, scan, walls, t_from, t_to, state, last, scans=True, tracks=False):
+    """Runs control periods from ``t_from`` to ``t_to`` [s] on the unicycle ``state``,
+    scanning at 10 Hz when ``scans`` (and giving empty tracks with each scan when
+    ``tracks``); returns (stamp, command) per period and the state and last command."""
+    out = []
+    for k in range(int(round(t_from / DT)), int(round(t_to / DT))):
+        t = k * DT
+        if scans and k % 2 == 0:
+            if tracks:
+                nav.update_tracks([], t)
+            nav.update_scan(scan((state.x, state.y), walls), memnav.pose_matrix(state.x, state.y, 0.5, state.theta), t)
+        cmd = nav.control((state.x, state.y, state.theta), (last.v, last.omega), GOAL, t)
+        out.append((t, cmd))
+        last = _core.Command(cmd.v, cmd.omega)
+        state = _core.unicycle_step(state, last, DT)
+    return out, state, last
+
+
+def test_a_lidar_gap_brakes_the_robot_to_a_stop_and_it_drives_on_when_scans_return(scan, room_walls, caplog):
+    cfg = memnav.MemnavConfig.from_dict({"perception": {"mode": "lidar"}})
+    nav = memnav.Navigator(cfg)
+    state, last = _core.UnicycleState(-2.5, 0.0, 0.0), _core.Command(0.0, 0.0)
+    before, state, last = drive(nav, scan, room_walls, 0.0, 1.0, state, last)
+    assert all(c.fault is None for _, c in before) and last.v > 0.5  # driving toward the goal
+    with caplog.at_level(logging.INFO, logger="memnav.navigator"):
+        gap, state, last = drive(nav, scan, room_walls, 1.0, 3.0, state, last, scans=False)
+        after, state, last = drive(nav, scan, room_walls, 3.0, 3.5, state, last)
+
+    last_scan = 0.9
+    faulty = [(t, c) for t, c in gap if c.fault is not None]
+    assert [t for t, _ in gap if t - last_scan > cfg.control.sensor_timeout + 1e-6] == [t for t, _ in faulty]
+    assert all(c.outcome == _core.ControlOutcome.BRAKING and "no scan" in c.fault for _, c in faulty)
+    # Braking at the deceleration limit: never faster, and stopped within v / a_max + 0.1 s.
+    speeds = [c.v for _, c in gap]
+    a_max = cfg.robot.accel_max
+    assert np.all(np.abs(np.diff(speeds)) <= a_max * DT + 1e-9)
+    t_fault = faulty[0][0]
+    v_fault = gap[[t for t, _ in gap].index(t_fault) - 1][1].v  # the speed the robot had when it began to brake
+    assert v_fault > 0.5
+    assert all(c.v == 0.0 and c.omega == 0.0 for t, c in faulty if t >= t_fault + v_fault / a_max + 0.1)
+    # Scans again: the controller steers at once, and the robot speeds up toward the goal.
+    assert all(c.fault is None and c.outcome != _core.ControlOutcome.BRAKING for _, c in after)
+    assert after[-1][1].v > 0.2
+    said = [r for r in caplog.records if r.name == "memnav.navigator"]
+    assert [r.levelno for r in said] == [logging.WARNING, logging.INFO]  # once each way, not every step
+
+
+def test_tracks_that_stop_coming_brake_the_robot(scan, room_walls):
+    cfg = memnav.MemnavConfig.from_dict({"perception": {"mode": "external"}})
+    nav = memnav.Navigator(cfg)
+    state, last = _core.UnicycleState(-2.5, 0.0, 0.0), _core.Command(0.0, 0.0)
+    _, state, last = drive(nav, scan, room_walls, 0.0, 1.0, state, last, tracks=True)
+    # Scans go on, but the people tracker has stopped: the robot is blind to people.
+    gap, _, _ = drive(nav, scan, room_walls, 1.0, 2.5, state, last)
+    faulty = [t for t, c in gap if c.fault is not None]
+    assert faulty and faulty[0] == pytest.approx(0.9 + cfg.control.sensor_timeout + DT)
+    assert all("no tracks" in c.fault and c.outcome == _core.ControlOutcome.BRAKING for t, c in gap if t in faulty)
+    assert gap[-1][1].v == 0.0
+
+
+def test_without_a_tracker_external_mode_drives_on_scans_alone(scan, room_walls):
+    # A robot that gives no tracks at all has no people perception, by its own choice.
+    nav = memnav.Navigator(memnav.MemnavConfig.from_dict({"perception": {"mode": "external"}}))
+    state, last = _core.UnicycleState(-2.5, 0.0, 0.0), _core.Command(0.0, 0.0)
+    out, _, last = drive(nav, scan, room_walls, 0.0, 1.5, state, last)
+    assert all(c.fault is None for _, c in out) and last.v > 0.5
+
+
+@pytest.mark.parametrize("bad", [0.1, 0.2, float("nan"), float("inf"), "soon"])
+def test_a_scan_stamp_that_is_not_after_the_last_is_refused_and_changes_nothing(scan, room_walls, bad):
+    nav = memnav.Navigator(memnav.MemnavConfig.from_dict({"perception": {"mode": "lidar"}}))
+    here = memnav.pose_matrix(0.0, 0.0, 0.5, 0.0)
+    nav.update_scan(scan((0.0, 0.0), room_walls), here, 0.2)
+    grid, fields, tracks = nav.grid.to_array().logodds.copy(), nav.fields, nav.tracks_stamp
+    with pytest.raises(ValueError, match="Navigator.update_scan: stamp"):
+        nav.update_scan(scan((1.0, 0.0), room_walls), memnav.pose_matrix(1.0, 0.0, 0.5, 0.0), bad)
+    np.testing.assert_array_equal(nav.grid.to_array().logodds, grid)
+    assert nav.fields is fields and nav.tracks_stamp == tracks
+    nav.update_scan(scan((0.0, 0.0), room_walls), here, 0.3)  # and the next good scan is taken
+
+
+def test_stamps_that_are_not_finite_or_go_back_are_refused_everywhere(scan, room_walls):
+    nav = memnav.Navigator(memnav.MemnavConfig.from_dict({"perception": {"mode": "external"}}))
+    nav.update_tracks([], 1.0)
+    for bad in (float("nan"), float("inf"), 0.5):
+        with pytest.raises(ValueError, match="Navigator.update_tracks: stamp"):
+            nav.update_tracks([memnav.Track(1, (1.0, 0.0), (0.0, 0.0), 0.3)], bad)
+    assert nav.tracks == [] and nav.tracks_stamp == 1.0
+    nav.update_tracks([], 1.0)  # the same stamp again: new tracks for the same instant
+    nav.update_scan(scan((0.0, 0.0), room_walls), memnav.pose_matrix(0.0, 0.0, 0.5, 0.0), 1.0)
+    nav.control((0.0, 0.0, 0.0), (0.0, 0.0), GOAL, 1.05)
+    for bad in (float("nan"), float("-inf"), 1.0):
+        with pytest.raises(ValueError, match="Navigator.control: stamp"):
+            nav.control((0.0, 0.0, 0.0), (0.0, 0.0), GOAL, bad)
+    nav.control((0.0, 0.0, 0.0), (0.0, 0.0), GOAL, 1.05)  # a repeated control stamp is no error
+
+    cams = memnav.Navigator(memnav.MemnavConfig(), segmenter=SimSegmenter())
+    for bad in (float("nan"), float("inf")):
+        with pytest.raises(ValueError, match="Navigator.update_images: stamp"):
+            cams.update_images([], [], bad)
+
+
+@pytest.mark.parametrize("overrides, message", [
+    ({"sim.sensor_rate": 3.0}, "must divide the control rate"),
+    ({"sim.sensor_rate": 40.0}, "must divide the control rate"),
+    ({"sim.sensor_rate": 2.0}, "shorter than control.sensor_timeout"),
+    ({"sim.track_delay": 0.4}, "shorter than control.sensor_timeout"),
+])
+def test_the_simulator_refuses_timing_it_cannot_keep(overrides, message):
+    with pytest.raises(ConfigError, match=message):
+        control_steps_per_scan(memnav.MemnavConfig().with_overrides(overrides))
+    assert control_steps_per_scan(memnav.MemnavConfig()) == 2
+    assert control_steps_per_scan(memnav.MemnavConfig().with_overrides({"sim.sensor_rate": 20.0})) == 1
+
+
+@pytest.mark.parametrize("track, message", [
+    (memnav.Track(4, (float("nan"), 0.0), (0.0, 0.0), 0.3), r"track 4: position must be finite"),
+    (memnav.Track(4, (0.0, 0.0), (float("nan"), 0.0), 0.3), r"track 4: velocity must be finite"),
+    (memnav.Track(4, (0.0, 0.0), (0.0, float("inf")), 0.3), r"track 4: velocity must be finite"),
+    (memnav.Track(4, (0.0, 0.0), (0.0, 0.0), float("nan")), r"track 4: radius must be finite"),
+    (memnav.Track(4, (0.0, 0.0), (0.0, 0.0), -0.1), r"track 4: radius must be >= 0"),
+])
+def test_a_bad_track_is_refused_where_it_comes_in_naming_what_is_wrong(track, message):
+    nav = memnav.Navigator(memnav.MemnavConfig.from_dict({"perception": {"mode": "external"}}))
+    with pytest.raises(ValueError, match=message):
+        nav.update_tracks([track], 0.0)
+    assert nav.tracks == []
+    with pytest.raises(ValueError, match=message):
+        memnav.SceneExtractor().extract(memnav.OccupancyGrid(), (0.0, 0.0), [track])
+    row = [*track.position, *track.velocity, track.radius]
+    with pytest.raises(ValueError, match=message.replace("4", "0")):
+        memnav.geometry.as_tracks(np.array([row]))
