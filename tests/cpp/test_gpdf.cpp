@@ -203,6 +203,18 @@ TEST(Gpdf, RejectsBadInput) {
   EXPECT_THROW(Gpdf(circle_points(5, 1.0), config), std::invalid_argument);
 }
 
+TEST(Gpdf, MorePointsThanAFitTakesAreRefusedBeforeAnyIsAllocated) {
+  // 10^5 points once ended in std::bad_alloc (an 80 GB kernel matrix).
+  const PointsXY many = circle_points(100000, 50.0);
+  try {
+    Gpdf field(many);
+    FAIL() << "a fit of 100000 points was attempted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("100000 points, more than the 10000"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(Gpdf(circle_points(200, 1.0)).report().points_used, 200u);
+}
+
 // Distance from q to the closed polygon through `corners` [m].
 double distance_to_polygon(const Vec2& q, const std::vector<Vec2>& corners) {
   double best = std::numeric_limits<double>::infinity();

@@ -100,6 +100,12 @@ Gpdf::Gpdf(const Eigen::Ref<const PointsXY>& points, const GpdfConfig& config) :
   config_.validate();
   if (points.rows() == 0) throw std::invalid_argument("Gpdf: no points to fit");
   if (!points.allFinite()) throw std::invalid_argument("Gpdf: points contain NaN or Inf");
+  if (points.rows() > kGpdfMaxPoints) {
+    throw std::invalid_argument("Gpdf: " + std::to_string(points.rows()) + " points, more than the " +
+                                std::to_string(kGpdfMaxPoints) +
+                                " a fit takes (it holds n^2 doubles and costs n^3 / 3 flops); resample them first, "
+                                "as the scene does to scene.n_s");
+  }
   const PointsXY unique = remove_coincident(points, config_.min_separation);
   report_.points_in = static_cast<std::size_t>(points.rows());
   report_.points_used = static_cast<std::size_t>(unique.rows());

@@ -77,7 +77,8 @@ struct ControllerConfig {
 
 inline const Settings<ControllerConfig>& ControllerConfig::settings() {
   static const auto table = Settings<ControllerConfig>("control", "ControllerConfig")
-      .real(MEMNAV_MEMBER(ControllerConfig, dt), "s", Range().gt(0.0).le(1.0), "control period")
+      .real(MEMNAV_MEMBER(ControllerConfig, dt), "s", Range().ge(1e-3).le(1.0),
+            "control period (1 kHz at most: one step takes 0.1-0.3 ms)")
       .flag(MEMNAV_MEMBER(ControllerConfig, use_modulation), "false: no guidance row (the paper's Adaptive CBF ablation)")
       .flag(MEMNAV_MEMBER(ControllerConfig, use_stages), "false: always the normal stage, no temporary targets")
       .real(MEMNAV_MEMBER(ControllerConfig, weight_v), "1/(m/s)^2", Range().gt(0.0).le(1e6),

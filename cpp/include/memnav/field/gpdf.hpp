@@ -14,6 +14,10 @@
 
 namespace memnav {
 
+/// The most points one GPDF is fitted to: the scene's largest n_s. Its fit holds n^2
+/// doubles (800 MB here) and costs n^3 / 3 flops; more is refused, not attempted.
+constexpr Eigen::Index kGpdfMaxPoints = 10000;
+
 struct GpdfConfig {
   double length_scale = 0.2;
   double noise = 1e-6;

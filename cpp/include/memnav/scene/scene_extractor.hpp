@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "memnav/core/types.hpp"
+#include "memnav/field/gpdf.hpp"
 #include "memnav/mapping/occupancy_grid.hpp"
 #include "memnav/scene/grid_dbscan.hpp"
 #include "memnav/scene/marching_squares.hpp"
@@ -38,7 +39,8 @@ inline const Settings<SceneConfig>& SceneConfig::settings() {
       .real(MEMNAV_MEMBER(SceneConfig, r_dyn), "m", Range().ge(0.0).le(5.0), "contour points this close to a track are dynamic")
       .integer(MEMNAV_MEMBER(SceneConfig, n_min), "points", Range().ge(1).le(100000),
                "sets with fewer points after the split are dropped as noise")
-      .integer(MEMNAV_MEMBER(SceneConfig, n_s), "points", Range().ge(1).le(10000), "points per resampled set (the GPDF size)")
+      .integer(MEMNAV_MEMBER(SceneConfig, n_s), "points", Range().ge(1).le(static_cast<double>(kGpdfMaxPoints)),
+               "points per resampled set (the GPDF size)")
       .real(MEMNAV_MEMBER(SceneConfig, jitter_sigma), "m", Range().ge(0.0).le(0.5), "standard deviation of the jitter copies")
       .integer(MEMNAV_MEMBER(SceneConfig, seed), "", Range().ge(0).le(9007199254740991.0),
                "base seed of every random choice (below 2^53, exact as a double)")
