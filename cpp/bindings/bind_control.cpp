@@ -96,6 +96,9 @@ void bind_control(py::module_& m) {
              "accepted QP answer with a CBF, guidance or yield row tight")
       .value("LEAST_VIOLATION", ControlOutcome::LeastViolation,
              "safety rows infeasible over the admissible box: the admissible command of least violation")
+      .value("EVASIVE", ControlOutcome::Evasive,
+             "safety rows infeasible, a person's among those the least-violation command violates: the first "
+             "command of the evasive motion (preview.evasion), which keeps the static rows as well")
       .value("BRAKING", ControlOutcome::Braking,
              "no acceptable command (a QP did not converge to one): the brake within the acceleration limits");
 
@@ -302,7 +305,7 @@ void bind_control(py::module_& m) {
       .def_readonly("rows", &ControlOutput::rows)
       .def_readonly("active_rows", &ControlOutput::active_rows)
       .def_readonly("conflicting_rows", &ControlOutput::conflicting_rows,
-                    "LEAST_VIOLATION, BRAKING: indices into rows that the command violates")
+                    "LEAST_VIOLATION, EVASIVE, BRAKING: indices into rows that the command violates")
       .def_readonly("qp", &ControlOutput::qp)
       .def_readonly("solve_us", &ControlOutput::solve_us)
       .def_readonly("total_us", &ControlOutput::total_us);

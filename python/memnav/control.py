@@ -33,8 +33,11 @@ class Controller:
     ``outcome`` (a :class:`ControlOutcome`) is what the controller decided: NOMINAL (the QP's
     answer with no row tight: the nominal command held to the admissible box), CONSTRAINED
     (the QP's answer with a CBF, guidance or yield row tight), LEAST_VIOLATION (the safety
-    rows are infeasible: the admissible command that violates them least) or BRAKING (no
-    acceptable command: the brake within the acceleration limits). ``solver_status`` (a
+    rows are infeasible: the admissible command that violates them least), EVASIVE (they are
+    infeasible and a person's row is among those that command violates: the first command
+    of the motion that keeps the largest margin to the people's predicted discs,
+    ``preview.evasion``) or BRAKING (no acceptable command: the brake within the
+    acceleration limits). ``solver_status`` (a
     :class:`QpStatus`) is what the solver achieved on the step's QP: SOLVED,
     SOLVED_INACCURATE (used only if it meets every row and bound within
     ``qp.feasibility_tol``, else BRAKING), PRIMAL_INFEASIBLE (proven, by the command polygon

@@ -54,7 +54,7 @@ _STAMP_TOLERANCE = 1e-9
 @dataclass
 class NavCommand:
     """One control step's answer: v [m/s], omega [rad/s], what the controller decided
-    (``outcome``: NOMINAL, CONSTRAINED, LEAST_VIOLATION or BRAKING, see
+    (``outcome``: NOMINAL, CONSTRAINED, LEAST_VIOLATION, EVASIVE or BRAKING, see
     :class:`memnav.control.Controller`), what its solver achieved (``solver_status``:
     SOLVED, SOLVED_INACCURATE, PRIMAL_INFEASIBLE or MAX_ITERATIONS; None for a controller
     that solves no optimisation), the MCBF stage (None for a controller without stages),

@@ -3,8 +3,12 @@
 // contact with a person when there is one.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <functional>
+#include <limits>
 
+#include "memnav/control/mcbf_controller.hpp"
 #include "memnav/control/people_preview.hpp"
 #include "memnav/field/gpdf.hpp"
 
@@ -112,6 +116,102 @@ TEST(PeoplePreview, AWallOnTheLawsWayIsLeftToTheBarriers) {
   EXPECT_DOUBLE_EQ(d.contact_time, -1.0);
   EXPECT_EQ(d.command.v, scene.nominal().v);
   EXPECT_EQ(d.command.omega, scene.nominal().omega);
+}
+
+// The smallest gap [m] between the robot's disc and a person's walking at constant velocity,
+// over `seconds` of driving by `policy` (asked each control period, held to the admissible
+// box of the robot's limits).
+double smallest_gap(const std::function<Command(const UnicycleState&, const Command&, const FieldSet&)>& policy,
+                    const Scene& scene, const Track& person, double seconds) {
+  const double dt = 0.05;
+  UnicycleState robot = scene.robot;
+  Command last = scene.last;
+  double gap = std::numeric_limits<double>::infinity();
+  for (int k = 0; k * dt < seconds; ++k) {
+    const Vec2 at = person.position + k * dt * person.velocity;
+    FieldSet fields;
+    fields.add_circle(Track{person.id, at, person.velocity, person.radius});
+    gap = std::min(gap, (robot.position() - at).norm() - person.radius - scene.radius);
+    const Command want = policy(robot, last, fields);
+    const CommandBox box = admissible_commands(scene.limits, last, dt);
+    last = Command{std::clamp(want.v, box.v_lo, box.v_hi), std::clamp(want.omega, box.omega_lo, box.omega_hi)};
+    robot = unicycle_step(robot, last, dt);
+  }
+  return gap;
+}
+
+TEST(Evasion, APersonFasterThanTheRobotIsSteppedAsideFromNotFled) {
+  // A person walks head-on at the robot at 1.3 m/s, faster than it can back away (1 m/s).
+  Scene scene;
+  scene.last = Command{0.5, 0.0};
+  const Track person{1, Vec2(3.0, 0.0), Vec2(-1.3, 0.0), 0.3};
+  const double fled = smallest_gap(
+      [&](const UnicycleState&, const Command&, const FieldSet&) { return Command{scene.limits.v_min, 0.0}; },
+      scene, person, 6.0);
+  EXPECT_LT(fled, 0.0);  // caught from the front while backing off along the person's path
+  const double evaded = smallest_gap(
+      [&](const UnicycleState& x, const Command& last, const FieldSet& fields) {
+        // The law again once the person has walked out of the preview's range.
+        return evasive_command(x, last, scene.target, fields, scene.limits, scene.law, scene.radius, scene.config)
+            .value_or(nominal_command(x, scene.target, scene.law, scene.limits));
+      },
+      scene, person, 6.0);
+  EXPECT_GT(evaded, 0.0) << "fled: " << fled;
+}
+
+TEST(Evasion, NoPersonNoEvasionAndNoMotionIntoTheEnvironment) {
+  Scene scene;
+  scene.last = Command{0.0, 0.0};
+  EXPECT_FALSE(evasive_command(scene.robot, scene.last, scene.target, FieldSet{}, scene.limits, scene.law,
+                               scene.radius, scene.config));
+  // A person closes head-on; a wall runs 0.6 m to the robot's left: the step aside goes right.
+  FieldSet fields;
+  fields.add_circle(Track{1, Vec2(2.0, 0.0), Vec2(-1.3, 0.0), 0.3});
+  PointsXY wall(61, 2);
+  for (int i = 0; i <= 60; ++i) wall.row(i) << -3.0 + 0.1 * i, 0.6;
+  fields.add_gpdf(FieldKind::Environment, 7, wall, 6.0, Vec2::Zero(), GpdfConfig{});
+  const std::optional<Command> c = evasive_command(scene.robot, scene.last, scene.target, fields, scene.limits,
+                                                   scene.law, scene.radius, scene.config);
+  ASSERT_TRUE(c.has_value());
+  EXPECT_LT(c->omega, 0.0);
+}
+
+// Two walls along x, `half_gap` [m] either side of the robot's line, 6 m long.
+void add_walls(FieldSet& fields, double half_gap) {
+  for (const double y : {-half_gap, half_gap}) {
+    PointsXY wall(61, 2);
+    for (int i = 0; i <= 60; ++i) wall.row(i) << -3.0 + 0.1 * i, y;
+    fields.add_gpdf(FieldKind::Environment, y > 0 ? 1 : 2, wall, 6.0, Vec2::Zero(), GpdfConfig{});
+  }
+}
+
+TEST(Evasion, TheControllerEvadesWhereAPersonsRowCannotBeMet) {
+  // A person 1.2 m ahead walks at the robot at 1.3 m/s: no command meets their row.
+  FieldSet fields;
+  fields.add_circle(Track{1, Vec2(1.2, 0.0), Vec2(-1.3, 0.0), 0.3});
+  const UnicycleState robot{0.0, 0.0, 0.0};
+  const Command last{0.5, 0.0};
+  ControllerConfig config;
+  const ControlOutput evaded = McbfController(config).step(robot, last, Vec2(8.0, 0.0), fields);
+  EXPECT_EQ(evaded.outcome, ControlOutcome::Evasive);
+  config.preview.evasion = false;
+  const ControlOutput least = McbfController(config).step(robot, last, Vec2(8.0, 0.0), fields);
+  EXPECT_EQ(least.outcome, ControlOutcome::LeastViolation);
+  EXPECT_EQ(least.solver_status, evaded.solver_status);
+  EXPECT_NE(least.command.omega, evaded.command.omega);
+}
+
+TEST(Evasion, ASqueezeBetweenWallsIsLeftToTheLeastViolationCommand) {
+  // The robot drives between two walls nearer than its margins; a person in the preview's
+  // range stands still 4 m behind it and is not the trouble. (Without the rule, the evasion
+  // would drive on straight ahead, away from the person, which these rows allow.)
+  FieldSet fields;
+  add_walls(fields, 0.27);
+  fields.add_circle(Track{1, Vec2(-4.0, 0.0), Vec2(0.0, 0.0), 0.3});
+  const ControlOutput out = McbfController().step(UnicycleState{0.0, 0.0, 0.0}, Command{0.5, 0.0}, Vec2(8.0, 0.0),
+                                                  fields);
+  ASSERT_EQ(out.solver_status, QpStatus::PrimalInfeasible);
+  EXPECT_EQ(out.outcome, ControlOutcome::LeastViolation);
 }
 
 }  // namespace

@@ -342,7 +342,7 @@ def test_metrics_agree_with_the_episode_records(hospital):
     assert m["control_step_ms"]["median"] == pytest.approx(np.median(ep.step_ms))
     assert m["scan_ms"]["median"] == pytest.approx(np.median(ep.scan_ms)) and len(ep.scan_ms) == 50  # 10 Hz
     # Every control step has exactly one outcome and one solver status.
-    assert set(m["outcome_steps"]) == {"nominal", "constrained", "least_violation", "braking"}
+    assert set(m["outcome_steps"]) == {"nominal", "constrained", "least_violation", "evasive", "braking"}
     assert sum(m["outcome_steps"].values()) == m["steps"] == sum(m["solver_status_steps"].values())
     assert m["outcome_steps"] == {k.lower(): sum(o == v for o in ep.outcomes)
                                   for k, v in _core.ControlOutcome.__members__.items()}

@@ -12,6 +12,7 @@ namespace {
 constexpr double kRelaxedSlack = 1e-3;
 constexpr double kBrakeTieBreak = 1e-4;  // weight of |u - u_brake|^2 against the squared shortfalls
 constexpr double kStaticPriority = 1e4;  // weight of a static row's squared shortfall against a person row's
+constexpr double kRowTolerance = 1e-9;   // [m/s] rounding in a row's a u against its b
 // Slacks are bounded only so that ProxQP sees a finite box.
 constexpr double kSlackBound = 1e3;
 
@@ -34,6 +35,7 @@ const char* to_string(ControlOutcome outcome) {
     case ControlOutcome::Nominal: return "nominal";
     case ControlOutcome::Constrained: return "constrained";
     case ControlOutcome::LeastViolation: return "least_violation";
+    case ControlOutcome::Evasive: return "evasive";
     case ControlOutcome::Braking: return "braking";
   }
   return "unknown";
@@ -99,8 +101,8 @@ QpProblem McbfController::build_qp(const UnicycleState& s, const CommandBox& box
   return q;
 }
 
-void McbfController::least_violation(const CommandBox& box, const Command& last, const FieldSet& fields,
-                                     ControlOutput& out) {
+void McbfController::least_violation(const UnicycleState& s, const Vec2& target, const CommandBox& box,
+                                     const Command& last, const FieldSet& fields, ControlOutput& out) {
   const Command stop = braking_command(config_.limits, last, config_.dt);
   // No admissible command satisfies every safety row. Take the admissible command that
   // violates them least (weighted sum of squared shortfalls), nearest the brake among
@@ -133,9 +135,34 @@ void McbfController::least_violation(const CommandBox& box, const Command& last,
   const QpSolution least = solver_.solve(q);
   if (acceptable(least)) {
     fall_back({least.x[0], least.x[1]}, ControlOutcome::LeastViolation, out);
+    evade_a_closing_person(s, target, box, last, fields, out);
   } else {
     fall_back(stop, ControlOutcome::Braking, out);
   }
+}
+
+void McbfController::evade_a_closing_person(const UnicycleState& s, const Vec2& target, const CommandBox& box,
+                                            const Command& last, const FieldSet& fields, ControlOutput& out) {
+  if (!config_.preview.enabled || !config_.preview.evasion) return;
+  const auto is_person = [&](int r) {
+    return fields.entries()[static_cast<std::size_t>(out.rows[static_cast<std::size_t>(r)].field_index)].kind ==
+           FieldKind::Dynamic;
+  };
+  if (std::none_of(out.conflicting_rows.begin(), out.conflicting_rows.end(), is_person)) return;
+  const std::optional<Command> evasive = evasive_command(s, last, target, fields, config_.limits, config_.nominal,
+                                                         config_.barrier.robot_radius, config_.preview);
+  if (!evasive) return;
+  const Eigen::Vector2d u(std::clamp(evasive->v, box.v_lo, box.v_hi),
+                          std::clamp(evasive->omega, box.omega_lo, box.omega_hi));
+  const Eigen::Vector2d least(out.command.v, out.command.omega);
+  // The static rows hold for the evasion as far as they hold for the least-violation
+  // command, which gives them priority: a person is never evaded into a wall.
+  for (std::size_t i = 0; i < out.rows.size(); ++i) {
+    const CbfRow& row = out.rows[i];
+    if (fields.entries()[static_cast<std::size_t>(row.field_index)].kind != FieldKind::Environment) continue;
+    if (row.a.dot(u) < std::min(row.b, row.a.dot(least)) - kRowTolerance) return;
+  }
+  fall_back({u[0], u[1]}, ControlOutcome::Evasive, out);
 }
 
 bool McbfController::acceptable(const QpSolution& sol) const {
@@ -153,14 +180,14 @@ void McbfController::fall_back(const Command& command, ControlOutcome outcome, C
   }
 }
 
-void McbfController::act_on(const QpSolution& sol, const CommandBox& box, const Command& last, const FieldSet& fields,
-                            bool with_guidance, ControlOutput& out) {
+void McbfController::act_on(const UnicycleState& s, const Vec2& target, const QpSolution& sol, const CommandBox& box,
+                            const Command& last, const FieldSet& fields, bool with_guidance, ControlOutput& out) {
   out.solver_status = sol.status;
   if (!acceptable(sol)) {
     // Only a proof of infeasibility sends the step to the least-violation command; an
     // unconverged solve says nothing about the rows, and its iterate is no command.
     if (sol.status == QpStatus::PrimalInfeasible) {
-      least_violation(box, last, fields, out);
+      least_violation(s, target, box, last, fields, out);
     } else {
       fall_back(braking_command(config_.limits, last, config_.dt), ControlOutcome::Braking, out);
     }
@@ -228,9 +255,9 @@ ControlOutput McbfController::step(const UnicycleState& s, const Command& last, 
   out.solve_us = micros_since(ts);
   if (infeasible) {
     out.solver_status = QpStatus::PrimalInfeasible;
-    least_violation(box, last, fields, out);
+    least_violation(s, target, box, last, fields, out);
   } else {
-    act_on(sol, box, last, fields, with_guidance, out);
+    act_on(s, target, sol, box, last, fields, with_guidance, out);
   }
   out.total_us = micros_since(t0);
   return out;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 
 namespace memnav {
 
@@ -73,6 +74,17 @@ std::vector<Vec2> roll_out(UnicycleState x, Command u, const std::function<Comma
   return out;
 }
 
+// The gap [m] between the robot's disc at `q` and a person's predicted disc `t` seconds
+// ahead: the person moved on at their velocity, the disc grown by the spread.
+double predicted_gap(const FieldEntry& person, const Vec2& q, double t, double robot_radius,
+                     const PreviewConfig& config) {
+  return person.field->distance(q - t * person.velocity) - robot_radius - config.spread * t;
+}
+
+bool meets_environment(const FieldEntry& e, const Vec2& q, double robot_radius) {
+  return box_distance(e, q) < robot_radius && e.field->distance(q) < robot_radius;
+}
+
 MotionRisk risk_of(const std::vector<Vec2>& motion, const std::vector<Previewed>& seen, double robot_radius,
                    const PreviewConfig& config) {
   MotionRisk risk;
@@ -81,17 +93,47 @@ MotionRisk risk_of(const std::vector<Vec2>& motion, const std::vector<Previewed>
     bool close = false;
     for (const Previewed& f : seen) {
       if (f.person) {
-        const double c = f.entry->field->distance(motion[k] - t * f.entry->velocity) - robot_radius - config.spread * t;
+        const double c = predicted_gap(*f.entry, motion[k], t, robot_radius, config);
         if (c < 0.0) return risk.contact_time = t, risk.person_contact = true, risk;
         close = close || c < config.margin;
-      } else if (box_distance(*f.entry, motion[k]) < robot_radius &&
-                 f.entry->field->distance(motion[k]) < robot_radius) {
+      } else if (meets_environment(*f.entry, motion[k], robot_radius)) {
         return risk.contact_time = t, risk;
       }
     }
     if (close) risk.close_time += config.step;
   }
   return risk;
+}
+
+// The smallest gap [m] of a motion to the people's predicted discs over the horizon, or
+// nothing when it meets the environment.
+std::optional<double> smallest_margin(const std::vector<Vec2>& motion, const std::vector<Previewed>& seen,
+                                      double robot_radius, const PreviewConfig& config) {
+  double margin = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < motion.size(); ++k) {
+    const double t = config.step * static_cast<double>(k + 1);
+    for (const Previewed& f : seen) {
+      if (f.person) {
+        margin = std::min(margin, predicted_gap(*f.entry, motion[k], t, robot_radius, config));
+      } else if (meets_environment(*f.entry, motion[k], robot_radius)) {
+        return std::nullopt;
+      }
+    }
+  }
+  return margin;
+}
+
+// A motion that turns to `heading` [rad] under the nominal law's turn gain and drives at
+// `speed` [m/s] times the cosine of its heading error (never backwards).
+Command toward_heading(const UnicycleState& x, double heading, double speed, const NominalConfig& law,
+                       const UnicycleLimits& limits) {
+  const double error = std::remainder(heading - x.theta, 2.0 * M_PI);
+  return Command{speed * std::max(0.0, std::cos(error)),
+                 std::clamp(law.k_omega * error, -limits.omega_max, limits.omega_max)};
+}
+
+bool any_person(const std::vector<Previewed>& seen) {
+  return std::any_of(seen.begin(), seen.end(), [](const Previewed& f) { return f.person; });
 }
 
 double cost_of(const std::vector<Vec2>& motion, const MotionRisk& risk, const Vec2& target, double v_max,
@@ -111,7 +153,7 @@ PreviewDecision preview_nominal(const UnicycleState& s, const Command& last, con
   if (!config.enabled) return out;
   const Vec2 p = s.position();
   const std::vector<Previewed> seen = previewed_fields(fields, p, limits.v_max * config.horizon + robot_radius, config);
-  if (std::none_of(seen.begin(), seen.end(), [](const Previewed& f) { return f.person; })) return out;
+  if (!any_person(seen)) return out;
   out.active = true;
 
   const auto nominal_motion = roll_out(
@@ -132,11 +174,7 @@ PreviewDecision preview_nominal(const UnicycleState& s, const Command& last, con
         : config.heading_span * (2.0 * i / (config.headings - 1) - 1.0);
     for (int j = 0; j < config.speeds; ++j) {
       const double speed = limits.v_max * j / (config.speeds - 1);
-      const auto steer = [&](const UnicycleState& x) {
-        const double error = std::remainder(way + offset - x.theta, 2.0 * M_PI);
-        return Command{speed * std::max(0.0, std::cos(error)),
-                       std::clamp(law.k_omega * error, -limits.omega_max, limits.omega_max)};
-      };
+      const auto steer = [&](const UnicycleState& x) { return toward_heading(x, way + offset, speed, law, limits); };
       const auto motion = roll_out(s, last, steer, target, robot_radius, limits, config);
       const MotionRisk risk = risk_of(motion, seen, robot_radius, config);
       const double cost = cost_of(motion, risk, target, limits.v_max, config);
@@ -149,6 +187,44 @@ PreviewDecision preview_nominal(const UnicycleState& s, const Command& last, con
     }
   }
   return out;
+}
+
+std::optional<Command> evasive_command(const UnicycleState& s, const Command& last, const Vec2& target,
+                                       const FieldSet& fields, const UnicycleLimits& limits, const NominalConfig& law,
+                                       double robot_radius, const PreviewConfig& config) {
+  const std::vector<Previewed> seen =
+      previewed_fields(fields, s.position(), limits.v_max * config.horizon + robot_radius, config);
+  if (!any_person(seen)) return std::nullopt;
+  struct Evasion {
+    Command command;
+    double margin;  // [m]
+    double to_go;   // [m] from the motion's end to the target
+  };
+  std::vector<Evasion> kept;
+  const auto consider = [&](const std::function<Command(const UnicycleState&)>& steer) {
+    const auto motion = roll_out(s, last, steer, target, robot_radius, limits, config);
+    if (const std::optional<double> margin = smallest_margin(motion, seen, robot_radius, config)) {
+      kept.push_back({steer(s), *margin, (motion.back() - target).norm()});
+    }
+  };
+  for (int i = 0; i < kEvasionHeadings; ++i) {
+    const double heading = s.theta + 2.0 * M_PI * i / kEvasionHeadings;
+    for (const double share : {0.0, 0.5, 1.0}) {
+      consider([&](const UnicycleState& x) { return toward_heading(x, heading, share * limits.v_max, law, limits); });
+    }
+  }
+  for (const double share : {0.5, 1.0}) {
+    consider([&](const UnicycleState&) { return Command{share * limits.v_min, 0.0}; });
+  }
+  if (kept.empty()) return std::nullopt;
+  const double widest = std::max_element(kept.begin(), kept.end(), [](const Evasion& a, const Evasion& b) {
+                          return a.margin < b.margin;
+                        })->margin;
+  const Evasion* best = nullptr;
+  for (const Evasion& e : kept) {
+    if (e.margin >= widest - kEvasionTie && (best == nullptr || e.to_go < best->to_go)) best = &e;
+  }
+  return best->command;
 }
 
 }  // namespace memnav

@@ -44,7 +44,7 @@ class ControlStep:
     """One command and what the controller decided.
 
     ``v`` [m/s], ``omega`` [rad/s]; ``outcome`` a ``_core.ControlOutcome`` (NOMINAL,
-    CONSTRAINED, LEAST_VIOLATION or BRAKING, see ``memnav.control.Controller``);
+    CONSTRAINED, LEAST_VIOLATION, EVASIVE or BRAKING, see ``memnav.control.Controller``);
     ``solver_status`` the ``_core.QpStatus`` of the step's optimisation, or None for a
     controller that solves none (a sampling planner); ``stage`` the MCBF stage, or None for
     a controller without stages; ``temporary_goal`` whether a temporary target replaced

@@ -53,7 +53,8 @@ mean of the runs' last counts. A run that raised (an ``error`` entry, no traject
 counts as a failure without encounters and has no tortuosity or close fraction.
 
 - outcome_steps, outcome_fraction: control steps, and their fraction of all steps, per
-  controller outcome (nominal, constrained, least_violation, braking; every key present);
+  controller outcome (nominal, constrained, least_violation, evasive, braking; every key
+  present);
   solver_status_steps: control steps per solver status of the step's QP (solved,
   solved_inaccurate, primal_infeasible, max_iterations).
 """

@@ -23,7 +23,8 @@ __all__ = ["plot_trajectory", "plot_timeline", "plot_cameras", "animate_episode"
 STAGE_COLOURS = {_core.Stage.NORMAL: "tab:green", _core.Stage.NARROW: "tab:orange", _core.Stage.DYNAMIC: "tab:red",
                  None: "tab:gray"}
 OUTCOME_COLOURS = {_core.ControlOutcome.NOMINAL: "tab:green", _core.ControlOutcome.CONSTRAINED: "tab:blue",
-                   _core.ControlOutcome.LEAST_VIOLATION: "tab:orange", _core.ControlOutcome.BRAKING: "tab:red"}
+                   _core.ControlOutcome.LEAST_VIOLATION: "tab:orange", _core.ControlOutcome.EVASIVE: "tab:purple",
+                   _core.ControlOutcome.BRAKING: "tab:red"}
 
 
 def _stage_name(stage) -> str:

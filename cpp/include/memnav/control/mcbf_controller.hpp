@@ -20,7 +20,9 @@
 //    ProxQP's answer proves it; it takes the admissible command that violates them least,
 //    the static rows first (decelerating at the limit toward a wall, moving away from a
 //    person closing in as far as the walls allow): LeastViolation, or Braking if that
-//    second QP has no acceptable answer.
+//    second QP has no acceptable answer. Where a person's row is among those it violates,
+//    memnav (preview.evasion) takes the evasive motion instead, as far as it keeps the
+//    static rows: Evasive.
 //  - MaxIterations: a safe command exists but ProxQP did not find the optimum, and its
 //    iterate is no command to vouch for: Braking.
 
@@ -47,6 +49,11 @@ enum class ControlOutcome {
   /// The safety rows are infeasible over the admissible box: the admissible command of
   /// least (static-first weighted) violation; `conflicting_rows` lists what it violates.
   LeastViolation,
+  /// The safety rows are infeasible, a person's among those the least-violation command
+  /// violates: the evasive motion's first command (people_preview.hpp, preview.evasion),
+  /// which keeps the static rows as well as the least-violation command; `conflicting_rows`
+  /// lists what it violates.
+  Evasive,
   /// No acceptable command (the QP, or the least-violation QP after it, did not converge
   /// to an answer that meets its rows): the brake, the admissible command nearest to
   /// (0, 0), i.e. decelerating at the limits; `conflicting_rows` lists what it violates.
@@ -106,7 +113,7 @@ struct ControlOutput {
   std::vector<CbfRow> rows;            ///< the CBF rows of this step
   std::vector<CbfRow> yield_rows;      ///< the soft rows of moving obstacles (yield.hpp)
   std::vector<int> active_rows;        ///< indices into `rows` tight at the command
-  std::vector<int> conflicting_rows;   ///< LeastViolation, Braking: indices into `rows` the command violates
+  std::vector<int> conflicting_rows;   ///< LeastViolation, Evasive, Braking: indices into `rows` the command violates
   QpProblem qp;                        ///< the MCBF QP of this step (solved unless the polygon was empty)
   double solve_us = 0.0;               ///< QP time: feasibility test, presolve and ProxQP
   double total_us = 0.0;               ///< whole step
@@ -126,15 +133,21 @@ class McbfController {
  private:
   QpProblem build_qp(const UnicycleState& s, const CommandBox& box, const ControlOutput& out, bool with_guidance) const;
   /// The command from the MCBF QP's solution, by its status (see the top of this file).
-  void act_on(const QpSolution& sol, const CommandBox& box, const Command& last, const FieldSet& fields,
-              bool with_guidance, ControlOutput& out);
+  void act_on(const UnicycleState& s, const Vec2& target, const QpSolution& sol, const CommandBox& box,
+              const Command& last, const FieldSet& fields, bool with_guidance, ControlOutput& out);
   /// Whether a solution may be used as a command: Solved, or SolvedInaccurate within
   /// qp.feasibility_tol of every row and bound.
   bool acceptable(const QpSolution& sol) const;
   /// The fallback when no admissible command is safe: the admissible command of least
   /// violation, static rows weighted first (nearest the brake among equals); Braking when
   /// its QP has no acceptable answer.
-  void least_violation(const CommandBox& box, const Command& last, const FieldSet& fields, ControlOutput& out);
+  void least_violation(const UnicycleState& s, const Vec2& target, const CommandBox& box, const Command& last,
+                       const FieldSet& fields, ControlOutput& out);
+  /// After the least-violation command, when a person's row is among those it violates and
+  /// preview.evasion is on: the evasive command (people_preview.hpp), if it keeps the
+  /// static rows as well as the least-violation command does.
+  void evade_a_closing_person(const UnicycleState& s, const Vec2& target, const CommandBox& box, const Command& last,
+                              const FieldSet& fields, ControlOutput& out);
   /// `command` with `outcome` (LeastViolation or Braking) and the rows it violates.
   void fall_back(const Command& command, ControlOutcome outcome, ControlOutput& out) const;
 

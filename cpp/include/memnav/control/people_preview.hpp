@@ -21,7 +21,16 @@
 // Where every candidate meets someone, the law's command stays: the prediction is then
 // too uncertain to choose between contacts, and waiting for the latest one is freezing.
 // The CBF rows still keep the robot safe; the preview only chooses where to go.
+//
+// The evasive command (evasive_command) answers the steps where no command meets the
+// safety rows because a person closes in faster than the rows allow for. The
+// least-violation command then looks only at the rates of now: it turns the robot away
+// from the person and drives it off along the person's own path, where a person faster
+// than the robot catches it, and where it leaves the way to its goal. The evasion looks
+// at the same predicted, growing discs over the same horizon, for a motion that keeps
+// the largest margin to them: mostly a step out of the person's path.
 
+#include <optional>
 #include <vector>
 
 #include "memnav/control/nominal.hpp"
@@ -40,6 +49,7 @@ struct PreviewConfig {
   int speeds = 5;
   int headings = 9;
   double heading_span = 1.5707963267948966;
+  bool evasion = true;
   static const Settings<PreviewConfig>& settings();
   void validate() const { settings().check(*this); }
 };
@@ -61,7 +71,11 @@ inline const Settings<PreviewConfig>& PreviewConfig::settings() {
                "candidate headings, evenly across heading_span either side of the way to the target (odd: "
                "the way itself is one)")
       .real(MEMNAV_MEMBER(PreviewConfig, heading_span), "rad", Range().ge(0.0).le(3.1416),
-            "the farthest candidate heading from the way to the target");
+            "the farthest candidate heading from the way to the target")
+      .flag(MEMNAV_MEMBER(PreviewConfig, evasion),
+            "when no command meets the safety rows and one of the rows it cannot meet is a person's, take the "
+            "evasive motion (the largest margin to the predicted discs) instead of the least-violation command; "
+            "false: the least-violation command");
   return table;
 }
 
@@ -82,5 +96,23 @@ struct PreviewDecision {
 PreviewDecision preview_nominal(const UnicycleState& s, const Command& last, const Vec2& target,
                                 const Command& nominal, const FieldSet& fields, const UnicycleLimits& limits,
                                 const NominalConfig& law, double robot_radius, const PreviewConfig& config);
+
+/// The evasive fan's headings, evenly around the circle, and the margins [m] it counts as
+/// equal (so that progress decides between them).
+constexpr int kEvasionHeadings = 16;
+constexpr double kEvasionTie = 0.05;
+
+/// The evasive command for the robot at `s` that applied `last`, steering to `target`.
+/// The fan: each of kEvasionHeadings headings around the circle at rest, at half and at
+/// full speed (the nominal law's turn gain), and straight back at half and at full reverse
+/// speed, each reached under the acceleration limits and rolled out over the preview's
+/// horizon. Of the motions that keep out of the environment, the one with the largest
+/// smallest margin [m] to the people's predicted, growing discs; margins within
+/// kEvasionTie of the largest go to the motion that ends nearest the target. Returns its
+/// first command, or nothing with no person within range or every motion meeting the
+/// environment.
+std::optional<Command> evasive_command(const UnicycleState& s, const Command& last, const Vec2& target,
+                                       const FieldSet& fields, const UnicycleLimits& limits, const NominalConfig& law,
+                                       double robot_radius, const PreviewConfig& config);
 
 }  // namespace memnav
