@@ -205,7 +205,9 @@ void bind_control(py::module_& m) {
       .def_readonly("command", &PreviewDecision::command)
       .def_readonly("heading_offset", &PreviewDecision::heading_offset,
                     "the chosen candidate's heading from the way to the target [rad]")
-      .def_readonly("speed", &PreviewDecision::speed, "the chosen candidate's speed [m/s]")
+      .def_readonly("lane", &PreviewDecision::lane,
+                    "the chosen lane candidate's offset to the left of the way [m]; 0: a heading candidate")
+      .def_readonly("speed", &PreviewDecision::speed, "the chosen candidate's speed [m/s]; 0 for a lane waited in")
       .def_readonly("contact_time", &PreviewDecision::contact_time,
                     "the nominal motion's first predicted contact [s]; -1: none")
       .def_readonly("cost", &PreviewDecision::cost, "the chosen candidate's cost [s]");

@@ -78,7 +78,7 @@ TEST(PeoplePreview, APredictedCrossingIsAvoided) {
   // The chosen motion has no predicted contact: a contact alone would cost 20 s.
   EXPECT_LT(d.cost, 20.0);
   // It slows down or turns away from the straight way.
-  EXPECT_TRUE(d.speed < scene.limits.v_max || std::abs(d.heading_offset) > 0.1);
+  EXPECT_TRUE(d.speed < scene.limits.v_max || std::abs(d.heading_offset) > 0.1 || d.lane != 0.0);
   EXPECT_TRUE(d.command.v < scene.nominal().v || std::abs(d.command.omega) > 0.1);
 }
 
@@ -96,7 +96,29 @@ TEST(PeoplePreview, TheChosenMotionKeepsOutOfAWall) {
   const PreviewDecision d = scene.decide(fields);
   EXPECT_TRUE(d.replaced);
   EXPECT_LT(d.cost, 20.0);
-  EXPECT_GE(d.heading_offset, 0.0);  // not into the wall
+  // Not into the wall: a heading to the left, or a lane on the left.
+  EXPECT_TRUE(d.lane > 0.0 || (d.lane == 0.0 && d.heading_offset >= 0.0)) << d.lane << " " << d.heading_offset;
+}
+
+TEST(PeoplePreview, APersonCatchingUpFromBehindIsLetPastFromALane) {
+  // A 3 m corridor; the robot drives its middle at 0.8 m/s; a person 3 m behind walks the
+  // same line at 1.6 m/s, their velocity well known (a small spread). A held heading away
+  // from the line soon meets a wall; a lane beside it lets the person pass at less cost.
+  Scene scene;
+  scene.config.spread = 0.05;
+  scene.last = Command{0.8, 0.0};
+  scene.target = Vec2(12.0, 0.0);
+  FieldSet fields;
+  for (const double y : {-1.5, 1.5}) {
+    PointsXY wall(141, 2);
+    for (int i = 0; i <= 140; ++i) wall.row(i) << -2.0 + 0.1 * i, y;
+    fields.add_gpdf(FieldKind::Environment, y > 0 ? 1 : 2, wall, 14.0, Vec2::Zero(), GpdfConfig{});
+  }
+  fields.add_circle(Track{3, Vec2(-3.0, 0.0), Vec2(1.6, 0.0), 0.3});
+  const PreviewDecision d = scene.decide(fields);
+  EXPECT_TRUE(d.replaced);
+  EXPECT_NE(d.lane, 0.0);
+  EXPECT_LT(d.cost, 20.0);  // no predicted contact
 }
 
 TEST(PeoplePreview, AWallOnTheLawsWayIsLeftToTheBarriers) {

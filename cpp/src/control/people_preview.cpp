@@ -169,20 +169,42 @@ PreviewDecision preview_nominal(const UnicycleState& s, const Command& last, con
 
   const Vec2 to_target = target - p;
   const double way = to_target.norm() > 1e-9 ? std::atan2(to_target.y(), to_target.x()) : s.theta;
+  // Only a motion clear of every predicted disc replaces the law's: where every motion
+  // meets someone, the prediction is too uncertain to choose between them, and waiting
+  // for the latest contact is freezing.
+  const auto consider = [&](const std::function<Command(const UnicycleState&)>& steer, double offset, double lane,
+                            double speed) {
+    const auto motion = roll_out(s, last, steer, target, robot_radius, limits, config);
+    const MotionRisk risk = risk_of(motion, seen, robot_radius, config);
+    const double cost = cost_of(motion, risk, target, limits.v_max, config);
+    if (risk.contact_time < 0.0 && cost < out.cost) {
+      out.cost = cost, out.replaced = true, out.command = steer(s);
+      out.heading_offset = offset, out.lane = lane, out.speed = speed;
+    }
+  };
   for (int i = 0; i < config.headings; ++i) {
     const double offset = config.headings == 1 ? 0.0
         : config.heading_span * (2.0 * i / (config.headings - 1) - 1.0);
     for (int j = 0; j < config.speeds; ++j) {
       const double speed = limits.v_max * j / (config.speeds - 1);
-      const auto steer = [&](const UnicycleState& x) { return toward_heading(x, way + offset, speed, law, limits); };
-      const auto motion = roll_out(s, last, steer, target, robot_radius, limits, config);
-      const MotionRisk risk = risk_of(motion, seen, robot_radius, config);
-      const double cost = cost_of(motion, risk, target, limits.v_max, config);
-      // Only a motion clear of every predicted disc replaces the law's: where every motion
-      // meets someone, the prediction is too uncertain to choose between them, and
-      // waiting for the latest contact is freezing.
-      if (risk.contact_time < 0.0 && cost < out.cost) {
-        out.cost = cost, out.replaced = true, out.command = steer(s), out.heading_offset = offset, out.speed = speed;
+      consider([&](const UnicycleState& x) { return toward_heading(x, way + offset, speed, law, limits); }, offset,
+               0.0, speed);
+    }
+  }
+  // Lanes: a lateral offset from the line through the robot along the way to the target,
+  // driven to and along, or waited in.
+  const Vec2 across(-std::sin(way), std::cos(way));
+  for (int i = -config.lanes; i <= config.lanes; ++i) {
+    if (i == 0) continue;
+    const double lane = config.lane_spacing * i;
+    for (const double share : kLaneSpeedShares) {
+      for (const bool waits : {false, true}) {
+        const double speed = share * limits.v_max;
+        consider([&](const UnicycleState& x) {
+          const double off_lane = lane - across.dot(x.position() - p);
+          const Command c = toward_heading(x, way + std::atan(kLaneGain * off_lane), speed, law, limits);
+          return waits && std::abs(off_lane) < kLaneReached ? Command{0.0, c.omega} : c;
+        }, 0.0, lane, waits ? 0.0 : speed);
       }
     }
   }

@@ -8,8 +8,10 @@
 // command meets them all, and the people walk into it (docs/people.md). The preview sees
 // the convergence coming. While a person is within `range`, it rolls out a fan of
 // candidate motions (a heading held relative to the way to the target, at one of several
-// speeds, reached under the robot's acceleration limits and steered by the nominal law's
-// turn gain) over `horizon`, against each person moving on at their velocity with a disc
+// speeds; or a lane beside the line along that way, driven to and along or waited in,
+// where a person walking that line from ahead or behind passes; each reached under the
+// robot's acceleration limits and steered by the nominal law's turn gain) over
+// `horizon`, against each person moving on at their velocity with a disc
 // that grows by `spread` per second (the prediction's uncertainty), and against the
 // environment fields. A candidate's cost is the time it would still need to the target
 // after the horizon, plus a heavy cost for a predicted contact (earlier contacts cost
@@ -49,6 +51,8 @@ struct PreviewConfig {
   int speeds = 5;
   int headings = 9;
   double heading_span = 1.5707963267948966;
+  int lanes = 3;
+  double lane_spacing = 0.3;
   bool evasion = true;
   static const Settings<PreviewConfig>& settings();
   void validate() const { settings().check(*this); }
@@ -72,6 +76,11 @@ inline const Settings<PreviewConfig>& PreviewConfig::settings() {
                "the way itself is one)")
       .real(MEMNAV_MEMBER(PreviewConfig, heading_span), "rad", Range().ge(0.0).le(3.1416),
             "the farthest candidate heading from the way to the target")
+      .integer(MEMNAV_MEMBER(PreviewConfig, lanes), "", Range().ge(0).le(20),
+               "lane candidates either side of the line along the way to the target, lane_spacing apart: each "
+               "driven to and along at a quarter, half and full robot.v_max, or driven to and waited in")
+      .real(MEMNAV_MEMBER(PreviewConfig, lane_spacing), "m", Range().gt(0.0).le(5.0),
+            "lateral spacing of the lane candidates")
       .flag(MEMNAV_MEMBER(PreviewConfig, evasion),
             "when no command meets the safety rows and one of the rows it cannot meet is a person's, take the "
             "evasive motion (the largest margin to the predicted discs) instead of the least-violation command; "
@@ -85,7 +94,8 @@ struct PreviewDecision {
   bool replaced = false;        ///< a candidate replaced the nominal law's command
   Command command;              ///< the nominal command the QP is given
   double heading_offset = 0.0;  ///< the chosen candidate's heading from the way to the target [rad]
-  double speed = 0.0;           ///< the chosen candidate's speed [m/s]
+  double lane = 0.0;            ///< the chosen lane candidate's offset to the left of the way [m]; 0: a heading
+  double speed = 0.0;           ///< the chosen candidate's speed [m/s]; 0 for a lane waited in
   double contact_time = -1.0;   ///< the nominal motion's first predicted contact [s] when it meets a person; -1: none
   double cost = 0.0;            ///< the chosen candidate's cost [s]
 };
@@ -96,6 +106,12 @@ struct PreviewDecision {
 PreviewDecision preview_nominal(const UnicycleState& s, const Command& last, const Vec2& target,
                                 const Command& nominal, const FieldSet& fields, const UnicycleLimits& limits,
                                 const NominalConfig& law, double robot_radius, const PreviewConfig& config);
+
+/// Lane candidates: their speeds as shares of robot.v_max, how sharply they steer back to
+/// their lane [rad per m off it, through atan], and how near it counts as in it [m].
+constexpr double kLaneSpeedShares[] = {0.25, 0.5, 1.0};
+constexpr double kLaneGain = 2.0;
+constexpr double kLaneReached = 0.1;
 
 /// The evasive fan's headings, evenly around the circle, and the margins [m] it counts as
 /// equal (so that progress decides between them).
