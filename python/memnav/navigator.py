@@ -312,15 +312,15 @@ class Navigator:
         velocity = _finite(velocity, 2, "velocity", "(v [m/s], omega [rad/s])")
         goal = _finite(goal, 2, "goal", "(x [m], y [m])")
         stamp = _stamp("control", stamp, self._control_stamp, "the last call's", repeat_ok=True)
-        self._control_stamp = stamp
         if (fault := self._stale_view(stamp)) is not None:
+            self._control_stamp = stamp
             return self._brake(velocity, fault, t0)
-        self._position = pose[:2].copy()
         target = goal
         if self.route_planner is not None:
-            self._replan_if_due(self._position, goal, stamp, at_scan=False)
-            target = self.route_planner.waypoint(self._position, goal)
+            self._replan_if_due(pose[:2], goal, stamp, at_scan=False)  # raises for a goal beyond route.max_extent
+            target = self.route_planner.waypoint(pose[:2], goal)
         step = self.controller.step(pose, velocity, target, stamp)
+        self._position, self._control_stamp = pose[:2].copy(), stamp
         return NavCommand.of(step, (time.perf_counter() - t0) * 1e3, np.asarray(target))
 
     def _stale_view(self, stamp: float) -> str | None:

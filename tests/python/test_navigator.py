@@ -82,7 +82,9 @@ def test_a_bad_control_call_is_refused_and_leaves_the_navigator_as_it_was(scan, 
     # A goal a hundred million metres away is refused by the planner at once, not searched for.
     with pytest.raises(ValueError, match="route.max_extent"):
         nav.control((0.0, 0.0, 0.0), (0.0, 0.0), (1e8, 0.0), 0.1)
-    # The next scan and call go on from the state before the bad calls.
+    # The next scan and call go on from the state before the bad calls: the refused calls'
+    # stamps (0.1 s) did not move the last call's (0.05 s).
+    assert nav.control((0.0, 0.0, 0.0), (0.0, 0.0), (2.0, 1.0), 0.05).fault is None
     nav.update_tracks([], 0.6)
     nav.update_scan(scan((0.0, 0.0), room_walls), memnav.pose_matrix(0.0, 0.0, 0.5, 0.0), 0.6)
     np.testing.assert_array_equal(np.array(nav.route.path)[-1], route[-1])
