@@ -82,9 +82,9 @@ inline const Settings<PreviewConfig>& PreviewConfig::settings() {
       .real(MEMNAV_MEMBER(PreviewConfig, lane_spacing), "m", Range().gt(0.0).le(5.0),
             "lateral spacing of the lane candidates")
       .flag(MEMNAV_MEMBER(PreviewConfig, evasion),
-            "when no command meets the safety rows and one of the rows it cannot meet is a person's, take the "
-            "evasive motion (the largest margin to the predicted discs) instead of the least-violation command; "
-            "false: the least-violation command");
+            "when no command meets the safety rows and a person's row is among those the least-violation command "
+            "violates, take the evasive motion (the largest margin to the predicted discs) instead, as far as it "
+            "keeps the static rows; false: the least-violation command");
   return table;
 }
 
