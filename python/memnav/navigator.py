@@ -221,8 +221,12 @@ class Navigator:
         return self._tracks_stamp
 
     def _tracks_at(self, stamp: float) -> list:
-        """The tracks moved along their velocities to ``stamp`` [s]."""
+        """The tracks moved along their velocities to ``stamp`` [s]; none when they are older
+        than ``control.sensor_timeout`` (a tracker that stopped: ``control`` brakes then),
+        rather than people guessed ever farther along their last velocities."""
         dt = stamp - self._tracks_stamp
+        if dt > self.config.control.sensor_timeout + _STAMP_TOLERANCE:
+            return []
         return [_core.Track(t.id, t.position + dt * t.velocity, t.velocity, t.radius) for t in self._tracks]
 
     def update_scan(self, points_xyz, sensor_pose, stamp: float, sweep: Sweep | None = None) -> ScanUpdate:

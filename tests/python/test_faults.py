@@ -76,6 +76,17 @@ def test_tracks_that_stop_coming_brake_the_robot(scan, room_walls):
     assert gap[-1][1].v == 0.0
 
 
+def test_old_tracks_are_not_moved_on_for_ever(scan, room_walls):
+    nav = memnav.Navigator(memnav.MemnavConfig.from_dict({"perception": {"mode": "external"}}))
+    nav.update_tracks([memnav.Track(1, (1.0, 0.0), (1.0, 0.0), 0.3)], 0.0)
+    here = memnav.pose_matrix(0.0, 0.0, 0.5, 0.0)
+    moved = nav.update_scan(scan((0.0, 0.0), room_walls), here, 0.4).tracks
+    assert len(moved) == 1 and moved[0].position == pytest.approx((1.4, 0.0))
+    # Two seconds on, the person is not guessed 2 m along: the scan's vacate reset and the
+    # fields take no people rather than invented ones (and control brakes).
+    assert nav.update_scan(scan((0.0, 0.0), room_walls), here, 2.0).tracks == []
+
+
 def test_without_a_tracker_external_mode_drives_on_scans_alone(scan, room_walls):
     # A robot that gives no tracks at all has no people perception, by its own choice.
     nav = memnav.Navigator(memnav.MemnavConfig.from_dict({"perception": {"mode": "external"}}))
