@@ -159,3 +159,25 @@ def test_a_bad_track_is_refused_where_it_comes_in_naming_what_is_wrong(track, me
     row = [*track.position, *track.velocity, track.radius]
     with pytest.raises(ValueError, match=message.replace("4", "0")):
         memnav.geometry.as_tracks(np.array([row]))
+
+
+def test_an_infeasible_storm_never_drifts_the_robot_into_the_walls():
+    # Between two walls nearer than its margins (0.02 m of clearance a side) no command meets
+    # the safety rows, step after step. The least-violation command holds the walls' rows
+    # first: the robot backs out along the corridor, within its limits, nearer to neither.
+    from memnav.eval.control_scenarios import min_clearance, polyline_fields
+    from memnav.sim.kinematic import run_kinematic
+
+    walls = [[(-3.0, -0.27), (8.0, -0.27)], [(-3.0, 0.27), (8.0, 0.27)]]
+    fields = polyline_fields(walls)
+    config = _core.ControllerConfig()
+    ep = run_kinematic(_core.McbfController(config), (0.0, 0.0, 0.0), (6.0, 0.0), lambda t: fields, 8.0)
+    infeasible = np.array([s == _core.QpStatus.PRIMAL_INFEASIBLE for s in ep.solver_statuses])
+    assert infeasible[:90].all()  # a storm of at least 90 steps from the start
+    assert min_clearance(ep, walls) >= 0.27 - config.barrier.robot_radius - 1e-3
+    between = ep.states[:, 0] >= -3.0  # until it is out of the corridor
+    assert not between[-1] and np.abs(ep.states[between, 1]).max() < 0.01
+    limits = config.limits
+    assert np.all(np.abs(ep.commands[:, 0]) <= max(limits.v_max, -limits.v_min) + 1e-9)
+    assert np.all(np.abs(ep.commands[:, 1]) <= limits.omega_max + 1e-9)
+    assert np.all(np.abs(np.diff(ep.commands[:, 0])) <= limits.accel_max * config.dt + 1e-9)
