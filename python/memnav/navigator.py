@@ -34,6 +34,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import _core
+from .condition_log import ConditionLog
 from .config import MemnavConfig
 from .controllers import ControlStep, SensorView, make_controller
 from .field import FieldSet
@@ -49,6 +50,10 @@ _log = logging.getLogger(__name__)
 # [s] a view exactly control.sensor_timeout old is still recent, whatever the rounding of
 # stamps summed from periods
 _STAMP_TOLERANCE = 1e-9
+# [s] of fallback commands in a row (no command met the safety rows) before the log says so:
+# single infeasible steps among people are common and would drown it
+_FALLBACK_SAID_AFTER = 1.0
+_FALLBACKS = (_core.ControlOutcome.LEAST_VIOLATION, _core.ControlOutcome.EVASIVE, _core.ControlOutcome.BRAKING)
 
 
 @dataclass
@@ -164,7 +169,8 @@ class Navigator:
         self._position: np.ndarray | None = None    # (x, y) [m] at the last control call
         self._scan_stamp = -np.inf             # [s] of the last scan
         self._control_stamp = -np.inf          # [s] of the last control call
-        self._fault: str | None = None         # why the last control call braked, if it did
+        self._fallback_since: float | None = None  # [s] the fallback commands in a row began
+        self._conditions = ConditionLog(_log)  # what is said once when it begins and ends
 
     def update_tracks(self, tracks, stamp: float) -> None:
         """The people (``memnav.Track`` or (id, (x, y), (vx, vy), radius) tuples, world
@@ -251,6 +257,9 @@ class Navigator:
             perception_ms = (time.perf_counter() - t0) * 1e3
         tracks = self._tracks_at(stamp)
         stats = self.grid.integrate(points, pose, tracks=tracks, empty_beams_clear=sweep is None)
+        self._conditions.update("blinded", stats.scan.blinded,
+                                "the LiDAR is blinded (something covers it): its beams without a return clear nothing",
+                                "the LiDAR sees again")
         if self.controller.uses_fields:
             self.scene = self.extractor.extract(self.grid, pose[:2, 3], tracks)
             self.fields = FieldSet.from_scene(self.scene, tracks, self.config.fields, previous=self.fields)
@@ -291,6 +300,9 @@ class Navigator:
         self._route_goal, self._route_stamp = goal, stamp
         if route.found:  # as Nav2's controller keeps its path when the planner fails
             self.controller.follow(np.asarray(route.path, dtype=float).reshape(-1, 2))
+        self._conditions.update("no route", not route.found,
+                                f"no route to the goal {goal.tolist()}: the controller keeps the last route found",
+                                "a route to the goal again")
         return route
 
     @property
@@ -325,7 +337,21 @@ class Navigator:
             target = self.route_planner.waypoint(pose[:2], goal)
         step = self.controller.step(pose, velocity, target, stamp)
         self._position, self._control_stamp = pose[:2].copy(), stamp
+        self._note_fallback(step.outcome, stamp)
         return NavCommand.of(step, (time.perf_counter() - t0) * 1e3, np.asarray(target))
+
+    def _note_fallback(self, outcome, stamp: float) -> None:
+        """Says once when the controller has had no command that meets the safety rows for
+        ``_FALLBACK_SAID_AFTER`` in a row, and once when it has one again."""
+        if outcome not in _FALLBACKS:
+            self._fallback_since = None
+        elif self._fallback_since is None:
+            self._fallback_since = stamp
+        lasted = stamp - self._fallback_since if self._fallback_since is not None else 0.0
+        self._conditions.update("fallback", lasted >= _FALLBACK_SAID_AFTER - _STAMP_TOLERANCE,
+                                f"no command has met the safety rows for {lasted:.1f} s: the robot drives the "
+                                f"{str(outcome).split('.')[-1].lower()} command",
+                                "a command meets the safety rows again")
 
     def _stale_view(self, stamp: float) -> str | None:
         """Why the view at ``stamp`` [s] is too old to drive by, or None; logs the change
@@ -337,11 +363,8 @@ class Navigator:
         elif self.perception is None and np.isfinite(self._tracks_stamp) and stamp - self._tracks_stamp > timeout:
             fault = (f"no tracks for {stamp - self._tracks_stamp:.2f} s (control.sensor_timeout {timeout:.3g} s; "
                      "perception.mode external: give update_tracks at least this often)")
-        if fault is not None and self._fault is None:
-            _log.warning("braking to a stop: %s", fault)
-        elif fault is None and self._fault is not None:
-            _log.info("the view is recent again: driving on")
-        self._fault = fault
+        self._conditions.update("stale", fault is not None, f"braking to a stop: {fault}",
+                                "the view is recent again: driving on")
         return fault
 
     def _brake(self, velocity: np.ndarray, fault: str, t0: float) -> NavCommand:

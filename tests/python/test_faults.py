@@ -181,3 +181,43 @@ def test_an_infeasible_storm_never_drifts_the_robot_into_the_walls():
     assert np.all(np.abs(ep.commands[:, 0]) <= max(limits.v_max, -limits.v_min) + 1e-9)
     assert np.all(np.abs(ep.commands[:, 1]) <= limits.omega_max + 1e-9)
     assert np.all(np.abs(np.diff(ep.commands[:, 0])) <= limits.accel_max * config.dt + 1e-9)
+
+
+def _said(caplog):
+    return [(r.levelno, r.getMessage()) for r in caplog.records if r.name == "memnav.navigator"]
+
+
+def test_a_blinded_lidar_and_a_goal_without_a_route_are_said_once_each_way(scan, room_walls, caplog):
+    nav = memnav.Navigator(memnav.MemnavConfig.from_dict({"perception": {"mode": "lidar"}}))
+    here = memnav.pose_matrix(0.0, 0.0, 0.5, 0.0)
+    with caplog.at_level(logging.INFO, logger="memnav.navigator"):
+        for t in (0.0, 0.1):  # nothing comes back: something covers the sensor
+            assert nav.update_scan(np.zeros((0, 3)), here, t).grid.scan.blinded
+        nav.update_scan(scan((0.0, 0.0), room_walls), here, 0.2)
+        # A goal outside the closed room has no route; one inside has.
+        for t in (0.25, 0.3):
+            nav.control((0.0, 0.0, 0.0), (0.0, 0.0), (5.0, 0.0), t)
+            nav.update_scan(scan((0.0, 0.0), room_walls), here, t + 0.02)
+        assert not nav.route.found
+        nav.control((0.0, 0.0, 0.0), (0.0, 0.0), (1.0, 0.0), 0.35)
+    said = _said(caplog)
+    assert [level for level, _ in said] == [logging.WARNING, logging.INFO, logging.WARNING, logging.INFO]
+    assert "blinded" in said[0][1] and "no route to the goal [5.0, 0.0]" in said[2][1]
+
+
+def test_a_long_fallback_is_said_once_not_at_every_step(scan, caplog):
+    # Between walls nearer than the robot's margins no command meets the safety rows.
+    walls = [((-3.0, -0.27), (8.0, -0.27)), ((-3.0, 0.27), (8.0, 0.27))]
+    nav = memnav.Navigator(memnav.MemnavConfig.from_dict({"perception": {"mode": "lidar"},
+                                                          "route": {"enabled": False}}))
+    here = memnav.pose_matrix(0.0, 0.0, 0.5, 0.0)
+    with caplog.at_level(logging.INFO, logger="memnav.navigator"):
+        for k in range(40):
+            if k % 2 == 0:
+                nav.update_scan(scan((0.0, 0.0), walls), here, k * DT)
+            cmd = nav.control((0.0, 0.0, 0.0), (0.0, 0.0), (6.0, 0.0), k * DT)
+            assert cmd.outcome == _core.ControlOutcome.LEAST_VIOLATION
+            if k == 18:
+                assert _said(caplog) == []  # 0.9 s: not yet
+    said = _said(caplog)
+    assert len(said) == 1 and said[0][0] == logging.WARNING and "for 1.0 s" in said[0][1]

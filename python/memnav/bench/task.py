@@ -7,6 +7,7 @@ comes back. An episode that raises comes back as a failed episode carrying the e
 from __future__ import annotations
 
 import functools
+import logging
 import time
 import traceback
 from dataclasses import dataclass
@@ -107,6 +108,9 @@ def failed_record(task: EpisodeTask, error: str, details: str = "") -> dict:
 
 def run_task(task: EpisodeTask) -> dict:
     """Runs the episode, writes its trajectory file and returns its line."""
+    # The line records what the navigator's log says (each step's outcome); the warnings of
+    # many episodes at once would bury the progress bar.
+    logging.getLogger("memnav.navigator").setLevel(logging.ERROR)
     t0 = time.perf_counter()
     try:
         world = task.source.load()
