@@ -219,6 +219,8 @@ _PYTHON_SETTINGS = (
     _py("perception", "mode", "fusion", "", "fusion: LiDAR and camera masks (LiDAR alone while no images arrive); "
         "lidar: LiDAR alone; external: tracks come from Navigator.update_tracks",
         choices=("fusion", "lidar", "external")),
+    _py("perception", "max_tracks", 200, "", "external tracks kept: beyond this many, the nearest to the robot "
+        "(each one costs a safety row and its place in the preview), with a warning", ge=1, le=100000),
     _py("perception", "image_timeout", 0.3, "s", "masks older than this at a scan are not used (LiDAR-only "
         "fallback); a person walks 0.45 m in 0.3 s", gt=0.0, le=10.0),
     _py("perception", "segmenter_weights", "", "", "path of the YOLO segmentation weights (.pt); nothing is "

@@ -183,8 +183,22 @@ class Navigator:
             raise RuntimeError(f"perception.mode is '{self.config.perception.mode}': the navigator tracks the people "
                                f"itself; set perception.mode: external to give it tracks")
         stamp = _stamp("update_tracks", stamp, self._tracks_stamp, "the last tracks'", repeat_ok=True)
-        self._tracks = as_tracks(tracks)
+        self._tracks = self._nearest(as_tracks(tracks))
         self._tracks_stamp = stamp
+
+    def _nearest(self, tracks: list) -> list:
+        """At most ``perception.max_tracks`` of ``tracks``: the nearest to where the robot
+        last was (the first ones before it has been anywhere)."""
+        cap = self.config.perception.max_tracks
+        self._conditions.update("too many tracks", len(tracks) > cap,
+                                f"{len(tracks)} tracks: only the {cap} nearest are used (perception.max_tracks)",
+                                f"no more than {cap} tracks again")
+        if len(tracks) <= cap:
+            return tracks
+        if self._position is None:
+            return tracks[:cap]
+        far = np.array([np.hypot(*(t.position - self._position)) for t in tracks])
+        return [tracks[i] for i in np.sort(np.argpartition(far, cap - 1)[:cap])]
 
     def update_images(self, images, cameras, stamp: float, sensor_pose=None) -> ImageUpdate:
         """Segments one image per camera taken at ``stamp`` [s] and hands the masks to the

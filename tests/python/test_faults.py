@@ -221,3 +221,27 @@ def test_a_long_fallback_is_said_once_not_at_every_step(scan, caplog):
                 assert _said(caplog) == []  # 0.9 s: not yet
     said = _said(caplog)
     assert len(said) == 1 and said[0][0] == logging.WARNING and "for 1.0 s" in said[0][1]
+
+
+def test_a_crowd_of_tracks_beyond_the_cap_keeps_the_nearest(scan, room_walls, caplog):
+    # 10^5 tracks once took 12.6 s per cycle.
+    cfg = memnav.MemnavConfig.from_dict({"perception": {"mode": "external"}})
+    nav = memnav.Navigator(cfg)
+    here = memnav.pose_matrix(0.0, 0.0, 0.5, 0.0)
+    nav.update_tracks([], 0.0)
+    nav.update_scan(scan((0.0, 0.0), room_walls), here, 0.0)
+    nav.control((0.0, 0.0, 0.0), (0.0, 0.0), (2.0, 0.0), 0.0)
+    rng = np.random.default_rng(0)
+    crowd = [memnav.Track(i, rng.uniform(-500.0, 500.0, 2), (0.0, 0.0), 0.3) for i in range(100000)]
+    crowd[77777] = memnav.Track(77777, (1.5, 0.5), (0.0, 0.0), 0.3)  # one near the robot
+    cap = cfg.perception.max_tracks
+    with caplog.at_level(logging.INFO, logger="memnav.navigator"):
+        nav.update_tracks(crowd, 0.1)
+        nearest = nav.tracks
+        nav.update_tracks(crowd[:5], 0.2)
+    assert len(nearest) == cap and 77777 in {t.id for t in nearest}
+    ranges = sorted(np.hypot(*t.position) for t in crowd)  # the robot stood at the origin
+    assert max(np.hypot(*t.position) for t in nearest) == pytest.approx(ranges[cap - 1])
+    assert len(nav.tracks) == 5
+    said = _said(caplog)
+    assert [level for level, _ in said] == [logging.WARNING, logging.INFO] and "100000 tracks" in said[0][1]
