@@ -362,10 +362,11 @@ class Navigator:
         elif self._fallback_since is None:
             self._fallback_since = stamp
         lasted = stamp - self._fallback_since if self._fallback_since is not None else 0.0
-        self._conditions.update("fallback", lasted >= _FALLBACK_SAID_AFTER - _STAMP_TOLERANCE,
-                                f"no command has met the safety rows for {lasted:.1f} s: the robot drives the "
-                                f"{str(outcome).split('.')[-1].lower()} command",
-                                "a command meets the safety rows again")
+        on = lasted >= _FALLBACK_SAID_AFTER - _STAMP_TOLERANCE
+        # Worded only when said: this runs at every control call.
+        began = f"no command has met the safety rows for {lasted:.1f} s: the robot drives the " \
+                f"{str(outcome).split('.')[-1].lower()} command" if on else ""
+        self._conditions.update("fallback", on, began, "a command meets the safety rows again")
 
     def _stale_view(self, stamp: float) -> str | None:
         """Why the view at ``stamp`` [s] is too old to drive by, or None; logs the change
