@@ -199,24 +199,45 @@ void box_with_unseen_gap(OccupancyGrid& grid) {
   wall(grid, {6, -1}, {6, 1});
 }
 
-TEST(RoutePlanner, AShadowTheRobotWasNearIsAWallAndASeenDoorIsNot) {
-  auto make = [](bool gap_seen) {
+// Whether a fresh planner's route from `start` crosses a shadow: it costs five times what
+// the same route costs a planner without shadows (the cost factors of seen floor are at
+// most 1 + comfort_weight = 2 on these routes, a shadow's 50).
+bool crosses_shadow(const OccupancyGrid& grid, const Vec2& start, const Vec2& goal) {
+  RouteConfig optimistic;
+  optimistic.probe_radius = 0.0;
+  const Route seen = RoutePlanner(optimistic).plan(grid, start, goal, {});
+  const Route probed = RoutePlanner().plan(grid, start, goal, {});
+  EXPECT_TRUE(seen.found && probed.found) << "a shadow is costly, never a wall";
+  return probed.cost > 5.0 * seen.cost;
+}
+
+TEST(RoutePlanner, AShadowTheRobotWasNearIsCrossedOnlyWhereNoSeenWayLeadsOn) {
+  const Vec2 goal(2.4, 3);
+  auto make = [](bool gap_seen, bool door) {
     OccupancyGrid grid;
     box_with_unseen_gap(grid);
     if (gap_seen) observe_free(grid, 2.05, 0.9, 2.75, 3);
+    if (door) {  // a door seen open in the east wall, and seen floor from it round to the goal
+      observe_free(grid, 5.95, -0.45, 8, 0.45);
+      observe_free(grid, 6.1, -1, 8, 4);
+      observe_free(grid, 1.5, 1.8, 8, 4);
+    }
     return grid;
   };
-  const Vec2 goal(2.4, 3);
+  const OccupancyGrid hidden = make(false, true);
   RoutePlanner planner;
-  const OccupancyGrid hidden = make(false);
-  EXPECT_TRUE(planner.plan(hidden, {0, 0}, goal, {}).found) << "far from the gap: it may be a way out";
-  EXPECT_FALSE(planner.plan(hidden, {2.4, 0}, goal, {}).found) << "been within 1.5 m and not seen: a shadow";
-  EXPECT_FALSE(planner.plan(hidden, {0, 0}, goal, {}).found) << "the planner remembers where the robot was";
-  EXPECT_TRUE(planner.plan(make(true), {0, 0}, goal, {}).found) << "a door seen to be open stays open";
-  RouteConfig config;
-  config.probe_radius = 0.0;
-  RoutePlanner optimistic(config);
-  EXPECT_TRUE(optimistic.plan(hidden, {2.4, 0}, goal, {}).found);
+  const Route first = planner.plan(hidden, {0, 0}, goal, {});
+  ASSERT_TRUE(first.found);
+  EXPECT_LT(first.length, 5.0) << "far from the gap: it may be a way out, and the short one";
+  const Route near = planner.plan(hidden, {2.4, 0}, goal, {});
+  ASSERT_TRUE(near.found);
+  EXPECT_GT(near.length, 9.0) << "been within 1.5 m and not seen: a shadow, so the door";
+  EXPECT_GT(planner.plan(hidden, {0, 0}, goal, {}).length, 9.0) << "the planner remembers where the robot was";
+
+  const OccupancyGrid closed = make(false, false);
+  EXPECT_FALSE(crosses_shadow(closed, {0, 0}, goal));
+  EXPECT_TRUE(crosses_shadow(closed, {2.4, 0}, goal)) << "no other way: through the shadow, at its cost";
+  EXPECT_FALSE(crosses_shadow(make(true, false), {2.4, 0}, goal)) << "a door seen to be open stays open";
 }
 
 TEST(RoutePlanner, CellsNearerThanTheSensorCanProveAreNoShadows) {
@@ -236,9 +257,12 @@ TEST(RoutePlanner, CellsNearerThanTheSensorCanProveAreNoShadows) {
   // A goal just past the gap, 0.6 m from where the robot stands: it could not have seen
   // the gap or the goal from there, so both may still be open.
   const Vec2 goal(2.4, 1.1);
-  EXPECT_TRUE(RoutePlanner().plan(grid, {2.4, 0.5}, goal, {}).found);
+  EXPECT_FALSE(crosses_shadow(grid, {2.4, 0.5}, goal));
   // From 1.2 m below the gap it could have seen both: a shadow.
-  EXPECT_FALSE(RoutePlanner().plan(grid, {2.4, -0.2}, goal, {}).found);
+  EXPECT_TRUE(crosses_shadow(grid, {2.4, -0.2}, goal));
+  // And from 1.85 m: past the 1.5 m of probe_radius, but within it of the nearest cell
+  // the sensor proves free, as far as it sees the floor from there.
+  EXPECT_TRUE(crosses_shadow(grid, {2.4, -0.75}, goal));
 }
 
 TEST(RoutePlanner, RefusesANonFiniteOrTooFarPlanAndKeepsItsRoute) {

@@ -47,25 +47,28 @@ bool RoutePlanner::segment_clear(const Vec2& a, const Vec2& b, double floor) con
   return true;
 }
 
-void RoutePlanner::block_shadows(std::vector<std::uint8_t>& occupied, double blind) const {
+void RoutePlanner::mark_shadows(double blind) {
+  shadow_.assign(known_.size(), 0);
   if (config_.probe_radius <= 0.0 || visited_.empty()) return;
   const double reach = config_.probe_radius / config_.resolution;
   if (blind <= 0.0) {
     // Every visited position counts: one distance transform.
-    std::vector<std::uint8_t> visited(occupied.size(), 0);
+    std::vector<std::uint8_t> visited(known_.size(), 0);
     for (const Vec2& p : visited_) {
       const Eigen::Vector2i c = cell_of(p);
       if (in_raster(c.x(), c.y())) visited[index_of(c.x(), c.y())] = 1;
     }
     const std::vector<float> d2 = squared_distance_transform(visited, width_, height_);
-    for (std::size_t k = 0; k < occupied.size(); ++k) {
-      if (!known_[k] && d2[k] <= reach * reach) occupied[k] = 1;
+    for (std::size_t k = 0; k < known_.size(); ++k) {
+      if (!known_[k] && d2[k] <= reach * reach) shadow_[k] = 1;
     }
     return;
   }
-  // Only the annulus [blind, probe_radius] around each planning cell the robot stood in.
-  const int cells = static_cast<int>(std::ceil(reach));
-  const double inner2 = std::pow(blind / config_.resolution, 2);
+  // Only the annulus [blind, blind + probe_radius] around each planning cell the robot stood
+  // in: the sensor sees as far past the first cell it can prove free as it does from the floor.
+  const double inner = blind / config_.resolution, outer = inner + reach;
+  const int cells = static_cast<int>(std::ceil(outer));
+  const double inner2 = inner * inner;
   std::unordered_set<std::size_t> stood;
   for (const Vec2& p : visited_) {
     const Eigen::Vector2i c = cell_of(p);
@@ -73,9 +76,9 @@ void RoutePlanner::block_shadows(std::vector<std::uint8_t>& occupied, double bli
     for (int dy = -cells; dy <= cells; ++dy) {
       for (int dx = -cells; dx <= cells; ++dx) {
         const double d2 = static_cast<double>(dx * dx + dy * dy);
-        if (d2 > reach * reach || d2 < inner2 || !in_raster(c.x() + dx, c.y() + dy)) continue;
+        if (d2 > outer * outer || d2 < inner2 || !in_raster(c.x() + dx, c.y() + dy)) continue;
         const std::size_t k = index_of(c.x() + dx, c.y() + dy);
-        if (!known_[k]) occupied[k] = 1;
+        if (!known_[k]) shadow_[k] = 1;
       }
     }
   }
@@ -138,14 +141,18 @@ std::vector<std::uint8_t> RoutePlanner::build_raster(const OccupancyGrid& grid, 
       }
     }
   }
-  block_shadows(occupied, grid.nearest_proof());
-  const std::vector<float> d2 = squared_distance_transform(occupied, width_, height_);
-  clearance_.resize(cells);
-  for (std::size_t k = 0; k < cells; ++k) {
-    // Centre-to-centre distance less half a cell: the distance to the obstacle cell's side.
-    clearance_[k] = occupied[k] ? 0.0f : static_cast<float>(std::max(0.0, (std::sqrt(d2[k]) - 0.5) * res));
-  }
+  mark_shadows(grid.nearest_proof());
   return occupied;
+}
+
+void RoutePlanner::measure_clearance(const std::vector<std::uint8_t>& occupied) {
+  const std::vector<float> d2 = squared_distance_transform(occupied, width_, height_);
+  clearance_.resize(occupied.size());
+  for (std::size_t k = 0; k < occupied.size(); ++k) {
+    // Centre-to-centre distance less half a cell: the distance to the obstacle cell's side.
+    clearance_[k] =
+        occupied[k] ? 0.0f : static_cast<float>(std::max(0.0, (std::sqrt(d2[k]) - 0.5) * config_.resolution));
+  }
 }
 
 void RoutePlanner::search(std::vector<std::uint8_t>& occupied, const Vec2& start, const Vec2& goal) {
@@ -162,7 +169,8 @@ void RoutePlanner::search(std::vector<std::uint8_t>& occupied, const Vec2& start
           config_.comfort > 0.0 ? std::max(0.0, 1.0 - (c - free_floor()) / config_.comfort) : 0.0;
       f = 1.0 + config_.comfort_weight * short_of_comfort * short_of_comfort;
     }
-    return known_[k] ? f : f * config_.unknown_cost;
+    if (known_[k]) return f;
+    return f * config_.unknown_cost * (shadow_[k] ? config_.shadow_cost : 1.0);
   };
   const Eigen::Vector2i s = cell_of(start), g = cell_of(goal);
   const std::size_t s_k = index_of(s.x(), s.y());
@@ -237,8 +245,17 @@ const Route& RoutePlanner::plan(const OccupancyGrid& grid, const Vec2& start, co
   route_ = Route{};
   arc_.clear();
   remember_position(start);
-  std::vector<std::uint8_t> occupied = build_raster(grid, start, goal, tracks);
-  search(occupied, start, goal);
+  std::vector<std::uint8_t> walls = build_raster(grid, start, goal, tracks);
+  // Shadows are walls first; only where that leaves no way to the goal are they crossed, at
+  // shadow_cost per metre (the goal itself may lie in one: a corridor behind a seen wall).
+  std::vector<std::uint8_t> blocked = walls;
+  for (std::size_t k = 0; k < blocked.size(); ++k) blocked[k] |= shadow_[k];
+  measure_clearance(blocked);
+  search(blocked, start, goal);
+  if (!route_.found && blocked != walls) {
+    measure_clearance(walls);
+    search(walls, start, goal);
+  }
   route_.plan_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return route_;
 }

@@ -19,7 +19,8 @@
 // walls; the planner remembers where the robot has been (every plan's start) for this.
 // A door is seen to be free when the robot is near it, so it stays open. Only a position
 // from which the sensor could have proved the cell free counts: one at least the grid's
-// nearest_proof away (a LiDAR low on a tall robot cannot see the band's top beside itself).
+// nearest_proof away (a LiDAR low on a tall robot cannot see the band's top beside itself),
+// and the probe reaches probe_radius past that.
 
 #include <cstdint>
 #include <utility>
@@ -43,6 +44,7 @@ struct RouteConfig {
   double lookahead = 3.0;
   double person_clearance = 0.2;
   double probe_radius = 1.5;
+  double shadow_cost = 50.0;
   double max_extent = 400.0;
   static const Settings<RouteConfig>& settings();
   void validate() const;
@@ -68,8 +70,13 @@ inline const Settings<RouteConfig>& RouteConfig::settings() {
       .real(MEMNAV_MEMBER(RouteConfig, person_clearance), "m", Range().ge(0.0).le(2.0),
             "occupied cells this far beyond a track's radius are not walls")
       .real(MEMNAV_MEMBER(RouteConfig, probe_radius), "m", Range().ge(0.0).le(10.0),
-            "never-observed cells this close to where the robot has been (and no nearer than its sensor proves the "
-            "band free) count as wall: shadows it could not see into")
+            "never-observed cells this far past the nearest cell its sensor proves free (the grid's nearest_proof, 0 "
+            "without the column rule) from where the robot has been are shadows it could not see into "
+            "(route.shadow_cost)")
+      .real(MEMNAV_MEMBER(RouteConfig, shadow_cost), "", Range().ge(1.0).le(1e6),
+            "cost per metre through a shadow, where only a way through shadows leads to the goal: most are "
+            "walls the sensor could not see (behind a desk, under a table), so they are walls to every other "
+            "route, but one can hide the only way on (a corridor behind a wall the robot drove along)")
       .real(MEMNAV_MEMBER(RouteConfig, max_extent), "m", Range().gt(0.0).le(10000.0),
             "the largest side of the search raster (start, goal and explored area with the margin); a plan that "
             "needs more is refused: the goal is too far, or the pose wrong (the raster's memory grows with its "
@@ -117,14 +124,16 @@ class RoutePlanner {
   /// The corners [m] of the explored area, the start and the goal, with the margin.
   std::pair<Vec2, Vec2> raster_bounds(const OccupancyGrid& grid, const Vec2& start, const Vec2& goal) const;
   /// Sizes the raster to raster_bounds, aligned to the resolution; fills known_ and
-  /// clearance_; returns the wall cells (shadows included).
+  /// shadow_; returns the wall cells.
   std::vector<std::uint8_t> build_raster(const OccupancyGrid& grid, const Vec2& start, const Vec2& goal,
                                          const Tracks& tracks);
   /// A* from start to goal over the raster; fills route_ when the goal is reached.
   void search(std::vector<std::uint8_t>& occupied, const Vec2& start, const Vec2& goal);
-  /// Marks the never-observed cells between `blind` [m] and probe_radius from a visited
-  /// position.
-  void block_shadows(std::vector<std::uint8_t>& occupied, double blind) const;
+  /// Fills clearance_: each planning cell's distance to the nearest of `occupied` [m].
+  void measure_clearance(const std::vector<std::uint8_t>& occupied);
+  /// Marks in shadow_ the never-observed cells between `blind` and `blind` + probe_radius
+  /// [m] from a visited position.
+  void mark_shadows(double blind);
   void remember_position(const Vec2& position);
   /// Whether every planning cell the segment a -> b crosses has clearance >= floor.
   bool segment_clear(const Vec2& a, const Vec2& b, double floor) const;
@@ -137,6 +146,7 @@ class RoutePlanner {
   int width_ = 0, height_ = 0;
   std::vector<float> clearance_;       ///< [m]
   std::vector<std::uint8_t> known_;    ///< 1 when some grid cell inside was observed
+  std::vector<std::uint8_t> shadow_;   ///< 1 for a never-observed cell the robot could have seen (mark_shadows)
   std::vector<Vec2> visited_;          ///< plan starts, thinned to 2 cells apart [m]
   // Search scratch, reused.
   std::vector<double> g_;
