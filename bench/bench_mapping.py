@@ -59,9 +59,9 @@ def hospital_scans(n_scans: int, channels: int = 32, rays: int = 1024):
     return scans, sensors
 
 
-# The grid's two clearing rules: the defaults' planar rule, and the column rule of a robot 1 m
-# tall (bench/tall_robot.yaml).
-RULES = {"planar rule": {}, "column rule, 4 slabs to 1 m": {"z_max": 1.0, "z_slabs": 4}}
+# The grid's two clearing rules: the planar rule of a robot 0.5 m tall
+# (bench/short_robot.yaml), and the defaults' column rule, 4 slabs to 1 m.
+RULES = {"planar rule": {"z_max": 0.7, "z_slabs": 1}, "column rule, 4 slabs to 1 m": {}}
 
 
 def bench_integrate(repeats: int, scans: list, sensors: list, rule: str):

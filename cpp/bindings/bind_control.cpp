@@ -189,7 +189,7 @@ void bind_control(py::module_& m) {
 
   bind_settings<NominalConfig>(m, "NominalConfig");
 
-  bind_settings<GuidanceConfig>(m, "GuidanceConfig");
+  bind_settings<GuidanceConfig>(m, "GuidanceConfig").def_readwrite("toward_target", &GuidanceConfig::toward_target);
 
   py::enum_<Stage>(m, "Stage").value("NORMAL", Stage::Normal).value("NARROW", Stage::Narrow).value("DYNAMIC", Stage::Dynamic);
 

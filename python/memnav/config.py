@@ -133,9 +133,10 @@ def _py(section: str, key: str, default: Any, unit: str, doc: str, *, ge=None, g
 
 
 _PYTHON_SETTINGS = (
-    _py("robot", "height", 0.5, "m", "top of the robot's body: static geometry that starts below it can be hit, so "
-        "grid.z_max must reach it; the simulator collides the body over this height (bench/tall_robot.yaml: a body "
-        "up to the camera mount, 1 m, with the grid's column rule)", gt=0.0, le=10.0),
+    _py("robot", "height", 1.0, "m", "top of the robot's body, the camera mount: static geometry that starts below "
+        "it can be hit, so grid.z_max must reach it; the simulator collides the body over this height "
+        "(bench/short_robot.yaml: a 0.5 m body that drives under desk tops and shelves, on the planar grid)",
+        gt=0.0, le=10.0),
     _py("control", "controller", "mcbf", "", "the local controller the navigator runs (memnav.controllers): mcbf, "
         "the paper's stage-adaptive MCBF-QP on memnav's fields; dwa, the dynamic window approach as Nav2's DWB "
         "with its default critics on the remembered grid; ce-cbf, the circulation-embedded CBF-QP on a GP "
@@ -289,7 +290,8 @@ def _robot_diameter(robot) -> float:
 # C++ members that are no key of their own: they repeat another key.
 _COPIED_MEMBERS: dict[tuple[str, str], str] = {("RouteConfig", "robot_radius"): "robot.radius",
                                                 ("CeCbfConfig", "robot_radius"): "robot.radius",
-                                                ("CeCbfConfig", "dt"): "control.dt"}
+                                                ("CeCbfConfig", "dt"): "control.dt",
+                                                ("GuidanceConfig", "toward_target"): "route.enabled"}
 
 # Section name -> what it configures, in the order of the YAML and the docs table.
 _SECTIONS = {

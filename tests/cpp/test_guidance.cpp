@@ -76,5 +76,26 @@ TEST(Guidance, TheObstructingClusterIsTheNearestThatTheStraightWayPassesTooClose
   EXPECT_EQ(guidance.obstructing_field(fields, {12.0, 3.0}, {-6.0, 3.0}), -1);
 }
 
+TEST(Guidance, TowardARoutesWaypointPhiTakesTheWaypointsSideAndNoRolloutRuns) {
+  // Inside a 6 x 6 m room, 0.3 m off its south wall, waypoints along the wall either way.
+  FieldSet fields;
+  fields.add_gpdf(FieldKind::Environment, 0, box_outline({0.0, 0.0}, {6.0, 6.0}), 24.0, Vec2::Zero(), GpdfConfig{});
+  const Vec2 robot(3.0, 0.3);
+  GuidanceConfig route;
+  route.toward_target = true;
+  for (const Vec2& waypoint : {Vec2(0.8, 0.4), Vec2(5.2, 0.4), Vec2(1.5, 0.9)}) {
+    Guidance guidance(route);
+    const GuidanceResult g = guidance.compute(fields, robot, waypoint, false);
+    ASSERT_TRUE(g.defined) << "the straight way passes the wall too close";
+    EXPECT_GT(g.phi.dot(waypoint - robot), 0.0);
+    EXPECT_NEAR(std::abs(g.phi.x()), 1.0, 0.05) << "along the wall";
+    EXPECT_TRUE(g.rollout.empty());
+  }
+  // A waypoint straight through the wall (it never is one on a route): the rollouts decide.
+  EXPECT_FALSE(Guidance(route).compute(fields, robot, Vec2(3.0, -2.0), false).rollout.empty());
+  // The paper's guidance (the default) always rolls out.
+  EXPECT_FALSE(Guidance().compute(fields, robot, Vec2(0.8, 0.4), false).rollout.empty());
+}
+
 }  // namespace
 }  // namespace memnav

@@ -195,7 +195,9 @@ TEST(OccupancyGrid, VacateResetsTheCellsOfAPersonsSurfaceOutsideTheirDisc) {
   grid.integrate(single_point(surface.x(), surface.y()), sensor_pose({0, 0}), {});
   EXPECT_TRUE(grid.occupied(c.x(), c.y()));
   // The paper's reset takes the disc alone: the surface cell is left to the rays.
-  OccupancyGrid paper;
+  GridConfig disc_alone;
+  disc_alone.vacate_rim = false;
+  OccupancyGrid paper(disc_alone);
   for (int k = 0; k < 3; ++k) paper.integrate(single_point(surface.x(), surface.y()), sensor_pose({0, 0}), present);
   paper.integrate(single_point(5.0, -3.0), sensor_pose({0, 0}), {}, /*empty_beams_clear=*/false);
   EXPECT_TRUE(paper.occupied(c.x(), c.y()));
@@ -404,7 +406,7 @@ TEST(OccupancyGrid, BeamsNoRayCoveredClearNothingWhenAskedFor) {
   }
 }
 
-// The grid of a robot 1 m tall under the column rule (bench/tall_robot.yaml).
+// The grid of a robot 1 m tall under the column rule (the defaults, with `slabs` slabs).
 GridConfig tall_robot(int slabs = 4) {
   GridConfig config;
   config.z_max = 1.0;

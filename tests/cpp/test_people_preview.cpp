@@ -226,11 +226,15 @@ TEST(Evasion, TheControllerEvadesWhereAPersonsRowCannotBeMet) {
 TEST(Evasion, ASqueezeBetweenWallsIsLeftToTheLeastViolationCommand) {
   // The robot drives between two walls nearer than its margins; a person in the preview's
   // range stands still 4 m behind it and is not the trouble. (Without the rule, the evasion
-  // would drive on straight ahead, away from the person, which these rows allow.)
+  // would drive on straight ahead, away from the person, which these rows allow.) On the
+  // paper's GPDF distance, which reads the walls nearer than they are: on their clearance
+  // the narrow stage's zero margin leaves room between them.
   FieldSet fields;
   add_walls(fields, 0.27);
   fields.add_circle(Track{1, Vec2(-4.0, 0.0), Vec2(0.0, 0.0), 0.3});
-  const ControlOutput out = McbfController().step(UnicycleState{0.0, 0.0, 0.0}, Command{0.5, 0.0}, Vec2(8.0, 0.0),
+  ControllerConfig config;
+  config.barrier.distance = BarrierDistance::Field;
+  const ControlOutput out = McbfController(config).step(UnicycleState{0.0, 0.0, 0.0}, Command{0.5, 0.0}, Vec2(8.0, 0.0),
                                                   fields);
   ASSERT_EQ(out.solver_status, QpStatus::PrimalInfeasible);
   EXPECT_EQ(out.outcome, ControlOutcome::LeastViolation);

@@ -125,7 +125,7 @@ def test_beam_config_comes_from_the_grid():
 
 
 def test_the_grid_band_must_reach_the_robot_height():
-    with pytest.raises(ConfigError, match=r"grid.z_max \(0.7 m\) is below robot.height \(1.2 m\)"):
+    with pytest.raises(ConfigError, match=r"grid.z_max \(1 m\) is below robot.height \(1.2 m\)"):
         MemnavConfig().with_overrides({"robot.height": 1.2})
     assert MemnavConfig().with_overrides({"robot.height": 1.2, "grid.z_max": 1.3}).grid.z_max == 1.3
 
@@ -176,6 +176,7 @@ def test_defaults_yaml_parses_back_to_the_defaults(tmp_path):
 
 def test_controller_config_carries_every_setting_to_cpp():
     ours, theirs = MemnavConfig().controller_config(), _core.ControllerConfig()
+    theirs.guidance.toward_target = MemnavConfig().route.enabled  # a member that copies another key
 
     def same(a, b, path):
         for name in dir(b):
@@ -198,6 +199,9 @@ def test_controller_config_carries_every_setting_to_cpp():
     assert core.barrier.distance == _core.BarrierDistance.FIELD
     assert core.stages.narrow_gain == 3.0 and core.barrier.robot_radius == 0.3
     _core.McbfController(core)  # the C++ side accepts it
+    # The guidance takes the route's side where there is a route, the rollouts' where not.
+    assert MemnavConfig().controller_config().guidance.toward_target
+    assert not MemnavConfig().replace("route.enabled", False).controller_config().guidance.toward_target
 
 
 def test_scene_eps_defaults_to_the_robot_diameter():

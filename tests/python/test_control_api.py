@@ -11,7 +11,9 @@ from memnav.eval.control_scenarios import STATIC_SCENARIOS, polyline_fields
 def test_controller_from_config_matches_the_core_controller():
     fields = polyline_fields(STATIC_SCENARIOS["u_trap"].polylines)
     ours = memnav.Controller(memnav.MemnavConfig.from_dict({"control": {"use_modulation": True}}))
-    core = _core.McbfController(_core.ControllerConfig())
+    core_config = _core.ControllerConfig()
+    core_config.guidance.toward_target = True  # as memnav.config sets it while route.enabled
+    core = _core.McbfController(core_config)
     for x in np.linspace(0.0, 2.5, 6):
         a = ours.step((x, 0.1, 0.0), (0.5, 0.0), (8.0, 0.0), memnav.FieldSet(fields))
         b = core.step(_core.UnicycleState(x, 0.1, 0.0), _core.Command(0.5, 0.0), np.array([8.0, 0.0]), fields)

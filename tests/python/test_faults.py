@@ -161,16 +161,24 @@ def test_a_bad_track_is_refused_where_it_comes_in_naming_what_is_wrong(track, me
         memnav.geometry.as_tracks(np.array([row]))
 
 
+def _squeeze():
+    from memnav.eval.control_scenarios import polyline_fields
+    walls = [[(-3.0, -0.27), (8.0, -0.27)], [(-3.0, 0.27), (8.0, 0.27)]]
+    return walls, polyline_fields(walls)
+
+
 def test_an_infeasible_storm_never_drifts_the_robot_into_the_walls():
     # Between two walls nearer than its margins (0.02 m of clearance a side) no command meets
-    # the safety rows, step after step. The least-violation command holds the walls' rows
-    # first: the robot backs out along the corridor, within its limits, nearer to neither.
-    from memnav.eval.control_scenarios import min_clearance, polyline_fields
+    # the paper's rows on the GPDF distance, which reads the walls nearer than they are, step
+    # after step. The least-violation command holds the walls' rows first: the robot backs
+    # out along the corridor, within its limits, nearer to neither.
+    from memnav.eval.control_scenarios import min_clearance
     from memnav.sim.kinematic import run_kinematic
 
-    walls = [[(-3.0, -0.27), (8.0, -0.27)], [(-3.0, 0.27), (8.0, 0.27)]]
-    fields = polyline_fields(walls)
+    walls, fields = _squeeze()
     config = _core.ControllerConfig()
+    config.barrier.distance = _core.BarrierDistance.FIELD
+    config.barrier.stopping_rows = False
     ep = run_kinematic(_core.McbfController(config), (0.0, 0.0, 0.0), (6.0, 0.0), lambda t: fields, 8.0)
     infeasible = np.array([s == _core.QpStatus.PRIMAL_INFEASIBLE for s in ep.solver_statuses])
     assert infeasible[:90].all()  # a storm of at least 90 steps from the start
@@ -181,6 +189,19 @@ def test_an_infeasible_storm_never_drifts_the_robot_into_the_walls():
     assert np.all(np.abs(ep.commands[:, 0]) <= max(limits.v_max, -limits.v_min) + 1e-9)
     assert np.all(np.abs(ep.commands[:, 1]) <= limits.omega_max + 1e-9)
     assert np.all(np.abs(np.diff(ep.commands[:, 0])) <= limits.accel_max * config.dt + 1e-9)
+
+
+def test_the_same_squeeze_is_driven_through_on_the_clearance():
+    # With the default rows (the clearance, a lower bound on the true distance) the corridor,
+    # 0.04 m wider than the robot, is passable, and the robot drives it to the goal untouched.
+    from memnav.eval.control_scenarios import min_clearance
+    from memnav.sim.kinematic import run_kinematic
+
+    walls, fields = _squeeze()
+    ep = run_kinematic(_core.McbfController(_core.ControllerConfig()), (0.0, 0.0, 0.0), (6.0, 0.0),
+                       lambda t: fields, 8.0)
+    assert np.linalg.norm(ep.states[-1, :2] - (6.0, 0.0)) < 0.3
+    assert min_clearance(ep, walls) > 0.27 - _core.ControllerConfig().barrier.robot_radius - 0.01
 
 
 def _said(caplog):

@@ -10,8 +10,8 @@ from memnav.sim import RasterLidar
 from memnav.sim.scenarios import load_world
 
 
-# The planar rule of the defaults, and the column rule of a robot 1 m tall (bench/tall_robot.yaml).
-RULES = {"planar": {}, "column": {"z_max": 1.0, "z_slabs": 4}}
+# The planar rule of a robot 0.5 m tall (bench/short_robot.yaml), and the defaults' column rule.
+RULES = {"planar": {"z_max": 0.7, "z_slabs": 1}, "column": {}}
 
 
 @pytest.mark.parametrize("rule", RULES)

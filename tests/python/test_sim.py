@@ -44,9 +44,9 @@ def short(timeout, **sim):
     return MemnavConfig.from_dict({"sim": {"timeout": timeout, **sim}})
 
 
-def tall():
-    """bench/tall_robot.yaml: a 1 m robot, the grid's column rule, barriers on the clearance."""
-    return MemnavConfig.from_yaml(Path(__file__).parents[2] / "bench" / "tall_robot.yaml")
+def low():
+    """bench/short_robot.yaml: a 0.5 m robot that drives under desk tops and shelf bodies."""
+    return MemnavConfig.from_yaml(Path(__file__).parents[2] / "bench" / "short_robot.yaml")
 
 
 def test_builtin_worlds_load_from_the_package(hospital):
@@ -132,11 +132,11 @@ def test_the_runner_puts_people_on_legs_when_asked(hospital):
 
 def test_the_body_is_hit_over_its_whole_height():
     # Under a warehouse shelf, between its post frames: the body starts 0.735 m up, so a robot
-    # 0.5 m tall passes beneath it and one 1 m tall (bench/tall_robot.yaml) is inside it.
+    # 0.5 m tall (bench/short_robot.yaml) passes beneath it and the default, 1 m tall, is inside it.
     world = SimWorld.builtin("warehouse")
     under_shelf = (5.235, -1.245)
-    assert world.clearance(under_shelf, 0.5) > MemnavConfig().robot.radius
-    assert world.clearance(under_shelf, tall().robot.height) < 0.0 and tall().robot.height == 1.0
+    assert world.clearance(under_shelf, low().robot.height) > MemnavConfig().robot.radius and low().robot.height == 0.5
+    assert world.clearance(under_shelf, MemnavConfig().robot.height) < 0.0 and MemnavConfig().robot.height == 1.0
 
 
 def test_a_wall_contact_ends_the_episode(hospital, monkeypatch):
@@ -288,9 +288,9 @@ def test_static_sanity_memnav_reaches_the_goal_without_people(world_name, scenar
 
 @pytest.mark.slow
 def test_a_robot_1_m_tall_keeps_off_the_desks_of_h2(hospital):
-    # bench/tall_robot.yaml: the body up to the camera mount, the grid's column rule. The
-    # 0.5 m robot's way through H2 passes under geometry a 1 m body would hit (0.19 m deep).
-    ep = run_episode(hospital, "H2", people=False, perception="sim-truth", config=tall().replace("sim.timeout", 120.0))
+    # The default body, up to the camera mount, and the grid's column rule. The 0.5 m robot's
+    # way through H2 passes under geometry a 1 m body would hit (0.19 m deep).
+    ep = run_episode(hospital, "H2", people=False, perception="sim-truth", config=short(120.0))
     m = ep.metrics
     assert m["success"] and m["static_collisions"] == 0, f"stopped at {ep.states[-1].round(2)}"
     assert ep.clearance.min() > 0.0  # over the whole 1 m body
@@ -303,7 +303,7 @@ def test_a_robot_1_m_tall_drives_the_warehouse_aisles():
     # side for its 0.5 m width; the body is collided over its whole height. With that little
     # room one run in ten grazes a shelf (by a millimetre, on which run depends on the CPU's
     # vector width: the loop is chaotic), so the claim is over seeds 0-4 of both.
-    world, config = SimWorld.builtin("warehouse"), tall().replace("sim.timeout", 120.0)
+    world, config = SimWorld.builtin("warehouse"), short(120.0)
     ends = {(scenario, seed): run_episode(world, scenario, seed=seed, people=False, perception="sim-truth",
                                           config=config).metrics["end"]
             for scenario in ("W1", "W2") for seed in range(5)}

@@ -17,6 +17,9 @@ constexpr int kCorrections = 2;         // Newton steps back onto the isoline pe
 constexpr double kMinStep = 0.02;       // rollout step on the shortest boundaries [m]
 constexpr int kLeafSamples = 4;         // pieces of the segment this short are sampled, not bounded
 constexpr double kBoundRoundoff = 1e-9; // a bound this close to the clearance is not trusted [m]
+// toward_target: the target's side of the tangent counts where the direction to the target
+// is at least this far from the obstacle's normal (sin 6 degrees).
+constexpr double kTargetSide = 0.1;
 
 }  // namespace
 
@@ -156,6 +159,14 @@ GuidanceResult Guidance::compute(const FieldSet& fields, const Vec2& robot, cons
   // It is rolled out first, as the likely winner; the other stops once it has lost.
   const Vec2 n0 = f.normal(out.start);
   const Vec2 tangent(-n0.y(), n0.x());
+  const double side = tangent.dot((goal - out.start).normalized());
+  if (config_.toward_target && std::abs(side) >= kTargetSide) {
+    out.defined = true;
+    out.phi = (side > 0.0 ? 1.0 : -1.0) * tangent.normalized();
+    previous_phi_ = out.phi;
+    has_previous_ = true;
+    return out;
+  }
   const double kept = has_previous_ && tangent.dot(previous_phi_) < 0.0 ? -1.0 : 1.0;
   const double weight[2] = {has_previous_ ? 1.0 - config_.hysteresis : 1.0, 1.0};
   const Rollout lead = roll_out(f, out.start, level, kept, out.beta, steps, goal, std::numeric_limits<double>::infinity());

@@ -20,7 +20,7 @@
 // The log-GPDF underestimates by 0.1-0.15 m at 0.25-0.5 m from a wall, and by up to L ln 2
 // more between two walls of one cluster, where its gradient also shrinks toward zero: with
 // it a 0.91 m aisle has no safe point for a robot of 0.25 m radius.
-// Stopping rows (beyond the paper, `control.stopping_rows`, off by default) add, for each
+// Stopping rows (beyond the paper, `control.stopping_rows`; mcbf and cbf run without) add, for each
 // environment field, the barrier of the point where the robot would come to rest if it
 // braked now along its heading (stopping_rows below): the first-order rows above bound
 // the rate at which the robot closes on the distance of now, and a robot driving fast at
@@ -41,12 +41,12 @@ enum class BarrierDistance { Field, Clearance };
 
 struct BarrierConfig {
   BarrierForm form = BarrierForm::HeadingBounded;  // docs/control.md; mcbf and cbf take heading_augmented
-  BarrierDistance distance = BarrierDistance::Field;
+  BarrierDistance distance = BarrierDistance::Clearance;  // mcbf and cbf take the paper's field
   double robot_radius = 0.25;
   double lookahead = 0.2;
   double heading_weight = 0.05;
   double sensing_range = 3.0;
-  bool stopping_rows = false;  // docs/control.md: they cost more goals than they saved walls
+  bool stopping_rows = true;  // mcbf and cbf take the paper's rows alone
   static const Settings<BarrierConfig>& settings();
   void validate() const { settings().check(*this); }
 };
@@ -74,7 +74,7 @@ inline const Settings<BarrierConfig>& BarrierConfig::settings() {
             "fields farther than this give no CBF row")
       .flag(MEMNAV_MEMBER(BarrierConfig, stopping_rows),
             "one more hard row per environment field: the barrier at the point where the robot would stop, "
-            "braking along its heading (false: the paper's rows alone; the default, docs/control.md)")
+            "braking along its heading (false: the paper's rows alone, docs/control.md)")
       .as("control", "stopping_rows");
   return table;
 }

@@ -8,6 +8,14 @@
 // of length beta or in steps of max_step where those would be longer, accumulating
 // beta * |x - goal|; phi is the first direction of the cheaper rollout, last cycle's
 // direction counting (1 - hysteresis) of its cost.
+//
+// Toward a route's waypoint (toward_target, which memnav.config sets from route.enabled)
+// the route has already chosen the way round: phi is the tangent direction on the
+// waypoint's side, which the route planner sees in a straight line, and no rollout runs.
+// Local rollouts scored by the distance to the waypoint can choose the other way round a
+// room's outline, and then the guidance row turns the robot away from its route at a door.
+// Only where the waypoint lies within about 6 degrees of the obstacle's normal do the
+// rollouts decide.
 
 #include <vector>
 
@@ -25,6 +33,7 @@ struct GuidanceConfig {
   double hysteresis = 0.15;
   int projection_steps = 8;
   double narrow_level = 0.0;
+  bool toward_target = false;  ///< the target is a route's waypoint: memnav.config sets it from route.enabled
   static const Settings<GuidanceConfig>& settings();
   void validate() const { settings().check(*this); }
 };
@@ -59,7 +68,7 @@ struct GuidanceResult {
   int field_index = -1;      ///< FieldSet entry giving h^phi
   Vec2 start = Vec2::Zero(); ///< where the rollouts start (robot, or its projection)
   double beta = 0.0;         ///< step size [m]
-  std::vector<Vec2> rollout; ///< the chosen rollout, for display
+  std::vector<Vec2> rollout; ///< the chosen rollout, for display (empty where toward_target chose)
   double cost[2] = {0.0, 0.0};  ///< C of the rollouts along +tangent and -tangent; the loser's up to where it lost
 };
 

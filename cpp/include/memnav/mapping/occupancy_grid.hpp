@@ -44,12 +44,12 @@ struct GridConfig {
   // How a scan becomes beams.
   int num_beams = 720;
   double z_min = 0.1;
-  double z_max = 0.7;
-  int z_slabs = 1;
+  double z_max = 1.0;
+  int z_slabs = 4;
   double min_range = 0.2;
   double max_range = 10.0;
   int min_scan_points = 30;
-  bool vacate_rim = false;
+  bool vacate_rim = true;
 
   BeamScanConfig beam_config() const {
     return {num_beams, z_min, z_max, z_slabs, min_range, max_range, min_scan_points};

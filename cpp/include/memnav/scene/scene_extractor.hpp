@@ -22,7 +22,7 @@ struct SceneConfig {
   int n_s = 200;
   double jitter_sigma = 0.01;
   std::uint64_t seed = 0;
-  bool fill_pockets = false;
+  bool fill_pockets = true;
 
   static const Settings<SceneConfig>& settings();
   /// Throws std::invalid_argument naming the first bad key, its value and the allowed range.

@@ -15,7 +15,7 @@ namespace memnav {
 struct LidarConfig {
   int channels = 16;
   double elevation_min = -0.2618;  // -15 deg
-  double elevation_max = 0.2618;
+  double elevation_max = 0.7854;  // +45 deg
   int horizontal_rays = 1024;
   double max_range = 30.0;
   double min_range = 0.1;
@@ -34,8 +34,9 @@ inline const Settings<LidarConfig>& LidarConfig::settings() {
       .real(MEMNAV_MEMBER(LidarConfig, elevation_min), "rad", Range().ge(-1.5).le(1.5), "lowest ring",
             "<= sim.lidar_elevation_max")
       .real(MEMNAV_MEMBER(LidarConfig, elevation_max), "rad", Range().ge(-1.5).le(1.5),
-            "highest ring (bench/tall_robot.yaml: +45 degrees, as robot LiDARs with a wide upward field have, "
-            "Livox Mid-360: -7 to +52 degrees, so that a shelf body 0.735 m up is seen from 0.24 m, not 0.88 m)")
+            "highest ring: +45 degrees, as robot LiDARs with a wide upward field have (Livox Mid-360: -7 to +52 "
+            "degrees), so that a shelf body 0.735 m up is seen from 0.24 m, not from 0.88 m as at +15 degrees "
+            "(a VLP-16's, bench/short_robot.yaml)")
       .integer(MEMNAV_MEMBER(LidarConfig, horizontal_rays), "", Range().ge(1).le(16384),
                "LiDAR bearings per ring over 360 degrees")
       .as("sim", "lidar_rays")
