@@ -16,7 +16,8 @@
 // trap: a stretch of wall the LiDAR cannot see (behind a chair, under a desk) looks like
 // a way out that the robot never gets to observe, so it circles in front of it. Cells
 // still unknown although the robot has been within probe_radius of them are therefore
-// walls; the planner remembers where the robot has been (every plan's start) for this.
+// walls, unless only a way through them leads to the goal (a second search crosses them at
+// shadow_cost); the planner remembers where the robot has been (every plan's start) for this.
 // A door is seen to be free when the robot is near it, so it stays open. Only a position
 // from which the sensor could have proved the cell free counts: one at least the grid's
 // nearest_proof away (a LiDAR low on a tall robot cannot see the band's top beside itself),
