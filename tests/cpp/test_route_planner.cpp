@@ -240,6 +240,31 @@ TEST(RoutePlanner, AShadowTheRobotWasNearIsCrossedOnlyWhereNoSeenWayLeadsOn) {
   EXPECT_FALSE(crosses_shadow(make(true, false), {2.4, 0}, goal)) << "a door seen to be open stays open";
 }
 
+TEST(RoutePlanner, UnprovenOpenFloorFarFromAnyWallIsNoShadow) {
+  // Open floor seen free but for a 1 m band across it that no scan proved (under the column
+  // rule, where the upward rings return nothing), 1 m beside every place the robot stood
+  // (x = 0, y in [-20, 20]); no wall near.
+  auto floor_with_band = [](bool wall_beside) {
+    OccupancyGrid grid;
+    observe_free(grid, -4, -20, 8, 20);
+    for (int cy = grid.cell_of({1.0, -20.0}).y(); cy <= grid.cell_of({2.0, 20.0}).y(); ++cy) {
+      for (int cx = grid.cell_of({1.0, -20.0}).x(); cx <= grid.cell_of({2.0, 20.0}).x(); ++cx) {
+        grid.set_logodds(cx, cy, static_cast<float>(grid.config().l_init));
+      }
+    }
+    if (wall_beside) wall(grid, {1.6, -20}, {1.6, 20});  // a wall through the band
+    return grid;
+  };
+  auto crossing_cost = [](const OccupancyGrid& grid, const Vec2& goal) {
+    RoutePlanner planner;
+    for (double y = -20.0; y <= 20.0; y += 0.5) planner.plan(grid, {0.0, y}, {-3.0, y}, {});
+    return planner.plan(grid, {0.0, 0.0}, goal, {}).cost;
+  };
+  EXPECT_LT(crossing_cost(floor_with_band(false), {5.0, 0.0}), 6.0) << "straight across: no shadow";
+  // Beside a wall, the band's cells within two robot radii of it are shadows.
+  EXPECT_GT(crossing_cost(floor_with_band(true), {1.3, 0.0}), 10.0) << "the goal in a shadow, 1.3 m off";
+}
+
 TEST(RoutePlanner, CellsNearerThanTheSensorCanProveAreNoShadows) {
   // The same box, in a grid whose scans prove the band free only from 0.65 m
   // out (floor returns of a LiDAR 0.5 m up, far away from the box) under the column rule.

@@ -47,10 +47,18 @@ bool RoutePlanner::segment_clear(const Vec2& a, const Vec2& b, double floor) con
   return true;
 }
 
-void RoutePlanner::mark_shadows(double blind) {
+void RoutePlanner::mark_shadows(const std::vector<std::uint8_t>& walls, double blind) {
   shadow_.assign(known_.size(), 0);
   if (config_.probe_radius <= 0.0 || visited_.empty()) return;
   const double reach = config_.probe_radius / config_.resolution;
+  // Only beside a seen wall: a gap in it up to twice the robot's width lies within this of
+  // its ends. Farther out an unseen cell is floor the sensor did not prove (open space under
+  // the column rule, where the upward rings return nothing), not a wall it could not see.
+  const std::vector<float> to_wall = squared_distance_transform(walls, width_, height_);
+  const double beside = std::pow(2.0 * config_.robot_radius / config_.resolution, 2);
+  auto shadow = [&](std::size_t k) {
+    if (!known_[k] && to_wall[k] <= beside) shadow_[k] = 1;
+  };
   if (blind <= 0.0) {
     // Every visited position counts: one distance transform.
     std::vector<std::uint8_t> visited(known_.size(), 0);
@@ -60,7 +68,7 @@ void RoutePlanner::mark_shadows(double blind) {
     }
     const std::vector<float> d2 = squared_distance_transform(visited, width_, height_);
     for (std::size_t k = 0; k < known_.size(); ++k) {
-      if (!known_[k] && d2[k] <= reach * reach) shadow_[k] = 1;
+      if (d2[k] <= reach * reach) shadow(k);
     }
     return;
   }
@@ -78,7 +86,7 @@ void RoutePlanner::mark_shadows(double blind) {
         const double d2 = static_cast<double>(dx * dx + dy * dy);
         if (d2 > outer * outer || d2 < inner2 || !in_raster(c.x() + dx, c.y() + dy)) continue;
         const std::size_t k = index_of(c.x() + dx, c.y() + dy);
-        if (!known_[k]) shadow_[k] = 1;
+        shadow(k);
       }
     }
   }
@@ -141,7 +149,7 @@ std::vector<std::uint8_t> RoutePlanner::build_raster(const OccupancyGrid& grid, 
       }
     }
   }
-  mark_shadows(grid.nearest_proof());
+  mark_shadows(occupied, grid.nearest_proof());
   return occupied;
 }
 

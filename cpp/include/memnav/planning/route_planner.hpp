@@ -18,6 +18,8 @@
 // still unknown although the robot has been within probe_radius of them are therefore
 // walls, unless only a way through them leads to the goal (a second search crosses them at
 // shadow_cost); the planner remembers where the robot has been (every plan's start) for this.
+// Only cells within two robot radii of a seen wall are shadows: an unseen stretch of a wall
+// lies beside its seen parts, and unproven open floor far from any wall is no wall.
 // A door is seen to be free when the robot is near it, so it stays open. Only a position
 // from which the sensor could have proved the cell free counts: one at least the grid's
 // nearest_proof away (a LiDAR low on a tall robot cannot see the band's top beside itself),
@@ -133,8 +135,8 @@ class RoutePlanner {
   /// Fills clearance_: each planning cell's distance to the nearest of `occupied` [m].
   void measure_clearance(const std::vector<std::uint8_t>& occupied);
   /// Marks in shadow_ the never-observed cells between `blind` and `blind` + probe_radius
-  /// [m] from a visited position.
-  void mark_shadows(double blind);
+  /// [m] from a visited position and within 2 robot_radius of one of `walls`.
+  void mark_shadows(const std::vector<std::uint8_t>& walls, double blind);
   void remember_position(const Vec2& position);
   /// Whether every planning cell the segment a -> b crosses has clearance >= floor.
   bool segment_clear(const Vec2& a, const Vec2& b, double floor) const;
