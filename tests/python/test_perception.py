@@ -235,7 +235,7 @@ def test_perception_variants_are_scored_on_the_episodes_own_sensor_data():
     # A variant with the navigator's own settings sees the same scans and masks, so it
     # scores exactly as the navigator's perception; one that demands a whole candidate in a
     # mask (tau 1) keeps fewer people; sim-truth has no perception to compare with.
-    config = MemnavConfig().replace("sim.timeout", 4.0)
+    config = MemnavConfig().replace("sim.timeout", 6.0)
     ep = run_episode(SimWorld.builtin("hospital"), "H6", perception="fusion", config=config,
                      perception_variants={"same": config, "strict": config.replace("perception.tau", 1.0)})
     own, variants = ep.metrics["detection"], ep.metrics["detection_variants"]
