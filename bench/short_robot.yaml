@@ -10,7 +10,7 @@ robot:
 grid:
   z_max: 0.7
   z_slabs: 1
-  vacate_rim: false
+  vacate_margin: 0.0
 scene:
   fill_pockets: false
 control:

@@ -63,6 +63,7 @@ void bind_mapping(py::module_& m) {
       .def_readonly("non_finite", &ScanStats::non_finite)
       .def_readonly("out_of_band", &ScanStats::out_of_band)
       .def_readonly("too_close", &ScanStats::too_close)
+      .def_readonly("no_return", &ScanStats::no_return)
       .def_readonly("used", &ScanStats::used)
       .def_readonly("beams_hit", &ScanStats::beams_hit)
       .def_readonly("beams_clear", &ScanStats::beams_clear)

@@ -33,8 +33,10 @@ inline double ray_box(const Vec3& o, const Vec3& d, const Box& box) {
 
 /// One return per ray from `sensor` (world frame) for `bearings` bearings on each ring of
 /// `elevations` [rad]: the nearest box or the floor (z = 0), within `max_range` along the ray.
+/// With `no_returns` a ray that meets nothing comes as a point at max_range along it, as
+/// drivers report their range_max; otherwise it is left out.
 inline PointsXYZ box_scan(const Vec3& sensor, const std::vector<Box>& boxes, const std::vector<double>& elevations,
-                          int bearings = 1440, double max_range = 30.0) {
+                          int bearings = 1440, double max_range = 30.0, bool no_returns = false) {
   std::vector<Vec3> hits;
   for (const double e : elevations) {
     for (int k = 0; k < bearings; ++k) {
@@ -42,7 +44,11 @@ inline PointsXYZ box_scan(const Vec3& sensor, const std::vector<Box>& boxes, con
       const Vec3 d(std::cos(e) * std::cos(a), std::cos(e) * std::sin(a), std::sin(e));
       double t = d.z() < 0.0 ? -sensor.z() / d.z() : std::numeric_limits<double>::infinity();
       for (const Box& b : boxes) t = std::min(t, ray_box(sensor, d, b));
-      if (t <= max_range) hits.push_back(t * d);
+      if (t <= max_range) {
+        hits.push_back(t * d);
+      } else if (no_returns) {
+        hits.push_back(max_range * d);
+      }
     }
   }
   PointsXYZ points(static_cast<Eigen::Index>(hits.size()), 3);

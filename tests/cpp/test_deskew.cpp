@@ -61,7 +61,7 @@ TEST(Deskew, AWallSweptWhileTurningLandsWhereItIs) {
     auto world_x = [&](const PointsXYZ& p) {
       return end.position.x() + std::cos(end.yaw) * p(i, 0) - std::sin(end.yaw) * p(i, 1);
     };
-    if (world_x(fixed) < 1.0) continue;
+    if (world_x(fixed) < 1.0 || s.kind[static_cast<std::size_t>(i)] == HitKind::Nothing) continue;
     fixed_error = std::max(fixed_error, std::abs(world_x(fixed) - 3.0));
     raw_error = std::max(raw_error, std::abs(world_x(s.points) - 3.0));
     ++wall;

@@ -12,6 +12,9 @@ Prism box(double x0, double y0, double x1, double y1, double z_min, double z_max
   return Prism{{{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}, z_min, z_max};
 }
 
+// Whether point i of `s` is a return, not a ray that saw nothing.
+bool returned(const LidarScan& s, Eigen::Index i) { return s.kind[static_cast<std::size_t>(i)] != HitKind::Nothing; }
+
 LidarConfig flat_ring(int rays) {
   LidarConfig c;
   c.channels = 1;
@@ -29,6 +32,7 @@ TEST(Lidar, WallAtAKnownDistanceAndAngle) {
   const LidarScan s = lidar.scan(world, {}, Vec2(0.0, 0.0), 0.0, rng);
   ASSERT_GT(s.points.rows(), 100);
   for (Eigen::Index i = 0; i < s.points.rows(); ++i) {
+    if (!returned(s, i)) continue;
     const double bearing = std::atan2(s.points(i, 1), s.points(i, 0));
     if (std::abs(bearing) > 1.2) continue;  // the wall's ends are 10 m out
     EXPECT_EQ(s.kind[static_cast<std::size_t>(i)], HitKind::Static);
@@ -129,7 +133,7 @@ TEST(Lidar, DropoutGrowsWithTheSquareOfTheRange) {
   const LidarScan full = all.scan(world, {}, Vec2::Zero(), 0.0, rng_all);
   auto count = [](const LidarScan& s, double x_sign) {
     int n = 0;
-    for (Eigen::Index i = 0; i < s.points.rows(); ++i) n += s.points(i, 0) * x_sign > 0.0;
+    for (Eigen::Index i = 0; i < s.points.rows(); ++i) n += returned(s, i) && s.points(i, 0) * x_sign > 0.0;
     return n;
   };
   const double near_kept = static_cast<double>(count(lossy, 1.0)) / count(full, 1.0);
@@ -138,6 +142,44 @@ TEST(Lidar, DropoutGrowsWithTheSquareOfTheRange) {
   const double far_expected = 1.0 - (0.1 + 0.5 * std::pow(25.0 / 30.0, 2));
   EXPECT_NEAR(near_kept, near_expected, 0.05);  // ~1100 and ~650 rays: a few standard deviations
   EXPECT_NEAR(far_kept, far_expected, 0.06);
+}
+
+TEST(Lidar, RaysThatSeeNothingComeAtMaxRangeAlongTheRayUnlessLeftOut) {
+  // A wall in front (x = 5) and nothing elsewhere; rings at -10, +10 and +40 degrees, 1 m up.
+  const PolygonWorld world({box(5.0, -1.0, 5.2, 1.0, 0.0, 3.0)});
+  LidarConfig c;
+  c.channels = 3;
+  c.elevation_min = -0.1745;
+  c.elevation_max = 0.6981;
+  c.horizontal_rays = 360;
+  c.range_noise = 0.0;
+  c.mount_height = 1.0;
+  Rng rng(2);
+  const LidarScan s = Lidar(c).scan(world, {}, Vec2::Zero(), 0.0, rng);
+  int nothing = 0;
+  for (Eigen::Index i = 0; i < s.points.rows(); ++i) {
+    if (returned(s, i)) continue;
+    ++nothing;
+    EXPECT_NEAR(s.points.row(i).norm(), c.max_range, 1e-9);
+    EXPECT_GT(s.points(i, 2), 0.0);  // the downward ring always meets the floor
+    EXPECT_EQ(s.object[static_cast<std::size_t>(i)], -1);
+  }
+  // The two upward rings see the sky at every bearing but where the wall stands.
+  EXPECT_GT(nothing, 2 * 360 - 2 * 30);
+  EXPECT_LT(nothing, 2 * 360);
+  EXPECT_EQ(s.points.rows(), 3 * 360);
+  // A return lost to dropout is reported as nothing too.
+  c.dropout_near = c.dropout_far = 1.0;
+  Rng lossy_rng(2);
+  const LidarScan lossy = Lidar(c).scan(world, {}, Vec2::Zero(), 0.0, lossy_rng);
+  EXPECT_EQ(lossy.points.rows(), 3 * 360);
+  for (Eigen::Index i = 0; i < lossy.points.rows(); ++i) EXPECT_FALSE(returned(lossy, i));
+  // Left out, only the returns remain.
+  c.dropout_near = c.dropout_far = 0.0;
+  c.no_return_points = false;
+  Rng left_out_rng(2);
+  const LidarScan left_out = Lidar(c).scan(world, {}, Vec2::Zero(), 0.0, left_out_rng);
+  EXPECT_EQ(left_out.points.rows(), 3 * 360 - nothing);
 }
 
 TEST(Lidar, RangeNoiseGrowsWithRangeAsSet) {
@@ -151,6 +193,7 @@ TEST(Lidar, RangeNoiseGrowsWithRangeAsSet) {
   double sum = 0.0, sum2 = 0.0;
   int n = 0;
   for (Eigen::Index i = 0; i < s.points.rows(); ++i) {
+    if (!returned(s, i)) continue;
     const double bearing = std::atan2(s.points(i, 1), s.points(i, 0));
     const double error = s.points.row(i).norm() - 20.0 / std::cos(bearing);
     sum += error;
@@ -185,7 +228,7 @@ TEST(Lidar, ASweepAtRestIsTheInstantScanAndAMovingOneTimesItsBearings) {
     ASSERT_LT(t, 0.1);
     const double yaw = 0.2 * t / 0.1;
     const double world_x = std::cos(yaw) * swept.points(i, 0) - std::sin(yaw) * swept.points(i, 1);
-    if (world_x > 0.0) EXPECT_NEAR(world_x, 3.0, 1e-9);
+    if (world_x > 0.0 && returned(swept, i)) EXPECT_NEAR(world_x, 3.0, 1e-9);
   }
   // A person walking across the line of sight is where its velocity puts it at the ray's time.
   const std::vector<Cylinder> person{Cylinder{Vec2(2.0, 0.0), 0.3, 1.7, 1}};
@@ -193,6 +236,7 @@ TEST(Lidar, ASweepAtRestIsTheInstantScanAndAMovingOneTimesItsBearings) {
   const LidarScan walking =
       Lidar(flat_ring(720)).sweep(PolygonWorld({}), person, {Vec2(0.0, 10.0)}, {Pose2{}}, 0.1, p);
   for (Eigen::Index i = 0; i < walking.points.rows(); ++i) {
+    if (!returned(walking, i)) continue;
     const double y = 10.0 * (walking.time[static_cast<std::size_t>(i)] - 0.1);
     EXPECT_NEAR((walking.points.row(i).head<2>().transpose() - Vec2(2.0, y)).norm(), 0.3, 1e-9);
   }

@@ -59,7 +59,9 @@ TEST(OccupancyGrid, ReturnsAtMaxRangeAreNoReturnsAndClearTheWay) {
   EXPECT_EQ(stats.cells_occupied, 0u);
   EXPECT_EQ(stats.scan.beams_hit, 0u);
   EXPECT_GT(stats.cells_free, 1000u);
-  const Eigen::Vector2i mid = grid.cell_of({5.0, 0.02});
+  EXPECT_EQ(stats.scan.no_return, 720u);
+  // They clear along their beam's centre, 0.5 degrees up.
+  const Eigen::Vector2i mid = grid.cell_of(5.0 * Vec2(std::cos(M_PI / 360.0), std::sin(M_PI / 360.0)));
   EXPECT_FLOAT_EQ(grid.logodds(mid.x(), mid.y()), config.l_free);
   // A return 5 cm inside max_range is a return.
   const double a = 0.5 * M_PI / 180.0;
@@ -159,48 +161,67 @@ TEST(OccupancyGrid, VacateResetsAStandingPersonAtOnceRayTracingAloneDoesNot) {
   EXPECT_FLOAT_EQ(with_tracks.logodds(near_side.x(), near_side.y()), with_tracks.config().l_min);
 }
 
-TEST(OccupancyGrid, VacateResetsTheCellsOfAPersonsSurfaceOutsideTheirDisc) {
-  // A return on the edge of a person's disc lies in a cell whose centre can be outside the
-  // disc. Under the column rule nothing near the robot clears it again, so the vacate reset
-  // takes every cell the disc reaches into; those of the rim lose only their occupancy, so
-  // that a wall there comes back at its next return.
-  const Vec2 person(2.0, 0.3);
+TEST(OccupancyGrid, VacateResetsTheCellsAPersonsReturnsMarkedOutsideTheirDisc) {
+  // A person 4.5 m ahead, tracked 6 cm off (the track's error): the returns off their near
+  // surface land outside the track's disc. Under the column rule the rays prove nothing free
+  // that far, so only the vacate reset can take those cells back; those of the rim lose
+  // only their occupancy, so that a wall there comes back at its next return.
+  const Vec2 person(4.52, 0.01), track_at = person + Vec2(0.06, 0.0);
   const double radius = 0.3;
-  OccupancyGrid probe;
-  const double res = probe.config().resolution;
-  Vec2 surface = person;
-  for (int k = 0; k < 90; ++k) {  // a surface point whose cell centre lies outside the disc
-    const double a = M_PI + k * M_PI / 180.0;
-    const Vec2 p = person + radius * Vec2(std::cos(a), std::sin(a));
-    const Eigen::Vector2i c = probe.cell_of(p);
-    if ((Vec2((c.x() + 0.5) * res, (c.y() + 0.5) * res) - person).norm() > radius + 0.01) {
-      surface = p;
-      break;
-    }
-  }
-  ASSERT_NE(surface, person);
-  GridConfig config;
-  config.vacate_rim = true;
+  const Vec2 surface = person - Vec2(radius, 0.0);
+  const Tracks present = {Track{1, track_at, {0, 0}, radius}};
+  GridConfig config;  // the column rule, and a margin of 0.15 m
+  ASSERT_GT(config.z_slabs, 1);
   OccupancyGrid grid(config);
-  const Tracks present = {Track{1, person, {0, 0}, radius}};
-  for (int k = 0; k < 3; ++k) grid.integrate(single_point(surface.x(), surface.y()), sensor_pose({0, 0}), present);
+  // A wall cell that will lie in the rim, on the far side, and that no return marks while
+  // the person is there. The person was tracked before they came to it.
+  const Eigen::Vector2i wall = grid.cell_of(track_at + Vec2(0.0, radius + 0.1));
+  grid.set_logodds(wall.x(), wall.y(), 3.0f);
+  grid.integrate(single_point(5.0, -3.0), sensor_pose({0, 0}), {Track{1, track_at - Vec2(0.0, 1.0), {0, 0}, radius}},
+                 /*empty_beams_clear=*/false);
+  // Scans of that one return, whose other beams, which no ray covered, do not clear.
+  for (int k = 0; k < 3; ++k) {
+    grid.integrate(single_point(surface.x(), surface.y()), sensor_pose({0, 0}), present, /*empty_beams_clear=*/false);
+  }
   const Eigen::Vector2i c = grid.cell_of(surface);
+  ASSERT_GT((Vec2((c.x() + 0.5) * config.resolution, (c.y() + 0.5) * config.resolution) - track_at).norm(), radius);
   ASSERT_TRUE(grid.occupied(c.x(), c.y()));
-  // The person has gone; a scan of one return (whose other beams, which no ray covered, do
-  // not clear: the rim cell is left to the reset).
+  // The person has gone; a scan of one return elsewhere.
   grid.integrate(single_point(5.0, -3.0), sensor_pose({0, 0}), {}, /*empty_beams_clear=*/false);
   EXPECT_FALSE(grid.occupied(c.x(), c.y()));
-  EXPECT_FLOAT_EQ(grid.logodds(c.x(), c.y()), grid.config().l_init);
-  // Had it been a wall beside the person, one return marks it again.
+  EXPECT_FLOAT_EQ(grid.logodds(c.x(), c.y()), config.l_init);
+  EXPECT_FLOAT_EQ(grid.logodds(wall.x(), wall.y()), 3.0f);  // no return of the person's marked it
+  // Had the surface cell been a wall beside the person, one return marks it again.
   grid.integrate(single_point(surface.x(), surface.y()), sensor_pose({0, 0}), {});
   EXPECT_TRUE(grid.occupied(c.x(), c.y()));
-  // The paper's reset takes the disc alone: the surface cell is left to the rays.
+  // The paper's reset takes the disc alone: the surface cell stays a wall.
   GridConfig disc_alone;
-  disc_alone.vacate_rim = false;
+  disc_alone.vacate_margin = 0.0;
   OccupancyGrid paper(disc_alone);
   for (int k = 0; k < 3; ++k) paper.integrate(single_point(surface.x(), surface.y()), sensor_pose({0, 0}), present);
   paper.integrate(single_point(5.0, -3.0), sensor_pose({0, 0}), {}, /*empty_beams_clear=*/false);
   EXPECT_TRUE(paper.occupied(c.x(), c.y()));
+}
+
+TEST(OccupancyGrid, TheCellsMarkedBeforeATrackIsPublishedAreTakenBackWithIt) {
+  // The tracker publishes a person from their second detection: the first scan marks their
+  // surface without a track. The person then walks away from the robot, 4.5 m off, where
+  // the column rule proves nothing free, and their new track's rim holds that cell.
+  const double radius = 0.3;
+  const Vec2 first(4.52, 0.01), surface = first - Vec2(radius, 0.0);
+  OccupancyGrid grid;
+  grid.integrate(single_point(surface.x(), surface.y()), sensor_pose({0, 0}), {}, /*empty_beams_clear=*/false);
+  grid.integrate(single_point(surface.x(), surface.y()), sensor_pose({0, 0}), {}, false);
+  const Eigen::Vector2i c = grid.cell_of(surface);
+  ASSERT_TRUE(grid.occupied(c.x(), c.y()));
+  const Vec2 later = first + Vec2(0.1, 0.0);  // a scan later the cell lies in the new track's rim
+  ASSERT_GT((grid.cell_center(c.x(), c.y()) - later).norm(), radius);
+  ASSERT_LT((grid.cell_center(c.x(), c.y()) - later).norm(), radius + grid.config().vacate_margin);
+  grid.integrate(single_point(5.0, -3.0), sensor_pose({0, 0}), {Track{7, later, {1.0, 0.0}, radius}}, false);
+  grid.integrate(single_point(5.0, -3.0), sensor_pose({0, 0}), {Track{7, later + Vec2(1.0, 0.0), {1.0, 0.0}, radius}},
+                 false);
+  EXPECT_FALSE(grid.occupied(c.x(), c.y()));
+  EXPECT_FLOAT_EQ(grid.logodds(c.x(), c.y()), grid.config().l_init);
 }
 
 TEST(OccupancyGrid, HitInAJustVacatedCellCountsFromLinit) {
@@ -449,6 +470,43 @@ TEST(OccupancyGrid, AShelfBoardSeenFromBelowIsKept) {
     // Beside the board, open floor the rays saw at every height is cleared.
     const Eigen::Vector2i open = grid.cell_of({2.5, 2.0});
     EXPECT_LT(grid.logodds(open.x(), open.y()), 0.0f) << slabs << " slabs";
+  }
+}
+
+TEST(OccupancyGrid, APersonsRemnantInOpenSpaceIsClearedByTheRaysThatSawNothing) {
+  // A person without a track marks their front (x = 1.5). Then they are gone. A wall 4 m
+  // behind the robot, as other people do, makes some ray of every scan cross the band's top
+  // slab, so the column rule asks each beam for a ray across it: over open floor only a
+  // ray that saw nothing gives one.
+  const test::Box person{{1.5, -0.15, 0.0}, {1.8, 0.15, 1.7}};
+  const test::Box wall_behind{{-4.1, -5.0, 0.0}, {-4.0, 5.0, 2.5}};
+  const Vec3 sensor(0.0, 0.01, 0.5);
+  for (const bool no_returns : {true, false}) {
+    const GridConfig config = tall_robot();
+    OccupancyGrid grid(config);
+    // Rays that saw nothing at the grid's max_range: the level rings' reach the band there.
+    auto scan = [&](const std::vector<test::Box>& boxes) {
+      return test::box_scan(sensor, boxes, sixteen_rings(), 1440, config.max_range, no_returns);
+    };
+    for (int k = 0; k < 3; ++k) grid.integrate(scan({person, wall_behind}), pose_at(sensor), {});
+    const Eigen::Vector2i face = grid.cell_of({1.52, 0.01});
+    ASSERT_TRUE(grid.occupied(face.x(), face.y())) << no_returns;
+    IntegrateStats stats;
+    for (int k = 0; k < 10; ++k) stats = grid.integrate(scan({wall_behind}), pose_at(sensor), {});
+    ASSERT_GT(stats.cells_occupied, 0u);  // the wall behind
+    EXPECT_EQ(grid.occupied(face.x(), face.y()), !no_returns) << no_returns;
+    if (no_returns) {
+      EXPECT_LT(grid.logodds(face.x(), face.y()), 0.0f);
+      EXPECT_GT(stats.scan.no_return, 0u);
+      // They mark nothing: no cell short of the wall behind is occupied, none at max_range
+      // where the level rings' points lie in the band.
+      int occupied = 0;
+      const Eigen::Vector2i lo = grid.cell_of({-3.9, -config.max_range}), hi = grid.cell_of({config.max_range, config.max_range});
+      for (int cy = lo.y(); cy <= hi.y(); ++cy) {
+        for (int cx = lo.x(); cx <= hi.x(); ++cx) occupied += grid.occupied(cx, cy);
+      }
+      EXPECT_EQ(occupied, 0);
+    }
   }
 }
 

@@ -27,19 +27,21 @@ def turning_sweep(omega=2.0, v=0.5, steps=3):
     return scan, Sweep(np.asarray(scan.time), start, 0.0), end
 
 
-def wall_error(points, end_pose):
-    """Largest distance [m] of the returns that hit the wall's face from the plane x = 3."""
+def wall_error(points, end_pose, kind):
+    """Largest distance [m] of the returns (``kind`` per point) that hit the wall's face
+    from the plane x = 3."""
     world = points @ end_pose[:3, :3].T + end_pose[:3, 3]
-    on_wall = (world[:, 0] > 2.0) & (world[:, 2] > 0.05)  # off the floor
+    returned = np.asarray(kind) != int(_core.HitKind.NOTHING)
+    on_wall = (world[:, 0] > 2.0) & (world[:, 2] > 0.05) & returned  # off the floor
     assert on_wall.sum() > 1000
     return np.abs(world[on_wall, 0] - 3.0).max()
 
 
 def test_a_wall_seen_while_turning_at_2_rad_s_lands_within_2_cm_of_where_it_is():
     scan, sweep, end = turning_sweep()
-    assert wall_error(deskewed(scan.points, end, PERIOD, sweep), end) < 0.02
+    assert wall_error(deskewed(scan.points, end, PERIOD, sweep), end, scan.kind) < 0.02
     # Taken as one instant at the sweep's end, the same returns lie up to metres off.
-    assert wall_error(scan.points, end) > 0.3
+    assert wall_error(scan.points, end, scan.kind) > 0.3
 
 
 def test_the_navigator_maps_the_de_skewed_wall():

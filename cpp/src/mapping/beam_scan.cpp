@@ -131,7 +131,7 @@ class SlabCrossings {
 // that the compiler vectorises.
 struct PointChunk {
   static constexpr std::size_t kSize = 512;
-  float x[kSize], y[kSize], z[kSize], r2[kSize], range[kSize];
+  float x[kSize], y[kSize], z[kSize], r2[kSize], range[kSize], ray[kSize];  // range: planar; ray: along it
   int bin[kSize];
   bool finite[kSize];
 };
@@ -168,8 +168,10 @@ void transform_chunk(const Scalar* xyz, std::size_t m, std::size_t stride, const
     c.y[j] = wy;
     const float dx = wx - tx, dy = wy - ty;
     const float r2 = dx * dx + dy * dy;
+    const float dz = c.z[j] - tz;
     c.r2[j] = r2;
     c.range[j] = std::sqrt(r2);
+    c.ray[j] = std::sqrt(r2 + dz * dz);
     const int bin = static_cast<int>((fast_atan2(dy, dx) + pi) * bins_per_rad);
     c.bin[j] = std::min(std::max(bin, 0), last_bin);  // atan2 == pi exactly gives num_beams
     c.finite[j] = finite;
@@ -186,6 +188,7 @@ class PointBinner {
         z_min_(static_cast<float>(config.z_min)),
         z_max_(static_cast<float>(config.z_max)),
         min_range2_(static_cast<float>(config.min_range * config.min_range)),
+        max_range_(config.max_range),
         per_slab_(static_cast<float>(config.z_slabs / (config.z_max - config.z_min))),
         column_rule_(config.z_slabs > 1),
         bin_every_point_(column_rule_ || find_unseen),
@@ -205,14 +208,22 @@ class PointBinner {
     const bool beyond_min = r2 >= min_range2_;
     stats.seeing += beyond_min;
     stats.covering += !beyond_min;
+    const int bin = c.bin[j];
+    Beam& beam = scan_.beams[static_cast<std::size_t>(bin)];
+    if (!within_max_range(c.ray[j], max_range_)) {
+      // A ray that saw nothing to max_range: the sensor looked into its beam, and the ray
+      // crossed the band's slabs on its way.
+      ++stats.no_return;
+      beam.seen = true;
+      if (column_rule_) crossings_.add_ray(bin, c.range[j], wz);
+      return;
+    }
     const bool in_band = wz >= z_min_ && wz <= z_max_;
     // Points outside the band still cross it on their way (the floor's, the ceiling's).
     if (!in_band && !bin_every_point_) {
       ++stats.out_of_band;
       return;
     }
-    const int bin = c.bin[j];
-    Beam& beam = scan_.beams[static_cast<std::size_t>(bin)];
     beam.seen = true;
     // Nearer than min_range is the robot itself: its rays prove nothing.
     if (column_rule_ && beyond_min) crossings_.add_ray(bin, c.range[j], wz);
@@ -245,13 +256,15 @@ class PointBinner {
  private:
   const BeamScanConfig& config_;
   BeamScan& scan_;
-  float z_min_, z_max_, min_range2_, per_slab_;
+  float z_min_, z_max_, min_range2_;
+  double max_range_;
+  float per_slab_;
   bool column_rule_, bin_every_point_;
   SlabCrossings crossings_;
 };
 
 // Each beam's range from squared to planar [m], and the beams counted by what they saw.
-void finish_beams(BeamScan& scan, const BeamScanConfig& config, bool find_unseen) {
+void finish_beams(BeamScan& scan, bool find_unseen) {
   ScanStats& stats = scan.stats;
   for (Beam& beam : scan.beams) {
     if (!beam.has_return()) {
@@ -265,11 +278,7 @@ void finish_beams(BeamScan& scan, const BeamScanConfig& config, bool find_unseen
       continue;
     }
     beam.range = std::sqrt(beam.range);
-    if (within_max_range(beam.range, config.max_range)) {
-      ++stats.beams_hit;
-    } else {
-      ++stats.beams_clear;
-    }
+    ++stats.beams_hit;
   }
 }
 
@@ -298,7 +307,7 @@ BeamScan project_to_beams(const Scalar* xyz, std::size_t n, std::size_t stride,
   scan.stats.blinded = st.seeing < static_cast<std::size_t>(config.min_scan_points) &&
                        (st.covering > st.seeing || st.seeing + st.covering == 0);
   binner.finish();
-  finish_beams(scan, config, find_unseen);
+  finish_beams(scan, find_unseen);
   return scan;
 }
 

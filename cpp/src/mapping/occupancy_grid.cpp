@@ -87,9 +87,9 @@ OccupancyGrid::TrackCells OccupancyGrid::track_cells(const Tracks& tracks) const
       throw std::invalid_argument("track " + std::to_string(track.id) +
                                   ": position and radius must be finite and radius >= 0");
     }
-    // The rim: cells the disc reaches into without covering their centre. A return on the
-    // person's surface can lie in one, up to res / sqrt(2) from the disc.
-    const double reach = track.radius + (config_.vacate_rim ? res * M_SQRT1_2 : 0.0);
+    // The rim: cells whose centre lies within vacate_margin of the disc, where the returns
+    // off the person's surface land that the track's disc misses.
+    const double reach = track.radius + config_.vacate_margin;
     const Eigen::Vector2i lo = cell_of(track.position.array() - reach);
     const Eigen::Vector2i hi = cell_of(track.position.array() + reach);
     const double r2 = track.radius * track.radius;
@@ -136,13 +136,48 @@ std::size_t OccupancyGrid::update_tracks(const Tracks& tracks) {
     Tile* tile = find_tile(floor_div_tile(cx), floor_div_tile(cy));
     if (tile == nullptr) continue;
     float& l = (*tile)[cell_index(cx, cy)];
-    // The disc's cells were the person's (the paper's reset to l_min). A rim cell may hold a
-    // wall the person brushed: it only loses its occupancy, and its next return restores it.
-    l = std::binary_search(track_cells_.disc.begin(), track_cells_.disc.end(), key) ? l_min : std::min(l, l_init);
+    if (std::binary_search(track_cells_.disc.begin(), track_cells_.disc.end(), key)) {
+      l = l_min;  // the disc's cells were the person's (the paper's reset)
+    } else if (std::binary_search(person_marks_.begin(), person_marks_.end(), key)) {
+      // A rim cell a return marked may hold a wall the person brushed: it only loses its
+      // occupancy, and its next return restores it.
+      l = std::min(l, l_init);
+    } else {
+      continue;
+    }
     ++reset;
   }
+  std::vector<std::uint64_t> still_covered;
+  std::set_intersection(person_marks_.begin(), person_marks_.end(), covered_now.begin(), covered_now.end(),
+                        std::back_inserter(still_covered));
+  person_marks_ = std::move(still_covered);
   track_cells_ = std::move(now);
+  adopt_marks_of_new_tracks(tracks);
   return reset;
+}
+
+void OccupancyGrid::adopt_marks_of_new_tracks(const Tracks& tracks) {
+  // A tracker publishes a person a scan or more after it first saw them: the cells those
+  // scans marked around a new track are the person's too.
+  Tracks born;
+  std::vector<int> ids;
+  for (const Track& track : tracks) {
+    if (!std::binary_search(track_ids_.begin(), track_ids_.end(), track.id)) born.push_back(track);
+    ids.push_back(track.id);
+  }
+  std::sort(ids.begin(), ids.end());
+  track_ids_ = std::move(ids);
+  if (born.empty()) return;
+  const TrackCells cells = track_cells(born);
+  for (const auto* keys : {&cells.disc, &cells.rim}) {
+    for (const std::uint64_t key : *keys) {
+      const int cx = static_cast<int>(static_cast<std::uint32_t>(key >> 32));
+      const int cy = static_cast<int>(static_cast<std::uint32_t>(key & 0xffffffffULL));
+      if (occupied(cx, cy)) person_marks_.push_back(key);
+    }
+  }
+  std::sort(person_marks_.begin(), person_marks_.end());
+  person_marks_.erase(std::unique(person_marks_.begin(), person_marks_.end()), person_marks_.end());
 }
 
 IntegrateStats OccupancyGrid::integrate(const Eigen::Ref<const PointsXYZ>& points,
@@ -208,7 +243,7 @@ void OccupancyGrid::trace_beams(const BeamScan& scan, const Eigen::Vector2i& sen
     // ray went (unseen, when asked for).
     const bool unseen = scan.unseen_found && !beam.seen;
     if (!beam.has_return() && (beam.blocked || scan.stats.blinded || unseen)) continue;
-    const bool hit = beam.has_return() && within_max_range(beam.range, config_.max_range);
+    const bool hit = beam.has_return();
     const bool proves = !scan.column_rule() || scan.clear_begin[i + 1] > scan.clear_begin[i];
     if (scan.column_rule() && proves && beam.seen) {
       nearest_proof = std::min(nearest_proof, scan.clear[scan.clear_begin[i]].lo);
@@ -240,7 +275,7 @@ void OccupancyGrid::trace_beam(const BeamScan& scan, std::size_t i, bool hit, co
   // Each slab's own nearest return is a return too (the beam's nearest is one of them).
   for (int k = 0; k < scan.slabs && !scan.slab_hits.empty(); ++k) {
     const SlabHit& h = scan.slab_hit(i, k);
-    if (within_max_range(h.range, config_.max_range)) {
+    if (h.range < Beam::kNoReturn) {
       const Eigen::Vector2i c = cell_of(Vec2(h.x, h.y));
       mark(win, c.x(), c.y(), kHit);
     }
@@ -250,10 +285,9 @@ void OccupancyGrid::trace_beam(const BeamScan& scan, std::size_t i, bool hit, co
 Vec2 OccupancyGrid::beam_end(const BeamScan& scan, std::size_t i, bool hit) const {
   const Beam& beam = scan.beams[i];
   if (hit) return Vec2(beam.end_x, beam.end_y);
-  // Clear along the far return's own bearing, as far as the beam proved the band free.
+  // Clear along the beam's centre, as far as the beam proved the band free.
   double reach = config_.max_range;
   if (scan.column_rule()) reach = std::min(reach, static_cast<double>(scan.clear[scan.clear_begin[i + 1] - 1].hi));
-  if (beam.has_return()) return scan.origin + (Vec2(beam.end_x, beam.end_y) - scan.origin) * (reach / beam.range);
   return scan.origin + reach * beam_directions_[i];
 }
 
@@ -283,6 +317,7 @@ void OccupancyGrid::apply_marks(ScanWindow win, IntegrateStats& stats) {
       if (vacated_this_cycle(cx, cy)) l = l_init;
       l = clamp(l + l_occ);
       ++stats.cells_occupied;
+      if (track_cells_.covers(cell_key(cx, cy))) person_marks_.push_back(cell_key(cx, cy));
     } else {
       l = clamp(l + l_free);
       ++stats.cells_free;
@@ -290,6 +325,8 @@ void OccupancyGrid::apply_marks(ScanWindow win, IntegrateStats& stats) {
     m = kUntouched;
   }
   touched_.clear();
+  std::sort(person_marks_.begin(), person_marks_.end());
+  person_marks_.erase(std::unique(person_marks_.begin(), person_marks_.end()), person_marks_.end());
 }
 
 bool OccupancyGrid::vacated_this_cycle(int cx, int cy) const {
@@ -354,6 +391,8 @@ void OccupancyGrid::clear() {
   nearest_proof_ = 0.0;
   tiles_.clear();
   track_cells_ = TrackCells{};
+  track_ids_.clear();
+  person_marks_.clear();
   vacated_now_.clear();
 }
 

@@ -87,15 +87,24 @@ void Lidar::cast_bearing(const PolygonWorld& world, const std::vector<Cylinder>&
                  sin_yaw * bearing_cos_[j] + cos_yaw * bearing_sin_[j]);
   cast_fan(world, people, pose.position, config_.mount_height, dir, tan_elevation_, horizontal_max_, hits);
   for (std::size_t c = 0; c < tan_elevation_.size(); ++c) {
-    if (hits[c].kind == HitKind::Nothing) continue;
-    double range = hits[c].horizontal / cos_elevation_[c];
-    const double sigma = config_.range_noise + config_.range_noise_per_m * range;
-    if (sigma > 0.0) range += sigma * rng.normal();
-    if (range < config_.min_range || range > config_.max_range || dropped(range, rng)) continue;
+    HitKind kind = hits[c].kind;
+    double range = config_.max_range;
+    if (kind != HitKind::Nothing) {
+      range = hits[c].horizontal / cos_elevation_[c];
+      const double sigma = config_.range_noise + config_.range_noise_per_m * range;
+      if (sigma > 0.0) range += sigma * rng.normal();
+      // Nearer than min_range the sensor sees nothing, not even that it saw nothing.
+      if (range < config_.min_range) continue;
+      if (range > config_.max_range || dropped(range, rng)) kind = HitKind::Nothing;
+    }
+    if (kind == HitKind::Nothing) {
+      if (!config_.no_return_points) continue;
+      range = config_.max_range;
+    }
     const double horizontal = range * cos_elevation_[c];
     points.emplace_back(horizontal * bearing_cos_[j], horizontal * bearing_sin_[j], range * sin_elevation_[c]);
-    out.kind.push_back(hits[c].kind);
-    out.object.push_back(hits[c].object);
+    out.kind.push_back(kind);
+    out.object.push_back(kind == HitKind::Nothing ? -1 : hits[c].object);
     out.time.push_back(time);
   }
 }

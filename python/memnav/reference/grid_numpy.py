@@ -30,7 +30,9 @@ class NumpyGrid:
         r = np.hypot(d[:, 0], d[:, 1])
         n = cfg.num_beams
         beam = np.clip(((np.arctan2(d[:, 1], d[:, 0]) + np.pi) / (2 * np.pi / n)).astype(int), 0, n - 1)
-        in_band = (world[:, 2] >= cfg.z_min) & (world[:, 2] <= cfg.z_max)
+        # A point at max_range along its ray, or beyond, is a ray that returned nothing.
+        returned = np.linalg.norm(world - origin, axis=1) < cfg.max_range - 1e-3
+        in_band = (world[:, 2] >= cfg.z_min) & (world[:, 2] <= cfg.z_max) & returned
         far = r >= cfg.min_range
         returns = in_band & far
         blocked = np.zeros(n, bool)
@@ -47,11 +49,11 @@ class NumpyGrid:
             i = nearest.get(b)
             if i is None and (blocked[b] or blinded):
                 continue
-            is_hit = i is not None and _within_max_range(r[i], cfg)
+            is_hit = i is not None
             if not is_hit and not proven[b]:
                 continue
             reach = min(cfg.max_range, proven[b][-1][1]) if proven[b] else cfg.max_range
-            cells, end = self._trace(b, i, is_hit, world, d, origin[:2], reach)
+            cells, end = self._trace(b, i, is_hit, world, origin[:2], reach)
             centre = (cells + 0.5) * cfg.resolution - origin[:2]
             s = np.hypot(centre[:, 0], centre[:, 1])
             clear = np.zeros(len(cells), bool)
@@ -64,7 +66,7 @@ class NumpyGrid:
             hit.extend(slab_hits.get(b, []))
         self._apply(free, hit)
 
-    def _trace(self, b, i, is_hit, world, d, origin, reach):
+    def _trace(self, b, i, is_hit, world, origin, reach):
         """The cells from the sensor to beam ``b``'s end, in order, and its end cell."""
         from skimage.draw import line
 
@@ -72,7 +74,7 @@ class NumpyGrid:
         if is_hit:
             end = world[i, :2]
         else:
-            bearing = np.arctan2(d[i, 1], d[i, 0]) if i is not None else -np.pi + (b + 0.5) * 2 * np.pi / self.config.num_beams
+            bearing = -np.pi + (b + 0.5) * 2 * np.pi / self.config.num_beams
             end = origin + reach * np.array([np.cos(bearing), np.sin(bearing)])
         sx, sy = np.floor(origin / res).astype(int)
         ex, ey = np.floor(end / res).astype(int)
@@ -93,12 +95,6 @@ class NumpyGrid:
             self.cells[iy, ix] = np.clip(self.cells[iy, ix] + delta, cfg.l_min, cfg.l_max)
 
 
-def _within_max_range(r: float, cfg: GridConfig) -> bool:
-    """A return marks its cell only nearer than max_range: one at max_range (to 1 mm, a
-    driver's range_max for no return) or beyond only clears."""
-    return r < cfg.max_range - 1e-3
-
-
 def _nearest_per_beam(beam: np.ndarray, r: np.ndarray, index: np.ndarray) -> dict:
     """Beam -> index (into the scan) of its nearest return."""
     order = np.lexsort((r, beam))
@@ -107,15 +103,14 @@ def _nearest_per_beam(beam: np.ndarray, r: np.ndarray, index: np.ndarray) -> dic
 
 
 def _slab_hits(cfg: GridConfig, world: np.ndarray, r: np.ndarray, beam: np.ndarray) -> dict:
-    """Beam -> the cells of its nearest return in each height slab, within max_range (the
-    column rule; none under the planar rule)."""
+    """Beam -> the cells of its nearest return in each height slab (the column rule; none
+    under the planar rule)."""
     if cfg.z_slabs == 1:
         return {}
     slab = np.minimum(cfg.z_slabs - 1, ((world[:, 2] - cfg.z_min) * cfg.z_slabs / (cfg.z_max - cfg.z_min)).astype(int))
     out: dict = {}
     for k in _nearest_per_beam(beam * cfg.z_slabs + slab, r, np.arange(len(r))).values():
-        if _within_max_range(r[k], cfg):
-            out.setdefault(int(beam[k]), []).append(tuple(np.floor(world[k, :2] / cfg.resolution).astype(int)))
+        out.setdefault(int(beam[k]), []).append(tuple(np.floor(world[k, :2] / cfg.resolution).astype(int)))
     return out
 
 

@@ -87,11 +87,13 @@ def _visible_people(scan, ids: list, centres: list, cfg: MemnavConfig, position:
 
 
 def _world_hits(scan, position: np.ndarray, yaw: float) -> np.ndarray:
-    """The scan's returns off the floor, (M, 2) in the world frame [m], for the animation."""
+    """The scan's returns off the floor, (M, 2) in the world frame [m], for the animation
+    (rays that returned nothing left out)."""
     c, s = math.cos(yaw), math.sin(yaw)
     p = scan.points
+    kind = np.asarray(scan.kind)
     return np.stack([position[0] + c * p[:, 0] - s * p[:, 1], position[1] + s * p[:, 0] + c * p[:, 1]], 1)[
-        np.asarray(scan.kind) != int(_core.HitKind.FLOOR)]
+        (kind != int(_core.HitKind.FLOOR)) & (kind != int(_core.HitKind.NOTHING))]
 
 
 def _median_p99(ms: list) -> dict:

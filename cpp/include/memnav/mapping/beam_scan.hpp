@@ -40,13 +40,17 @@ struct ScanStats {
   std::size_t out_of_band = 0;    ///< outside [z_min, z_max] in the world frame
   std::size_t too_close = 0;      ///< planar range below min_range
   std::size_t used = 0;           ///< binned into a beam
+  /// At max_range or beyond along their ray: no return (see within_max_range), only a ray
+  /// that crossed the band's slabs.
+  std::size_t no_return = 0;
   std::size_t beams_hit = 0;      ///< beams with a return within max_range
-  std::size_t beams_clear = 0;    ///< beams with no return, or only beyond max_range
+  std::size_t beams_clear = 0;    ///< beams with no return within max_range
   std::size_t beams_blocked = 0;  ///< beams with only returns nearer than min_range: they clear nothing
   /// Beams into which no point fell at any height, counted when asked for (see
   /// project_to_beams): no ray covered them, so they clear nothing.
   std::size_t beams_unseen = 0;
-  /// Returns at any height at least min_range away, in the band or not (the floor counts).
+  /// Points at any height at least min_range away, in the band or not (the floor counts),
+  /// no returns at max_range included: the sensor looked past its own body.
   std::size_t seeing = 0;
   /// Returns at any height nearer than min_range: the robot's own body, or something that
   /// covers the sensor.
@@ -58,9 +62,9 @@ struct ScanStats {
   bool blinded = false;
 };
 
-/// Nearest return of one beam, in the world xy plane.
+/// Nearest return of one beam within max_range, in the world xy plane.
 struct Beam {
-  float range = 0.0f;  ///< planar distance from the sensor [m]; +inf when no return
+  float range = 0.0f;  ///< planar distance from the sensor [m]; kNoReturn when none
   float end_x = 0.0f;  ///< world x of the return [m] (undefined when no return)
   float end_y = 0.0f;  ///< world y of the return [m]
   /// Something in the height band nearer than min_range: the sensor is blocked (a person
@@ -72,9 +76,11 @@ struct Beam {
   static constexpr float kNoReturn = 3.0e38f;
 };
 
-/// Whether a return at planar `range` [m] marks its cell: only nearer than `max_range`.
-/// One at max_range (to 1 mm) is how a driver reports that the beam saw nothing (its
-/// range_max); like one beyond it, it only clears the way.
+/// Whether a point `range` [m] from the sensor along its ray is a return: only nearer than
+/// `max_range`. A point at max_range (to 1 mm) is how a driver reports a ray that saw
+/// nothing (its range_max); like one beyond it, its ray only crosses the band. Along the
+/// ray, not in the plane: a ring a degree above level that saw nothing reaches the band's
+/// top only at max_range, where its planar range falls short of max_range.
 inline bool within_max_range(float range, double max_range) { return range < max_range - 1e-3; }
 
 /// Planar ranges lo <= s < hi from the sensor [m].

@@ -49,7 +49,7 @@ struct GridConfig {
   double min_range = 0.2;
   double max_range = 10.0;
   int min_scan_points = 30;
-  bool vacate_rim = true;
+  double vacate_margin = 0.15;
 
   BeamScanConfig beam_config() const {
     return {num_beams, z_min, z_max, z_slabs, min_range, max_range, min_scan_points};
@@ -80,10 +80,12 @@ inline const Settings<GridConfig>& GridConfig::settings() {
       .integer(MEMNAV_MEMBER(GridConfig, z_slabs), "", Range().ge(1).le(64),
                "height slabs of [z_min, z_max]: a beam clears a cell only where its rays crossed every slab there "
                "(a ray under a table top does not clear the top); 1 is the planar rule of a 2-D LiDAR, the paper's")
-      .flag(MEMNAV_MEMBER(GridConfig, vacate_rim),
-            "the vacate reset also takes the rim of a person's disc, the cells it reaches into without covering "
-            "their centre, where returns on the person's surface lie; they lose only their occupancy (to l_init). "
-            "Under the column rule nothing near the sensor clears them otherwise (false: the paper's disc alone)")
+      .real(MEMNAV_MEMBER(GridConfig, vacate_margin), "m", Range().ge(0.0).le(2.0),
+            "the vacate reset also takes the cells within this distance of a person's disc that a return marked "
+            "while the person was there: a track's disc falls short of the returns off the person's surface by "
+            "its error, and under the column rule rays prove no cell free beyond a few metres (3.25 m on the "
+            "simulated LiDAR), so those cells stayed as walls. They lose only their occupancy (to l_init), so a "
+            "wall beside the person comes back at its next return (0: the paper's disc alone)")
       .real(MEMNAV_MEMBER(GridConfig, min_range), "m", Range().ge(0.0),
             "planar returns nearer than this are the robot itself", "< grid.max_range")
       .real(MEMNAV_MEMBER(GridConfig, max_range), "m", Range().gt(0.0).le(100.0),
@@ -217,12 +219,22 @@ class OccupancyGrid {
   std::vector<Vec2> beam_directions_;  ///< unit vector of each beam's centre bearing
   std::unordered_map<std::uint64_t, std::unique_ptr<Tile>> tiles_;
   /// Sorted keys of the cells of some tracks: in a disc (centre covered), and only in a rim
-  /// (reached into, centre outside; empty without grid.vacate_rim).
+  /// (centre within grid.vacate_margin of a disc).
   struct TrackCells {
     std::vector<std::uint64_t> disc, rim;
+    bool covers(std::uint64_t key) const {
+      return std::binary_search(disc.begin(), disc.end(), key) || std::binary_search(rim.begin(), rim.end(), key);
+    }
   };
   TrackCells track_cells(const Tracks& tracks) const;
   TrackCells track_cells_;  ///< of last call's tracks
+  /// Sorted keys of the cells a return marked while some track covered them, or that were
+  /// occupied when a new track first covered them, as long as one still does: the vacate
+  /// reset takes those of the rim.
+  std::vector<std::uint64_t> person_marks_;
+  std::vector<int> track_ids_;  ///< sorted ids of last call's tracks
+  /// The occupied cells around tracks not in the last call join person_marks_.
+  void adopt_marks_of_new_tracks(const Tracks& tracks);
   std::vector<std::uint64_t> vacated_now_;   ///< sorted keys reset in the current integrate()
   double nearest_proof_ = 0.0;
 

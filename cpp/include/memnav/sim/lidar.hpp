@@ -24,6 +24,7 @@ struct LidarConfig {
   double dropout_near = 0.0;
   double dropout_far = 0.0;
   double mount_height = 0.5;
+  bool no_return_points = true;
   static const Settings<LidarConfig>& settings();
   void validate() const;
 };
@@ -54,14 +55,19 @@ inline const Settings<LidarConfig>& LidarConfig::settings() {
             "share lost at max_range; in between the loss grows with the square of the range, as the returned "
             "power falls")
       .real(MEMNAV_MEMBER(LidarConfig, mount_height), "m", Range().gt(0.0).le(10.0), "LiDAR mount height above the floor")
-      .as("sim", "lidar_height");
+      .as("sim", "lidar_height")
+      .flag(MEMNAV_MEMBER(LidarConfig, no_return_points),
+            "a ray that returns nothing (nothing within max_range, or its return lost to dropout) comes as a point "
+            "at max_range along the ray, as drivers report their range_max: the grid then knows the ray crossed "
+            "the band, which under the column rule is what proves open space free above a person's legs (false: "
+            "such rays are left out of the scan)");
   return table;
 }
 
 struct LidarScan {
   PointsXYZ points;              ///< sensor frame (x forward, y left, z up) [m]
-  std::vector<HitKind> kind;     ///< per point (never Nothing)
-  std::vector<int> object;       ///< prism index (Static), person id (Person), -1 (Floor)
+  std::vector<HitKind> kind;     ///< per point; Nothing: a ray that returned nothing, at max_range
+  std::vector<int> object;       ///< prism index (Static), person id (Person), -1 (Floor, Nothing)
   std::vector<double> time;      ///< when the point was taken, from the sweep's start [s]
 };
 
