@@ -17,6 +17,13 @@ option(MEMNAV_BUILD_APPS "Build the C++ benchmark executables" OFF)
 # it uses that CPU's vector units (AVX2 here, NEON on a Jetson). Turn off for a wheel
 # meant for other machines.
 option(MEMNAV_NATIVE "Compile for the building machine's CPU (-march=native)" ON)
+# AddressSanitizer and UndefinedBehaviorSanitizer over memnav and its tests
+# (scripts/test.sh --sanitize): any report fails the run.
+option(MEMNAV_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(MEMNAV_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
+endif()
 
 if(MEMNAV_NATIVE)
   include(CheckCXXCompilerFlag)
