@@ -123,6 +123,7 @@ void bind_mapping(py::module_& m) {
           py::arg("box"), py::arg("values"))
       .def("allocated_bounds", &OccupancyGrid::allocated_bounds)
       .def("nearest_proof", &OccupancyGrid::nearest_proof)
+      .def("reach", &OccupancyGrid::reach)
       .def_property_readonly("num_tiles", &OccupancyGrid::num_tiles)
       .def_property_readonly("memory_bytes", &OccupancyGrid::memory_bytes)
       .def_property_readonly_static("tile_size", [](py::object) { return OccupancyGrid::kTileSize; })

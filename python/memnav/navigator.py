@@ -260,6 +260,10 @@ class Navigator:
         scan's."""
         t0 = time.perf_counter()
         pose = as_pose_matrix(sensor_pose)
+        reach = self.grid.core.reach()
+        if not np.all(np.abs(pose[:2, 3]) <= reach):
+            raise ValueError(f"Navigator.update_scan: the sensor at {pose[:2, 3].tolist()} m is beyond the grid's "
+                             f"reach of +-{reach:.3g} m from its origin: is the pose right?")
         points = as_points_xyz(points_xyz, "points_xyz")
         stamp = _stamp("update_scan", stamp, self._scan_stamp, "the last scan's", repeat_ok=False)
         if sweep is not None:

@@ -298,6 +298,26 @@ TEST(OccupancyGrid, PclCloudGivesTheSameGridAsAnArray) {
   }
 }
 
+TEST(OccupancyGrid, ASensorOrATrackBeyondTheGridsReachIsRefusedAndChangesNothing) {
+  // Found by fuzzing the navigator: a sensor 1e300 m out overflowed the cell index and
+  // asked for the memory of a scan window there.
+  OccupancyGrid grid;
+  grid.integrate(single_point(2.0, 0.01), sensor_pose({0, 0}), {});
+  const Eigen::Vector2i wall = grid.cell_of({2.0, 0.01});
+  const float before = grid.logodds(wall.x(), wall.y());
+  for (const double far : {1e300, -1e9, std::nan("")}) {
+    EXPECT_THROW(grid.integrate(single_point(2.0, 0.01), sensor_pose({far, 0.0}), {}), std::invalid_argument) << far;
+    EXPECT_THROW(grid.integrate(single_point(2.0, 0.01), sensor_pose({0.0, 0.0}), {Track{1, {0.0, far}, {0, 0}, 0.3}}),
+                 std::invalid_argument)
+        << far;
+  }
+  EXPECT_THROW(grid.integrate(single_point(2.0, 0.01), sensor_pose({0, 0}), {Track{1, {1.0, 1.0}, {0, 0}, 1e300}}),
+               std::invalid_argument);
+  EXPECT_FLOAT_EQ(grid.logodds(wall.x(), wall.y()), before);
+  EXPECT_GT(grid.reach(), 5e7);  // at 0.05 m: about 53,700 km
+  grid.integrate(single_point(2.0, 0.01), sensor_pose({1e6, 0.0}), {});  // far, but within reach
+}
+
 TEST(OccupancyGrid, RejectsBadConfigAndTracks) {
   GridConfig config;
   config.l_free = 0.3;

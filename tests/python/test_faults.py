@@ -108,6 +108,21 @@ def test_a_scan_stamp_that_is_not_after_the_last_is_refused_and_changes_nothing(
     nav.update_scan(scan((0.0, 0.0), room_walls), here, 0.3)  # and the next good scan is taken
 
 
+@pytest.mark.parametrize("far", [1e300, -1e9])
+def test_a_sensor_beyond_the_grids_reach_is_refused_and_changes_nothing(scan, room_walls, far):
+    # Found by fuzzing (scripts/fuzz.sh): a sensor 1e300 m out made the grid ask for the
+    # memory of a scan window there (std::bad_alloc).
+    nav = memnav.Navigator(memnav.MemnavConfig.from_dict({"perception": {"mode": "lidar"}}))
+    here = memnav.pose_matrix(0.0, 0.0, 0.5, 0.0)
+    nav.update_scan(scan((0.0, 0.0), room_walls), here, 0.2)
+    grid, tracks = nav.grid.to_array().logodds.copy(), nav.tracks_stamp
+    with pytest.raises(ValueError, match="beyond the grid's reach"):
+        nav.update_scan(scan((0.0, 0.0), room_walls), memnav.pose_matrix(far, 0.0, 0.5, 0.0), 0.3)
+    np.testing.assert_array_equal(nav.grid.to_array().logodds, grid)
+    assert nav.tracks_stamp == tracks
+    nav.update_scan(scan((0.0, 0.0), room_walls), here, 0.3)
+
+
 def test_stamps_that_are_not_finite_or_go_back_are_refused_everywhere(scan, room_walls):
     nav = memnav.Navigator(memnav.MemnavConfig.from_dict({"perception": {"mode": "external"}}))
     nav.update_tracks([], 1.0)

@@ -37,6 +37,15 @@ OccupancyGrid::OccupancyGrid(const GridConfig& config) : config_(config) {
   }
 }
 
+double OccupancyGrid::reach() const {
+  // Cells are addressed with 32-bit integers; a scan spans max_range around its sensor.
+  return std::ldexp(1.0, 30) * config_.resolution - config_.max_range;
+}
+
+bool OccupancyGrid::within_reach(const Vec2& xy) const {
+  return xy.allFinite() && std::abs(xy.x()) <= reach() && std::abs(xy.y()) <= reach();
+}
+
 Eigen::Vector2i OccupancyGrid::cell_of(const Vec2& xy) const {
   return {static_cast<int>(std::floor(xy.x() / config_.resolution)),
           static_cast<int>(std::floor(xy.y() / config_.resolution))};
@@ -86,6 +95,12 @@ OccupancyGrid::TrackCells OccupancyGrid::track_cells(const Tracks& tracks) const
     if (!track.position.allFinite() || !std::isfinite(track.radius) || track.radius < 0.0) {
       throw std::invalid_argument("track " + std::to_string(track.id) +
                                   ": position and radius must be finite and radius >= 0");
+    }
+    if (!within_reach(track.position) || track.radius > config_.max_range) {
+      throw std::invalid_argument("track " + std::to_string(track.id) + " at (" + std::to_string(track.position.x()) +
+                                  ", " + std::to_string(track.position.y()) + ") m with radius " +
+                                  std::to_string(track.radius) + " m: beyond the grid's reach of +-" +
+                                  std::to_string(reach()) + " m, or wider than grid.max_range");
     }
     // The rim: cells whose centre lies within vacate_margin of the disc, where the returns
     // off the person's surface land that the track's disc misses.
@@ -200,6 +215,12 @@ template <class Scalar>
 IntegrateStats OccupancyGrid::integrate_raw(const Scalar* xyz, std::size_t n, std::size_t stride,
                                             const Eigen::Isometry3d& sensor_to_world,
                                             const Tracks& tracks, bool empty_beams_clear) {
+  const Vec2 sensor = sensor_to_world.translation().head<2>();
+  if (!within_reach(sensor) || !std::isfinite(sensor_to_world.translation().z())) {
+    throw std::invalid_argument("grid integrate: the sensor at (" + std::to_string(sensor.x()) + ", " +
+                                std::to_string(sensor.y()) + ") m is not finite or beyond the grid's reach of +-" +
+                                std::to_string(reach()) + " m from its origin: is the pose right?");
+  }
   IntegrateStats stats;
   stats.cells_vacated = update_tracks(tracks);
   const BeamScan scan = project_to_beams(xyz, n, stride, sensor_to_world, config_.beam_config(), !empty_beams_clear);

@@ -129,12 +129,18 @@ class OccupancyGrid {
 
   const GridConfig& config() const { return config_; }
   double resolution() const { return config_.resolution; }
+  /// How far from the origin [m] a sensor or a track may be, in x and in y: cells are
+  /// addressed with 32-bit integers (at 0.05 m, about 53,700 km).
+  double reach() const;
+  bool within_reach(const Vec2& xy) const;
 
   /// Integrates one scan. `points` are in the sensor frame [m]; `sensor_to_world` maps
   /// them into the world frame; `tracks` are the people tracked at the scan time.
   /// Order: vacate reset first (the people's old cells), then the scan's evidence. A beam
   /// without a return clears up to max_range; with `empty_beams_clear` false only where
   /// some point, at any height, fell into it (a de-skewed sweep: see project_to_beams).
+  /// Throws std::invalid_argument, with the grid unchanged, for a sensor or a track that is
+  /// not finite or beyond reach(), and for a track wider than max_range.
   IntegrateStats integrate(const Eigen::Ref<const PointsXYZ>& points,
                            const Eigen::Isometry3d& sensor_to_world, const Tracks& tracks,
                            bool empty_beams_clear = true);
