@@ -14,6 +14,17 @@ namespace {
 
 int floor_div_tile(int c) { return c >> OccupancyGrid::kTileBits; }  // arithmetic shift floors
 
+// The cell (cx, cy) of a key made by OccupancyGrid::cell_key.
+Eigen::Vector2i cell_of_key(std::uint64_t key) {
+  return {static_cast<int>(static_cast<std::uint32_t>(key >> 32)),
+          static_cast<int>(static_cast<std::uint32_t>(key & 0xffffffffULL))};
+}
+
+void sort_unique(std::vector<std::uint64_t>& keys) {
+  std::sort(keys.begin(), keys.end());
+  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+}
+
 }  // namespace
 
 void GridConfig::validate() const {
@@ -104,11 +115,11 @@ OccupancyGrid::TrackCells OccupancyGrid::track_cells(const Tracks& tracks) const
     }
     // The rim: cells whose centre lies within vacate_margin of the disc, where the returns
     // off the person's surface land that the track's disc misses.
-    const double reach = track.radius + config_.vacate_margin;
-    const Eigen::Vector2i lo = cell_of(track.position.array() - reach);
-    const Eigen::Vector2i hi = cell_of(track.position.array() + reach);
+    const double rim_reach = track.radius + config_.vacate_margin;
+    const Eigen::Vector2i lo = cell_of(track.position.array() - rim_reach);
+    const Eigen::Vector2i hi = cell_of(track.position.array() + rim_reach);
     const double r2 = track.radius * track.radius;
-    const double reach2 = reach * reach;
+    const double reach2 = rim_reach * rim_reach;
     for (int cy = lo.y(); cy <= hi.y(); ++cy) {
       for (int cx = lo.x(); cx <= hi.x(); ++cx) {
         const double dx = (cx + 0.5) * res - track.position.x();
@@ -122,10 +133,7 @@ OccupancyGrid::TrackCells OccupancyGrid::track_cells(const Tracks& tracks) const
       }
     }
   }
-  for (auto* keys : {&out.disc, &out.rim}) {
-    std::sort(keys->begin(), keys->end());
-    keys->erase(std::unique(keys->begin(), keys->end()), keys->end());
-  }
+  for (auto* keys : {&out.disc, &out.rim}) sort_unique(*keys);
   std::vector<std::uint64_t> rim_only;  // a cell in one track's disc is no rim cell
   std::set_difference(out.rim.begin(), out.rim.end(), out.disc.begin(), out.disc.end(), std::back_inserter(rim_only));
   out.rim = std::move(rim_only);
@@ -145,12 +153,11 @@ std::size_t OccupancyGrid::update_tracks(const Tracks& tracks) {
   const float l_init = static_cast<float>(config_.l_init);
   std::size_t reset = 0;
   for (const std::uint64_t key : vacated_now_) {
-    const int cx = static_cast<int>(static_cast<std::uint32_t>(key >> 32));
-    const int cy = static_cast<int>(static_cast<std::uint32_t>(key & 0xffffffffULL));
+    const Eigen::Vector2i c = cell_of_key(key);
     // A cell whose tile was never allocated was never observed: there is nothing to clear.
-    Tile* tile = find_tile(floor_div_tile(cx), floor_div_tile(cy));
+    Tile* tile = find_tile(floor_div_tile(c.x()), floor_div_tile(c.y()));
     if (tile == nullptr) continue;
-    float& l = (*tile)[cell_index(cx, cy)];
+    float& l = (*tile)[cell_index(c.x(), c.y())];
     if (std::binary_search(track_cells_.disc.begin(), track_cells_.disc.end(), key)) {
       l = l_min;  // the disc's cells were the person's (the paper's reset)
     } else if (std::binary_search(person_marks_.begin(), person_marks_.end(), key)) {
@@ -186,13 +193,11 @@ void OccupancyGrid::adopt_marks_of_new_tracks(const Tracks& tracks) {
   const TrackCells cells = track_cells(born);
   for (const auto* keys : {&cells.disc, &cells.rim}) {
     for (const std::uint64_t key : *keys) {
-      const int cx = static_cast<int>(static_cast<std::uint32_t>(key >> 32));
-      const int cy = static_cast<int>(static_cast<std::uint32_t>(key & 0xffffffffULL));
-      if (occupied(cx, cy)) person_marks_.push_back(key);
+      const Eigen::Vector2i c = cell_of_key(key);
+      if (occupied(c.x(), c.y())) person_marks_.push_back(key);
     }
   }
-  std::sort(person_marks_.begin(), person_marks_.end());
-  person_marks_.erase(std::unique(person_marks_.begin(), person_marks_.end()), person_marks_.end());
+  sort_unique(person_marks_);
 }
 
 IntegrateStats OccupancyGrid::integrate(const Eigen::Ref<const PointsXYZ>& points,
@@ -346,8 +351,7 @@ void OccupancyGrid::apply_marks(ScanWindow win, IntegrateStats& stats) {
     m = kUntouched;
   }
   touched_.clear();
-  std::sort(person_marks_.begin(), person_marks_.end());
-  person_marks_.erase(std::unique(person_marks_.begin(), person_marks_.end()), person_marks_.end());
+  sort_unique(person_marks_);
 }
 
 bool OccupancyGrid::vacated_this_cycle(int cx, int cy) const {
