@@ -26,6 +26,13 @@ if [ ! -x .venv/bin/python ]; then
   echo "setup: creating .venv with $("$PYTHON" --version)"
   "$PYTHON" -m venv .venv
 fi
+# A fresh install needs about 7 GB in .venv, torch's CUDA build being most of it. pip's
+# cache would keep a second copy of every wheel it downloads, so it is left off.
+export PIP_NO_CACHE_DIR=1
+free_gb=$(df -Pk . | awk 'NR == 2 { printf "%d", $4 / 1048576 }')
+if ! .venv/bin/python -c "import torch" 2>/dev/null && [ "$free_gb" -lt 8 ]; then
+  echo "setup: warning: ${free_gb} GB free here; installing torch needs about 7 GB" >&2
+fi
 .venv/bin/python -m pip install --quiet --upgrade pip
 
 # The YOLO segmenter (camera branch). Installed by hand, on purpose:
