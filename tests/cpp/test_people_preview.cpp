@@ -140,26 +140,100 @@ TEST(PeoplePreview, AWallOnTheLawsWayIsLeftToTheBarriers) {
   EXPECT_EQ(d.command.omega, scene.nominal().omega);
 }
 
-// The smallest gap [m] between the robot's disc and a person's walking at constant velocity,
-// over `seconds` of driving by `policy` (asked each control period, held to the admissible
-// box of the robot's limits).
+// A 3 m corridor along x (walls at y = +-1.5 m, from x = -3 to 11 m) and a group of three
+// abreast walking at the robot along it at 1 m/s, `ahead` [m] in front of it, at y = -1.0,
+// -0.35 and 0.3 m: the only way past is the 0.9 m between the group and the left wall.
+void add_corridor_walls(FieldSet& fields) {
+  for (const double y : {-1.5, 1.5}) {
+    PointsXY wall(141, 2);
+    for (int i = 0; i <= 140; ++i) wall.row(i) << -3.0 + 0.1 * i, y;
+    fields.add_gpdf(FieldKind::Environment, y > 0 ? 1 : 2, wall, 14.0, Vec2::Zero(), GpdfConfig{});
+  }
+}
+
+std::vector<Track> group_of_three(double ahead) {
+  std::vector<Track> people;
+  int id = 10;
+  for (const double y : {-1.0, -0.35, 0.3}) people.push_back(Track{id++, Vec2(ahead, y), Vec2(-1.0, 0.0), 0.3});
+  return people;
+}
+
+FieldSet corridor_with_group(double ahead) {
+  FieldSet fields;
+  add_corridor_walls(fields);
+  for (const Track& person : group_of_three(ahead)) fields.add_circle(person);
+  return fields;
+}
+
+TEST(PeoplePreview, TheGapBesideAGroupIsTakenThoughThePredictedDiscsCloseIt) {
+  // Grown by the spread, the group's discs close the gap within the horizon: no motion is
+  // clear of them. With the graded risk the motion into the gap, which reaches only into
+  // the discs' growth, replaces the law's, which drives into the group; without it the law's
+  // command stays.
+  Scene scene;
+  scene.target = Vec2(10.0, 0.0);
+  const FieldSet fields = corridor_with_group(5.0);
+  const PreviewDecision graded = scene.decide(fields);
+  EXPECT_TRUE(graded.replaced);
+  EXPECT_GT(graded.command.omega, 0.3);  // toward the gap, on the left
+  EXPECT_GT(graded.lane, 0.6) << "heading offset " << graded.heading_offset;
+  scene.config.graded_risk = false;
+  const PreviewDecision all_or_nothing = scene.decide(fields);
+  EXPECT_FALSE(all_or_nothing.replaced);
+  EXPECT_EQ(all_or_nothing.command.omega, scene.nominal().omega);
+}
+
+TEST(PeoplePreview, ALaneBesideEachPersonIsACandidate) {
+  // A person 0.5 m to the left of the robot's line walks at it. One fixed lane either
+  // side (0.3 m out) passes them nearer than the margin (0.3 m): at 0.2 m on the right and
+  // through them on the left. The lane that passes them at the margin on the right
+  // (0.5 - 0.3 - 0.3 - 0.3 = -0.4 m) is one of the candidates, and the cheapest.
+  Scene scene;
+  scene.config.spread = 0.02;
+  scene.config.headings = 1;
+  scene.config.lanes = 1;
+  FieldSet fields;
+  fields.add_circle(Track{1, Vec2(5.0, 0.5), Vec2(-1.0, 0.0), 0.3});
+  const PreviewDecision with = scene.decide(fields);
+  EXPECT_TRUE(with.replaced);
+  EXPECT_NEAR(with.lane, -0.4, 1e-9);
+  scene.config.person_lanes = false;
+  const PreviewDecision without = scene.decide(fields);
+  EXPECT_NE(without.lane, with.lane);
+  EXPECT_GT(without.cost, with.cost);
+}
+
+// The smallest gap [m] between the robot's disc and the discs of `people` walking at
+// constant velocity, over `seconds` of driving by `policy` (asked each control period with
+// the people where they are and the static fields of `walls`, held to the admissible box of
+// the robot's limits).
 double smallest_gap(const std::function<Command(const UnicycleState&, const Command&, const FieldSet&)>& policy,
-                    const Scene& scene, const Track& person, double seconds) {
+                    const Scene& scene, const std::vector<Track>& people, double seconds,
+                    const std::function<void(FieldSet&)>& walls = [](FieldSet&) {}) {
   const double dt = 0.05;
   UnicycleState robot = scene.robot;
   Command last = scene.last;
   double gap = std::numeric_limits<double>::infinity();
   for (int k = 0; k * dt < seconds; ++k) {
-    const Vec2 at = person.position + k * dt * person.velocity;
     FieldSet fields;
-    fields.add_circle(Track{person.id, at, person.velocity, person.radius});
-    gap = std::min(gap, (robot.position() - at).norm() - person.radius - scene.radius);
+    walls(fields);
+    for (const Track& person : people) {
+      const Vec2 at = person.position + k * dt * person.velocity;
+      fields.add_circle(Track{person.id, at, person.velocity, person.radius});
+      gap = std::min(gap, (robot.position() - at).norm() - person.radius - scene.radius);
+    }
     const Command want = policy(robot, last, fields);
     const CommandBox box = admissible_commands(scene.limits, last, dt);
     last = Command{std::clamp(want.v, box.v_lo, box.v_hi), std::clamp(want.omega, box.omega_lo, box.omega_hi)};
     robot = unicycle_step(robot, last, dt);
   }
   return gap;
+}
+
+// The evasive command where there is one, the nominal law where not (no person in range).
+Command evade_or_law(const Scene& scene, const UnicycleState& x, const Command& last, const FieldSet& fields) {
+  return evasive_command(x, last, scene.target, fields, scene.limits, scene.law, scene.radius, scene.config)
+      .value_or(nominal_command(x, scene.target, scene.law, scene.limits));
 }
 
 TEST(Evasion, APersonFasterThanTheRobotIsSteppedAsideFromNotFled) {
@@ -169,15 +243,13 @@ TEST(Evasion, APersonFasterThanTheRobotIsSteppedAsideFromNotFled) {
   const Track person{1, Vec2(3.0, 0.0), Vec2(-1.3, 0.0), 0.3};
   const double fled = smallest_gap(
       [&](const UnicycleState&, const Command&, const FieldSet&) { return Command{scene.limits.v_min, 0.0}; },
-      scene, person, 6.0);
+      scene, {person}, 6.0);
   EXPECT_LT(fled, 0.0);  // caught from the front while backing off along the person's path
   const double evaded = smallest_gap(
       [&](const UnicycleState& x, const Command& last, const FieldSet& fields) {
-        // The law again once the person has walked out of the preview's range.
-        return evasive_command(x, last, scene.target, fields, scene.limits, scene.law, scene.radius, scene.config)
-            .value_or(nominal_command(x, scene.target, scene.law, scene.limits));
+        return evade_or_law(scene, x, last, fields);
       },
-      scene, person, 6.0);
+      scene, {person}, 6.0);
   EXPECT_GT(evaded, 0.0) << "fled: " << fled;
 }
 
@@ -196,6 +268,29 @@ TEST(Evasion, NoPersonNoEvasionAndNoMotionIntoTheEnvironment) {
                                                    scene.law, scene.radius, scene.config);
   ASSERT_TRUE(c.has_value());
   EXPECT_LT(c->omega, 0.0);
+}
+
+TEST(Evasion, TheEvasionKeepsOffTheExactPathsOfAGroupWhoseGrownDiscsCatchEveryMotion) {
+  // The group, 2.5 m ahead, closes at 2 m/s: every motion meets their grown discs within the
+  // horizon. Scored by the smallest margin to the grown discs, the motions tie, and the tie
+  // goes to the motion nearest the target, through the group; with the graded risk the
+  // motions that keep off the group's exact paths come first. Driven by the evasion for 4 s:
+  const Scene scene = [] {
+    Scene s;
+    s.target = Vec2(10.0, 0.0);
+    return s;
+  }();
+  const std::vector<Track> people = group_of_three(2.5);
+  Scene by_margin = scene;
+  by_margin.config.graded_risk = false;
+  const double graded_gap = smallest_gap(
+      [&](const UnicycleState& x, const Command& last, const FieldSet& f) { return evade_or_law(scene, x, last, f); },
+      scene, people, 4.0, add_corridor_walls);
+  const double margin_gap = smallest_gap(
+      [&](const UnicycleState& x, const Command& last, const FieldSet& f) { return evade_or_law(by_margin, x, last, f); },
+      by_margin, people, 4.0, add_corridor_walls);
+  EXPECT_GT(graded_gap, 0.0);
+  EXPECT_LT(margin_gap, 0.0);
 }
 
 // Two walls along x, `half_gap` [m] either side of the robot's line, 6 m long.

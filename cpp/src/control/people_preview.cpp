@@ -24,6 +24,8 @@ struct Previewed {
 struct MotionRisk {
   double contact_time = -1.0;  // [s]; -1: none
   bool person_contact = false;  // the contact is with a person
+  double severity = 0.0;       // 1: a contact with a person's exact path or the environment; less: how deep
+                               // into a person's grown disc at most, as a share of its growth
   double close_time = 0.0;     // [s] nearer than the margin to a predicted person
 };
 
@@ -76,9 +78,25 @@ std::vector<Vec2> roll_out(UnicycleState x, Command u, const std::function<Comma
 
 // The gap [m] between the robot's disc at `q` and a person's predicted disc `t` seconds
 // ahead: the person moved on at their velocity, the disc grown by the spread.
+double exact_gap(const FieldEntry& person, const Vec2& q, double t, double robot_radius) {
+  return person.field->distance(q - t * person.velocity) - robot_radius;
+}
+
 double predicted_gap(const FieldEntry& person, const Vec2& q, double t, double robot_radius,
                      const PreviewConfig& config) {
-  return person.field->distance(q - t * person.velocity) - robot_radius - config.spread * t;
+  return exact_gap(person, q, t, robot_radius) - config.spread * t;
+}
+
+// How deep a motion at `q`, `t` seconds ahead, reaches into a person's predicted disc: 0
+// outside it, 1 on their exact path, and in between the share of the disc's growth it
+// reaches into. With graded_risk off every contact with the grown disc is 1.
+double contact_severity(const FieldEntry& person, const Vec2& q, double t, double robot_radius,
+                        const PreviewConfig& config) {
+  const double exact = exact_gap(person, q, t, robot_radius);
+  const double growth = config.spread * t;
+  if (exact - growth >= 0.0) return 0.0;
+  if (exact <= 0.0 || !config.graded_risk) return 1.0;
+  return (growth - exact) / growth;
 }
 
 bool meets_environment(const FieldEntry& e, const Vec2& q, double robot_radius) {
@@ -88,39 +106,51 @@ bool meets_environment(const FieldEntry& e, const Vec2& q, double robot_radius) 
 MotionRisk risk_of(const std::vector<Vec2>& motion, const std::vector<Previewed>& seen, double robot_radius,
                    const PreviewConfig& config) {
   MotionRisk risk;
-  for (std::size_t k = 0; k < motion.size(); ++k) {
+  const auto contact = [&](double t, double severity, bool person) {
+    if (risk.contact_time < 0.0) risk.contact_time = t, risk.person_contact = person;
+    risk.severity = std::max(risk.severity, severity);
+  };
+  for (std::size_t k = 0; k < motion.size() && risk.severity < 1.0; ++k) {
     const double t = config.step * static_cast<double>(k + 1);
     bool close = false;
     for (const Previewed& f : seen) {
       if (f.person) {
-        const double c = predicted_gap(*f.entry, motion[k], t, robot_radius, config);
-        if (c < 0.0) return risk.contact_time = t, risk.person_contact = true, risk;
-        close = close || c < config.margin;
+        const double severity = contact_severity(*f.entry, motion[k], t, robot_radius, config);
+        if (severity > 0.0) contact(t, severity, true);
+        close = close || predicted_gap(*f.entry, motion[k], t, robot_radius, config) < config.margin;
       } else if (meets_environment(*f.entry, motion[k], robot_radius)) {
-        return risk.contact_time = t, risk;
+        contact(t, 1.0, false);
       }
     }
-    if (close) risk.close_time += config.step;
+    if (close && risk.severity < 1.0) risk.close_time += config.step;
   }
   return risk;
 }
 
-// The smallest gap [m] of a motion to the people's predicted discs over the horizon, or
-// nothing when it meets the environment.
-std::optional<double> smallest_margin(const std::vector<Vec2>& motion, const std::vector<Previewed>& seen,
-                                      double robot_radius, const PreviewConfig& config) {
-  double margin = std::numeric_limits<double>::infinity();
+// The smallest gaps [m] of a motion to the people over the horizon: to their predicted,
+// growing discs, and to their exact predicted paths (no spread).
+struct Margins {
+  double grown;
+  double exact;
+};
+
+// A motion's Margins, or nothing when it meets the environment.
+std::optional<Margins> smallest_margins(const std::vector<Vec2>& motion, const std::vector<Previewed>& seen,
+                                        double robot_radius, const PreviewConfig& config) {
+  Margins margins{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
   for (std::size_t k = 0; k < motion.size(); ++k) {
     const double t = config.step * static_cast<double>(k + 1);
     for (const Previewed& f : seen) {
       if (f.person) {
-        margin = std::min(margin, predicted_gap(*f.entry, motion[k], t, robot_radius, config));
+        const double exact = exact_gap(*f.entry, motion[k], t, robot_radius);
+        margins.exact = std::min(margins.exact, exact);
+        margins.grown = std::min(margins.grown, exact - config.spread * t);
       } else if (meets_environment(*f.entry, motion[k], robot_radius)) {
         return std::nullopt;
       }
     }
   }
-  return margin;
+  return margins;
 }
 
 // A motion that turns to `heading` [rad] under the nominal law's turn gain and drives at
@@ -136,10 +166,55 @@ bool any_person(const std::vector<Previewed>& seen) {
   return std::any_of(seen.begin(), seen.end(), [](const Previewed& f) { return f.person; });
 }
 
+// Driving to the lane `lane` [m] to the left of the line through `p` along the heading
+// `way` [rad] (heading toward it by atan(kLaneGain x the offset still to go)) and along it
+// at `speed`, or waiting once in it.
+std::function<Command(const UnicycleState&)> lane_motion(const Vec2& p, double way, double lane, double speed,
+                                                         bool waits, const NominalConfig& law,
+                                                         const UnicycleLimits& limits) {
+  const Vec2 across(-std::sin(way), std::cos(way));
+  return [=, &law, &limits](const UnicycleState& x) {
+    const double off_lane = lane - across.dot(x.position() - p);
+    const Command c = toward_heading(x, way + std::atan(kLaneGain * off_lane), speed, law, limits);
+    return waits && std::abs(off_lane) < kLaneReached ? Command{0.0, c.omega} : c;
+  };
+}
+
+// The lanes [m, to the left of the line through `p` along the heading `way`]: every
+// lane_spacing out to `lanes` either side, and where the robot would pass each person at
+// `margin` on either side of where they are now (a gap between people walking the way's
+// line need not fall on the fixed lanes).
+std::vector<double> lane_offsets(const std::vector<Previewed>& seen, const Vec2& p, double way, double robot_radius,
+                                 const PreviewConfig& config) {
+  const Vec2 across(-std::sin(way), std::cos(way));
+  std::vector<double> out;
+  for (int i = -config.lanes; i <= config.lanes; ++i) {
+    if (i != 0) out.push_back(config.lane_spacing * i);
+  }
+  if (!config.person_lanes) return out;
+  for (const Previewed& f : seen) {
+    if (!f.person) continue;
+    const FieldEntry& e = *f.entry;
+    const double pass = robot_radius + config.margin;
+    if (e.is_circle) {
+      const double side = across.dot(e.center - p);
+      out.push_back(side - e.radius - pass), out.push_back(side + e.radius + pass);
+    } else {
+      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+      for (const Vec2& corner : {e.points_lo, e.points_hi, Vec2(e.points_lo.x(), e.points_hi.y()),
+                                 Vec2(e.points_hi.x(), e.points_lo.y())}) {
+        lo = std::min(lo, across.dot(corner - p)), hi = std::max(hi, across.dot(corner - p));
+      }
+      out.push_back(lo - pass), out.push_back(hi + pass);
+    }
+  }
+  return out;
+}
+
 double cost_of(const std::vector<Vec2>& motion, const MotionRisk& risk, const Vec2& target, double v_max,
                const PreviewConfig& config) {
   double cost = (motion.back() - target).norm() / v_max + risk.close_time;
-  if (risk.contact_time >= 0.0) cost += kContactCost * (2.0 - risk.contact_time / config.horizon);
+  if (risk.contact_time >= 0.0) cost += kContactCost * risk.severity * (2.0 - risk.contact_time / config.horizon);
   return cost;
 }
 
@@ -169,15 +244,17 @@ PreviewDecision preview_nominal(const UnicycleState& s, const Command& last, con
 
   const Vec2 to_target = target - p;
   const double way = to_target.norm() > 1e-9 ? std::atan2(to_target.y(), to_target.x()) : s.theta;
-  // Only a motion clear of every predicted disc replaces the law's: where every motion
-  // meets someone, the prediction is too uncertain to choose between them, and waiting
-  // for the latest contact is freezing.
+  // With graded_risk off, only a motion clear of every predicted disc replaces the law's:
+  // where every motion meets someone, the law's command stays. With it on, a motion that
+  // reaches only into the discs' growth, the prediction's uncertainty, costs by how deep,
+  // and the cheapest motion replaces the law's: in a corridor where a group leaves a gap
+  // narrower than the discs grow, the law drove straight into the group.
   const auto consider = [&](const std::function<Command(const UnicycleState&)>& steer, double offset, double lane,
                             double speed) {
     const auto motion = roll_out(s, last, steer, target, robot_radius, limits, config);
     const MotionRisk risk = risk_of(motion, seen, robot_radius, config);
     const double cost = cost_of(motion, risk, target, limits.v_max, config);
-    if (risk.contact_time < 0.0 && cost < out.cost) {
+    if ((config.graded_risk || risk.contact_time < 0.0) && cost < out.cost) {
       out.cost = cost, out.replaced = true, out.command = steer(s);
       out.heading_offset = offset, out.lane = lane, out.speed = speed;
     }
@@ -193,23 +270,57 @@ PreviewDecision preview_nominal(const UnicycleState& s, const Command& last, con
   }
   // Lanes: a lateral offset from the line through the robot along the way to the target,
   // driven to and along, or waited in.
-  const Vec2 across(-std::sin(way), std::cos(way));
-  for (int i = -config.lanes; i <= config.lanes; ++i) {
-    if (i == 0) continue;
-    const double lane = config.lane_spacing * i;
+  for (const double lane : lane_offsets(seen, p, way, robot_radius, config)) {
     for (const double share : kLaneSpeedShares) {
       for (const bool waits : {false, true}) {
         const double speed = share * limits.v_max;
-        consider([&](const UnicycleState& x) {
-          const double off_lane = lane - across.dot(x.position() - p);
-          const Command c = toward_heading(x, way + std::atan(kLaneGain * off_lane), speed, law, limits);
-          return waits && std::abs(off_lane) < kLaneReached ? Command{0.0, c.omega} : c;
-        }, 0.0, lane, waits ? 0.0 : speed);
+        consider(lane_motion(p, way, lane, speed, waits, law, limits), 0.0, lane, waits ? 0.0 : speed);
       }
     }
   }
   return out;
 }
+
+namespace {
+
+// How an evasive motion steers.
+std::function<Command(const UnicycleState&)> steer_of(const EvasiveMotion& m, const NominalConfig& law,
+                                                      const UnicycleLimits& limits) {
+  switch (m.kind) {
+    case EvasiveMotion::Kind::Reverse: return [v = m.speed](const UnicycleState&) { return Command{v, 0.0}; };
+    case EvasiveMotion::Kind::Lane: return lane_motion(m.lane_point, m.heading, 0.0, m.speed, false, law, limits);
+    case EvasiveMotion::Kind::Heading: break;
+  }
+  return [=, &law, &limits](const UnicycleState& x) { return toward_heading(x, m.heading, m.speed, law, limits); };
+}
+
+// The evasive fan for the robot at `s`.
+std::vector<EvasiveMotion> evasive_fan(const UnicycleState& s, const Vec2& target, const std::vector<Previewed>& seen,
+                                       const UnicycleLimits& limits, double robot_radius, const PreviewConfig& config) {
+  std::vector<EvasiveMotion> fan;
+  for (int i = 0; i < kEvasionHeadings; ++i) {
+    const double heading = s.theta + 2.0 * M_PI * i / kEvasionHeadings;
+    for (const double share : {0.0, 0.5, 1.0}) {
+      fan.push_back({EvasiveMotion::Kind::Heading, heading, share * limits.v_max, Vec2::Zero()});
+    }
+  }
+  for (const double share : {0.5, 1.0}) {
+    fan.push_back({EvasiveMotion::Kind::Reverse, s.theta, share * limits.v_min, Vec2::Zero()});
+  }
+  // With graded_risk, the preview's lanes too, at full speed: in a corridor every heading
+  // held for the horizon meets a wall, where a step into a lane and along it does not.
+  if (config.graded_risk) {
+    const Vec2 to_target = target - s.position();
+    const double way = to_target.norm() > 1e-9 ? std::atan2(to_target.y(), to_target.x()) : s.theta;
+    const Vec2 across(-std::sin(way), std::cos(way));
+    for (const double lane : lane_offsets(seen, s.position(), way, robot_radius, config)) {
+      fan.push_back({EvasiveMotion::Kind::Lane, way, limits.v_max, Vec2(s.position() + lane * across)});
+    }
+  }
+  return fan;
+}
+
+}  // namespace
 
 std::optional<Command> evasive_command(const UnicycleState& s, const Command& last, const Vec2& target,
                                        const FieldSet& fields, const UnicycleLimits& limits, const NominalConfig& law,
@@ -219,32 +330,34 @@ std::optional<Command> evasive_command(const UnicycleState& s, const Command& la
   if (!any_person(seen)) return std::nullopt;
   struct Evasion {
     Command command;
-    double margin;  // [m]
-    double to_go;   // [m] from the motion's end to the target
+    Margins margins;
+    double to_go;  // [m] from the motion's end to the target
   };
   std::vector<Evasion> kept;
-  const auto consider = [&](const std::function<Command(const UnicycleState&)>& steer) {
+  for (const EvasiveMotion& m : evasive_fan(s, target, seen, limits, robot_radius, config)) {
+    const auto steer = steer_of(m, law, limits);
     const auto motion = roll_out(s, last, steer, target, robot_radius, limits, config);
-    if (const std::optional<double> margin = smallest_margin(motion, seen, robot_radius, config)) {
-      kept.push_back({steer(s), *margin, (motion.back() - target).norm()});
+    if (const std::optional<Margins> margins = smallest_margins(motion, seen, robot_radius, config)) {
+      kept.push_back({steer(s), *margins, (motion.back() - target).norm()});
     }
-  };
-  for (int i = 0; i < kEvasionHeadings; ++i) {
-    const double heading = s.theta + 2.0 * M_PI * i / kEvasionHeadings;
-    for (const double share : {0.0, 0.5, 1.0}) {
-      consider([&](const UnicycleState& x) { return toward_heading(x, heading, share * limits.v_max, law, limits); });
-    }
-  }
-  for (const double share : {0.5, 1.0}) {
-    consider([&](const UnicycleState&) { return Command{share * limits.v_min, 0.0}; });
   }
   if (kept.empty()) return std::nullopt;
-  const double widest = std::max_element(kept.begin(), kept.end(), [](const Evasion& a, const Evasion& b) {
-                          return a.margin < b.margin;
-                        })->margin;
+  // With graded_risk, the motions that keep off every person's exact path come first, and
+  // where none does, the one that reaches least deep into a path decides. Where every motion
+  // meets the grown discs, their smallest margins tie, and the tie went to the motion nearest
+  // the target: into a group the robot could not outrun.
+  const bool some_clear_of_paths = std::any_of(kept.begin(), kept.end(), [](const Evasion& e) {
+    return e.margins.exact >= 0.0;
+  });
+  const auto score = [&](const Evasion& e) {
+    if (!config.graded_risk || (some_clear_of_paths && e.margins.exact >= 0.0)) return e.margins.grown;
+    return some_clear_of_paths ? -std::numeric_limits<double>::infinity() : e.margins.exact;
+  };
+  double widest = -std::numeric_limits<double>::infinity();
+  for (const Evasion& e : kept) widest = std::max(widest, score(e));
   const Evasion* best = nullptr;
   for (const Evasion& e : kept) {
-    if (e.margin >= widest - kEvasionTie && (best == nullptr || e.to_go < best->to_go)) best = &e;
+    if (score(e) >= widest - kEvasionTie && (best == nullptr || e.to_go < best->to_go)) best = &e;
   }
   return best->command;
 }

@@ -9,7 +9,8 @@
 // the convergence coming. While a person is within `range`, it rolls out a fan of
 // candidate motions (a heading held relative to the way to the target, at one of several
 // speeds; or a lane beside the line along that way, driven to and along or waited in,
-// where a person walking that line from ahead or behind passes; each reached under the
+// where a person walking that line from ahead or behind passes: fixed lanes, and with
+// `person_lanes` the lanes that pass each person at `margin`; each reached under the
 // robot's acceleration limits and steered by the nominal law's turn gain) over
 // `horizon`, against each person moving on at their velocity with a disc
 // that grows by `spread` per second (the prediction's uncertainty), and against the
@@ -18,10 +19,10 @@
 // more) and a cost for each second spent nearer than `margin` to a person. The nominal
 // law's own command is kept while its motion has no predicted person contact (the law is
 // blind to the walls, which the barriers and the route answer for); otherwise the first
-// command of the cheapest candidate with no predicted contact, with a person or the
-// environment, becomes the QP's nominal command.
-// Where every candidate meets someone, the law's command stays: the prediction is then
-// too uncertain to choose between contacts, and waiting for the latest one is freezing.
+// command of the cheapest candidate becomes the QP's nominal command. With `graded_risk`
+// a contact costs in full on a person's exact path or with the environment, and by the
+// share of the growth it reaches into where it meets only a disc's growth; without it
+// every contact costs in full and only a candidate with no contact replaces the law's.
 // The CBF rows still keep the robot safe; the preview only chooses where to go.
 //
 // The evasive command (evasive_command) answers the steps where no command meets the
@@ -30,7 +31,9 @@
 // from the person and drives it off along the person's own path, where a person faster
 // than the robot catches it, and where it leaves the way to its goal. The evasion looks
 // at the same predicted, growing discs over the same horizon, for a motion that keeps
-// the largest margin to them: mostly a step out of the person's path.
+// the largest margin to them: mostly a step out of the person's path. With `graded_risk`
+// the motions that keep off the people's exact paths come first, and the lanes are among
+// its motions.
 
 #include <optional>
 #include <vector>
@@ -54,6 +57,8 @@ struct PreviewConfig {
   int lanes = 3;
   double lane_spacing = 0.3;
   bool evasion = true;
+  bool graded_risk = true;
+  bool person_lanes = true;
   static const Settings<PreviewConfig>& settings();
   void validate() const { settings().check(*this); }
 };
@@ -84,7 +89,16 @@ inline const Settings<PreviewConfig>& PreviewConfig::settings() {
       .flag(MEMNAV_MEMBER(PreviewConfig, evasion),
             "when no command meets the safety rows and a person's row is among those the least-violation command "
             "violates, take the evasive motion (the largest margin to the predicted discs) instead, as far as it "
-            "keeps the static rows; false: the least-violation command");
+            "keeps the static rows; false: the least-violation command")
+      .flag(MEMNAV_MEMBER(PreviewConfig, graded_risk),
+            "a motion that reaches into a person's predicted disc only where it has grown costs by the share of "
+            "the growth it reaches into, and the cheapest motion replaces the law's; the evasion puts the motions "
+            "that keep off the people's exact paths first and has the lanes among its motions; false: any contact with the grown disc counts in full, only a "
+            "motion clear of every disc replaces the law's, and the evasion takes the largest margin to the grown "
+            "discs, from the headings and the reverse motions")
+      .flag(MEMNAV_MEMBER(PreviewConfig, person_lanes),
+            "more lane candidates: where the robot would pass each person within range at `margin` on either "
+            "side of where they are now; false: the fixed lanes alone");
   return table;
 }
 
@@ -118,15 +132,30 @@ constexpr double kLaneReached = 0.1;
 constexpr int kEvasionHeadings = 16;
 constexpr double kEvasionTie = 0.05;
 
+/// One motion of the evasive fan, in the world frame.
+struct EvasiveMotion {
+  enum class Kind {
+    Heading,  ///< turn to `heading` [rad] and drive at `speed` times the cosine of the heading error
+    Reverse,  ///< straight back at `speed` [m/s] (negative)
+    Lane,     ///< to the line through `lane_point` along `heading` and along it at `speed`
+  };
+  Kind kind = Kind::Heading;
+  double heading = 0.0;            ///< [rad]
+  double speed = 0.0;              ///< [m/s]
+  Vec2 lane_point = Vec2::Zero();  ///< [m]
+};
+
 /// The evasive command for the robot at `s` that applied `last`, steering to `target`.
 /// The fan: each of kEvasionHeadings headings around the circle at rest, at half and at
-/// full speed (the nominal law's turn gain), and straight back at half and at full reverse
-/// speed, each reached under the acceleration limits and rolled out over the preview's
-/// horizon. Of the motions that keep out of the environment, the one with the largest
-/// smallest margin [m] to the people's predicted, growing discs; margins within
-/// kEvasionTie of the largest go to the motion that ends nearest the target. Returns its
-/// first command, or nothing with no person within range or every motion meeting the
-/// environment.
+/// full speed (the nominal law's turn gain), straight back at half and at full reverse
+/// speed, and with `graded_risk` the preview's lanes at full speed, each reached under the
+/// acceleration limits and rolled out over the preview's horizon. Of the motions that keep
+/// out of the environment, the one with the largest smallest margin [m] to the people's
+/// predicted, growing discs; with `graded_risk` only among those that keep off every
+/// person's exact path (no spread) where any does, and where none does, the one with the
+/// largest smallest margin to the exact paths. Margins within kEvasionTie of the largest go
+/// to the motion that ends nearest the target. Returns its first command, or nothing with
+/// no person within range or every motion meeting the environment.
 std::optional<Command> evasive_command(const UnicycleState& s, const Command& last, const Vec2& target,
                                        const FieldSet& fields, const UnicycleLimits& limits, const NominalConfig& law,
                                        double robot_radius, const PreviewConfig& config);
