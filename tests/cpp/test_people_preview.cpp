@@ -283,12 +283,13 @@ TEST(Evasion, TheEvasionKeepsOffTheExactPathsOfAGroupWhoseGrownDiscsCatchEveryMo
   const std::vector<Track> people = group_of_three(2.5);
   Scene by_margin = scene;
   by_margin.config.graded_risk = false;
-  const double graded_gap = smallest_gap(
-      [&](const UnicycleState& x, const Command& last, const FieldSet& f) { return evade_or_law(scene, x, last, f); },
-      scene, people, 4.0, add_corridor_walls);
-  const double margin_gap = smallest_gap(
-      [&](const UnicycleState& x, const Command& last, const FieldSet& f) { return evade_or_law(by_margin, x, last, f); },
-      by_margin, people, 4.0, add_corridor_walls);
+  const auto driven_by = [&](const Scene& evading) {
+    return smallest_gap(
+        [&](const UnicycleState& x, const Command& last, const FieldSet& f) { return evade_or_law(evading, x, last, f); },
+        evading, people, 4.0, add_corridor_walls);
+  };
+  const double graded_gap = driven_by(scene);
+  const double margin_gap = driven_by(by_margin);
   EXPECT_GT(graded_gap, 0.0);
   EXPECT_LT(margin_gap, 0.0);
 }

@@ -76,12 +76,13 @@ std::vector<Vec2> roll_out(UnicycleState x, Command u, const std::function<Comma
   return out;
 }
 
-// The gap [m] between the robot's disc at `q` and a person's predicted disc `t` seconds
-// ahead: the person moved on at their velocity, the disc grown by the spread.
+// The gap [m] between the robot's disc at `q` and a person `t` seconds ahead, moved on at
+// their velocity: their exact predicted path.
 double exact_gap(const FieldEntry& person, const Vec2& q, double t, double robot_radius) {
   return person.field->distance(q - t * person.velocity) - robot_radius;
 }
 
+// The same gap to the person's predicted disc, grown by the spread.
 double predicted_gap(const FieldEntry& person, const Vec2& q, double t, double robot_radius,
                      const PreviewConfig& config) {
   return exact_gap(person, q, t, robot_radius) - config.spread * t;
@@ -282,6 +283,19 @@ PreviewDecision preview_nominal(const UnicycleState& s, const Command& last, con
 }
 
 namespace {
+
+// One motion of the evasive fan, in the world frame.
+struct EvasiveMotion {
+  enum class Kind {
+    Heading,  // turn to `heading` [rad] and drive at `speed` times the cosine of the heading error
+    Reverse,  // straight back at `speed` [m/s] (negative)
+    Lane,     // to the line through `lane_point` along `heading` and along it at `speed`
+  };
+  Kind kind = Kind::Heading;
+  double heading = 0.0;            // [rad]
+  double speed = 0.0;              // [m/s]
+  Vec2 lane_point = Vec2::Zero();  // [m]
+};
 
 // How an evasive motion steers.
 std::function<Command(const UnicycleState&)> steer_of(const EvasiveMotion& m, const NominalConfig& law,

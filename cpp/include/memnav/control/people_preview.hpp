@@ -93,9 +93,9 @@ inline const Settings<PreviewConfig>& PreviewConfig::settings() {
       .flag(MEMNAV_MEMBER(PreviewConfig, graded_risk),
             "a motion that reaches into a person's predicted disc only where it has grown costs by the share of "
             "the growth it reaches into, and the cheapest motion replaces the law's; the evasion puts the motions "
-            "that keep off the people's exact paths first and has the lanes among its motions; false: any contact with the grown disc counts in full, only a "
-            "motion clear of every disc replaces the law's, and the evasion takes the largest margin to the grown "
-            "discs, from the headings and the reverse motions")
+            "that keep off the people's exact paths first and has the lanes among its motions; false: any contact "
+            "with the grown disc counts in full, only a motion clear of every disc replaces the law's, and the "
+            "evasion takes the largest margin to the grown discs, from the headings and the reverse motions")
       .flag(MEMNAV_MEMBER(PreviewConfig, person_lanes),
             "more lane candidates: where the robot would pass each person within range at `margin` on either "
             "side of where they are now; false: the fixed lanes alone");
@@ -131,19 +131,6 @@ constexpr double kLaneReached = 0.1;
 /// equal (so that progress decides between them).
 constexpr int kEvasionHeadings = 16;
 constexpr double kEvasionTie = 0.05;
-
-/// One motion of the evasive fan, in the world frame.
-struct EvasiveMotion {
-  enum class Kind {
-    Heading,  ///< turn to `heading` [rad] and drive at `speed` times the cosine of the heading error
-    Reverse,  ///< straight back at `speed` [m/s] (negative)
-    Lane,     ///< to the line through `lane_point` along `heading` and along it at `speed`
-  };
-  Kind kind = Kind::Heading;
-  double heading = 0.0;            ///< [rad]
-  double speed = 0.0;              ///< [m/s]
-  Vec2 lane_point = Vec2::Zero();  ///< [m]
-};
 
 /// The evasive command for the robot at `s` that applied `last`, steering to `target`.
 /// The fan: each of kEvasionHeadings headings around the circle at rest, at half and at
