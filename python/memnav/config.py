@@ -147,6 +147,17 @@ _PYTHON_SETTINGS = (
     _py("control", "sensor_timeout", 0.5, "s", "the navigator drives only on a view this recent: with no scan (and, "
         "with perception.mode external, no tracks) for longer, control() brakes to a stop at the robot's limits and "
         "says why (NavCommand.fault) until they come again", gt=0.0, le=60.0),
+    _py("control", "pose_jump_distance", 0.3, "m", "a scan's sensor pose farther from the last trusted scan's than "
+        "the robot can drive in the time between (the larger of robot.v_max and -robot.v_min times it) plus this "
+        "has jumped: the scan is kept out of the memory (memnav.pose_check)", gt=0.0, le=100.0),
+    _py("control", "pose_jump_angle", 0.35, "rad", "the same for the heading, over robot.omega_max times the time "
+        "between", gt=0.0, le=6.3),
+    _py("control", "pose_settle_scans", 5, "", "a jump that holds for this many scans in a row, each reachable "
+        "from the one before, is a new frame: trusted from then on, with the memory of the old frame dropped",
+        ge=1, le=1000),
+    _py("control", "untrusted_pose_speed", 0.2, "m/s", "while the last scan's pose is untrusted (a jump, or "
+        "update_scan(pose_ok=False)) the speed is held to this, reached at the deceleration limit; after "
+        "control.sensor_timeout without a trusted scan the robot brakes to a stop", ge=0.0, le=10.0),
     _py("orca", "neighbor_dist", 10.0, "m", "people farther than this are ignored (CrowdNav's ORCA)", gt=0.0,
         le=1000.0),
     _py("orca", "max_neighbors", 10, "", "at most this many people are taken into account", ge=1, le=1000),

@@ -27,6 +27,7 @@ With ``perception.mode: external`` the people come from your own tracker instead
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 import time
 from dataclasses import dataclass, field
@@ -41,6 +42,7 @@ from .field import FieldSet
 from .geometry import as_points_xyz, as_pose_matrix, as_tracks
 from .mapping import OccupancyGrid
 from .perception import PeoplePerception
+from .pose_check import PoseCheck
 from .scene import SceneExtractor
 from .sweep import Sweep, deskewed
 
@@ -69,7 +71,8 @@ class NavCommand:
     to (x, y) [m] (the goal itself with ``route.enabled: false``). ``fault`` says why the
     navigator braked without asking the controller (its view of the world is older than
     ``control.sensor_timeout``; ``outcome`` BRAKING, no solver status, stage or
-    diagnostics), and is None on every other step."""
+    diagnostics), or why it held the controller's speed down (the last scan's pose is
+    untrusted, ``control.untrusted_pose_speed``), and is None on every other step."""
 
     v: float
     omega: float
@@ -104,6 +107,7 @@ class ScanUpdate:
     perception: str = "external"
     perception_ms: float = 0.0
     tracks: list = field(default_factory=list)
+    untrusted_pose: str | None = None  # why the scan was kept out of the memory (memnav.pose_check); None: integrated
 
 
 @dataclass
@@ -152,6 +156,21 @@ class Navigator:
         """A new episode in a new place: a fresh people perception (tracks and masks), grid,
         scene extractor, local controller and route planner; no scene, fields, tracks, route
         goal or position. The configuration and the segmenter stay."""
+        self._start_memory()
+        self._pose_check = PoseCheck(self.config)
+        self._untrusted_pose: str | None = None  # why the last scan's pose is untrusted, or None
+        self._observed = False                 # the controller has seen a scan
+        self._position: np.ndarray | None = None    # (x, y) [m] at the last control call
+        self._scan_stamp = -np.inf             # [s] of the last scan integrated
+        self._scan_seen_stamp = -np.inf        # [s] of the last scan, integrated or not
+        self._control_stamp = -np.inf          # [s] of the last control call
+        self._fallback_since: float | None = None  # [s] the fallback commands in a row began
+        self._conditions = ConditionLog(_log)  # what is said once when it begins and ends
+
+    def _start_memory(self) -> None:
+        """What the navigator builds in the world frame, new: the people perception (tracks
+        and masks), grid, scene extractor, local controller and route planner; no scene,
+        fields, tracks or route."""
         self.perception = PeoplePerception(self.config.perception) if self.config.perception.mode != "external" \
             else None
         self.grid = OccupancyGrid(self.config.grid)
@@ -161,16 +180,10 @@ class Navigator:
         self.route_planner = _core.RoutePlanner(route.to_core(self.config.robot)) if route.enabled else None
         self.scene = None
         self.fields: FieldSet | None = None    # None too while the controller uses no fields
-        self._observed = False                 # the controller has seen a scan
         self._tracks: list = []                # _core.Track in use, world frame
         self._tracks_stamp = -np.inf           # [s] when they were estimated
         self._route_goal: np.ndarray | None = None  # (x, y) [m] the route was last planned to
         self._route_stamp = -np.inf            # [s] of that plan
-        self._position: np.ndarray | None = None    # (x, y) [m] at the last control call
-        self._scan_stamp = -np.inf             # [s] of the last scan
-        self._control_stamp = -np.inf          # [s] of the last control call
-        self._fallback_since: float | None = None  # [s] the fallback commands in a row began
-        self._conditions = ConditionLog(_log)  # what is said once when it begins and ends
 
     def update_tracks(self, tracks, stamp: float) -> None:
         """The people (``memnav.Track`` or (id, (x, y), (vx, vy), radius) tuples, world
@@ -249,15 +262,19 @@ class Navigator:
             return []
         return [_core.Track(t.id, t.position + dt * t.velocity, t.velocity, t.radius) for t in self._tracks]
 
-    def update_scan(self, points_xyz, sensor_pose, stamp: float, sweep: Sweep | None = None) -> ScanUpdate:
+    def update_scan(self, points_xyz, sensor_pose, stamp: float, sweep: Sweep | None = None,
+                    pose_ok: bool = True) -> ScanUpdate:
         """Integrates one scan ((N, 3) in the sensor frame [m]; ``sensor_pose`` a 4 x 4
         sensor-to-world transform) taken at ``stamp`` [s], then rebuilds the scene and the
         fields around the sensor. Tracks are moved to ``stamp`` first. With a ``sweep``
         (``memnav.sweep.Sweep``) each point is in the sensor frame of its own stamp, and is
         de-skewed into the frame of ``sensor_pose`` first; a sector no ray of the sweep
-        covered (the robot turned against the spin) then clears nothing. Raises ValueError,
-        with the navigator unchanged, for a stamp that is not finite or not after the last
-        scan's."""
+        covered (the robot turned against the spin) then clears nothing. A scan whose pose
+        is untrusted (``pose_ok`` False, or a jump: ``memnav.pose_check``) changes nothing
+        but the speed allowed (``control.untrusted_pose_speed``) and says why in
+        ``untrusted_pose``; the first scan of a jump that held restarts the memory in the new
+        frame. Raises ValueError, with the navigator unchanged, for a stamp that is not
+        finite or not after the last scan's."""
         t0 = time.perf_counter()
         pose = as_pose_matrix(sensor_pose)
         reach = self.grid.core.reach()
@@ -265,7 +282,11 @@ class Navigator:
             raise ValueError(f"Navigator.update_scan: the sensor at {pose[:2, 3].tolist()} m is beyond the grid's "
                              f"reach of +-{reach:.3g} m from its origin: is the pose right?")
         points = as_points_xyz(points_xyz, "points_xyz")
-        stamp = _stamp("update_scan", stamp, self._scan_stamp, "the last scan's", repeat_ok=False)
+        stamp = _stamp("update_scan", stamp, self._scan_seen_stamp, "the last scan's", repeat_ok=False)
+        self._scan_seen_stamp = stamp
+        if not self._pose_trusted(pose, stamp, bool(pose_ok)):
+            return ScanUpdate(None, 0, 0, 0, 0, (time.perf_counter() - t0) * 1e3, None, self.perception_mode, 0.0,
+                              self._tracks_at(stamp), self._untrusted_pose)
         if sweep is not None:
             points = deskewed(points, pose, stamp, sweep)
         perception_ms = 0.0
@@ -291,6 +312,20 @@ class Navigator:
         sets = (len(self.scene.environment), len(self.scene.dynamic)) if self.scene is not None else (0, 0)
         return ScanUpdate(stats, *sets, fitted, reused, (time.perf_counter() - t0) * 1e3, route,
                           self.perception_mode, perception_ms, tracks)
+
+    def _pose_trusted(self, pose: np.ndarray, stamp: float, pose_ok: bool) -> bool:
+        """Whether the scan at ``pose`` may be integrated (``memnav.pose_check``); logs when
+        the pose becomes untrusted and when it is trusted again, and restarts the memory
+        for a new frame."""
+        verdict = self._pose_check.judge(pose, stamp, pose_ok)
+        self._untrusted_pose = verdict.reason
+        self._conditions.update("pose", not verdict.trusted, f"scans are kept out of the memory and the speed is held "
+                                f"to {self.config.control.untrusted_pose_speed:g} m/s: {verdict.reason}",
+                                "the pose is trusted again")
+        if verdict.new_frame:
+            _log.warning("the pose jumped and held there: the memory starts again in the new frame")
+            self._start_memory()
+        return verdict.trusted
 
     def _obstacle_points(self, points: np.ndarray, pose: np.ndarray) -> np.ndarray:
         """The scan's returns within the grid's height band, (M, 2) world frame [m]."""
@@ -356,7 +391,16 @@ class Navigator:
         step = self.controller.step(pose, velocity, target, stamp)
         self._position, self._control_stamp = pose[:2].copy(), stamp
         self._note_fallback(step.outcome, stamp)
-        return NavCommand.of(step, (time.perf_counter() - t0) * 1e3, np.asarray(target))
+        command = NavCommand.of(step, (time.perf_counter() - t0) * 1e3, np.asarray(target))
+        return self._held_to_untrusted_speed(command, velocity) if self._untrusted_pose else command
+
+    def _held_to_untrusted_speed(self, command: NavCommand, velocity: np.ndarray) -> NavCommand:
+        """``command`` with its speed held to ``control.untrusted_pose_speed``, reached from
+        ``velocity`` at the deceleration limit; its ``fault`` says why."""
+        cap = self.config.control.untrusted_pose_speed
+        change = self.config.robot.accel_max * self.config.control.dt
+        v = float(np.clip(np.clip(command.v, -cap, cap), velocity[0] - change, velocity[0] + change))
+        return dataclasses.replace(command, v=v, fault=f"speed held to {cap:g} m/s: {self._untrusted_pose}")
 
     def _note_fallback(self, outcome, stamp: float) -> None:
         """Says once when the controller has had no command that meets the safety rows for

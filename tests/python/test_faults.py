@@ -281,3 +281,97 @@ def test_a_crowd_of_tracks_beyond_the_cap_keeps_the_nearest(scan, room_walls, ca
     assert len(nav.tracks) == 5
     said = _said(caplog)
     assert [level for level, _ in said] == [logging.WARNING, logging.INFO] and "100000 tracks" in said[0][1]
+
+
+def _scan_at(nav, scan, walls, true_xy, claimed_xy, t, pose_ok=True):
+    """A scan taken at ``true_xy`` that the localisation places at ``claimed_xy``."""
+    return nav.update_scan(scan(true_xy, walls), memnav.pose_matrix(*claimed_xy, 0.5, 0.0), t, pose_ok=pose_ok)
+
+
+def _grid_snapshot(nav):
+    g = nav.grid.to_array()
+    return g.logodds.copy(), g.x_min, g.y_min
+
+
+def test_a_localisation_jump_is_kept_out_of_the_memory_and_slows_the_robot(scan, room_walls, caplog):
+    # A room, the robot driving toward its goal; then for 0.3 s the localisation places
+    # the scans 1 m off (the robot has not moved so far), then right again.
+    cfg = memnav.MemnavConfig.from_dict({"perception": {"mode": "lidar"}})
+    nav = memnav.Navigator(cfg)
+    state, last = _core.UnicycleState(-2.5, 0.0, 0.0), _core.Command(0.0, 0.0)
+    _, state, last = drive(nav, scan, room_walls, 0.0, 1.0, state, last)
+    assert last.v > 0.5
+    before = _grid_snapshot(nav)
+    cap, a_max = cfg.control.untrusted_pose_speed, cfg.robot.accel_max
+    commands = []
+    with caplog.at_level(logging.INFO, logger="memnav.navigator"):
+        for k in range(20, 26):
+            t = k * DT
+            if k % 2 == 0:
+                update = _scan_at(nav, scan, room_walls, (state.x, state.y), (state.x, state.y + 1.0), t)
+                assert update.untrusted_pose is not None and "the pose jumped 1.0" in update.untrusted_pose
+            cmd = nav.control((state.x, state.y, state.theta), (last.v, last.omega), GOAL, t)
+            commands.append(cmd)
+            assert "speed held" in cmd.fault
+            assert abs(cmd.v - last.v) <= a_max * DT + 1e-9  # slowed at the deceleration limit, no jump in speed
+            last = _core.Command(cmd.v, cmd.omega)
+            state = _core.unicycle_step(state, last, DT)
+        after_jump = _grid_snapshot(nav)
+        back, state, last = drive(nav, scan, room_walls, 1.3, 1.6, state, last)
+    # Nothing of the misplaced scans entered the memory.
+    assert after_jump[1:] == before[1:]
+    np.testing.assert_array_equal(after_jump[0], before[0])
+    # The speed came down toward the cap; the pose is trusted again at once when it agrees.
+    assert commands[-1].v <= max(cap, commands[0].v - a_max * DT * (len(commands) - 1)) + 1e-9
+    assert all(c.fault is None for _, c in back)
+    said = [r.getMessage() for r in caplog.records if r.name == "memnav.navigator"]
+    assert len([m for m in said if "kept out of the memory" in m]) == 1 and "the pose is trusted again" in said
+
+
+def test_a_jump_that_holds_starts_the_memory_again_in_the_new_frame(scan, room_walls, caplog):
+    # The robot stands at (-1, 0); the localisation moves it to (0, 0.8) and stays there:
+    # after control.pose_settle_scans scans there the new frame is taken, and the grid holds
+    # only what was seen in it (no second, shifted room).
+    cfg = memnav.MemnavConfig.from_dict({"perception": {"mode": "lidar"}})
+    nav = memnav.Navigator(cfg)
+    true_xy, t = (-1.0, 0.0), 0.0
+    for _ in range(3):
+        assert _scan_at(nav, scan, room_walls, true_xy, true_xy, t).untrusted_pose is None
+        t += 0.1
+    assert nav.grid.occupied(-3.02, 0.0)  # the west wall, where it is
+    settle = cfg.control.pose_settle_scans
+    with caplog.at_level(logging.WARNING, logger="memnav.navigator"):
+        for k in range(settle):
+            update = _scan_at(nav, scan, room_walls, true_xy, (0.0, 0.8), t)
+            assert (update.untrusted_pose is None) == (k == settle - 1)
+            t += 0.1
+    assert any("starts again in the new frame" in r.getMessage() for r in caplog.records)
+    # In the new frame the west wall is drawn 1 m east and 0.8 m north of where it was;
+    # the old one is gone with the old frame.
+    assert nav.grid.occupied(-2.02, 0.8)
+    assert not nav.grid.occupied(-3.02, 0.0)
+
+
+def test_a_pose_the_caller_flags_as_bad_is_kept_out_and_after_the_timeout_the_robot_stops(scan, room_walls):
+    cfg = memnav.MemnavConfig.from_dict({"perception": {"mode": "lidar"}})
+    nav = memnav.Navigator(cfg)
+    state, last = _core.UnicycleState(-2.5, 0.0, 0.0), _core.Command(0.0, 0.0)
+    _, state, last = drive(nav, scan, room_walls, 0.0, 1.0, state, last)
+    before = _grid_snapshot(nav)
+    faults = []
+    for k in range(20, 50):
+        t = k * DT
+        if k % 2 == 0:
+            update = _scan_at(nav, scan, room_walls, (state.x, state.y), (state.x, state.y), t, pose_ok=False)
+            assert "pose_ok=False" in update.untrusted_pose
+        cmd = nav.control((state.x, state.y, state.theta), (last.v, last.omega), GOAL, t)
+        faults.append((t, cmd))
+        last = _core.Command(cmd.v, cmd.omega)
+        state = _core.unicycle_step(state, last, DT)
+    np.testing.assert_array_equal(_grid_snapshot(nav)[0], before[0])
+    timeout = cfg.control.sensor_timeout
+    held = [c for t, c in faults if t - 0.9 <= timeout + 1e-6]
+    stale = [c for t, c in faults if t - 0.9 > timeout + 1e-6]
+    assert all("speed held" in c.fault for c in held)
+    assert all(c.outcome == _core.ControlOutcome.BRAKING and "no scan" in c.fault for c in stale)
+    assert stale[-1].v == 0.0
