@@ -95,7 +95,9 @@ class NavCommand:
 class ScanUpdate:
     """What one scan did: grid statistics, scene sets, fields (fitted / reused), time [ms],
     the route when this scan replanned it, the perception that ran ("fusion", "lidar" or
-    "external") and its time [ms], and the people tracks in use."""
+    "external") and its time [ms], and the people tracks in use. A scan whose pose was
+    untrusted changed nothing: no grid statistics, no sets or fields, and
+    ``untrusted_pose`` says why."""
 
     grid: object
     environment_sets: int
