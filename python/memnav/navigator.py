@@ -400,8 +400,12 @@ class Navigator:
         """``command`` with its speed held to ``control.untrusted_pose_speed``, reached from
         ``velocity`` at the deceleration limit; its ``fault`` says why."""
         cap = self.config.control.untrusted_pose_speed
-        change = self.config.robot.accel_max * self.config.control.dt
-        v = float(np.clip(np.clip(command.v, -cap, cap), velocity[0] - change, velocity[0] + change))
+        robot = self.config.robot
+        change = robot.accel_max * self.config.control.dt
+        # Within the velocity limits too: a given velocity beyond them (the fuzzer's -1.2 m/s
+        # against v_min -1) would otherwise carry the command past them.
+        v = float(np.clip(np.clip(np.clip(command.v, -cap, cap), velocity[0] - change, velocity[0] + change),
+                          robot.v_min, robot.v_max))
         return dataclasses.replace(command, v=v, fault=f"speed held to {cap:g} m/s: {self._untrusted_pose}")
 
     def _note_fallback(self, outcome, stamp: float) -> None:

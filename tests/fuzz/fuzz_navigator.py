@@ -1,5 +1,6 @@
-"""Fuzzes the navigator's Python boundary with atheris: random point clouds, poses, tracks
-and stamps through ``update_scan``, ``update_tracks`` and ``control``.
+"""Fuzzes the navigator's Python boundary with atheris: random point clouds, poses (jumps
+among them, and poses flagged bad), tracks and stamps through ``update_scan``,
+``update_tracks`` and ``control``.
 
     .venv/bin/python tests/fuzz/fuzz_navigator.py -max_total_time=300 [corpus folder]
 
@@ -76,7 +77,8 @@ def one_call(fdp: atheris.FuzzedDataProvider, stamp: float) -> None:
     try:
         if kind == 0:
             x, y, yaw = pose(fdp)
-            NAV.update_scan(points(fdp), memnav.pose_matrix(x, y, 0.5, yaw), stamp)
+            NAV.update_scan(points(fdp), memnav.pose_matrix(x, y, 0.5, yaw), stamp,
+                            pose_ok=fdp.ConsumeIntInRange(0, 7) != 0)
         elif kind == 1:
             NAV.update_tracks(tracks(fdp), stamp)
         elif kind == 2:

@@ -375,3 +375,15 @@ def test_a_pose_the_caller_flags_as_bad_is_kept_out_and_after_the_timeout_the_ro
     assert all("speed held" in c.fault for c in held)
     assert all(c.outcome == _core.ControlOutcome.BRAKING and "no scan" in c.fault for c in stale)
     assert stale[-1].v == 0.0
+
+
+def test_an_untrusted_pose_never_takes_the_command_past_the_velocity_limits(scan, room_walls):
+    # Found by the fuzzer: the robot reports -1.2 m/s (beyond robot.v_min, -1) while the
+    # pose is flagged bad; the held speed came from it at the deceleration limit, -1.15 m/s.
+    cfg = memnav.MemnavConfig.from_dict({"perception": {"mode": "lidar"}})
+    nav = memnav.Navigator(cfg)
+    _scan_at(nav, scan, room_walls, (-1.0, 0.0), (-1.0, 0.0), 0.0)
+    _scan_at(nav, scan, room_walls, (-1.0, 0.0), (-1.0, 0.0), 0.1, pose_ok=False)
+    cmd = nav.control((-1.0, 0.0, 0.0), (-1.2, -2.5), GOAL, 0.15)
+    assert "speed held" in cmd.fault
+    assert cfg.robot.v_min <= cmd.v <= cfg.robot.v_max
