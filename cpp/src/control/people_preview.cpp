@@ -27,6 +27,7 @@ struct MotionRisk {
   double severity = 0.0;       // 1: a contact with a person's exact path or the environment; less: how deep
                                // into a person's grown disc at most, as a share of its growth
   double close_time = 0.0;     // [s] nearer than the margin to a predicted person
+  bool pruned = false;         // the scan stopped early: the motion cannot beat the budget it was given
 };
 
 double box_distance(const FieldEntry& e, const Vec2& q) {
@@ -104,14 +105,26 @@ bool meets_environment(const FieldEntry& e, const Vec2& q, double robot_radius) 
   return box_distance(e, q) < robot_radius && e.field->distance(q) < robot_radius;
 }
 
+// The cost [s] a motion's risk adds to its time to go: the seconds near a person, and its
+// contact's cost, heavier the sooner it comes.
+double risk_cost(const MotionRisk& risk, const PreviewConfig& config) {
+  const double contact = risk.contact_time >= 0.0
+      ? kContactCost * risk.severity * (2.0 - risk.contact_time / config.horizon) : 0.0;
+  return risk.close_time + contact;
+}
+
+// What a motion meets over the horizon. Both parts of risk_cost only grow along the
+// motion, so the scan stops, `pruned`, once they reach `budget` [s]: the motion can no
+// longer cost less than the best so far.
 MotionRisk risk_of(const std::vector<Vec2>& motion, const std::vector<Previewed>& seen, double robot_radius,
-                   const PreviewConfig& config) {
+                   const PreviewConfig& config, double budget = std::numeric_limits<double>::infinity()) {
   MotionRisk risk;
   const auto contact = [&](double t, double severity, bool person) {
     if (risk.contact_time < 0.0) risk.contact_time = t, risk.person_contact = person;
     risk.severity = std::max(risk.severity, severity);
   };
   for (std::size_t k = 0; k < motion.size() && risk.severity < 1.0; ++k) {
+    if (risk_cost(risk, config) >= budget) return risk.pruned = true, risk;
     const double t = config.step * static_cast<double>(k + 1);
     bool close = false;
     for (const Previewed& f : seen) {
@@ -253,7 +266,9 @@ PreviewDecision preview_nominal(const UnicycleState& s, const Command& last, con
   const auto consider = [&](const std::function<Command(const UnicycleState&)>& steer, double offset, double lane,
                             double speed) {
     const auto motion = roll_out(s, last, steer, target, robot_radius, limits, config);
-    const MotionRisk risk = risk_of(motion, seen, robot_radius, config);
+    const MotionRisk risk =
+        risk_of(motion, seen, robot_radius, config, out.cost - (motion.back() - target).norm() / limits.v_max);
+    if (risk.pruned) return;
     const double cost = cost_of(motion, risk, target, limits.v_max, config);
     if ((config.graded_risk || risk.contact_time < 0.0) && cost < out.cost) {
       out.cost = cost, out.replaced = true, out.command = steer(s);
