@@ -1,6 +1,7 @@
-"""An episode is the same to the last digit whether it runs in a fresh process or after
-other episodes in the same one: nothing of an episode outlives it (the bench's workers
-run many episodes each)."""
+"""An episode run after other episodes in one process equals the same episode run in a
+fresh process, to the last digit: nothing of an episode outlives it (the bench's workers
+run many episodes each). One case, not a guarantee: a process's memory layout can still
+change a result (docs/reliability.md, "Determinism")."""
 
 import subprocess
 import sys
