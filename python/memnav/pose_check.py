@@ -6,8 +6,9 @@ keeps them. Two things make a pose untrusted:
 - the caller says so (``Navigator.update_scan(..., pose_ok=False)``: the localisation
   lost track, its covariance is too large);
 - it jumped: it moved farther from the last trusted scan's pose than the robot can drive
-  in the time between them (``robot.v_max`` and ``robot.omega_max`` times that time, plus
-  ``control.pose_jump_distance`` and ``control.pose_jump_angle``).
+  in the time between them (the larger of ``robot.v_max`` and ``-robot.v_min``, and
+  ``robot.omega_max``, times that time, plus ``control.pose_jump_distance`` and
+  ``control.pose_jump_angle``).
 
 A jump that holds, ``control.pose_settle_scans`` scans in a row that agree with each
 other at the new place, is a new frame (the localisation corrected itself): it is

@@ -83,19 +83,11 @@ double exact_gap(const FieldEntry& person, const Vec2& q, double t, double robot
   return person.field->distance(q - t * person.velocity) - robot_radius;
 }
 
-// The same gap to the person's predicted disc, grown by the spread.
-double predicted_gap(const FieldEntry& person, const Vec2& q, double t, double robot_radius,
-                     const PreviewConfig& config) {
-  return exact_gap(person, q, t, robot_radius) - config.spread * t;
-}
-
-// How deep a motion at `q`, `t` seconds ahead, reaches into a person's predicted disc: 0
-// outside it, 1 on their exact path, and in between the share of the disc's growth it
-// reaches into. With graded_risk off every contact with the grown disc is 1.
-double contact_severity(const FieldEntry& person, const Vec2& q, double t, double robot_radius,
-                        const PreviewConfig& config) {
-  const double exact = exact_gap(person, q, t, robot_radius);
-  const double growth = config.spread * t;
+// How deep a motion reaches into a person's predicted disc, from its `exact` gap [m] to
+// their exact path and the disc's `growth` [m] by then: 0 outside the disc, 1 on the exact
+// path, and in between the share of the growth it reaches into. With graded_risk off every
+// contact with the grown disc is 1.
+double contact_severity(double exact, double growth, const PreviewConfig& config) {
   if (exact - growth >= 0.0) return 0.0;
   if (exact <= 0.0 || !config.graded_risk) return 1.0;
   return (growth - exact) / growth;
@@ -129,9 +121,10 @@ MotionRisk risk_of(const std::vector<Vec2>& motion, const std::vector<Previewed>
     bool close = false;
     for (const Previewed& f : seen) {
       if (f.person) {
-        const double severity = contact_severity(*f.entry, motion[k], t, robot_radius, config);
+        const double exact = exact_gap(*f.entry, motion[k], t, robot_radius);
+        const double severity = contact_severity(exact, config.spread * t, config);
         if (severity > 0.0) contact(t, severity, true);
-        close = close || predicted_gap(*f.entry, motion[k], t, robot_radius, config) < config.margin;
+        close = close || exact - config.spread * t < config.margin;
       } else if (meets_environment(*f.entry, motion[k], robot_radius)) {
         contact(t, 1.0, false);
       }
@@ -174,6 +167,13 @@ Command toward_heading(const UnicycleState& x, double heading, double speed, con
   const double error = std::remainder(heading - x.theta, 2.0 * M_PI);
   return Command{speed * std::max(0.0, std::cos(error)),
                  std::clamp(law.k_omega * error, -limits.omega_max, limits.omega_max)};
+}
+
+// The heading [rad] of the straight way from the robot at `s` to `target` (its own heading
+// at the target).
+double way_to(const UnicycleState& s, const Vec2& target) {
+  const Vec2 to_target = target - s.position();
+  return to_target.norm() > 1e-9 ? std::atan2(to_target.y(), to_target.x()) : s.theta;
 }
 
 bool any_person(const std::vector<Previewed>& seen) {
@@ -256,8 +256,7 @@ PreviewDecision preview_nominal(const UnicycleState& s, const Command& last, con
   out.contact_time = nominal_risk.contact_time;
   out.cost = cost_of(nominal_motion, nominal_risk, target, limits.v_max, config);
 
-  const Vec2 to_target = target - p;
-  const double way = to_target.norm() > 1e-9 ? std::atan2(to_target.y(), to_target.x()) : s.theta;
+  const double way = way_to(s, target);
   // With graded_risk off, only a motion clear of every predicted disc replaces the law's:
   // where every motion meets someone, the law's command stays. With it on, a motion that
   // reaches only into the discs' growth, the prediction's uncertainty, costs by how deep,
@@ -339,8 +338,7 @@ std::vector<EvasiveMotion> evasive_fan(const UnicycleState& s, const Vec2& targe
   // With graded_risk, the preview's lanes too, at full speed: in a corridor every heading
   // held for the horizon meets a wall, where a step into a lane and along it does not.
   if (config.graded_risk) {
-    const Vec2 to_target = target - s.position();
-    const double way = to_target.norm() > 1e-9 ? std::atan2(to_target.y(), to_target.x()) : s.theta;
+    const double way = way_to(s, target);
     const Vec2 across(-std::sin(way), std::cos(way));
     for (const double lane : lane_offsets(seen, s.position(), way, robot_radius, config)) {
       fan.push_back({EvasiveMotion::Kind::Lane, way, limits.v_max, Vec2(s.position() + lane * across)});
