@@ -92,15 +92,29 @@ void bind_sim(py::module_& m) {
       .def_readwrite("yaw_offset", &CameraConfig::yaw_offset)
       .def_property_readonly("focal", &CameraConfig::focal);
 
+  py::class_<PersonPixels>(m, "PersonPixels")
+      .def_readonly("id", &PersonPixels::id)
+      .def_readonly("top", &PersonPixels::top)
+      .def_readonly("bottom", &PersonPixels::bottom)
+      .def_readonly("left", &PersonPixels::left)
+      .def_readonly("right", &PersonPixels::right)
+      .def_readonly("count", &PersonPixels::count);
+
+  py::enum_<CameraColumns>(m, "CameraColumns")
+      .value("ALL", CameraColumns::All)
+      .value("WITH_PEOPLE", CameraColumns::WithPeople);
+
   py::class_<CameraImage>(m, "CameraImage")
       .def_readonly("kind", &CameraImage::kind)
       .def_readonly("object", &CameraImage::object)
-      .def_readonly("depth", &CameraImage::depth);
+      .def_readonly("depth", &CameraImage::depth)
+      .def_readonly("people", &CameraImage::people, "each person seen (PersonPixels), by increasing id");
 
   py::class_<Camera>(m, "Camera")
       .def(py::init<const CameraConfig&>(), py::arg("config") = CameraConfig{})
       .def_property_readonly("config", &Camera::config)
       .def("render", &Camera::render, py::arg("world"), py::arg("people"), py::arg("position"), py::arg("robot_yaw"),
+           py::arg("columns") = CameraColumns::All,
            py::call_guard<py::gil_scoped_release>());
 
   py::class_<Rng>(m, "Rng").def(py::init<std::uint64_t>(), py::arg("seed"));

@@ -65,6 +65,42 @@ TEST(Camera, PersonBehindAWallIsHiddenAndBesideItIsSeen) {
   EXPECT_EQ(person_pixels(rear, 1, &u0, &u1, &v0, &v1), 0);
 }
 
+TEST(Camera, ThePeopleColumnsGiveEveryPersonPixelOfTheWholePictureAndTheirBoxes) {
+  // Two people, one half behind a wall's end, one on legs farther off, and a wall that
+  // fills the columns between them.
+  const PolygonWorld world({Prism{{{3.0, -1.0}, {3.2, -1.0}, {3.2, 0.2}, {3.0, 0.2}}, 0.0, 2.5}});
+  const std::vector<Cylinder> people{{{5.0, 0.3}, 0.3, 1.7, 4, 0.0},
+                                     {{6.0, -3.1}, 0.09, 0.85, 7, 0.0}, {{6.0, -2.9}, 0.09, 0.85, 7, 0.0},
+                                     {{6.0, -3.0}, 0.2, 1.7, 7, 0.85}};
+  const Camera cam{CameraConfig{}};
+  const CameraImage all = cam.render(world, people, Vec2::Zero(), 0.1);
+  const CameraImage some = cam.render(world, people, Vec2::Zero(), 0.1, CameraColumns::WithPeople);
+  const int person = static_cast<int>(HitKind::Person);
+  int static_in_all = 0, static_in_some = 0;
+  for (int v = 0; v < all.kind.rows(); ++v) {
+    for (int u = 0; u < all.kind.cols(); ++u) {
+      ASSERT_EQ(all.kind(v, u) == person, some.kind(v, u) == person) << v << ", " << u;
+      if (all.kind(v, u) == person) ASSERT_EQ(all.object(v, u), some.object(v, u));
+      static_in_all += all.kind(v, u) == static_cast<int>(HitKind::Static);
+      static_in_some += some.kind(v, u) == static_cast<int>(HitKind::Static);
+    }
+  }
+  EXPECT_LT(static_in_some, static_in_all / 2);  // most of the wall's columns were not cast
+  ASSERT_EQ(all.people.size(), 2u);
+  ASSERT_EQ(some.people.size(), 2u);
+  for (std::size_t k = 0; k < 2; ++k) {
+    const PersonPixels& p = all.people[k];
+    int u0, u1, v0, v1;
+    EXPECT_EQ(p.count, person_pixels(all, p.id, &u0, &u1, &v0, &v1));
+    EXPECT_EQ(std::vector<int>({p.top, p.bottom, p.left, p.right}), std::vector<int>({v0, v1 + 1, u0, u1 + 1}));
+    const PersonPixels& q = some.people[k];
+    EXPECT_EQ(std::vector<int>({p.id, p.top, p.bottom, p.left, p.right, p.count}),
+              std::vector<int>({q.id, q.top, q.bottom, q.left, q.right, q.count}));
+  }
+  EXPECT_EQ(all.people[0].id, 4);
+  EXPECT_EQ(all.people[1].id, 7);
+}
+
 TEST(RayFan, AMonotonicFanGivesTheHitsOfTheSameRaysTriedOneByOne) {
   // A desk (0.7-0.75 m), a shelf body above the floor (0.735-1.8 m), a wall, a person on
   // legs and one whole; the fan looks across all of them. Sorted elevations take the

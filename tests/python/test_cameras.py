@@ -58,6 +58,20 @@ def test_noise_model_misses_invents_and_bleeds():
     assert false.rgb.dtype == np.uint8 and false.rgb.shape == (240, 320, 3)
 
 
+def test_a_bled_mask_is_the_whole_pictures_silhouette_spread_onto_all_but_the_other_person():
+    people = [_core.Cylinder(np.array([4.0, 0.1]), 0.3, 1.7, 2), _core.Cylinder(np.array([5.0, -0.5]), 0.3, 1.7, 5)]
+    wall = SimWorld.__new__(SimWorld)
+    wall.geometry = _core.PolygonWorld([_core.Prism(np.array([[8.0, -3], [8.5, -3], [8.5, 3], [8.0, 3]]), 0, 2.5)])
+    frame = rig_of(1, 0.0, 0.0, 1.0, 4).render(wall, people, 0, 0, 0, np.random.default_rng(0))[0]
+    person = frame.kind == int(_core.HitKind.PERSON)
+    assert frame.ids == [2, 5]
+    for pid, mask in zip(frame.ids, frame.masks):
+        expected = dilate(person & (frame.object == pid), 4) & ~(person & (frame.object != pid))
+        assert np.array_equal(mask, expected)
+    # The two are this close in the image: the nearer one's spread would reach the other.
+    assert (dilate(person & (frame.object == 2), 4) & person & (frame.object == 5)).any()
+
+
 def detector_rig(**overrides):
     return CameraRig(SimConfig(cameras=1, camera_p_miss=0.0, camera_p_false=0.0, camera_p_bleed=0.0,
                                camera_masks="detector", **overrides))

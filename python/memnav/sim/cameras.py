@@ -23,7 +23,8 @@ score is 1.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from functools import cached_property
+from functools import cached_property, partial
+from typing import Any, Callable
 
 import numpy as np
 
@@ -54,22 +55,41 @@ class CameraNoise:
 
 @dataclass
 class CameraFrame:
-    """One camera's picture at one instant."""
+    """One camera's picture at one instant. The masks come from the columns where people
+    can be seen; ``kind``, ``object`` and ``depth`` are the whole picture, rendered on first
+    use (the perception reads only the masks)."""
 
     K: np.ndarray                 # (3, 3) intrinsics [px]
     camera_to_world: np.ndarray   # (4, 4)
     masks: list                   # boolean (H, W) per detection
     ids: list                     # person id per mask (-1: a false positive)
-    kind: np.ndarray              # (H, W) HitKind per pixel
-    object: np.ndarray            # (H, W) person id or prism index, -1 for none
-    depth: np.ndarray             # (H, W) along the optical axis [m], inf where nothing
+    render_whole: Callable[[], Any] = field(repr=False)  # () -> _core.CameraImage of the whole picture
     truth_ids: list = field(default_factory=list)  # people visible before the noise
     scores: list = field(default_factory=list)     # the detector's score per mask
 
     @cached_property
+    def _whole(self) -> tuple:
+        img = self.render_whole()
+        return np.asarray(img.kind), np.asarray(img.object), np.asarray(img.depth)
+
+    @property
+    def kind(self) -> np.ndarray:
+        """(H, W) HitKind per pixel."""
+        return self._whole[0]
+
+    @property
+    def object(self) -> np.ndarray:
+        """(H, W) person id or prism index, -1 for none."""
+        return self._whole[1]
+
+    @property
+    def depth(self) -> np.ndarray:
+        """(H, W) along the optical axis [m], inf where nothing."""
+        return self._whole[2]
+
+    @cached_property
     def rgb(self) -> np.ndarray:
-        """The flat-shaded picture (H, W, 3) uint8, drawn on first use: the perception
-        reads the masks, only the pictures need it."""
+        """The flat-shaded picture (H, W, 3) uint8, drawn on first use."""
         return CameraRig._shade(self.kind, self.object, self.depth)
 
 
@@ -119,52 +139,70 @@ class CameraRig:
     def render(self, world, people, x: float, y: float, yaw: float, rng: np.random.Generator) -> list[CameraFrame]:
         """One frame per camera for the robot at (x, y, yaw); ``people`` are _core.Cylinder."""
         frames = []
+        position = np.array([x, y])
         for cam in self.cameras:
             cfg = cam.config
-            img = cam.render(world.geometry, people, np.array([x, y]), yaw)
-            kind, obj, depth = np.asarray(img.kind), np.asarray(img.object), np.asarray(img.depth)
-            frame = CameraFrame(self.intrinsics(cfg), self.extrinsics(cfg, x, y, yaw), [], [], kind, obj, depth)
-            person = kind == int(_core.HitKind.PERSON)
-            # Each person's pixels are found once per frame; their masks are built within
-            # their bounding boxes, a small part of the image.
-            vs, us = np.nonzero(person)
-            ids = obj[vs, us]
-            frame.truth_ids = sorted(int(i) for i in np.unique(ids))
+            # Only the columns where a person can appear are cast: they hold every person
+            # pixel, so the masks are those of the whole picture.
+            seen = cam.render(world.geometry, people, position, yaw, _core.CameraColumns.WITH_PEOPLE)
+            frame = CameraFrame(self.intrinsics(cfg), self.extrinsics(cfg, x, y, yaw), [], [],
+                                partial(cam.render, world.geometry, people, position, yaw))
+            kind, obj = np.asarray(seen.kind), np.asarray(seen.object)
+            frame.truth_ids = [p.id for p in seen.people]
             world_to_camera = np.linalg.inv(frame.camera_to_world)
-            for pid in frame.truth_ids:
-                mine = ids == pid
-                bounds = (int(vs[mine].min()), int(vs[mine].max()) + 1, int(us[mine].min()), int(us[mine].max()) + 1)
-                self._add_person_mask(frame, person, pid, bounds, world_to_camera, people, rng)
+            for pixels in seen.people:
+                self._add_person_mask(frame, kind, obj, pixels, world_to_camera, people, rng)
             if rng.uniform() < self.noise.p_false:
-                static = kind == int(_core.HitKind.STATIC)
+                static = frame.kind == int(_core.HitKind.STATIC)
                 if static.any():
-                    frame.masks.append(self._false_mask(static, obj, depth, cfg, rng))
+                    frame.masks.append(self._false_mask(static, frame.object, frame.depth, cfg, rng))
                     frame.ids.append(-1)
                     frame.scores.append(1.0)
             frames.append(frame)
         return frames
 
-    def _add_person_mask(self, frame: CameraFrame, person: np.ndarray, pid: int, bounds: tuple,
+    def _add_person_mask(self, frame: CameraFrame, kind: np.ndarray, obj: np.ndarray, pixels,
                          world_to_camera: np.ndarray, people: list, rng: np.random.Generator) -> None:
-        """Person ``pid``'s mask in ``frame`` through the noise model, unless it is missed;
-        ``bounds`` = (top, bottom, left, right), the rows and columns [px, end exclusive]
-        that hold all its pixels."""
+        """The mask of the person whose pixels ``pixels`` (_core.PersonPixels) bounds in
+        ``frame`` through the noise model, unless it is missed; ``kind`` and ``obj`` are the
+        frame's hit kinds and objects wherever a person can be."""
         n = self.noise
         if rng.uniform() < n.p_miss:
             return
+        pid = pixels.id
+        bounds = (pixels.top, pixels.bottom, pixels.left, pixels.right)
         top, bottom, left, right = bounds
-        m = np.zeros(person.shape, dtype=bool)
-        m[top:bottom, left:right] = person[top:bottom, left:right] & (frame.object[top:bottom, left:right] == pid)
+        m = np.zeros(kind.shape, dtype=bool)
+        m[top:bottom, left:right] = self._person_pixels(kind, obj, (top, bottom, left, right)) == pid
         score = 1.0
         if self.detector is not None:
             box = person_box([c for c in people if c.id == pid], world_to_camera, frame.K, m.shape)
             score = self.detector.score(m[top:bottom, left:right], box, rng)
             m = self.detector.jitter(m, rng, bounds)
         if rng.uniform() < n.p_bleed:
-            m = dilate(m, n.bleed_px) & ~(person & (frame.object != pid))
+            m = self._bled(m, kind, obj, pid, bounds)
         frame.masks.append(m)
         frame.ids.append(pid)
         frame.scores.append(score)
+
+    @staticmethod
+    def _person_pixels(kind: np.ndarray, obj: np.ndarray, window: tuple) -> np.ndarray:
+        """Within ``window`` (top, bottom, left, right) [px]: the person id of each pixel,
+        -1 where it shows no person."""
+        top, bottom, left, right = window
+        person = kind[top:bottom, left:right] == int(_core.HitKind.PERSON)
+        return np.where(person, obj[top:bottom, left:right], -1)
+
+    def _bled(self, mask: np.ndarray, kind: np.ndarray, obj: np.ndarray, pid: int, bounds: tuple) -> np.ndarray:
+        """``mask`` spread by ``bleed_px`` onto what is not another person. The work stays in
+        the window that the mask, its ragged edge and the spread can reach."""
+        reach = self.noise.bleed_px + (self.detector.edge_jitter_px if self.detector is not None else 0)
+        top, left = max(bounds[0] - reach, 0), max(bounds[2] - reach, 0)
+        bottom, right = bounds[1] + reach, bounds[3] + reach
+        ids = self._person_pixels(kind, obj, (top, bottom, left, right))
+        out = np.zeros_like(mask)
+        out[top:bottom, left:right] = dilate(mask[top:bottom, left:right], self.noise.bleed_px) & ((ids < 0) | (ids == pid))
+        return out
 
     @staticmethod
     def _false_mask(static, obj, depth, cfg, rng):

@@ -37,11 +37,28 @@ inline const Settings<CameraConfig>& CameraConfig::settings() {
   return table;
 }
 
+/// The pixels one person covers in an image: their bounding rows and columns.
+struct PersonPixels {
+  int id = -1;
+  int top = 0, bottom = 0;  ///< rows [px], end exclusive
+  int left = 0, right = 0;  ///< columns [px], end exclusive
+  int count = 0;            ///< pixels
+};
+
 struct CameraImage {
   using IntImage = Eigen::Matrix<int, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   IntImage kind;        ///< HitKind per pixel
   IntImage object;      ///< person id, prism index, or -1
   Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> depth;  ///< along z [m]; inf: nothing
+  std::vector<PersonPixels> people;  ///< each person seen, by increasing id
+};
+
+/// Which columns a render casts.
+enum class CameraColumns : std::uint8_t {
+  All,         ///< every column: the whole picture
+  WithPeople,  ///< only the columns whose rays can meet a person (the others hold Nothing): every person
+               ///< pixel, and so every instance mask, is the same as in the whole picture, at a fraction
+               ///< of the cost when people cover a small part of the view
 };
 
 class Camera {
@@ -49,7 +66,7 @@ class Camera {
   explicit Camera(const CameraConfig& config = CameraConfig{});
   const CameraConfig& config() const { return config_; }
   CameraImage render(const PolygonWorld& world, const std::vector<Cylinder>& people, const Vec2& position,
-                     double robot_yaw) const;
+                     double robot_yaw, CameraColumns columns = CameraColumns::All) const;
 
  private:
   CameraConfig config_;
