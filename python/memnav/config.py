@@ -243,9 +243,9 @@ _PYTHON_SETTINGS = (
     _py("sim", "sensor_rate", 10.0, "Hz", "LiDAR (and track) rate; a divisor of the control rate", gt=0.0, le=100.0),
     _py("sim", "timeout", 120.0, "s", "an episode that has not reached the goal by then fails", gt=0.0, le=1e6),
     _py("sim", "goal_tolerance", 0.3, "m", "the goal is reached within this distance", gt=0.0, le=10.0),
-    _py("sim", "lidar_sweep", False, "", "the LiDAR takes each scan over its period (1 / sensor_rate) while the "
-        "robot and the people move, each return in the sensor frame of its instant, and the navigator de-skews "
-        "it (memnav.sweep); false: the whole scan at one instant"),
+    _py("sim", "lidar_sweep", True, "", "the LiDAR takes each scan over its period (1 / sensor_rate) while the "
+        "robot and the people move, each return in the sensor frame of its instant, as a spinning LiDAR's driver "
+        "delivers it, and the navigator de-skews it (memnav.sweep); false: the whole scan at one instant"),
     _py("sim", "contact_ends_episode", True, "", "the first static collision ends the episode as a failure, as a "
         "wall stops a real base (people still pass through the robot); false: the disc drives on through"),
     _py("sim", "person_contact_ends_episode", False, "", "the first contact with a person ends the episode as a "

@@ -43,6 +43,7 @@ struct PerceptionScene {
   std::vector<CameraConfig> camera_configs;
 
   PerceptionScene() {
+    lidar.dropout_near = lidar.dropout_far = 0.0;  // every ray returns: the cross-check's geometry alone
     for (int k = 0; k < 4; ++k) {
       CameraConfig c;
       c.yaw_offset = 2.0 * kPi * k / 4;

@@ -21,6 +21,7 @@ LidarConfig flat_ring(int rays) {
   c.elevation_min = c.elevation_max = 0.0;
   c.horizontal_rays = rays;
   c.range_noise = 0.0;
+  c.dropout_near = c.dropout_far = 0.0;  // every ray returns: the geometry alone
   return c;
 }
 
@@ -76,6 +77,7 @@ TEST(Lidar, PersonCylinderAndALowTable) {
   c.elevation_max = 0.3;  // upward ring: passes over the table
   c.horizontal_rays = 2048;
   c.range_noise = 0.0;
+  c.dropout_near = c.dropout_far = 0.0;  // every ray returns: the geometry alone
   const Lidar lidar(c);
   Rng rng(1);
   const std::vector<Cylinder> people = {Cylinder{Vec2(4.0, 0.0), 0.3, 1.7, 7}};
@@ -153,6 +155,7 @@ TEST(Lidar, RaysThatSeeNothingComeAtMaxRangeAlongTheRayUnlessLeftOut) {
   c.elevation_max = 0.6981;
   c.horizontal_rays = 360;
   c.range_noise = 0.0;
+  c.dropout_near = c.dropout_far = 0.0;  // every ray returns: the geometry alone
   c.mount_height = 1.0;
   Rng rng(2);
   const LidarScan s = Lidar(c).scan(world, {}, Vec2::Zero(), 0.0, rng);

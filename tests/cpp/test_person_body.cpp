@@ -17,6 +17,7 @@ int person_arcs(const std::vector<Cylinder>& body, double height, std::vector<do
   c.elevation_min = c.elevation_max = 0.0;
   c.horizontal_rays = 8192;
   c.range_noise = 0.0;
+  c.dropout_near = c.dropout_far = 0.0;  // every ray returns: the geometry alone
   c.mount_height = height;
   const Lidar lidar(c);
   Rng rng(1);

@@ -115,6 +115,7 @@ def test_a_walker_on_legs_steps_with_the_distance_it_walks(hospital):
     # Below the hips a level LiDAR ring sees the legs, not the torso: two arcs, each a leg's width.
     cfg = MemnavConfig().sim.lidar_config()
     cfg.channels, cfg.elevation_min, cfg.elevation_max, cfg.horizontal_rays, cfg.mount_height = 1, 0.0, 0.0, 4096, 0.3
+    cfg.dropout_near = cfg.dropout_far = 0.0  # every ray returns: the geometry alone
     scan = _core.Lidar(cfg).scan(_core.PolygonWorld([]), [torso, left, right], np.array([0.25, -3.0]), np.pi / 2,
                                  _core.Rng(0))
     person = np.asarray(scan.kind) == int(_core.HitKind.PERSON)

@@ -21,8 +21,8 @@ struct LidarConfig {
   double min_range = 0.1;
   double range_noise = 0.01;
   double range_noise_per_m = 0.0;
-  double dropout_near = 0.0;
-  double dropout_far = 0.0;
+  double dropout_near = 0.02;
+  double dropout_far = 0.3;
   double mount_height = 0.5;
   bool no_return_points = true;
   static const Settings<LidarConfig>& settings();
@@ -50,10 +50,11 @@ inline const Settings<LidarConfig>& LidarConfig::settings() {
       .real(MEMNAV_MEMBER(LidarConfig, range_noise_per_m), "", Range().ge(0.0).le(0.1),
             "growth of that standard deviation per metre of range")
       .real(MEMNAV_MEMBER(LidarConfig, dropout_near), "", Range().ge(0.0).le(1.0),
-            "share of the returns lost near the sensor (dark or glancing surfaces)")
+            "share of the returns lost near the sensor (dark or glancing surfaces; a VLP-16 indoors loses a few "
+            "per cent)")
       .real(MEMNAV_MEMBER(LidarConfig, dropout_far), "", Range().ge(0.0).le(1.0),
             "share lost at max_range; in between the loss grows with the square of the range, as the returned "
-            "power falls")
+            "power falls (a VLP-16 loses about half on dark surfaces past 20 m)")
       .real(MEMNAV_MEMBER(LidarConfig, mount_height), "m", Range().gt(0.0).le(10.0), "LiDAR mount height above the floor")
       .as("sim", "lidar_height")
       .flag(MEMNAV_MEMBER(LidarConfig, no_return_points),
