@@ -20,8 +20,17 @@ option(MEMNAV_NATIVE "Compile for the building machine's CPU (-march=native)" ON
 # AddressSanitizer and UndefinedBehaviorSanitizer over memnav and its tests
 # (scripts/test.sh --sanitize): any report fails the run.
 option(MEMNAV_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+# libFuzzer targets of the C++ entry points (cpp/fuzz, scripts/fuzz.sh --cpp); clang only.
+option(MEMNAV_FUZZ "Build the libFuzzer targets, everything with -fsanitize=fuzzer-no-link,address,undefined" OFF)
 if(MEMNAV_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
+endif()
+if(MEMNAV_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "MEMNAV_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
 endif()
 
@@ -124,6 +133,10 @@ endif()
 if(MEMNAV_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests/cpp)
+endif()
+
+if(MEMNAV_BUILD_TESTS OR MEMNAV_FUZZ)
+  add_subdirectory(cpp/fuzz)
 endif()
 
 if(MEMNAV_BUILD_APPS)

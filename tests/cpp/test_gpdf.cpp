@@ -201,6 +201,16 @@ TEST(Gpdf, RejectsBadInput) {
   GpdfConfig config;
   config.length_scale = 0.0;
   EXPECT_THROW(Gpdf(circle_points(5, 1.0), config), std::invalid_argument);
+  // Found by fuzzing: a point at y = DBL_MAX, finite, made every distance inf.
+  PointsXY far = circle_points(5, 1.0);
+  far(2, 1) = std::numeric_limits<double>::max();
+  EXPECT_THROW(Gpdf{far}, std::invalid_argument);
+  far(2, 1) = 2e8;
+  EXPECT_THROW(Gpdf{far}, std::invalid_argument);
+  // A UTM frame's northings (about 5e6 m) are within reach, and the field is finite there.
+  PointsXY utm = circle_points(5, 1.0);
+  utm.col(1).array() += 5.3e6;
+  EXPECT_TRUE(std::isfinite(Gpdf{utm}.distance(Vec2(2.0, 5.3e6))));
 }
 
 TEST(Gpdf, MorePointsThanAFitTakesAreRefusedBeforeAnyIsAllocated) {

@@ -318,6 +318,33 @@ TEST(OccupancyGrid, ASensorOrATrackBeyondTheGridsReachIsRefusedAndChangesNothing
   grid.integrate(single_point(2.0, 0.01), sensor_pose({1e6, 0.0}), {});  // far, but within reach
 }
 
+TEST(OccupancyGrid, ASensorPoseWhoseRotationIsNoRotationIsRefusedAndChangesNothing) {
+  // Found by fuzzing: a NaN in the rotation reached a float-to-int conversion as a NaN bearing.
+  OccupancyGrid grid;
+  grid.integrate(single_point(2.0, 0.01), sensor_pose({0, 0}), {});
+  const Eigen::Vector2i wall = grid.cell_of({2.0, 0.01});
+  const float before = grid.logodds(wall.x(), wall.y());
+  Eigen::Isometry3d nan_rotation = sensor_pose({0, 0});
+  nan_rotation.linear()(0, 1) = std::nan("");
+  Eigen::Isometry3d scaled = sensor_pose({0, 0});
+  scaled.linear() *= 2.0;
+  for (const Eigen::Isometry3d& pose : {nan_rotation, scaled}) {
+    EXPECT_THROW(grid.integrate(single_point(2.0, 0.01), pose, {}), std::invalid_argument);
+  }
+  EXPECT_FLOAT_EQ(grid.logodds(wall.x(), wall.y()), before);
+  Eigen::Isometry3d rounded = sensor_pose({0, 0});  // a rotation from float data
+  rounded.linear() = Eigen::AngleAxisd(0.3, Vec3::UnitZ()).toRotationMatrix().cast<float>().cast<double>();
+  grid.integrate(single_point(2.0, 0.01), rounded, {});
+}
+
+TEST(OccupancyGrid, ASensorFarAboveAnyMapIsRefused) {
+  // Found by fuzzing: a sensor 3e9 m up overflowed a slab index (under UBSan). Points near
+  // float's maximum, which overflowed the rotation into NaN bearings, are in the fuzz corpus.
+  OccupancyGrid grid;
+  EXPECT_THROW(grid.integrate(single_point(2.0, 0.01), sensor_pose({0, 0}, 3e9), {}), std::invalid_argument);
+  grid.integrate(single_point(2.0, 0.01), sensor_pose({0, 0}, 30.0), {});  // a drone's height is fine
+}
+
 TEST(OccupancyGrid, RejectsBadConfigAndTracks) {
   GridConfig config;
   config.l_free = 0.3;

@@ -336,5 +336,20 @@ TEST(Evasion, ASqueezeBetweenWallsIsLeftToTheLeastViolationCommand) {
   EXPECT_EQ(out.outcome, ControlOutcome::LeastViolation);
 }
 
+TEST(McbfController, AStepWithAStateCommandOrGoalThatIsNotFiniteOrBeyondAnyMapIsRefused) {
+  // Found by fuzzing: a finite state 1e300 m out made NaN bearings in the confinement test.
+  FieldSet fields;
+  fields.add_circle(Track{1, Vec2(3.0, 0.0), Vec2(-1.0, 0.0), 0.3});
+  McbfController controller;
+  const double nan = std::nan("");
+  EXPECT_THROW(controller.step(UnicycleState{nan, 0.0, 0.0}, Command{}, Vec2(8.0, 0.0), fields), std::invalid_argument);
+  EXPECT_THROW(controller.step(UnicycleState{1e300, 0.0, 0.0}, Command{}, Vec2(8.0, 0.0), fields), std::invalid_argument);
+  EXPECT_THROW(controller.step(UnicycleState{0.0, 0.0, 0.0}, Command{nan, 0.0}, Vec2(8.0, 0.0), fields),
+               std::invalid_argument);
+  EXPECT_THROW(controller.step(UnicycleState{0.0, 0.0, 0.0}, Command{}, Vec2(-2e8, 0.0), fields), std::invalid_argument);
+  const Command u = controller.step(UnicycleState{0.0, 0.0, 0.0}, Command{}, Vec2(8.0, 0.0), fields).command;
+  EXPECT_TRUE(std::isfinite(u.v) && std::isfinite(u.omega));
+}
+
 }  // namespace
 }  // namespace memnav

@@ -1,6 +1,11 @@
 #include "memnav/control/mcbf_controller.hpp"
 
 #include <chrono>
+#include <cmath>
+#include <initializer_list>
+#include <sstream>
+#include <stdexcept>
+#include <string>
 
 #include "memnav/control/command_polygon.hpp"
 
@@ -22,6 +27,23 @@ void set_command_bounds(QpProblem& q, Eigen::Index n, const CommandBox& box) {
   q.x_upper = Eigen::VectorXd::Constant(n, kSlackBound);
   q.x_lower.head<2>() << box.v_lo, box.omega_lo;
   q.x_upper.head<2>() << box.v_hi, box.omega_hi;
+}
+
+// Throws std::invalid_argument naming the first input of a step that is not finite, or a
+// position beyond kMaxCoordinate.
+void check_step_inputs(const UnicycleState& s, const Command& last, const Vec2& goal) {
+  const auto refuse = [](const char* what, std::initializer_list<double> values) {
+    std::ostringstream msg;
+    msg << "McbfController::step: " << what << " must be finite (positions within 1e8 m of the origin), got (";
+    for (const double* v = values.begin(); v != values.end(); ++v) msg << (v == values.begin() ? "" : ", ") << *v;
+    throw std::invalid_argument(msg.str() + ")");
+  };
+  const auto placed = [](const Vec2& p) { return p.allFinite() && p.cwiseAbs().maxCoeff() <= kMaxCoordinate; };
+  if (!placed(s.position()) || !std::isfinite(s.theta)) {
+    refuse("the state (x, y, theta)", {s.x, s.y, s.theta});
+  }
+  if (!std::isfinite(last.v) || !std::isfinite(last.omega)) refuse("the last command (v, omega)", {last.v, last.omega});
+  if (!placed(goal)) refuse("the goal (x, y)", {goal.x(), goal.y()});
 }
 
 double micros_since(std::chrono::steady_clock::time_point t0) {
@@ -212,6 +234,7 @@ void McbfController::reset() {
 ControlOutput McbfController::step(const UnicycleState& s, const Command& last, const Vec2& goal,
                                    const FieldSet& fields) {
   const auto t0 = std::chrono::steady_clock::now();
+  check_step_inputs(s, last, goal);
   ControlOutput out;
   const Vec2 p = s.position();
 

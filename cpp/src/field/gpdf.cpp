@@ -100,6 +100,10 @@ Gpdf::Gpdf(const Eigen::Ref<const PointsXY>& points, const GpdfConfig& config) :
   config_.validate();
   if (points.rows() == 0) throw std::invalid_argument("Gpdf: no points to fit");
   if (!points.allFinite()) throw std::invalid_argument("Gpdf: points contain NaN or Inf");
+  if (points.cwiseAbs().maxCoeff() > kMaxCoordinate) {
+    throw std::invalid_argument("Gpdf: a point lies " + std::to_string(points.cwiseAbs().maxCoeff()) +
+                                " m from the origin in x or y, beyond the 1e8 m any map frame reaches");
+  }
   if (points.rows() > kGpdfMaxPoints) {
     throw std::invalid_argument("Gpdf: " + std::to_string(points.rows()) + " points, more than the " +
                                 std::to_string(kGpdfMaxPoints) +

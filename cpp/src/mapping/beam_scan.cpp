@@ -42,14 +42,20 @@ class SlabCrossings {
     lists_.assign(static_cast<std::size_t>(config.num_beams) * static_cast<std::size_t>(slabs_), SpanList{});
   }
 
+  // The slab of height z, or -1 below the band and slabs_ above it (clamped before the
+  // conversion, which a height far outside the band would overflow).
+  int slab_of(float z) const {
+    const float k = std::floor((z - z_min_) * (1.0f / slab_height_));
+    return static_cast<int>(std::clamp(k, -1.0f, static_cast<float>(slabs_)));
+  }
+
   // The straight ray from the sensor to a point `range` away in the plane at height z lies in
   // each slab between the two heights over one interval of planar range.
   void add_ray(int beam, float range, float z) {
     const float dz = z - sensor_z_;
     const float lowest = std::min(z, sensor_z_), highest = std::max(z, sensor_z_);
-    const float per_height = 1.0f / slab_height_;
-    const int k_lo = std::max(0, static_cast<int>(std::floor((lowest - z_min_) * per_height)));
-    const int k_hi = std::min(slabs_ - 1, static_cast<int>(std::floor((highest - z_min_) * per_height)));
+    const int k_lo = std::max(0, slab_of(lowest));
+    const int k_hi = std::min(slabs_ - 1, slab_of(highest));
     const bool level = std::abs(dz) < 1e-6f;
     const float range_per_z = level ? 0.0f : range / dz;
     SpanList* lists = lists_.data() + static_cast<std::size_t>(beam) * static_cast<std::size_t>(slabs_);
@@ -148,7 +154,9 @@ void transform_chunk(const Scalar* xyz, std::size_t m, std::size_t stride, const
   }
   const float bins_per_rad = static_cast<float>(num_beams / (2.0 * M_PI));
   const float pi = static_cast<float>(M_PI);
-  const float largest = std::numeric_limits<float>::max();
+  // Larger coordinates count as not finite: within 1e18 m the rotation, the squared ranges
+  // and the bearing stay finite in float, where a point near float's maximum overflows them.
+  const float largest = 1e18f;
   const float r00 = rotation(0, 0), r01 = rotation(0, 1), r02 = rotation(0, 2);
   const float r10 = rotation(1, 0), r11 = rotation(1, 1), r12 = rotation(1, 2);
   const float r20 = rotation(2, 0), r21 = rotation(2, 1), r22 = rotation(2, 2);
@@ -156,7 +164,7 @@ void transform_chunk(const Scalar* xyz, std::size_t m, std::size_t stride, const
   const int last_bin = num_beams - 1;
   for (std::size_t j = 0; j < m; ++j) {
     float px = c.x[j], py = c.y[j], pz = c.z[j];
-    // fabs(NaN) <= max is false, as is fabs(Inf) <= max.
+    // fabs(NaN) <= largest is false, as is fabs(Inf) <= largest.
     const bool finite = (std::fabs(px) <= largest) & (std::fabs(py) <= largest) & (std::fabs(pz) <= largest);
     px = finite ? px : 0.0f;
     py = finite ? py : 0.0f;

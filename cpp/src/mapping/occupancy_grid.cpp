@@ -221,10 +221,18 @@ IntegrateStats OccupancyGrid::integrate_raw(const Scalar* xyz, std::size_t n, st
                                             const Eigen::Isometry3d& sensor_to_world,
                                             const Tracks& tracks, bool empty_beams_clear) {
   const Vec2 sensor = sensor_to_world.translation().head<2>();
-  if (!within_reach(sensor) || !std::isfinite(sensor_to_world.translation().z())) {
+  const double sensor_z = sensor_to_world.translation().z();
+  if (!within_reach(sensor) || !std::isfinite(sensor_z) || std::abs(sensor_z) > kMaxCoordinate) {
     throw std::invalid_argument("grid integrate: the sensor at (" + std::to_string(sensor.x()) + ", " +
-                                std::to_string(sensor.y()) + ") m is not finite or beyond the grid's reach of +-" +
-                                std::to_string(reach()) + " m from its origin: is the pose right?");
+                                std::to_string(sensor.y()) + ", " + std::to_string(sensor_z) +
+                                ") m is not finite or beyond the grid's reach of +-" + std::to_string(reach()) +
+                                " m from its origin: is the pose right?");
+  }
+  // A rotation within float rounding of a pose built from float data (ROS quaternions).
+  const Eigen::Matrix3d rotation = sensor_to_world.linear();
+  if (!rotation.allFinite() || (rotation.transpose() * rotation - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-3) {
+    throw std::invalid_argument("grid integrate: the sensor pose's rotation is not finite or not a rotation: "
+                                "is the pose right?");
   }
   IntegrateStats stats;
   stats.cells_vacated = update_tracks(tracks);

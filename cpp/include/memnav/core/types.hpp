@@ -8,6 +8,12 @@
 
 namespace memnav {
 
+/// The farthest from the origin, in x and in y [m], that a position, a goal or a field's
+/// point may lie: beyond the Earth's circumference, where no map frame reaches (UTM
+/// northings stay under 1e7 m), and far below where differences and squared distances
+/// overflow to inf and NaN.
+constexpr double kMaxCoordinate = 1e8;
+
 using Vec2 = Eigen::Vector2d;
 using Vec3 = Eigen::Vector3d;
 
