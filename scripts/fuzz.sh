@@ -4,6 +4,9 @@
 #   scripts/fuzz.sh [seconds, default 300] [corpus folder, default build/fuzz/corpus]
 #       the navigator's Python boundary (tests/fuzz/fuzz_navigator.py) with atheris; needs
 #       the fuzz extra: .venv/bin/pip install atheris
+#   scripts/fuzz.sh --files [seconds, default 300]
+#       the files a user hands memnav (tests/fuzz/fuzz_files.py): configuration YAML, ROS
+#       maps (YAML and PGM), a world's obstacles.json and scenarios YAML; needs atheris
 #   scripts/fuzz.sh --cpp [seconds per target, default 300]
 #       the C++ entry points (cpp/fuzz: the grid's integrate, a GPDF's fit, the controller's
 #       step) with libFuzzer, ASan and UBSan; needs clang: apt-get install clang-14
@@ -43,12 +46,19 @@ if [[ "${1:-}" == "--cpp" ]]; then
   exit 0
 fi
 
-seconds=${1:-300}
-corpus=${2:-build/fuzz/corpus}
 if ! .venv/bin/python -c "import atheris" 2>/dev/null; then
   echo "scripts/fuzz.sh needs atheris: .venv/bin/pip install atheris" >&2
   exit 2
 fi
-mkdir -p "$corpus" build/fuzz
+mkdir -p build/fuzz
+if [[ "${1:-}" == "--files" ]]; then
+  mkdir -p build/fuzz/files_corpus
+  .venv/bin/python tests/fuzz/fuzz_files.py -max_total_time="${2:-300}" -timeout=20 -rss_limit_mb=2048 \
+    -artifact_prefix=build/fuzz/files- build/fuzz/files_corpus
+  exit 0
+fi
+seconds=${1:-300}
+corpus=${2:-build/fuzz/corpus}
+mkdir -p "$corpus"
 .venv/bin/python tests/fuzz/fuzz_navigator.py -max_total_time="$seconds" -timeout=20 -artifact_prefix=build/fuzz/ \
   "$corpus"

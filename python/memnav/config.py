@@ -395,7 +395,7 @@ class _Section:
         known = [f.name for f in dataclasses.fields(cls)]
         for key in values:
             if key not in known:
-                hint = difflib.get_close_matches(key, known, n=1)
+                hint = difflib.get_close_matches(str(key), known, n=1)  # a YAML key can be a number
                 suggestion = f"; did you mean '{cls._name}.{hint[0]}'?" if hint else ""
                 raise ConfigError(f"unknown key '{cls._name}.{key}'{suggestion}")
         return cls(**values)
@@ -689,7 +689,7 @@ def _split_key(name: str) -> tuple[str, str]:
 
 def _check_section(section: str, values: Any) -> None:
     if section not in _SECTION_CLASSES:
-        hint = difflib.get_close_matches(section, _SECTION_CLASSES, n=1)
+        hint = difflib.get_close_matches(str(section), _SECTION_CLASSES, n=1)  # a YAML key can be a number
         raise ConfigError(f"unknown section '{section}'" + (f"; did you mean '{hint[0]}'?" if hint else ""))
     if values is not None and not isinstance(values, Mapping):
         raise ConfigError(f"section '{section}' must be a mapping, got {type(values).__name__}")

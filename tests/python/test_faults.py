@@ -8,8 +8,10 @@ import pytest
 
 import memnav
 from memnav import _core
-from memnav.config import ConfigError
+from memnav.config import ConfigError, MemnavConfig
+from memnav.io.ros_map import RosMap, read_ros_map, write_ros_map
 from memnav.sim.runner import control_steps_per_scan
+from memnav.sim.world import SimWorld
 from memnav.vision import SimSegmenter
 
 DT = 0.05   # control period [s], the default control.dt
@@ -387,3 +389,48 @@ def test_an_untrusted_pose_never_takes_the_command_past_the_velocity_limits(scan
     cmd = nav.control((-1.0, 0.0, 0.0), (-1.2, -2.5), GOAL, 0.15)
     assert "speed held" in cmd.fault
     assert cfg.robot.v_min <= cmd.v <= cfg.robot.v_max
+
+
+# Found by fuzzing the files a user hands memnav (tests/fuzz/fuzz_files.py): each escaped as
+# a TypeError, AttributeError or a YAML reader's error instead of a ValueError naming the file.
+@pytest.mark.parametrize("text, message", [
+    ("11: 3\n", "unknown section '11'"),
+    ("grid:\n  7: 1\n", "unknown key 'grid.7'"),
+])
+def test_a_config_file_with_a_number_for_a_key_is_refused_naming_it(tmp_path, text, message):
+    (tmp_path / "memnav.yaml").write_text(text)
+    with pytest.raises(ConfigError, match=message):
+        MemnavConfig.from_yaml(tmp_path / "memnav.yaml")
+
+
+def test_a_map_yaml_that_is_no_text_is_refused_naming_the_file(tmp_path):
+    (tmp_path / "map.yaml").write_bytes(b"\x00\x00*\x00\x10")
+    with pytest.raises(ValueError, match="map.yaml: not valid YAML"):
+        read_ros_map(tmp_path / "map.yaml")
+    (tmp_path / "map.yaml").write_bytes(b"\xff\xfe image")
+    with pytest.raises(ValueError, match="map.yaml: not a text file"):
+        read_ros_map(tmp_path / "map.yaml")
+
+
+@pytest.mark.parametrize("obstacles, scenarios, message", [
+    ("\ne", None, "not a JSON file"),
+    ("3.5", None, "expected a top-level 'polygons' list"),
+    ('{"polygons": [{"points": [[0, 0], [1, 0]], "z_min": 0, "z_max": 1}]}', None, "polygon 0: 'points' must be"),
+    ('{"polygons": [{"points": [[0, 0], [1, 0], [1, 1]], "z_min": 1, "z_max": NaN}]}', None, "polygon 0: z_min < z_max"),
+    (None, "scenarios: [5]\n", "scenario #0: expected a mapping"),
+    (None, "scenarios:\n- {id: A, start: {x: .nan, y: 0}, goal: {x: 1, y: 1}}\n", "scenario 'A': .*start"),
+    (None, "scenarios:\n- {id: [1], start: {x: 0, y: 0}, goal: {x: 1, y: 1}, humans: [{waypoints: [[0, 0]], speed: -1}]}\n",
+     r"scenario '\[1\]': .*speed"),
+    (None, "scenarios: [\x00]\n", "not a YAML scenarios file"),
+])
+def test_a_world_file_off_its_schema_is_refused_naming_the_file_and_the_entry(tmp_path, obstacles, scenarios, message):
+    write_ros_map(RosMap(np.zeros((3, 4), dtype=np.int8), 0.1), tmp_path / "map.yaml")
+    obstacles_path = scenarios_path = None
+    if obstacles is not None:
+        obstacles_path = tmp_path / "obstacles.json"
+        obstacles_path.write_text(obstacles)
+    if scenarios is not None:
+        scenarios_path = tmp_path / "scenarios.yaml"
+        scenarios_path.write_text(scenarios)
+    with pytest.raises(ValueError, match=message):
+        SimWorld.from_files(tmp_path / "map.yaml", obstacles_path, scenarios_path)

@@ -181,7 +181,12 @@ def read_ros_map(yaml_path: str | Path) -> RosMap:
     yaml_path = Path(yaml_path)
     if not yaml_path.is_file():
         raise FileNotFoundError(f"map file not found: {yaml_path}")
-    meta = yaml.safe_load(yaml_path.read_text())
+    try:
+        meta = yaml.safe_load(yaml_path.read_text(encoding="utf-8"))
+    except UnicodeDecodeError:
+        raise ValueError(f"{yaml_path}: not a text file (a map_server YAML expected)") from None
+    except yaml.YAMLError as e:
+        raise ValueError(f"{yaml_path}: not valid YAML: {e}") from None
     if not isinstance(meta, dict):
         raise ValueError(f"{yaml_path}: not a map_server YAML mapping")
     for key in ("image", "resolution", "origin"):

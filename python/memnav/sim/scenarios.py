@@ -9,6 +9,8 @@ They are package data, so nothing is read from outside the installed package.
 
 from __future__ import annotations
 
+import math
+
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
@@ -81,26 +83,48 @@ def load_world(name: str) -> World:
 
 
 def parse_scenarios(data) -> dict[str, Scenario]:
-    """Scenarios from the parsed YAML (schema of data/worlds/README.md); a missing field
-    raises ValueError naming the scenario."""
+    """Scenarios from the parsed YAML (schema of data/worlds/README.md); a missing or bad
+    field (a position that is not finite, a speed below 0) raises ValueError naming the
+    scenario."""
     if not isinstance(data, dict) or not isinstance(data.get("scenarios"), list):
         raise ValueError("scenarios file: expected a top-level 'scenarios' list")
     scenarios = {}
     for k, entry in enumerate(data["scenarios"]):
-        sid = entry.get("id", f"#{k}")
+        if not isinstance(entry, dict):
+            raise ValueError(f"scenario #{k}: expected a mapping, got {entry!r}")
+        sid = str(entry.get("id", f"#{k}"))
         try:
-            s, g = entry["start"], entry["goal"]
-            humans = tuple(Human(np.asarray(h["waypoints"], dtype=np.float64).reshape(-1, 2), float(h["speed"]),
-                                 float(h.get("radius", 0.3))) for h in entry.get("humans", []))
-            scenarios[sid] = Scenario(
-                id=sid,
-                start=(float(s["x"]), float(s["y"]), float(s.get("yaw", 0.0))),
-                goal=(float(g["x"]), float(g["y"])),
-                description=entry.get("description", ""),
-                reference_path=np.asarray(entry.get("astar_waypoints", []), dtype=np.float64).reshape(-1, 2),
-                humans=humans,
-                raw=entry,
-            )
-        except (KeyError, TypeError, ValueError) as e:
+            scenarios[sid] = _scenario(sid, entry)
+        except (KeyError, TypeError, ValueError, AttributeError) as e:
             raise ValueError(f"scenario '{sid}': missing or bad field {e}") from None
     return scenarios
+
+
+def _finite(values, what: str) -> tuple:
+    out = tuple(float(v) for v in values)
+    if not all(math.isfinite(v) for v in out):
+        raise ValueError(f"{what} must be finite, got {out}")
+    return out
+
+
+def _human(entry: dict) -> Human:
+    waypoints = np.asarray(entry["waypoints"], dtype=np.float64).reshape(-1, 2)
+    speed, radius = float(entry["speed"]), float(entry.get("radius", 0.3))
+    if not (len(waypoints) and np.isfinite(waypoints).all()):
+        raise ValueError(f"a person's waypoints must be finite [x, y] pairs, got {entry['waypoints']!r}")
+    if not (math.isfinite(speed) and speed >= 0.0 and math.isfinite(radius) and radius > 0.0):
+        raise ValueError(f"a person's speed (>= 0) and radius (> 0) must be finite, got {speed}, {radius}")
+    return Human(waypoints, speed, radius)
+
+
+def _scenario(sid: str, entry: dict) -> Scenario:
+    s, g = entry["start"], entry["goal"]
+    return Scenario(
+        id=sid,
+        start=_finite((s["x"], s["y"], s.get("yaw", 0.0)), "start (x, y, yaw)"),
+        goal=_finite((g["x"], g["y"]), "goal (x, y)"),
+        description=str(entry.get("description", "")),
+        reference_path=np.asarray(entry.get("astar_waypoints", []), dtype=np.float64).reshape(-1, 2),
+        humans=tuple(_human(h) for h in entry.get("humans", [])),
+        raw=entry,
+    )

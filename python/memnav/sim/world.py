@@ -10,6 +10,7 @@ wall prism of ``wall_height``.
 from __future__ import annotations
 
 import json
+import math
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -44,12 +45,7 @@ class SimWorld:
         map_yaml = Path(map_yaml)
         truth = read_ros_map(map_yaml)
         if obstacles_json is not None:
-            path = Path(obstacles_json)
-            if not path.is_file():
-                raise FileNotFoundError(f"obstacle file not found: {path}")
-            data = json.loads(path.read_text())
-            polygons = [(np.asarray(p["points"], float), float(p["z_min"]), float(p["z_max"]), p.get("kind", ""))
-                        for p in data["polygons"]]
+            polygons = _read_obstacles(Path(obstacles_json))
         else:
             polygons = _cells_as_prisms(truth, wall_height)
         scenarios = {}
@@ -57,7 +53,11 @@ class SimWorld:
             path = Path(scenarios_yaml)
             if not path.is_file():
                 raise FileNotFoundError(f"scenario file not found: {path}")
-            scenarios = parse_scenarios(yaml.safe_load(path.read_text()))
+            try:
+                data = yaml.safe_load(path.read_text(encoding="utf-8"))
+            except (UnicodeDecodeError, yaml.YAMLError) as e:
+                raise ValueError(f"{path}: not a YAML scenarios file ({e})") from None
+            scenarios = parse_scenarios(data)
         geometry = _core.PolygonWorld([_core.Prism(p, lo, hi) for p, lo, hi, _ in polygons])
         return cls(name or map_yaml.stem, truth, geometry, polygons, scenarios)
 
@@ -71,6 +71,34 @@ class SimWorld:
         """Signed distance [m] from the point to the static geometry a body of this height
         [m] can hit (prisms starting below it)."""
         return self.geometry.clearance(np.asarray(xy, float), 0.0, body_height, max_distance)
+
+
+def _read_obstacles(path: Path) -> list:
+    """The polygons of an obstacles.json file, each (points (N, 2) [m], z_min [m], z_max [m],
+    kind). Raises FileNotFoundError for a missing file and ValueError, naming the file and
+    the polygon, for one that does not follow the schema."""
+    if not path.is_file():
+        raise FileNotFoundError(f"obstacle file not found: {path}")
+    try:
+        data = json.loads(path.read_bytes())
+    except (UnicodeDecodeError, json.JSONDecodeError) as e:
+        raise ValueError(f"{path}: not a JSON file ({e})") from None
+    if not isinstance(data, dict) or not isinstance(data.get("polygons"), list):
+        raise ValueError(f"{path}: expected a top-level 'polygons' list")
+    polygons = []
+    for k, entry in enumerate(data["polygons"]):
+        try:
+            points = np.asarray(entry["points"], dtype=np.float64)
+            z_min, z_max = float(entry["z_min"]), float(entry["z_max"])
+            kind = str(entry.get("kind", ""))
+        except (KeyError, TypeError, ValueError) as e:
+            raise ValueError(f"{path}: polygon {k}: missing or bad field {e}") from None
+        if points.ndim != 2 or points.shape[0] < 3 or points.shape[1] != 2 or not np.isfinite(points).all():
+            raise ValueError(f"{path}: polygon {k}: 'points' must be three or more finite [x, y] pairs [m]")
+        if not (math.isfinite(z_min) and math.isfinite(z_max) and z_min < z_max):
+            raise ValueError(f"{path}: polygon {k}: z_min < z_max must be finite heights [m], got {z_min}, {z_max}")
+        polygons.append((points, z_min, z_max, kind))
+    return polygons
 
 
 def _cells_as_prisms(truth: RosMap, height: float) -> list:
