@@ -416,7 +416,7 @@ def test_a_map_yaml_that_is_no_text_is_refused_naming_the_file(tmp_path):
     ("\ne", None, "not a JSON file"),
     ("3.5", None, "expected a top-level 'polygons' list"),
     ('{"polygons": [{"points": [[0, 0], [1, 0]], "z_min": 0, "z_max": 1}]}', None, "polygon 0: 'points' must be"),
-    ('{"polygons": [{"points": [[0, 0], [1, 0], [1, 1]], "z_min": 1, "z_max": NaN}]}', None, "polygon 0: z_min < z_max"),
+    ('{"polygons": [{"points": [[0, 0], [1, 0], [1, 1]], "z_min": 1, "z_max": NaN}]}', None, "polygon 0: z_min <= z_max"),
     (None, "scenarios: [5]\n", "scenario #0: expected a mapping"),
     (None, "scenarios:\n- {id: A, start: {x: .nan, y: 0}, goal: {x: 1, y: 1}}\n", "scenario 'A': .*start"),
     (None, "scenarios:\n- {id: [1], start: {x: 0, y: 0}, goal: {x: 1, y: 1}, humans: [{waypoints: [[0, 0]], speed: -1}]}\n",

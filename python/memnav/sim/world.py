@@ -95,8 +95,8 @@ def _read_obstacles(path: Path) -> list:
             raise ValueError(f"{path}: polygon {k}: missing or bad field {e}") from None
         if points.ndim != 2 or points.shape[0] < 3 or points.shape[1] != 2 or not np.isfinite(points).all():
             raise ValueError(f"{path}: polygon {k}: 'points' must be three or more finite [x, y] pairs [m]")
-        if not (math.isfinite(z_min) and math.isfinite(z_max) and z_min < z_max):
-            raise ValueError(f"{path}: polygon {k}: z_min < z_max must be finite heights [m], got {z_min}, {z_max}")
+        if not (math.isfinite(z_min) and math.isfinite(z_max) and z_min <= z_max):
+            raise ValueError(f"{path}: polygon {k}: z_min <= z_max must be finite heights [m], got {z_min}, {z_max}")
         polygons.append((points, z_min, z_max, kind))
     return polygons
 
