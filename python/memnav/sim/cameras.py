@@ -173,7 +173,7 @@ class CameraRig:
         bounds = (pixels.top, pixels.bottom, pixels.left, pixels.right)
         top, bottom, left, right = bounds
         m = np.zeros(kind.shape, dtype=bool)
-        m[top:bottom, left:right] = self._person_pixels(kind, obj, (top, bottom, left, right)) == pid
+        m[top:bottom, left:right] = self._person_pixels(kind, obj, bounds) == pid
         score = 1.0
         if self.detector is not None:
             box = person_box([c for c in people if c.id == pid], world_to_camera, frame.K, m.shape)
