@@ -460,3 +460,14 @@ def test_the_navigator_steers_to_the_route_waypoint_and_without_a_route_to_the_g
     ep = run_episode(hospital, "H1", people=False, config=plain, frame_every=0.5)
     assert ep.navigator.route is None
     assert all(np.array_equal(f["waypoint"], goal) for f in ep.frames)
+
+
+def test_a_navigator_reset_and_reused_drives_the_episode_a_new_one_drives(hospital):
+    cfg = MemnavConfig().replace("sim.timeout", 10.0)
+    first = run_episode(hospital, "H2", seed=0, perception="sim-truth", config=cfg)
+    again = run_episode(hospital, "H2", seed=0, perception="sim-truth", config=cfg, navigator=first.navigator)
+    assert again.navigator is first.navigator
+    assert first.metrics["steps"] == again.metrics["steps"] == 200
+    assert np.array_equal(first.states, again.states)
+    with pytest.raises(ValueError, match="configuration is not the episode's"):
+        run_episode(hospital, "H2", seed=0, perception="lidar", config=cfg, navigator=first.navigator)

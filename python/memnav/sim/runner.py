@@ -158,7 +158,7 @@ class _EpisodeRun:
 
     def __init__(self, world: SimWorld, sc, method: str, seed: int, cfg: MemnavConfig, people: bool,
                  frame_every: float | None, cameras: CameraRig | None, perception: str,
-                 variants: PerceptionVariants | None = None):
+                 variants: PerceptionVariants | None = None, navigator: Navigator | None = None):
         self.world, self.sc, self.method, self.seed, self.cfg = world, sc, method, int(seed), cfg
         self.perception, self.cameras, self.variants = perception, cameras, variants
         sim = cfg.sim
@@ -171,8 +171,7 @@ class _EpisodeRun:
         self.lidar_rng = _core.Rng(int(seed) * 7919 + 17)
         self.lidar = _core.Lidar(sim.lidar_config())
         self.walkers = people_of(sc, seed, people, sim.person_walk_config(), cfg.robot.radius, self.dt)
-        self.nav = Navigator(cfg, segmenter=SimSegmenter(cfg.perception.person_class, cfg.perception.segmenter_conf)
-                             if perception == "fusion" else None)
+        self.nav = _navigator_for(cfg, perception, navigator)
         self.pinholes = cameras.pinhole_cameras(sim.lidar_height) if cameras is not None else []
         self.score = DetectionScore()
         self.limits = cfg.robot.to_core_limits()
@@ -374,10 +373,23 @@ class _EpisodeRun:
                        self._metrics(states, people_xy, people_radius), self.nav, rec.frames, rec.camera_snapshot)
 
 
+def _navigator_for(cfg: MemnavConfig, perception: str, navigator: Navigator | None) -> Navigator:
+    """A new navigator for the episode, or ``navigator`` reset for it."""
+    if navigator is None:
+        segmenter = SimSegmenter(cfg.perception.person_class, cfg.perception.segmenter_conf)
+        return Navigator(cfg, segmenter=segmenter if perception == "fusion" else None)
+    if navigator.config != cfg:
+        raise ValueError("run_episode: the navigator's configuration is not the episode's (its method, perception "
+                         "and config)")
+    navigator.reset()
+    return navigator
+
+
 def run_episode(world: SimWorld, scenario_id: str, method: str = "memnav", seed: int = 0,
                 config: MemnavConfig | None = None, people: bool = True, progress: bool = False,
                 frame_every: float | None = None, cameras: CameraRig | None = None,
-                perception: str = "fusion", perception_variants: dict | None = None) -> Episode:
+                perception: str = "fusion", perception_variants: dict | None = None,
+                navigator: Navigator | None = None) -> Episode:
     """Runs one scenario to the goal or the timeout (``config.sim.timeout``).
 
     ``people=False`` removes the humans (the static sanity check); ``frame_every`` [s]
@@ -387,8 +399,11 @@ def run_episode(world: SimWorld, scenario_id: str, method: str = "memnav", seed:
     and the frame set that saw the most people is kept. ``perception_variants``
     (``{name: MemnavConfig}``, with ``perception`` "fusion" or "lidar") are other perception
     settings scored on this episode's own scans and masks beside the navigator's, which alone
-    steers (``memnav.eval.perception_variants``): ``metrics["detection_variants"]``. Raises
-    ValueError for a start or goal inside an obstacle, and for variants with ``sim-truth``.
+    steers (``memnav.eval.perception_variants``): ``metrics["detection_variants"]``.
+    ``navigator``: one to drive, reset first, instead of a new one (a soak run reuses one; an
+    earlier episode's ``Episode.navigator`` with the same method, perception and config).
+    Raises ValueError for a start or goal inside an obstacle, for variants with ``sim-truth``,
+    and for a navigator whose configuration is not the episode's.
     """
     cfg = _config_for(method, perception, config if config is not None else MemnavConfig())
     if perception == "fusion" and cameras is None:
@@ -398,7 +413,7 @@ def run_episode(world: SimWorld, scenario_id: str, method: str = "memnav", seed:
     if perception_variants and perception == "sim-truth":
         raise ValueError("perception_variants need the navigator's own perception (fusion or lidar), not sim-truth")
     variants = PerceptionVariants(perception_variants) if perception_variants else None
-    run = _EpisodeRun(world, sc, method, seed, cfg, people, frame_every, cameras, perception, variants)
+    run = _EpisodeRun(world, sc, method, seed, cfg, people, frame_every, cameras, perception, variants, navigator)
     bar = tqdm(total=run.steps, desc=f"{world.name} {sc.id} {method}", unit="step", disable=not progress, leave=False)
     for k in range(run.steps):
         if not run.step(k):
