@@ -6,11 +6,11 @@ navigator reset between them, until a given simulated time has passed.
 After each episode it records the median and p99 of that episode's control calls, and the
 process's resident memory (RSS) once the episode's records are dropped and the navigator
 is reset (what stays then is what a leak would grow), and prints a table; the picture
-(``--out``) shows both against the simulated time. After the first tenth of the run (the warm-up: caches, the
-allocator's arenas) memory counts as flat when the least-squares line through it rises by
-at most 5 % of its mean over the rest of the run: from one episode to the next it moves
-by more than that, as the allocator keeps or returns what the last episode's grid and
-records freed, and a leak shows as the trend. The control time counts as flat when the
+(``--out``) shows both against the simulated time. After the first tenth of the run (the
+warm-up: caches, the allocator's arenas) memory counts as flat when the least-squares
+line through it rises by at most 5 % of its mean over the rest of the run: from one
+episode to the next it moves by more than that, as the allocator keeps or returns what
+the last episode's grid and records freed, and a leak shows as the trend. The control time counts as flat when the
 last fifth's median is within 25 % of the median over the episodes after warm-up.
 """
 

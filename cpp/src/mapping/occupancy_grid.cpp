@@ -230,7 +230,8 @@ IntegrateStats OccupancyGrid::integrate_raw(const Scalar* xyz, std::size_t n, st
   }
   // A rotation within float rounding of a pose built from float data (ROS quaternions).
   const Eigen::Matrix3d rotation = sensor_to_world.linear();
-  if (!rotation.allFinite() || (rotation.transpose() * rotation - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-3) {
+  const double off_rotation = (rotation.transpose() * rotation - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  if (!rotation.allFinite() || off_rotation > 1e-3) {
     throw std::invalid_argument("grid integrate: the sensor pose's rotation is not finite or not a rotation: "
                                 "is the pose right?");
   }

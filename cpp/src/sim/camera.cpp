@@ -25,13 +25,10 @@ namespace {
 
 // Whether the horizontal ray from `origin` along `dir` meets a person's disc within `range` [m].
 bool meets_a_person(const std::vector<Cylinder>& people, const Vec2& origin, const Vec2& dir, double range) {
-  for (const Cylinder& p : people) {
-    const Vec2 d = origin - p.center;
-    const double bq = d.dot(dir);
-    const double disc = bq * bq - (d.squaredNorm() - p.radius * p.radius);
-    if (disc >= 0.0 && -bq + std::sqrt(disc) > 0.0 && -bq - std::sqrt(disc) <= range) return true;
-  }
-  return false;
+  double in, out;
+  return std::any_of(people.begin(), people.end(), [&](const Cylinder& p) {
+    return disc_span(p, origin, dir, in, out) && in <= range;
+  });
 }
 
 void add_person_pixel(std::vector<PersonPixels>& people, int id, int v, int u) {

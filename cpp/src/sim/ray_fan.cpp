@@ -66,6 +66,18 @@ class FanRange {
 
 }  // namespace
 
+bool disc_span(const Cylinder& cylinder, const Vec2& origin, const Vec2& dir, double& in, double& out) {
+  // |origin + r dir - center| = radius
+  const Vec2 d = origin - cylinder.center;
+  const double bq = d.dot(dir);
+  const double disc = bq * bq - (d.squaredNorm() - cylinder.radius * cylinder.radius);
+  if (disc < 0.0) return false;
+  const double root = std::sqrt(disc);
+  in = std::max(0.0, -bq - root);
+  out = -bq + root;
+  return out > 0.0;
+}
+
 void cast_fan(const PolygonWorld& world, const std::vector<Cylinder>& people, const Vec2& origin, double height,
               const Vec2& dir, const std::vector<double>& tan_elevation, const std::vector<double>& horizontal_max,
               std::vector<FanHit>& hits) {
@@ -92,14 +104,8 @@ void cast_fan(const PolygonWorld& world, const std::vector<Cylinder>& people, co
     }
   };
   for (const Cylinder& p : people) {
-    // |origin + r dir - center| = radius
-    const Vec2 d = origin - p.center;
-    const double bq = d.dot(dir);
-    const double disc = bq * bq - (d.squaredNorm() - p.radius * p.radius);
-    if (disc < 0.0) continue;
-    const double root = std::sqrt(disc);
-    const double r_in = std::max(0.0, -bq - root), r_out = -bq + root;
-    if (r_out <= 0.0) continue;
+    double r_in, r_out;
+    if (!disc_span(p, origin, dir, r_in, r_out)) continue;
     // A torso is open below, between the legs: a ray that rises under its front passes on
     // (to a leg, or to what stands behind), where a table top stops it.
     const auto [begin, end] = range.rays(r_in, r_out, height, p.bottom, p.height);

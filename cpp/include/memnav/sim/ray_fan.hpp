@@ -29,6 +29,11 @@ struct FanHit {
   int object = -1;          ///< prism index (Static), person id (Person), else -1
 };
 
+/// Where the horizontal ray from `origin` along the unit direction `dir` runs through a
+/// cylinder's disc: the horizontal distances [m] in and out, `in` clamped to 0 when the
+/// origin lies inside. False when the ray misses the disc or it lies behind.
+bool disc_span(const Cylinder& cylinder, const Vec2& origin, const Vec2& dir, double& in, double& out);
+
 /// Casts the fan from `origin` at `height` [m] above the floor along the unit horizontal
 /// direction `dir`; ray i rises by tan_elevation[i] per metre and ends at horizontal
 /// distance horizontal_max[i]. Writes one FanHit per ray into `hits`.
