@@ -119,7 +119,7 @@ void bind_perception(py::module_& m) {
            py::arg("lidar") = LidarDetectorConfig{}, py::arg("cross_check") = CrossCheckConfig{},
            py::arg("tracker") = TrackerConfig{})
       .def("update", &PeoplePerception::update, py::arg("points"), py::arg("sensor_to_world"), py::arg("cameras"),
-           py::arg("masks"), py::arg("stamp"))
+           py::arg("masks"), py::arg("stamp"), py::arg("lags") = Eigen::VectorXd())
       .def_property_readonly("lidar", &PeoplePerception::lidar)
       .def_property_readonly("cross_check", &PeoplePerception::cross_check)
       .def_property_readonly("tracker", &PeoplePerception::tracker, py::return_value_policy::reference_internal)

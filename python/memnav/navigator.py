@@ -44,7 +44,7 @@ from .mapping import OccupancyGrid
 from .perception import PeoplePerception
 from .pose_check import PoseCheck
 from .scene import SceneExtractor
-from .sweep import Sweep, deskewed
+from .sweep import Sweep, deskewed, point_lags
 
 __all__ = ["Navigator", "NavCommand", "ScanUpdate", "ImageUpdate", "as_pinhole_cameras"]
 
@@ -293,7 +293,7 @@ class Navigator:
             points = deskewed(points, pose, stamp, sweep)
         perception_ms = 0.0
         if self.perception is not None:
-            self._tracks = self.perception.update(points, pose, stamp)
+            self._tracks = self.perception.update(points, pose, stamp, None if sweep is None else point_lags(stamp, sweep))
             self._tracks_stamp = stamp
             perception_ms = (time.perf_counter() - t0) * 1e3
         tracks = self._tracks_at(stamp)

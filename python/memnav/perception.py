@@ -70,14 +70,16 @@ class PeoplePerception:
         self._images_stamp = float(stamp)
         self._images_pose = as_pose_matrix(sensor_pose) if sensor_pose is not None else None
 
-    def update(self, points: np.ndarray, sensor_pose: np.ndarray, stamp: float) -> list:
+    def update(self, points: np.ndarray, sensor_pose: np.ndarray, stamp: float, lags: np.ndarray | None = None) -> list:
         """Runs one scan ((N, 3) in the LiDAR frame [m], ``sensor_pose`` LiDAR -> world
         4 x 4) taken at ``stamp`` [s], with the masks when they are recent; returns the
-        tracks."""
+        tracks. ``lags``: per point, how long before ``stamp`` it was taken [s], for a
+        de-skewed sweep (``memnav.sweep.point_lags``); None for a scan taken at one instant."""
         use_images = self._images_usable(stamp)
         self._note_mode("fusion" if use_images else "lidar", stamp)
         cameras = self._cameras_for_scan(sensor_pose) if use_images else []
-        return self.core.update(points, sensor_pose, cameras, self._masks if use_images else [], stamp)
+        return self.core.update(points, sensor_pose, cameras, self._masks if use_images else [], stamp,
+                                np.empty(0) if lags is None else lags)
 
     def _images_usable(self, stamp: float) -> bool:
         fresh = stamp - self._images_stamp <= self.config.image_timeout + _STAMP_TOLERANCE

@@ -54,3 +54,10 @@ def deskewed(points: np.ndarray, sensor_pose: np.ndarray, stamp: float, sweep: S
     relative = np.linalg.inv(sensor_pose) @ start
     start_in_end = _core.Pose2(relative[:2, 3].copy(), math.atan2(relative[1, 0], relative[0, 0]))
     return _core.deskew(points, np.clip(fraction, 0.0, 1.0), start_in_end)
+
+
+def point_lags(stamp: float, sweep: Sweep) -> np.ndarray:
+    """How long before ``stamp`` [s] each return of ``sweep`` was taken (N,) [s], at least
+    0; the people perception fits a person across the sweep's seam by it. Call it after
+    ``deskewed``, which checks the stamps."""
+    return np.maximum(float(stamp) - np.asarray(sweep.point_stamps, dtype=np.float64).reshape(-1), 0.0)

@@ -6,7 +6,9 @@
 #include <pcl/search/kdtree.h>
 #include <pcl/segmentation/extract_clusters.h>
 
+#include <cmath>
 #include <map>
+#include <string>
 #include <random>
 #include <utility>
 #include <vector>
@@ -68,6 +70,73 @@ TEST(LidarDetector, AWalkerOnLegsIsOneCircleWhereItStandsNearAndFar) {
       EXPECT_TRUE(LidarDetector(single_arcs).detect(scan.points, scene.sensor_to_world()).candidates().empty());
     }
   }
+}
+
+// A sweep of 0.1 s from the scene's sensor at rest, with `people` walking at `velocity`
+// (where `people` says at the sweep's end), and each point's lag behind the sweep's end.
+std::pair<LidarScan, Eigen::VectorXd> swept(const PerceptionScene& scene, const std::vector<Cylinder>& people,
+                                           const Vec2& velocity) {
+  constexpr double kPeriod = 0.1;
+  LidarConfig cfg = scene.lidar;
+  cfg.mount_height = scene.lidar_height;
+  Rng rng(7);
+  const LidarScan scan = Lidar(cfg).sweep(PolygonWorld({}), people, std::vector<Vec2>(people.size(), velocity),
+                                          {Pose2{scene.robot, scene.yaw}}, kPeriod, rng);
+  Eigen::VectorXd lags(static_cast<Eigen::Index>(scan.time.size()));
+  for (std::size_t i = 0; i < scan.time.size(); ++i) lags[static_cast<Eigen::Index>(i)] = kPeriod - scan.time[i];
+  return {scan, lags};
+}
+
+TEST(LidarDetector, APersonWalkingThroughTheSweepsSeamIsFoundWhereTheyAreAtTheStamp) {
+  // The sweep starts and ends straight behind the sensor. A walker there, walking toward it
+  // at 1.6 m/s, is seen half at the sweep's start, 0.16 m farther back, and half at its
+  // end: no person fits both halves. With the lags the returns are moved on by the walking
+  // velocity that fits them best, and the person is found where a scan at the sweep's end
+  // finds them.
+  for (const double range : {2.0, 3.0}) {
+    SCOPED_TRACE("walker at " + std::to_string(range) + " m");
+    PerceptionScene scene;
+    const Vec2 center(-range, 0.05), velocity(1.6, 0.0);
+    const std::vector<Cylinder> body = person_body(center, 0.3, 1.7, velocity, 0.0, 1, PersonBodyConfig{});
+    const auto [scan, lags] = swept(scene, body, velocity);
+    LidarDetector detector;
+    EXPECT_TRUE(detector.detect(scan.points, scene.sensor_to_world()).candidates().empty())
+        << "the seam no longer splits this person: the test no longer shows the refit";
+    const LidarDetections with_lags = detector.detect(scan.points, scene.sensor_to_world(), lags);
+    Rng rng(7);
+    const LidarDetections& at_stamp = detector.detect(scene.scan(PolygonWorld({}), body, rng).points,
+                                                      scene.sensor_to_world());
+    ASSERT_EQ(with_lags.candidates().size(), 1u);
+    ASSERT_EQ(at_stamp.candidates().size(), 1u);
+    const Vec2 found = with_lags.clusters[static_cast<std::size_t>(with_lags.candidates()[0])].circle.center;
+    const Vec2 instant = at_stamp.clusters[static_cast<std::size_t>(at_stamp.candidates()[0])].circle.center;
+    EXPECT_LT((found - instant).norm(), 0.08);
+  }
+}
+
+TEST(LidarDetector, APersonWalkingAwayFromTheSeamIsTheSameWithOrWithoutLags) {
+  PerceptionScene scene;
+  const Vec2 center(2.5, 1.0);
+  const auto [scan, lags] = swept(scene, {Cylinder{center, 0.3, 1.7, 1}}, Vec2(0.0, 1.6));
+  LidarDetector detector;
+  const LidarDetections without = detector.detect(scan.points, scene.sensor_to_world());
+  const LidarDetections& with = detector.detect(scan.points, scene.sensor_to_world(), lags);
+  ASSERT_EQ(without.candidates().size(), 1u);
+  ASSERT_EQ(with.candidates().size(), 1u);
+  EXPECT_EQ(with.clusters[0].circle.center, without.clusters[0].circle.center);
+}
+
+TEST(LidarDetector, RejectsLagsThatDoNotMatchThePoints) {
+  PerceptionScene scene;
+  const auto [scan, lags] = swept(scene, {Cylinder{Vec2(2.0, 0.0), 0.3, 1.7, 1}}, Vec2::Zero());
+  LidarDetector detector;
+  EXPECT_THROW(detector.detect(scan.points, scene.sensor_to_world(), lags.head(lags.size() - 1)),
+               std::invalid_argument);
+  Eigen::VectorXd bad = lags;
+  bad[0] = -0.01;
+  EXPECT_THROW(detector.detect(scan.points, scene.sensor_to_world(), bad), std::invalid_argument);
+  bad[0] = std::nan("");
+  EXPECT_THROW(detector.detect(scan.points, scene.sensor_to_world(), bad), std::invalid_argument);
 }
 
 TEST(LidarDetector, TwoPostsFartherApartThanAStrideAreNoLegPair) {

@@ -2,10 +2,14 @@
 // of walking people from the simulator's LiDAR (the whole perception, LiDAR only).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <tuple>
+#include <utility>
+#include <vector>
 
 #include "memnav/perception/people_perception.hpp"
+#include "memnav/sim/person_body.hpp"
 #include "perception_scene.hpp"
 
 namespace memnav {
@@ -84,6 +88,88 @@ TEST(PeopleTracker, AConstantVelocityPersonIsWithinATenthOfAMetrePerSecondAfterO
     EXPECT_EQ(first, 0.0);
     EXPECT_LE(worst, 0.1) << "walk at (" << w.velocity.transpose() << ") m/s";
   }
+}
+
+// A walker on legs walking toward the sensor at rest along the line straight behind it,
+// where the sweep starts and ends, at 1.5 m/s; and a wall beside. Scans of 0.1 s, each
+// point with its lag behind the scan's end.
+struct SeamWalk {
+  static constexpr double kPeriod = 0.1;
+  test::PerceptionScene scene;
+  PolygonWorld world{{test::wall(Vec2(-6.0, -2.0), Vec2(2.0, -2.0))}};
+  Vec2 start{-5.0, 0.05}, velocity{1.5, 0.0};
+  Vec2 at(double t) const { return start + t * velocity; }
+  std::pair<LidarScan, Eigen::VectorXd> sweep(double t, Rng& rng) const {
+    LidarConfig cfg = scene.lidar;
+    cfg.mount_height = scene.lidar_height;
+    const std::vector<Cylinder> body = person_body(at(t), 0.3, 1.7, velocity, t * 3.0, 1, PersonBodyConfig{});
+    const LidarScan scan = Lidar(cfg).sweep(world, body, std::vector<Vec2>(body.size(), velocity),
+                                            {Pose2{scene.robot, scene.yaw}}, kPeriod, rng);
+    Eigen::VectorXd lags(static_cast<Eigen::Index>(scan.time.size()));
+    for (std::size_t i = 0; i < scan.time.size(); ++i) lags[static_cast<Eigen::Index>(i)] = kPeriod - scan.time[i];
+    return {scan, lags};
+  }
+};
+
+TEST(PeoplePerception, APersonWalkingThroughTheSweepsSeamIsTrackedOnEveryScan) {
+  // Without the lags the LiDAR branch fits no person to the two half arcs, a sweep apart,
+  // on most of the 26 scans; with them it finds the person on every scan (by the velocity
+  // search, then along their track), and the track follows them on every scan once
+  // published.
+  const SeamWalk walk;
+  for (const bool with_lags : {true, false}) {
+    PeoplePerception perception;
+    Rng rng(4);
+    int tracked = 0, scans = 0, found = 0;
+    for (int k = 0; k <= 25; ++k) {
+      const double t = 0.1 * k;
+      const auto [scan, lags] = walk.sweep(t, rng);
+      const Tracks tracks = perception.update(scan.points, walk.scene.sensor_to_world(), {}, {}, t,
+                                              with_lags ? lags : Eigen::VectorXd());
+      const std::vector<Detection>& seen = perception.cross_check().detections;
+      found += std::any_of(seen.begin(), seen.end(),
+                           [&](const Detection& d) { return (d.position - walk.at(t)).norm() < 0.2; });
+      if (k < 5) continue;  // a track is published on its confirm_hits-th detection
+      ++scans;
+      tracked += std::any_of(tracks.begin(), tracks.end(),
+                             [&](const Track& tr) { return (tr.position - walk.at(t)).norm() < 0.2; });
+    }
+    if (with_lags) {
+      EXPECT_EQ(found, 26);
+      EXPECT_EQ(tracked, scans);
+    } else {
+      EXPECT_LT(found, 13) << "the seam no longer splits this person: the test no longer shows the lags' use";
+    }
+  }
+}
+
+TEST(PeoplePerception, ATrackedPersonsReturnsMoveToWhereTheyAreAtTheStampAndTheWallsStay) {
+  const SeamWalk walk;
+  PeoplePerception perception;
+  Rng rng(6);
+  double t = 0.0;
+  for (int k = 0; k <= 10; ++k, t = 0.1 * k) {
+    const auto [scan, lags] = walk.sweep(t, rng);
+    perception.update(scan.points, walk.scene.sensor_to_world(), {}, {}, t, lags);
+  }
+  ASSERT_EQ(perception.tracker().published().size(), 1u);
+  t += 0.1;
+  const auto [scan, lags] = walk.sweep(t, rng);
+  const PointsXYZ moved = perception.people_to_stamp(scan.points, walk.scene.sensor_to_world(), lags, t);
+  int person_points = 0;
+  for (Eigen::Index i = 0; i < scan.points.rows(); ++i) {
+    const std::size_t k = static_cast<std::size_t>(i);
+    if (scan.kind[k] == HitKind::Person) {
+      // Every return of the body lies within its torso's radius of where it is at the stamp.
+      ++person_points;
+      EXPECT_LT((moved.row(i).head<2>().transpose() - walk.at(t)).norm(), 0.3 + 0.05) << "lag " << lags[i];
+    } else {
+      EXPECT_EQ(moved.row(i), scan.points.row(i)) << "a return of the wall or the floor moved";
+    }
+  }
+  EXPECT_GT(person_points, 50);
+  EXPECT_THROW(perception.people_to_stamp(scan.points, walk.scene.sensor_to_world(), lags.head(3), t),
+               std::invalid_argument);
 }
 
 // Two people cross. At the end, the track nearest each person should carry the id it had

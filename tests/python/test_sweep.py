@@ -67,3 +67,28 @@ def test_a_bad_sweep_is_a_clear_error():
         deskewed(scan.points, end, PERIOD, Sweep(sweep.point_stamps + 1.0, sweep.start_pose, 0.0))
     with pytest.raises(ValueError, match="before"):
         deskewed(scan.points, end, 0.0, sweep)
+
+
+def test_the_navigator_tracks_a_person_walking_through_the_sweeps_seam():
+    # The sweep starts and ends straight behind the robot, at rest here. A person walking up
+    # behind it at 1.6 m/s is seen half at the sweep's start and half 0.16 m nearer at its
+    # end; the navigator hands the perception each return's lag, and the person is tracked
+    # where they are at every scan's stamp.
+    sim = MemnavConfig().sim
+    lidar = _core.Lidar(sim.lidar_config())
+    pose = memnav.pose_matrix(0.0, 0.0, sim.lidar_height, 0.0)
+    body_config = sim.person_body_config()
+    nav = memnav.Navigator(MemnavConfig().replace("perception.mode", "lidar"))
+    velocity = np.array([1.6, 0.0])
+    errors = []
+    for k in range(20):
+        stamp = PERIOD * (k + 1)
+        centre = np.array([-4.5, 0.05]) + velocity * stamp
+        body = _core.person_body(centre, 0.3, 1.7, velocity, 2.0 * stamp, 1, body_config)
+        scan = lidar.sweep(WALL, body, [velocity] * len(body), [_core.Pose2(np.zeros(2), 0.0)], PERIOD,
+                           _core.Rng(k))
+        update = nav.update_scan(scan.points, pose, stamp, sweep=Sweep(np.asarray(scan.time) + stamp - PERIOD,
+                                                                       pose, stamp - PERIOD))
+        if k >= 5:  # published from the confirm_hits-th detection on
+            errors.append(min((np.linalg.norm(np.asarray(t.position) - centre) for t in update.tracks), default=np.inf))
+    assert max(errors) < 0.2

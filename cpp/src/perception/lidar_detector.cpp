@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
 #include <tuple>
 
 #include "memnav/core/raster.hpp"
@@ -23,14 +26,25 @@ std::vector<int> LidarDetections::candidates() const {
   return out;
 }
 
-LidarDetector::LidarDetector(const LidarDetectorConfig& config) : config_(config) { config_.validate(); }
+LidarDetector::LidarDetector(const LidarDetectorConfig& config, double person_speed_max)
+    : config_(config), person_speed_max_(person_speed_max) {
+  config_.validate();
+  if (!(person_speed_max > 0.0 && std::isfinite(person_speed_max))) {
+    throw std::invalid_argument("LidarDetector: person_speed_max must be finite and > 0 [m/s]");
+  }
+}
 
-const LidarDetections& LidarDetector::detect(const PointsXYZ& points, const Eigen::Matrix4d& sensor_to_world) {
+const LidarDetections& LidarDetector::detect(const PointsXYZ& points, const Eigen::Matrix4d& sensor_to_world,
+                                            const Eigen::VectorXd& lags) {
+  if (lags.size() != 0 && (lags.size() != points.rows() || !lags.allFinite() || (lags.array() < 0.0).any())) {
+    throw std::invalid_argument("LidarDetector::detect: lags must be empty or one finite lag >= 0 [s] per point (" +
+                                std::to_string(lags.size()) + " for " + std::to_string(points.rows()) + " points)");
+  }
   out_.band_points.clear();
   out_.point_cluster.clear();
   out_.clusters.clear();
   out_.dropped_non_finite = 0;
-  bin_band_points(points, sensor_to_world);
+  bin_band_points(points, sensor_to_world, lags);
   const std::vector<std::vector<std::size_t>> groups = paired_legs(cells_by_cluster(cluster_cells()));
   // Fit each group big enough; number the kept groups 0..K-1.
   const Vec2 sensor_xy = sensor_to_world.topRightCorner<2, 1>();
@@ -48,7 +62,8 @@ const LidarDetections& LidarDetector::detect(const PointsXYZ& points, const Eige
 }
 
 // Band and binning. Cells are numbered in order of first hit; cells_ keeps window coords.
-void LidarDetector::bin_band_points(const PointsXYZ& points, const Eigen::Matrix4d& sensor_to_world) {
+void LidarDetector::bin_band_points(const PointsXYZ& points, const Eigen::Matrix4d& sensor_to_world,
+                                    const Eigen::VectorXd& lags) {
   const LidarDetectorConfig& c = config_;
   const Eigen::Matrix3d R = sensor_to_world.topLeftCorner<3, 3>();
   const Vec3 t = sensor_to_world.topRightCorner<3, 1>();
@@ -59,7 +74,12 @@ void LidarDetector::bin_band_points(const PointsXYZ& points, const Eigen::Matrix
   cells_.clear();
   cell_sum_.clear();
   cell_count_.clear();
+  cell_lag_min_.clear();
+  cell_lag_max_.clear();
+  band_xy_.clear();
+  band_lag_.clear();
   point_cell_.clear();
+  half_sweep_ = lags.size() > 0 ? 0.5 * lags.maxCoeff() : 0.0;
   const double range2 = c.max_range * c.max_range;
   const double inv_cell = 1.0 / c.cell;
   for (Eigen::Index i = 0; i < points.rows(); ++i) {
@@ -75,24 +95,29 @@ void LidarDetector::bin_band_points(const PointsXYZ& points, const Eigen::Matrix
     const int cx = static_cast<int>(std::floor(rel.x() * inv_cell)) + half;
     const int cy = static_cast<int>(std::floor(rel.y() * inv_cell)) + half;
     if (cx < 0 || cy < 0 || cx >= side || cy >= side) continue;
-    add_to_cell(cx, cy, side, w.head<2>());
+    add_to_cell(cx, cy, side, w.head<2>(), lags.size() > 0 ? lags[i] : 0.0);
     out_.band_points.push_back(static_cast<int>(i));
   }
   for (const Eigen::Vector2i& cell : cells_) cell_of_window_[raster_offset(cell.x(), cell.y(), side)] = -1;
 }
 
-inline void LidarDetector::add_to_cell(int cx, int cy, int side, const Vec2& xy) {
+inline void LidarDetector::add_to_cell(int cx, int cy, int side, const Vec2& xy, double lag) {
   int& slot = cell_of_window_[raster_offset(cx, cy, side)];
   if (slot < 0) {
     slot = static_cast<int>(cells_.size());
     cells_.emplace_back(cx, cy);
     cell_sum_.push_back(Vec2::Zero());
     cell_count_.push_back(0);
+    cell_lag_min_.push_back(lag);
+    cell_lag_max_.push_back(lag);
   }
   const auto cell = static_cast<std::size_t>(slot);
   cell_sum_[cell] += xy;
   ++cell_count_[cell];
+  cell_lag_min_[cell] = std::min(cell_lag_min_[cell], lag);
+  cell_lag_max_[cell] = std::max(cell_lag_max_[cell], lag);
   point_cell_.push_back(cell);
+  if (half_sweep_ > 0.0) band_xy_.push_back(xy), band_lag_.push_back(lag);
 }
 
 // GridDbscan wants the cells sorted by row, then column; min_pts = 1 makes it plain
@@ -163,6 +188,10 @@ std::vector<std::vector<std::size_t>> LidarDetector::paired_legs(std::vector<std
 namespace {
 
 constexpr double kLegDepth = 0.06;  // a leg's centre lies about its radius behind its arc [m]
+// The velocity search across the seam: a (2 kSeamGridHalf + 1)^2 grid over the walking
+// speeds, then kSeamRounds - 1 finer ones around the best, each kSeamGridHalf times finer.
+constexpr int kSeamGridHalf = 4;
+constexpr int kSeamRounds = 3;
 
 // The points nearest `sensor` at each bearing, in bins one `cell` wide at the group's range:
 // a torso's front arc without the legs seen below it, behind that arc.
@@ -252,8 +281,62 @@ bool LidarDetector::refit_on_legs(const std::vector<std::size_t>& group, const V
   return true;
 }
 
+bool LidarDetector::across_seam(const std::vector<std::size_t>& group) const {
+  if (half_sweep_ <= 0.0) return false;
+  double earliest = 0.0, latest = std::numeric_limits<double>::infinity();
+  for (const std::size_t cell : group) {
+    earliest = std::max(earliest, cell_lag_max_[cell]);
+    latest = std::min(latest, cell_lag_min_[cell]);
+  }
+  return earliest - latest > half_sweep_;
+}
+
+bool LidarDetector::refit_across_seam(const std::vector<std::size_t>& group, const Vec2& sensor_xy,
+                                      CircleFit& circle) {
+  if (!across_seam(group)) return false;
+  in_group_.assign(cells_.size(), 0);
+  for (const std::size_t cell : group) in_group_[cell] = 1;
+  seam_xy_.clear();
+  seam_lag_.clear();
+  for (std::size_t i = 0; i < point_cell_.size(); ++i) {
+    if (in_group_[point_cell_[i]]) seam_xy_.push_back(band_xy_[i]), seam_lag_.push_back(band_lag_[i]);
+  }
+  // The group's front surface with every return moved on by `velocity` for its lag.
+  std::vector<Vec2> moved(seam_xy_.size());
+  const auto front_at = [&](const Vec2& velocity) {
+    for (std::size_t i = 0; i < moved.size(); ++i) moved[i] = seam_xy_[i] + seam_lag_[i] * velocity;
+    return front_surface(moved, sensor_xy, config_.cell);
+  };
+  const auto misfit = [&](const Vec2& velocity) {
+    const CircleFit f = fit_circle(front_at(velocity));
+    return f.valid ? f.rms : std::numeric_limits<double>::infinity();
+  };
+  // Coarse to fine over the velocities a person can walk at: the one whose moved returns
+  // fit a circle best brings the sweep's two halves together.
+  Vec2 best = Vec2::Zero();
+  double best_misfit = misfit(best);
+  double step = person_speed_max_ / kSeamGridHalf;
+  for (int round = 0; round < kSeamRounds; ++round, step /= kSeamGridHalf) {
+    const Vec2 centre = best;
+    for (int i = -kSeamGridHalf; i <= kSeamGridHalf; ++i) {
+      for (int j = -kSeamGridHalf; j <= kSeamGridHalf; ++j) {
+        const Vec2 velocity = centre + step * Vec2(i, j);
+        if (velocity.norm() > person_speed_max_) continue;
+        const double m = misfit(velocity);
+        if (m < best_misfit) best_misfit = m, best = velocity;
+      }
+    }
+  }
+  const std::vector<Vec2> front = front_at(best);
+  const CircleFit f = fit_circle(front);
+  if (!person_circle(f, fit_line(front), sensor_xy)) return false;
+  circle = f;
+  return true;
+}
+
 // A line and, for a group no longer than a person, a circle through the group's cell
-// means (or, with leg_gap_max > 0, of the group's front surface or between its legs).
+// means (or, with leg_gap_max > 0, of the group's front surface or between its legs; or,
+// for a group across a swept scan's seam, of its returns moved to the stamp).
 LidarCluster LidarDetector::fit_cluster(const std::vector<std::size_t>& group, const Vec2& sensor_xy) {
   const LidarDetectorConfig& c = config_;
   cluster_points_.clear();
@@ -271,6 +354,8 @@ LidarCluster LidarDetector::fit_cluster(const std::vector<std::size_t>& group, c
     if (person_circle(cl.circle, cl.line, sensor_xy)) {
       cl.shape = ClusterShape::Circle;
     } else if (c.leg_gap_max > 0.0 && refit_on_legs(group, sensor_xy, cl.circle)) {
+      cl.shape = ClusterShape::Circle;
+    } else if (refit_across_seam(group, sensor_xy, cl.circle)) {
       cl.shape = ClusterShape::Circle;
     }
   }

@@ -1,6 +1,8 @@
 #include "memnav/perception/people_perception.hpp"
 
 #include <chrono>
+#include <stdexcept>
+#include <string>
 
 namespace memnav {
 
@@ -12,20 +14,54 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
 
 PeoplePerception::PeoplePerception(const LidarDetectorConfig& lidar, const CrossCheckConfig& cross_check,
                                    const TrackerConfig& tracker)
-    : detector_(lidar), validator_(cross_check), tracker_(tracker) {}
+    : detector_(lidar, tracker.max_speed), validator_(cross_check), tracker_(tracker) {}
 
 Tracks PeoplePerception::update(const PointsXYZ& points, const Eigen::Matrix4d& sensor_to_world,
                                 const std::vector<PinholeCamera>& cameras, const std::vector<InstanceMask>& masks,
-                                double stamp) {
+                                double stamp, const Eigen::VectorXd& lags) {
   auto t0 = std::chrono::steady_clock::now();
-  const LidarDetections& lidar = detector_.detect(points, sensor_to_world);
+  const PointsXYZ moved = lags.size() > 0 ? people_to_stamp(points, sensor_to_world, lags, stamp) : PointsXYZ();
+  const PointsXYZ& seen = lags.size() > 0 ? moved : points;
+  const LidarDetections& lidar = detector_.detect(seen, sensor_to_world, lags);
   timing_.lidar_ms = ms_since(t0);
   t0 = std::chrono::steady_clock::now();
-  cross_check_ = validator_.run(points, sensor_to_world, lidar, cameras, masks);
+  cross_check_ = validator_.run(seen, sensor_to_world, lidar, cameras, masks);
   timing_.cross_check_ms = ms_since(t0);
   t0 = std::chrono::steady_clock::now();
   Tracks out = tracker_.update(cross_check_.detections, stamp);
   timing_.tracker_ms = ms_since(t0);
+  return out;
+}
+
+PointsXYZ PeoplePerception::people_to_stamp(const PointsXYZ& points, const Eigen::Matrix4d& sensor_to_world,
+                                            const Eigen::VectorXd& lags, double stamp) const {
+  if (lags.size() != points.rows()) {
+    throw std::invalid_argument("PeoplePerception: " + std::to_string(lags.size()) + " lags for " +
+                                std::to_string(points.rows()) + " points");
+  }
+  PointsXYZ out = points;
+  const Tracks tracks = tracker_.published();
+  if (tracks.empty()) return out;
+  const Eigen::Matrix3d R = sensor_to_world.topLeftCorner<3, 3>();
+  const Vec3 t = sensor_to_world.topRightCorner<3, 1>();
+  const double since_tracks = stamp - tracker_.stamp();
+  const double reach = detector_.config().cluster_tolerance;
+  for (Eigen::Index i = 0; i < points.rows(); ++i) {
+    const Vec3 p = points.row(i).transpose();
+    if (!p.allFinite()) continue;
+    const Vec2 xy = (R * p + t).head<2>();
+    const Track* nearest = nullptr;
+    double nearest_gap = reach;
+    for (const Track& track : tracks) {
+      // Where the person was when this return was taken.
+      const Vec2 then = track.position + (since_tracks - lags[i]) * track.velocity;
+      const double gap = (xy - then).norm() - track.radius;
+      if (gap < nearest_gap) nearest = &track, nearest_gap = gap;
+    }
+    if (nearest == nullptr) continue;
+    const Vec3 shift(lags[i] * nearest->velocity.x(), lags[i] * nearest->velocity.y(), 0.0);
+    out.row(i) = (p + R.transpose() * shift).transpose();
+  }
   return out;
 }
 

@@ -10,6 +10,16 @@
 // bearing), then as a leg pair: two small separate arcs at most leg_gap_max apart, in one
 // group or in two.
 //
+// A swept scan (each point with its lag behind the scan's stamp, de-skewed for the
+// sensor's motion) still shows a moving person where they were at each point's instant. A
+// person walking through the sweep's seam is seen half at its start and half a period
+// later, 0.16 m apart at 1.6 m/s, and the two half arcs fit no circle. A group whose lags
+// span more than half the sweep and that fits no person as a whole is fitted again with
+// every return moved on by a velocity times its lag: the walking velocity (up to
+// person_speed_max) whose moved front surface fits a circle best, found coarse to fine,
+// puts the person where they are at the stamp. Once the person is tracked,
+// PeoplePerception moves their returns along the track first, and the halves fit as one.
+//
 // Clustering runs on the band points binned into `cell`-sized floor cells (the mean of the
 // points in each cell; rings hitting one surface collapse into one cell), with two cells
 // in one cluster when a chain of cells at most `cluster_tolerance` apart joins them. That
@@ -98,17 +108,25 @@ struct LidarDetections {
 
 class LidarDetector {
  public:
-  explicit LidarDetector(const LidarDetectorConfig& config = LidarDetectorConfig{});
+  /// `person_speed_max` [m/s]: the fastest a person walks (the tracker's max_speed), which
+  /// bounds the velocity search across a sweep's seam. Throws std::invalid_argument for a
+  /// bad config or a speed that is not finite and positive.
+  explicit LidarDetector(const LidarDetectorConfig& config = LidarDetectorConfig{}, double person_speed_max = 2.5);
   const LidarDetectorConfig& config() const { return config_; }
 
-  /// `points` in the sensor frame [m]; `sensor_to_world` the sensor's pose (4 x 4).
-  const LidarDetections& detect(const PointsXYZ& points, const Eigen::Matrix4d& sensor_to_world);
+  /// `points` in the sensor frame [m]; `sensor_to_world` the sensor's pose (4 x 4);
+  /// `lags`: per point, how long before the scan's stamp it was taken [s] (a de-skewed
+  /// sweep), or empty for a scan taken at one instant. Throws std::invalid_argument when
+  /// `lags` is neither empty nor one finite, non-negative value per point.
+  const LidarDetections& detect(const PointsXYZ& points, const Eigen::Matrix4d& sensor_to_world,
+                                const Eigen::VectorXd& lags = Eigen::VectorXd());
   const LidarDetections& last() const { return out_; }
 
  private:
-  void bin_band_points(const PointsXYZ& points, const Eigen::Matrix4d& sensor_to_world);
-  /// Adds a band point at `xy` to the window cell (cx, cy), numbering the cell on its first point.
-  void add_to_cell(int cx, int cy, int side, const Vec2& xy);
+  void bin_band_points(const PointsXYZ& points, const Eigen::Matrix4d& sensor_to_world, const Eigen::VectorXd& lags);
+  /// Adds a band point at `xy` taken `lag` [s] before the stamp to the window cell (cx, cy),
+  /// numbering the cell on its first point.
+  void add_to_cell(int cx, int cy, int side, const Vec2& xy, double lag);
   const GridDbscanResult& cluster_cells();
   std::vector<std::vector<std::size_t>> cells_by_cluster(const GridDbscanResult& db) const;
   std::vector<std::vector<std::size_t>> paired_legs(std::vector<std::vector<std::size_t>> groups) const;
@@ -122,8 +140,14 @@ class LidarDetector {
   /// The front-surface circle, or else the leg pair's, of a group whose points are in
   /// cluster_points_; false when neither is a person.
   bool refit_on_legs(const std::vector<std::size_t>& group, const Vec2& sensor_xy, CircleFit& circle) const;
+  /// Whether the group's points' lags span more than half the sweep: it lies across the seam.
+  bool across_seam(const std::vector<std::size_t>& group) const;
+  /// The circle of a group across the seam with its returns moved to the stamp (see the
+  /// file comment); false when the group is not across it or is no person even so.
+  bool refit_across_seam(const std::vector<std::size_t>& group, const Vec2& sensor_xy, CircleFit& circle);
 
   LidarDetectorConfig config_;
+  double person_speed_max_;
   LidarDetections out_;
   GridDbscan dbscan_;
   // Work buffers kept between scans.
@@ -132,6 +156,12 @@ class LidarDetector {
   std::vector<Eigen::Vector2i> cells_;
   std::vector<Vec2> cell_sum_, cluster_points_;
   std::vector<int> cell_count_;
+  // With lags: half the scan's longest lag [s]; per cell its shortest and longest; per band
+  // point (as point_cell_) its world xy and lag; and the seam search's buffers.
+  double half_sweep_ = 0.0;
+  std::vector<double> cell_lag_min_, cell_lag_max_, band_lag_, seam_lag_;
+  std::vector<Vec2> band_xy_, seam_xy_;
+  std::vector<char> in_group_;
 };
 
 }  // namespace memnav

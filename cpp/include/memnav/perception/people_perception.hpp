@@ -22,14 +22,24 @@ class PeoplePerception {
                    const TrackerConfig& tracker = TrackerConfig{});
 
   /// One scan (sensor frame [m], pose 4 x 4, `stamp` [s]) with the masks of the latest
-  /// images (empty `cameras`: LiDAR only). Returns the published tracks (world frame).
+  /// images (empty `cameras`: LiDAR only). `lags`: per point, how long before `stamp` it
+  /// was taken [s] (a sweep de-skewed for the sensor's motion), or empty. With lags, the
+  /// returns of each published track (those that would cluster with its disc where it was
+  /// when they were taken) are moved along its velocity to `stamp` first, and the LiDAR
+  /// branch fits a person across the sweep's seam by them (LidarDetector::detect).
+  /// Returns the published tracks (world frame).
   Tracks update(const PointsXYZ& points, const Eigen::Matrix4d& sensor_to_world,
-                const std::vector<PinholeCamera>& cameras, const std::vector<InstanceMask>& masks, double stamp);
+                const std::vector<PinholeCamera>& cameras, const std::vector<InstanceMask>& masks, double stamp,
+                const Eigen::VectorXd& lags = Eigen::VectorXd());
 
   const LidarDetections& lidar() const { return detector_.last(); }
   const CrossCheckResult& cross_check() const { return cross_check_; }
   const PeopleTracker& tracker() const { return tracker_; }
   const PeoplePerceptionTiming& timing() const { return timing_; }
+  /// `points` (sensor frame, `sensor_to_world`) with the returns of the tracker's published
+  /// tracks moved to `stamp` [s] by their `lags` [s] (see update).
+  PointsXYZ people_to_stamp(const PointsXYZ& points, const Eigen::Matrix4d& sensor_to_world,
+                            const Eigen::VectorXd& lags, double stamp) const;
   void reset() { tracker_.reset(); }
 
  private:

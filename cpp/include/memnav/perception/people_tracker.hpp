@@ -66,6 +66,8 @@ class PeopleTracker {
   /// The published tracks (confirmed, not dropped) at the last update.
   Tracks published() const;
   const std::vector<PersonTrack>& all() const { return tracks_; }
+  /// The stamp of the last update [s], where every track's position is; 0 before the first.
+  double stamp() const { return stamp_; }
   void reset();
 
  private:
