@@ -210,11 +210,14 @@ void bind_control(py::module_& m) {
       .def_readonly("speed", &PreviewDecision::speed, "the chosen candidate's speed [m/s]; 0 for a lane waited in")
       .def_readonly("contact_time", &PreviewDecision::contact_time,
                     "the nominal motion's first predicted contact [s]; -1: none")
-      .def_readonly("cost", &PreviewDecision::cost, "the chosen candidate's cost [s]");
+      .def_readonly("cost", &PreviewDecision::cost, "the chosen candidate's cost [s]")
+      .def_readonly("side", &PreviewDecision::side,
+                    "the side of the way the chosen candidate takes: +1 left, -1 right, 0 neither");
 
   m.def("preview_nominal", &preview_nominal, py::arg("state"), py::arg("last"), py::arg("target"),
         py::arg("nominal"), py::arg("fields"), py::arg("limits"), py::arg("law"), py::arg("robot_radius"),
-        py::arg("config"), "The people preview's nominal command (memnav/control/people_preview.hpp).");
+        py::arg("config"), py::arg("last_side") = 0,
+        "The people preview's nominal command (memnav/control/people_preview.hpp).");
 
   py::class_<SweptDistance>(m, "SweptDistance")
       .def_readonly("distance", &SweptDistance::distance)

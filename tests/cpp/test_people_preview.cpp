@@ -64,6 +64,37 @@ TEST(PeoplePreview, APersonClearOfTheWayKeepsTheNominalCommand) {
   EXPECT_EQ(d.command.v, scene.nominal().v);
 }
 
+// A person walking straight at the robot, tracked with the jitter of a real tracker: their
+// position and velocity across the way alternate by a few centimetres (per second) from
+// scan to scan. Returns how often the chosen side changes over `steps` decisions, each
+// given the side before.
+int side_switches(const PreviewConfig& config, int steps) {
+  Scene scene;
+  scene.config = config;
+  scene.last = Command{0.5, 0.0};
+  int side = 0, switches = 0;
+  for (int k = 0; k < steps; ++k) {
+    const double jitter = (k / 2) % 2 == 0 ? 1.0 : -1.0;  // a new scan every second step
+    FieldSet ahead;
+    ahead.add_circle(Track{1, Vec2(4.0, 0.02 * jitter), Vec2(-1.2, 0.05 * jitter), 0.3});
+    const PreviewDecision d = preview_nominal(scene.robot, scene.last, scene.target, scene.nominal(), ahead,
+                                              scene.limits, scene.law, scene.radius, scene.config, side);
+    EXPECT_TRUE(d.replaced) << "step " << k;
+    switches += side != 0 && d.side != 0 && d.side != side;
+    if (d.side != 0) side = d.side;
+  }
+  return switches;
+}
+
+TEST(PeoplePreview, APersonStraightAheadIsPassedOnTheSideFirstTakenThoughTheTrackJitters) {
+  PreviewConfig config;
+  EXPECT_EQ(side_switches(config, 12), 0);
+  // Without the side's memory the jitter alone turns the choice from side to side: the
+  // robot, turning left and right in turn, turned neither way and met the person.
+  config.side_hysteresis = 0.0;
+  EXPECT_GT(side_switches(config, 12), 2);
+}
+
 TEST(PeoplePreview, APredictedCrossingIsAvoided) {
   const Scene scene;
   // Robot at 1 m/s toward +x; a person 3 m ahead and 3 m to the right walks across at

@@ -229,6 +229,7 @@ void McbfController::reset() {
   guidance_.reset();
   stages_.reset();
   last_phi_.reset();
+  preview_side_ = 0;
 }
 
 ControlOutput McbfController::step(const UnicycleState& s, const Command& last, const Vec2& goal,
@@ -253,7 +254,12 @@ ControlOutput McbfController::step(const UnicycleState& s, const Command& last, 
   last_phi_ = out.guidance.defined ? std::optional<Vec2>(out.guidance.phi) : std::nullopt;
   out.nominal = nominal_command(s, target, config_.nominal, config_.limits);
   out.preview = preview_nominal(s, last, target, out.nominal, fields, config_.limits, config_.nominal,
-                                config_.barrier.robot_radius, config_.preview);
+                                config_.barrier.robot_radius, config_.preview, preview_side_);
+  if (!out.preview.active) {
+    preview_side_ = 0;
+  } else if (out.preview.replaced) {
+    preview_side_ = out.preview.side;
+  }
   out.nominal = out.preview.command;
 
   // Every row takes the active stage's class-K gain and margin.

@@ -225,6 +225,9 @@ std::vector<double> lane_offsets(const std::vector<Previewed>& seen, const Vec2&
   return out;
 }
 
+// The side of the way a candidate `offset` to its left [rad or m] takes: +1, -1 or 0.
+int side_of(double offset) { return (offset > 0.0) - (offset < 0.0); }
+
 double cost_of(const std::vector<Vec2>& motion, const MotionRisk& risk, const Vec2& target, double v_max,
                const PreviewConfig& config) {
   double cost = (motion.back() - target).norm() / v_max + risk.close_time;
@@ -236,7 +239,8 @@ double cost_of(const std::vector<Vec2>& motion, const MotionRisk& risk, const Ve
 
 PreviewDecision preview_nominal(const UnicycleState& s, const Command& last, const Vec2& target,
                                 const Command& nominal, const FieldSet& fields, const UnicycleLimits& limits,
-                                const NominalConfig& law, double robot_radius, const PreviewConfig& config) {
+                                const NominalConfig& law, double robot_radius, const PreviewConfig& config,
+                                int last_side) {
   PreviewDecision out;
   out.command = nominal;
   if (!config.enabled) return out;
@@ -264,14 +268,16 @@ PreviewDecision preview_nominal(const UnicycleState& s, const Command& last, con
   // narrower than the discs grow, the law drove straight into the group.
   const auto consider = [&](const std::function<Command(const UnicycleState&)>& steer, double offset, double lane,
                             double speed) {
+    const int side = side_of(lane != 0.0 ? lane : offset);
+    const double switching = side * last_side < 0 ? config.side_hysteresis : 0.0;
     const auto motion = roll_out(s, last, steer, target, robot_radius, limits, config);
-    const MotionRisk risk =
-        risk_of(motion, seen, robot_radius, config, out.cost - (motion.back() - target).norm() / limits.v_max);
+    const MotionRisk risk = risk_of(motion, seen, robot_radius, config,
+                                    out.cost - switching - (motion.back() - target).norm() / limits.v_max);
     if (risk.pruned) return;
-    const double cost = cost_of(motion, risk, target, limits.v_max, config);
+    const double cost = cost_of(motion, risk, target, limits.v_max, config) + switching;
     if ((config.graded_risk || risk.contact_time < 0.0) && cost < out.cost) {
       out.cost = cost, out.replaced = true, out.command = steer(s);
-      out.heading_offset = offset, out.lane = lane, out.speed = speed;
+      out.heading_offset = offset, out.lane = lane, out.speed = speed, out.side = side;
     }
   };
   for (int i = 0; i < config.headings; ++i) {

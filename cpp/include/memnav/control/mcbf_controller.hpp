@@ -156,6 +156,7 @@ class McbfController {
   StageSelector stages_;
   QpSolver solver_;
   std::optional<Vec2> last_phi_;  ///< orients the narrow-passage rectangle next cycle
+  int preview_side_ = 0;          ///< the side the people preview last chose, while a person is in range
 };
 
 }  // namespace memnav

@@ -59,6 +59,7 @@ struct PreviewConfig {
   bool evasion = true;
   bool graded_risk = true;
   bool person_lanes = true;
+  double side_hysteresis = 10.0;
   static const Settings<PreviewConfig>& settings();
   void validate() const { settings().check(*this); }
 };
@@ -98,7 +99,12 @@ inline const Settings<PreviewConfig>& PreviewConfig::settings() {
             "evasion takes the largest margin to the grown discs, from the headings and the reverse motions")
       .flag(MEMNAV_MEMBER(PreviewConfig, person_lanes),
             "more lane candidates: where the robot would pass each person within range at `margin` on either "
-            "side of where they are now; false: the fixed lanes alone");
+            "side of where they are now; false: the fixed lanes alone")
+      .real(MEMNAV_MEMBER(PreviewConfig, side_hysteresis), "s", Range().ge(0.0).le(100.0),
+            "a candidate on the other side of the way from the side the preview last chose costs this much more, "
+            "while a person stays within range: of two sides that cost about the same (a person straight ahead) "
+            "the robot keeps the one it took, where switching every step left it turning neither way; 0: no "
+            "memory");
   return table;
 }
 
@@ -112,14 +118,17 @@ struct PreviewDecision {
   double speed = 0.0;           ///< the chosen candidate's speed [m/s]; 0 for a lane waited in
   double contact_time = -1.0;   ///< the nominal motion's first predicted contact [s] when it meets a person; -1: none
   double cost = 0.0;            ///< the chosen candidate's cost [s]
+  int side = 0;                 ///< the side of the way the chosen candidate takes: +1 left, -1 right, 0 neither
 };
 
 /// The preview's nominal command for the robot at `s` that applied `last`, steering to
-/// `target`; `nominal` is the nominal law's command there. Returns `nominal` unchanged
+/// `target`; `nominal` is the nominal law's command there; `last_side` the side the
+/// preview chose before (PreviewDecision::side; 0: none). Returns `nominal` unchanged
 /// (active false) with no dynamic field within range.
 PreviewDecision preview_nominal(const UnicycleState& s, const Command& last, const Vec2& target,
                                 const Command& nominal, const FieldSet& fields, const UnicycleLimits& limits,
-                                const NominalConfig& law, double robot_radius, const PreviewConfig& config);
+                                const NominalConfig& law, double robot_radius, const PreviewConfig& config,
+                                int last_side = 0);
 
 /// Lane candidates: their speeds as shares of robot.v_max, how sharply they steer back to
 /// their lane [rad per m off it, through atan], and how near it counts as in it [m].
