@@ -1,5 +1,6 @@
 #include "memnav/perception/people_perception.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <stdexcept>
 #include <string>
@@ -41,21 +42,29 @@ PointsXYZ PeoplePerception::people_to_stamp(const PointsXYZ& points, const Eigen
   }
   PointsXYZ out = points;
   const Tracks tracks = tracker_.published();
-  if (tracks.empty()) return out;
+  if (tracks.empty() || points.rows() == 0) return out;
+  const LidarDetectorConfig& band = detector_.config();
   const Eigen::Matrix3d R = sensor_to_world.topLeftCorner<3, 3>();
   const Vec3 t = sensor_to_world.topRightCorner<3, 1>();
   const double since_tracks = stamp - tracker_.stamp();
-  const double reach = detector_.config().cluster_tolerance;
+  const double reach = band.cluster_tolerance;
+  // Only the LiDAR branch and the cross-check read these points, and only those in its
+  // band (a return moves by at most the fastest track's speed times the longest lag).
+  const double longest_lag = lags.maxCoeff();
+  double fastest = 0.0;
+  for (const Track& track : tracks) fastest = std::max(fastest, track.velocity.norm());
+  const double range = band.max_range + fastest * longest_lag;
   for (Eigen::Index i = 0; i < points.rows(); ++i) {
     const Vec3 p = points.row(i).transpose();
     if (!p.allFinite()) continue;
-    const Vec2 xy = (R * p + t).head<2>();
+    const Vec3 w = R * p + t;
+    if (w.z() < band.z_min || w.z() > band.z_max || (w.head<2>() - t.head<2>()).norm() > range) continue;
     const Track* nearest = nullptr;
     double nearest_gap = reach;
     for (const Track& track : tracks) {
       // Where the person was when this return was taken.
       const Vec2 then = track.position + (since_tracks - lags[i]) * track.velocity;
-      const double gap = (xy - then).norm() - track.radius;
+      const double gap = (w.head<2>() - then).norm() - track.radius;
       if (gap < nearest_gap) nearest = &track, nearest_gap = gap;
     }
     if (nearest == nullptr) continue;

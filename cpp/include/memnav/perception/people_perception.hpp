@@ -37,7 +37,8 @@ class PeoplePerception {
   const PeopleTracker& tracker() const { return tracker_; }
   const PeoplePerceptionTiming& timing() const { return timing_; }
   /// `points` (sensor frame, `sensor_to_world`) with the returns of the tracker's published
-  /// tracks moved to `stamp` [s] by their `lags` [s] (see update).
+  /// tracks moved to `stamp` [s] by their `lags` [s] (see update): those in the LiDAR
+  /// branch's height band and range, the only ones it and the cross-check read.
   PointsXYZ people_to_stamp(const PointsXYZ& points, const Eigen::Matrix4d& sensor_to_world,
                             const Eigen::VectorXd& lags, double stamp) const;
   void reset() { tracker_.reset(); }
