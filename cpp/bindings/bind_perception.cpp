@@ -124,6 +124,8 @@ void bind_perception(py::module_& m) {
       .def_property_readonly("cross_check", &PeoplePerception::cross_check)
       .def_property_readonly("tracker", &PeoplePerception::tracker, py::return_value_policy::reference_internal)
       .def_property_readonly("timing", &PeoplePerception::timing)
+      .def_property_readonly("points_at_stamp", &PeoplePerception::points_at_stamp,
+                             "the points the last update with lags read, tracked people's returns moved to its stamp")
       .def("reset", &PeoplePerception::reset);
 
   m.def("optimal_assignment", &optimal_assignment, py::arg("cost"), py::arg("forbidden"));

@@ -292,12 +292,17 @@ class Navigator:
         if sweep is not None:
             points = deskewed(points, pose, stamp, sweep)
         perception_ms = 0.0
+        remembered = points
         if self.perception is not None:
             self._tracks = self.perception.update(points, pose, stamp, None if sweep is None else point_lags(stamp, sweep))
+            if sweep is not None:
+                # The tracked people's returns moved to the stamp, where their tracks are: the
+                # vacate reset finds them inside the discs.
+                remembered = self.perception.core.points_at_stamp
             self._tracks_stamp = stamp
             perception_ms = (time.perf_counter() - t0) * 1e3
         tracks = self._tracks_at(stamp)
-        stats = self.grid.integrate(points, pose, tracks=tracks, empty_beams_clear=sweep is None)
+        stats = self.grid.integrate(remembered, pose, tracks=tracks, empty_beams_clear=sweep is None)
         self._conditions.update("blinded", stats.scan.blinded,
                                 "the LiDAR is blinded (something covers it): its beams without a return clear nothing",
                                 "the LiDAR sees again")

@@ -143,7 +143,7 @@ TEST(PeoplePerception, APersonWalkingThroughTheSweepsSeamIsTrackedOnEveryScan) {
   }
 }
 
-TEST(PeoplePerception, ATrackedPersonsReturnsInTheBandMoveToWhereTheyAreAtTheStampAndTheRestStay) {
+TEST(PeoplePerception, ATrackedPersonsReturnsMoveToWhereTheyAreAtTheStampAndTheWallsStay) {
   const SeamWalk walk;
   PeoplePerception perception;
   Rng rng(6);
@@ -159,15 +159,12 @@ TEST(PeoplePerception, ATrackedPersonsReturnsInTheBandMoveToWhereTheyAreAtTheSta
   int person_points = 0;
   for (Eigen::Index i = 0; i < scan.points.rows(); ++i) {
     const std::size_t k = static_cast<std::size_t>(i);
-    const double z = scan.points(i, 2) + walk.scene.lidar_height;
-    const LidarDetectorConfig band;
-    if (scan.kind[k] == HitKind::Person && z >= band.z_min && z <= band.z_max) {
-      // Every return of the body in the LiDAR branch's band lies within its torso's radius
-      // of where it is at the stamp.
+    if (scan.kind[k] == HitKind::Person) {
+      // Every return of the body lies within its torso's radius of where it is at the stamp.
       ++person_points;
       EXPECT_LT((moved.row(i).head<2>().transpose() - walk.at(t)).norm(), 0.3 + 0.05) << "lag " << lags[i];
     } else {
-      EXPECT_EQ(moved.row(i), scan.points.row(i)) << "a return of the wall, the floor or outside the band moved";
+      EXPECT_EQ(moved.row(i), scan.points.row(i)) << "a return of the wall or the floor moved";
     }
   }
   EXPECT_GT(person_points, 50);

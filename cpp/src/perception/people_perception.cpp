@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -21,8 +22,12 @@ Tracks PeoplePerception::update(const PointsXYZ& points, const Eigen::Matrix4d& 
                                 const std::vector<PinholeCamera>& cameras, const std::vector<InstanceMask>& masks,
                                 double stamp, const Eigen::VectorXd& lags) {
   auto t0 = std::chrono::steady_clock::now();
-  const PointsXYZ moved = lags.size() > 0 ? people_to_stamp(points, sensor_to_world, lags, stamp) : PointsXYZ();
-  const PointsXYZ& seen = lags.size() > 0 ? moved : points;
+  if (lags.size() > 0) {
+    at_stamp_ = people_to_stamp(points, sensor_to_world, lags, stamp);
+  } else {
+    at_stamp_.resize(0, 3);
+  }
+  const PointsXYZ& seen = lags.size() > 0 ? at_stamp_ : points;
   const LidarDetections& lidar = detector_.detect(seen, sensor_to_world, lags);
   timing_.lidar_ms = ms_since(t0);
   t0 = std::chrono::steady_clock::now();
@@ -43,28 +48,32 @@ PointsXYZ PeoplePerception::people_to_stamp(const PointsXYZ& points, const Eigen
   PointsXYZ out = points;
   const Tracks tracks = tracker_.published();
   if (tracks.empty() || points.rows() == 0) return out;
-  const LidarDetectorConfig& band = detector_.config();
   const Eigen::Matrix3d R = sensor_to_world.topLeftCorner<3, 3>();
   const Vec3 t = sensor_to_world.topRightCorner<3, 1>();
   const double since_tracks = stamp - tracker_.stamp();
-  const double reach = band.cluster_tolerance;
-  // Only the LiDAR branch and the cross-check read these points, and only those in its
-  // band (a return moves by at most the fastest track's speed times the longest lag).
+  const double reach = detector_.config().cluster_tolerance;
+  // The box every track's disc, grown by `reach`, covers over the sweep: the returns
+  // outside it belong to no one.
   const double longest_lag = lags.maxCoeff();
-  double fastest = 0.0;
-  for (const Track& track : tracks) fastest = std::max(fastest, track.velocity.norm());
-  const double range = band.max_range + fastest * longest_lag;
+  Eigen::Array2d lo = Eigen::Array2d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (const Track& track : tracks) {
+    const double grown = track.radius + reach;
+    for (const double lag : {0.0, longest_lag}) {
+      const Eigen::Array2d at = (track.position + (since_tracks - lag) * track.velocity).array();
+      lo = lo.min(at - grown), hi = hi.max(at + grown);
+    }
+  }
   for (Eigen::Index i = 0; i < points.rows(); ++i) {
     const Vec3 p = points.row(i).transpose();
     if (!p.allFinite()) continue;
-    const Vec3 w = R * p + t;
-    if (w.z() < band.z_min || w.z() > band.z_max || (w.head<2>() - t.head<2>()).norm() > range) continue;
+    const Vec2 xy = (R * p + t).head<2>();
+    if ((xy.array() < lo).any() || (xy.array() > hi).any()) continue;
     const Track* nearest = nullptr;
     double nearest_gap = reach;
     for (const Track& track : tracks) {
       // Where the person was when this return was taken.
       const Vec2 then = track.position + (since_tracks - lags[i]) * track.velocity;
-      const double gap = (w.head<2>() - then).norm() - track.radius;
+      const double gap = (xy - then).norm() - track.radius;
       if (gap < nearest_gap) nearest = &track, nearest_gap = gap;
     }
     if (nearest == nullptr) continue;

@@ -31,11 +31,12 @@ class PerceptionVariants:
         for perception, _ in self._runs.values():
             perception.set_masks(masks, cameras, stamp, sensor_pose)
 
-    def update(self, points, sensor_pose, stamp: float, truth_xy, truth_v, visible) -> None:
+    def update(self, points, sensor_pose, stamp: float, truth_xy, truth_v, visible, lags=None) -> None:
         """One scan ((N, 3) in the LiDAR frame [m], 4 x 4 LiDAR -> world) at ``stamp`` [s],
+        with each point's lag [s] for a de-skewed sweep (``memnav.sweep.point_lags``),
         scored against the true people's centres [m], velocities [m/s] and visibility."""
         for perception, score in self._runs.values():
-            score.add(truth_xy, truth_v, visible, perception.update(points, sensor_pose, stamp))
+            score.add(truth_xy, truth_v, visible, perception.update(points, sensor_pose, stamp, lags))
 
     def summaries(self) -> dict:
         """``{name: DetectionScore.summary()}``."""

@@ -29,7 +29,7 @@ from ..eval.perception_variants import PerceptionVariants
 from .methods import method_config
 from ..geometry import pose_matrix
 from ..navigator import Navigator
-from ..sweep import Sweep, deskewed
+from ..sweep import Sweep, deskewed, point_lags
 from ..vision.sim_segmenter import SimSegmenter
 from .cameras import CameraRig
 from .people import people_of
@@ -312,9 +312,11 @@ class _EpisodeRun:
         visible = _visible_people(scan, [w.id for w in self.walkers], centres, self.cfg, pos)
         self.score.add(centres, velocities, visible, self.nav.tracks)
         if self.variants is not None:
-            # The points the navigator's perception read: de-skewed, when the scan was a sweep.
+            # The points the navigator's perception read: de-skewed, with their lags, when the
+            # scan was a sweep.
             points = deskewed(scan.points, sensor_pose, t, sweep) if sweep is not None else scan.points
-            self.variants.update(points, sensor_pose, t, centres, velocities, visible)
+            lags = point_lags(t, sweep) if sweep is not None else None
+            self.variants.update(points, sensor_pose, t, centres, velocities, visible, lags)
 
     def _held_to_limits(self, cmd) -> _core.Command:
         """The robot's response: the command held to the velocity and acceleration limits."""

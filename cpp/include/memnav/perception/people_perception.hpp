@@ -36,9 +36,12 @@ class PeoplePerception {
   const CrossCheckResult& cross_check() const { return cross_check_; }
   const PeopleTracker& tracker() const { return tracker_; }
   const PeoplePerceptionTiming& timing() const { return timing_; }
+  /// The points the last update with lags read, the tracked people's returns moved to its
+  /// stamp (people_to_stamp): what the memory should integrate too, where the tracks are.
+  /// Empty after an update without lags.
+  const PointsXYZ& points_at_stamp() const { return at_stamp_; }
   /// `points` (sensor frame, `sensor_to_world`) with the returns of the tracker's published
-  /// tracks moved to `stamp` [s] by their `lags` [s] (see update): those in the LiDAR
-  /// branch's height band and range, the only ones it and the cross-check read.
+  /// tracks, at any height, moved to `stamp` [s] by their `lags` [s] (see update).
   PointsXYZ people_to_stamp(const PointsXYZ& points, const Eigen::Matrix4d& sensor_to_world,
                             const Eigen::VectorXd& lags, double stamp) const;
   void reset() { tracker_.reset(); }
@@ -49,6 +52,7 @@ class PeoplePerception {
   PeopleTracker tracker_;
   CrossCheckResult cross_check_;
   PeoplePerceptionTiming timing_;
+  PointsXYZ at_stamp_;
 };
 
 }  // namespace memnav
