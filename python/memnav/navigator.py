@@ -271,7 +271,10 @@ class Navigator:
         fields around the sensor. Tracks are moved to ``stamp`` first. With a ``sweep``
         (``memnav.sweep.Sweep``) each point is in the sensor frame of its own stamp, and is
         de-skewed into the frame of ``sensor_pose`` first; a sector no ray of the sweep
-        covered (the robot turned against the spin) then clears nothing. A scan whose pose
+        covered (the robot turned against the spin) then clears nothing. The people
+        perception gets each point's lag too (a person walking through the sweep's seam),
+        and the memory integrates the tracked people's returns moved along their tracks to
+        ``stamp``. A scan whose pose
         is untrusted (``pose_ok`` False, or a jump: ``memnav.pose_check``) changes nothing
         but the speed allowed (``control.untrusted_pose_speed``) and says why in
         ``untrusted_pose``; the first scan of a jump that held restarts the memory in the new
