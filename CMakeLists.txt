@@ -52,6 +52,7 @@ add_library(memnav_core STATIC
   cpp/src/baselines/dwa/local_costmap.cpp
   cpp/src/baselines/dwa/trajectory.cpp
   cpp/src/core/point_sets.cpp
+  cpp/src/estimation/pose_ekf.cpp
   cpp/src/field/circle_field.cpp
   cpp/src/field/field_set.cpp
   cpp/src/field/gpdf.cpp

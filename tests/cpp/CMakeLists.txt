@@ -3,6 +3,7 @@ include(GoogleTest)
 
 add_executable(memnav_tests
   test_bresenham.cpp
+  test_pose_ekf.cpp
   test_beam_scan.cpp
   test_occupancy_grid.cpp
   test_grid_dbscan.cpp
