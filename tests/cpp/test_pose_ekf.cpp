@@ -19,7 +19,8 @@ TEST(PoseEkf, TheMotionJacobianMatchesFiniteDifferences) {
   for (const double omega : {0.0, 1e-12, 0.7, -2.0}) {
     State x;
     x << 1.0, -2.0, 0.4, 0.8, omega;
-    const double dt = 0.1, h = 1e-6;
+    // A step large enough that the arc near omega = 0 does not cancel, small for the truncation.
+    const double dt = 0.1, h = 1e-4;
     const Eigen::Matrix<double, 5, 5> F = predict_jacobian(x, dt);
     for (int j = 0; j < 5; ++j) {
       State lo = x, hi = x;
@@ -28,16 +29,6 @@ TEST(PoseEkf, TheMotionJacobianMatchesFiniteDifferences) {
       for (int i = 0; i < 5; ++i) EXPECT_NEAR(F(i, j), diff[i], 1e-6) << "omega " << omega << ", d" << i << "/d" << j;
     }
   }
-}
-
-TEST(PoseEkf, ThePredictionIsTheUnicyclesExactArc) {
-  State x;
-  x << 0.5, 0.2, -1.0, 0.9, 1.3;
-  const State p = predict_state(x, 0.2);
-  const UnicycleState u = unicycle_step(UnicycleState{0.5, 0.2, -1.0}, Command{0.9, 1.3}, 0.2);
-  EXPECT_NEAR(p[0], u.x, 1e-12);
-  EXPECT_NEAR(p[1], u.y, 1e-12);
-  EXPECT_NEAR(p[2], u.theta, 1e-12);
 }
 
 // A skid-steer base driving an arc at (v, omega) whose wheels read what a base of

@@ -1,5 +1,7 @@
 #include "memnav/estimation/pose_ekf.hpp"
 
+#include "memnav/control/unicycle.hpp"
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -11,9 +13,9 @@ namespace {
 using State = Eigen::Matrix<double, 5, 1>;
 using Covariance = Eigen::Matrix<double, 5, 5>;
 
-// Below this turn per step [rad] the arc is taken as straight, at the mean heading: the
-// arc's formula divides by omega^2 in its Jacobian, which cancels catastrophically near
-// 0; the straight step differs from the arc by less than 1e-12 of the step's length here.
+// Below this turn per step [rad] the Jacobian is the straight step's, at the mean heading:
+// the arc's divides by omega^2, which cancels catastrophically near 0 (the two differ by
+// less than 1e-12 of the step's length here).
 constexpr double kStraight = 1e-6;
 
 void require_finite(bool finite, const char* what) {
@@ -23,16 +25,9 @@ void require_finite(bool finite, const char* what) {
 }  // namespace
 
 State predict_state(const State& x, double dt) {
+  const UnicycleState next = unicycle_step(UnicycleState{x[0], x[1], x[2]}, Command{x[3], x[4]}, dt);
   State out = x;
-  const double theta = x[2], v = x[3], w = x[4], turn = w * dt;
-  if (std::abs(turn) < kStraight) {
-    out[0] += v * dt * std::cos(theta + 0.5 * turn);
-    out[1] += v * dt * std::sin(theta + 0.5 * turn);
-  } else {
-    out[0] += v / w * (std::sin(theta + turn) - std::sin(theta));
-    out[1] -= v / w * (std::cos(theta + turn) - std::cos(theta));
-  }
-  out[2] = std::remainder(theta + turn, 2.0 * M_PI);
+  out << next.x, next.y, next.theta, x[3], x[4];
   return out;
 }
 

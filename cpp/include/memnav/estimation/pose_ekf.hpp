@@ -56,7 +56,8 @@ struct PoseEstimate {
   Pose2 pose() const { return Pose2{mean.head<2>(), mean[2]}; }
 };
 
-/// The state `dt` [s] on along the unicycle's arc at constant (v, omega), and its Jacobian.
+/// The state `dt` [s] on along the unicycle's arc at constant (v, omega) (unicycle_step),
+/// and its Jacobian.
 Eigen::Matrix<double, 5, 1> predict_state(const Eigen::Matrix<double, 5, 1>& x, double dt);
 Eigen::Matrix<double, 5, 5> predict_jacobian(const Eigen::Matrix<double, 5, 1>& x, double dt);
 
