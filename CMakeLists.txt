@@ -126,6 +126,7 @@ if(MEMNAV_BUILD_PYTHON)
     cpp/bindings/bind_planning.cpp
     cpp/bindings/bind_perception.cpp
     cpp/bindings/bind_baselines.cpp
+    cpp/bindings/bind_estimation.cpp
   )
   target_link_libraries(_core PRIVATE memnav_core)
   install(TARGETS _core LIBRARY DESTINATION memnav)

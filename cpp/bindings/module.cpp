@@ -15,10 +15,11 @@ void bind_sim(py::module_& m);
 void bind_planning(py::module_& m);
 void bind_perception(py::module_& m);
 void bind_baselines(py::module_& m);
+void bind_estimation(py::module_& m);
 }  // namespace memnav::bindings
 
 PYBIND11_MODULE(_core, m) {
-  m.doc() = "memnav C++ core (mapping, scene extraction, distance fields, control, route planning, people perception, simulation)";
+  m.doc() = "memnav C++ core (mapping, scene extraction, distance fields, control, route planning, people perception, state estimation, simulation)";
   memnav::bindings::bind_settings_schema(m);
   memnav::bindings::bind_mapping(m);
   memnav::bindings::bind_scene(m);
@@ -28,4 +29,5 @@ PYBIND11_MODULE(_core, m) {
   memnav::bindings::bind_planning(m);
   memnav::bindings::bind_perception(m);
   memnav::bindings::bind_baselines(m);
+  memnav::bindings::bind_estimation(m);
 }

@@ -332,6 +332,8 @@ _SECTIONS = {
     "orca": "The ORCA robot (control.controller: orca; van den Berg et al. 2011, RVO2 from pyrvo), the "
             "reference row of CrowdNav's protocol: the holonomic velocity ORCA picks among the people's tracks, "
             "followed by the unicycle.",
+    "estimation": "The planar pose EKF (paper Sec. III-A): skid-steer wheel odometry and LIO poses "
+                  "(memnav/estimation/pose_ekf.hpp, `_core.PoseEkf`; not yet used by the navigator).",
     "sim": "The simulator and the runner (paper Sec. IV-A): sensors, cameras, people, noise, timing.",
 }
 
@@ -531,6 +533,12 @@ class OrcaConfig(_Section):
     pass
 
 
+@_section("estimation")
+class EstimationConfig(_Section):
+    def to_core(self) -> _core.PoseEkfConfig:
+        return self._core("PoseEkfConfig")
+
+
 @_section("sim")
 class SimConfig(_Section):
     def lidar_config(self) -> _core.LidarConfig:
@@ -569,6 +577,7 @@ class MemnavConfig:
     ce_cbf: CeCbfConfig = field(default_factory=CeCbfConfig)
     mpc_cbf: MpcCbfConfig = field(default_factory=MpcCbfConfig)
     orca: OrcaConfig = field(default_factory=OrcaConfig)
+    estimation: EstimationConfig = field(default_factory=EstimationConfig)
     sim: SimConfig = field(default_factory=SimConfig)
 
     def __post_init__(self) -> None:

@@ -9,7 +9,7 @@
 // not slip). A LIO pose farther from the prediction than the Mahalanobis `gate` allows (a
 // relocalisation jump, a bad match) is refused. Without LIO poses the filter dead-reckons
 // on the wheels, its pose covariance growing, and a LIO pose within the gate brings it
-// back. Not yet wired into the navigator.
+// back. Not yet wired into the navigator (Python: `_core.PoseEkf`).
 
 #include <Eigen/Core>
 
