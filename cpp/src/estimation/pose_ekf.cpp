@@ -1,10 +1,10 @@
 #include "memnav/estimation/pose_ekf.hpp"
 
-#include "memnav/control/unicycle.hpp"
-
 #include <cmath>
 #include <stdexcept>
 #include <string>
+
+#include "memnav/control/unicycle.hpp"
 
 namespace memnav {
 

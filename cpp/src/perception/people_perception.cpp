@@ -1,6 +1,5 @@
 #include "memnav/perception/people_perception.hpp"
 
-#include <algorithm>
 #include <chrono>
 #include <limits>
 #include <stdexcept>
