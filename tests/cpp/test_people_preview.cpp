@@ -350,6 +350,41 @@ TEST(Evasion, TheControllerEvadesWhereAPersonsRowCannotBeMet) {
   EXPECT_NE(least.command.omega, evaded.command.omega);
 }
 
+TEST(Evasion, AnEvasionThatWouldPressIntoAWallIsHeldToTheWallAndStillTaken) {
+  // A person 1 m ahead walks at the robot at 1.3 m/s, a wall runs 0.55 m to its right. The
+  // evasion itself presses into the wall more than the least-violation command does; the
+  // controller takes the admissible command nearest to it that keeps every static row as
+  // well as the least-violation command, not the least-violation command itself.
+  FieldSet fields;
+  fields.add_circle(Track{1, Vec2(1.0, 0.0), Vec2(-1.3, 0.0), 0.3});
+  PointsXY wall(61, 2);
+  for (int i = 0; i <= 60; ++i) wall.row(i) << -3.0 + 0.1 * i, -0.55;
+  fields.add_gpdf(FieldKind::Environment, 7, wall, 6.0, Vec2::Zero(), GpdfConfig{});
+  const UnicycleState robot{0.0, 0.0, 0.0};
+  const Command last{0.5, 0.0};
+  const Vec2 goal(8.0, 0.0);
+  ControllerConfig config;
+  const ControlOutput evaded = McbfController(config).step(robot, last, goal, fields);
+  config.preview.evasion = false;
+  const ControlOutput least = McbfController(config).step(robot, last, goal, fields);
+  ASSERT_EQ(least.outcome, ControlOutcome::LeastViolation);
+  const std::optional<Command> evasion = evasive_command(robot, last, goal, fields, config.limits, config.nominal,
+                                                         config.barrier.robot_radius, config.preview);
+  ASSERT_TRUE(evasion.has_value());
+  const auto u_of = [](const Command& c) { return Eigen::Vector2d(c.v, c.omega); };
+  bool evasion_presses_the_wall = false;
+  for (std::size_t i = 0; i < least.rows.size(); ++i) {
+    const CbfRow& row = least.rows[i];
+    if (fields.entries()[static_cast<std::size_t>(row.field_index)].kind != FieldKind::Environment) continue;
+    const double kept_by_least = std::min(row.b, row.a.dot(u_of(least.command)));
+    evasion_presses_the_wall = evasion_presses_the_wall || row.a.dot(u_of(*evasion)) < kept_by_least - 1e-6;
+    EXPECT_GE(row.a.dot(u_of(evaded.command)), kept_by_least - 1e-6) << "static row " << i;
+  }
+  ASSERT_TRUE(evasion_presses_the_wall);
+  EXPECT_EQ(evaded.outcome, ControlOutcome::Evasive);
+  EXPECT_LT((u_of(evaded.command) - u_of(*evasion)).norm(), (u_of(least.command) - u_of(*evasion)).norm() - 0.05);
+}
+
 TEST(Evasion, ASqueezeBetweenWallsIsLeftToTheLeastViolationCommand) {
   // The robot drives between two walls nearer than its margins; a person in the preview's
   // range stands still 4 m behind it and is not the trouble. (Without the rule, the evasion

@@ -176,15 +176,43 @@ void McbfController::evade_a_closing_person(const UnicycleState& s, const Vec2& 
   if (!evasive) return;
   const Eigen::Vector2d u(std::clamp(evasive->v, box.v_lo, box.v_hi),
                           std::clamp(evasive->omega, box.omega_lo, box.omega_hi));
-  const Eigen::Vector2d least(out.command.v, out.command.omega);
-  // The static rows hold for the evasion as far as they hold for the least-violation
-  // command, which gives them priority: a person is never evaded into a wall.
-  for (std::size_t i = 0; i < out.rows.size(); ++i) {
-    const CbfRow& row = out.rows[i];
-    if (fields.entries()[static_cast<std::size_t>(row.field_index)].kind != FieldKind::Environment) continue;
-    if (row.a.dot(u) < std::min(row.b, row.a.dot(least)) - kRowTolerance) return;
+  if (const std::optional<Command> kept = keeping_the_static_rows(u, box, fields, out)) {
+    fall_back(*kept, ControlOutcome::Evasive, out);
   }
-  fall_back({u[0], u[1]}, ControlOutcome::Evasive, out);
+}
+
+std::optional<Command> McbfController::keeping_the_static_rows(const Eigen::Vector2d& evasive, const CommandBox& box,
+                                                               const FieldSet& fields, const ControlOutput& out) {
+  // The static rows hold for the evasion as far as they hold for the least-violation
+  // command, which gives them priority: a person is never evaded into a wall. Where the
+  // evasion itself would press into a wall more, the admissible command nearest to it that
+  // does not is taken: the robot keeps evading along the wall, where refusing the evasion
+  // outright would swap it for the least-violation command on such steps and back on the
+  // next, and the robot would go neither way.
+  const Eigen::Vector2d least(out.command.v, out.command.omega);
+  std::vector<const CbfRow*> static_rows;
+  bool evasion_keeps_them = true;
+  for (const CbfRow& row : out.rows) {
+    if (fields.entries()[static_cast<std::size_t>(row.field_index)].kind != FieldKind::Environment) continue;
+    static_rows.push_back(&row);
+    evasion_keeps_them = evasion_keeps_them && row.a.dot(evasive) >= std::min(row.b, row.a.dot(least)) - kRowTolerance;
+  }
+  if (evasion_keeps_them) return Command{evasive[0], evasive[1]};
+  //   min |u - u_evasive|^2   s.t.   a_i u >= min(b_i, a_i u_least) over the static rows,  u in box.
+  QpProblem q;
+  q.hessian = Eigen::Matrix2d::Identity() * 2.0;
+  q.linear = -2.0 * evasive;
+  q.rows = Eigen::MatrixXd(static_cast<Eigen::Index>(static_rows.size()), 2);
+  q.row_lower = Eigen::VectorXd(q.rows.rows());
+  for (Eigen::Index i = 0; i < q.rows.rows(); ++i) {
+    const CbfRow& row = *static_rows[static_cast<std::size_t>(i)];
+    q.rows.row(i) = row.a.transpose();
+    q.row_lower[i] = std::min(row.b, row.a.dot(least));
+  }
+  set_command_bounds(q, 2, box);
+  const QpSolution nearest = solver_.solve(q);
+  if (!acceptable(nearest)) return std::nullopt;
+  return Command{nearest.x[0], nearest.x[1]};
 }
 
 bool McbfController::acceptable(const QpSolution& sol) const {

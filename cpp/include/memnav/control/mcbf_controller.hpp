@@ -144,10 +144,15 @@ class McbfController {
   void least_violation(const UnicycleState& s, const Vec2& target, const CommandBox& box, const Command& last,
                        const FieldSet& fields, ControlOutput& out);
   /// After the least-violation command, when a person's row is among those it violates and
-  /// preview.evasion is on: the evasive command (people_preview.hpp), if it keeps the
-  /// static rows as well as the least-violation command does.
+  /// preview.evasion is on: the evasive command (people_preview.hpp), held to the static
+  /// rows (keeping_the_static_rows).
   void evade_a_closing_person(const UnicycleState& s, const Vec2& target, const CommandBox& box, const Command& last,
                               const FieldSet& fields, ControlOutput& out);
+  /// `evasive` if it keeps every static row of `out` as well as the least-violation command
+  /// in `out` does; otherwise the admissible command nearest to it (in (v, omega)) that
+  /// does; nullopt if that QP has no acceptable answer.
+  std::optional<Command> keeping_the_static_rows(const Eigen::Vector2d& evasive, const CommandBox& box,
+                                                 const FieldSet& fields, const ControlOutput& out);
   /// `command` with `outcome` (LeastViolation or Braking) and the rows it violates.
   void fall_back(const Command& command, ControlOutcome outcome, ControlOutput& out) const;
 
