@@ -265,6 +265,30 @@ _PYTHON_SETTINGS = (
         ge=0.0, le=60.0),
     _py("sim", "localisation_noise_xy", 0.0, "m", "standard deviation of the position estimate", ge=0.0, le=10.0),
     _py("sim", "localisation_noise_yaw", 0.0, "rad", "standard deviation of the heading estimate", ge=0.0, le=3.2),
+    _py("sim", "localisation", "truth", "", "the pose the navigator is given (memnav.sim.localisation): truth, "
+        "with the noise of sim.localisation_noise_*; ekf, the pose EKF (section estimation) predicted to the "
+        "control time, fed by the simulated LIO (sim.lio_*) and wheel odometry (sim.wheel_*)",
+        choices=("truth", "ekf")),
+    _py("sim", "lio_rate", 10.0, "Hz", "LIO poses per second (FAST-LIO2 publishes at the LiDAR's rate)",
+        gt=0.0, le=1000.0),
+    _py("sim", "lio_noise_xy", 0.02, "m", "standard deviation of a LIO position, also its reported covariance",
+        gt=0.0, le=10.0),
+    _py("sim", "lio_noise_yaw", 0.005, "rad", "standard deviation of a LIO heading, also its reported covariance",
+        gt=0.0, le=3.2),
+    _py("sim", "lio_drift_xy", 0.005, "m/sqrt(s)", "random walk of the LIO's position drift (about 1 cm in 4 s)",
+        ge=0.0, le=10.0),
+    _py("sim", "lio_drift_yaw", 0.001, "rad/sqrt(s)", "random walk of the LIO's heading drift", ge=0.0, le=1.0),
+    _py("sim", "lio_dropouts", 1.0, "1/min", "LIO dropouts per minute of driving, on average", ge=0.0, le=600.0),
+    _py("sim", "lio_dropout_min", 1.0, "s", "shortest LIO dropout", ge=0.0, le=600.0),
+    _py("sim", "lio_dropout_max", 3.0, "s", "longest LIO dropout", ge=0.0, le=600.0),
+    _py("sim", "lio_jumps", 0.5, "1/min", "wrong LIO relocalisations per minute, on average: its poses sit "
+        "sim.lio_jump off for sim.lio_jump_duration", ge=0.0, le=600.0),
+    _py("sim", "lio_jump", 0.5, "m", "how far a wrong relocalisation moves the LIO's position", ge=0.0, le=100.0),
+    _py("sim", "lio_jump_duration", 2.0, "s", "how long a wrong relocalisation lasts", ge=0.0, le=600.0),
+    _py("sim", "wheel_rate", 50.0, "Hz", "wheel odometry readings per second", gt=0.0, le=10000.0),
+    _py("sim", "wheel_noise", 0.02, "m/s", "standard deviation of one wheel's speed reading", ge=0.0, le=10.0),
+    _py("sim", "wheel_slip", 1.5, "", "the simulated skid-steer base's effective track width over "
+        "estimation.track_width: it turns this much slower than its wheel speeds say", ge=1.0, le=10.0),
     _py("sim", "track_noise", 0.0, "m", "standard deviation of ground-truth track positions", ge=0.0, le=10.0),
     _py("sim", "track_delay", 0.0, "s", "tracks reach the navigator this late", ge=0.0, le=2.0),
     _py("sim", "cameras", 4, "", "simulated cameras, evenly spaced in yaw", ge=1, le=64),
@@ -333,7 +357,8 @@ _SECTIONS = {
             "reference row of CrowdNav's protocol: the holonomic velocity ORCA picks among the people's tracks, "
             "followed by the unicycle.",
     "estimation": "The planar pose EKF (paper Sec. III-A): skid-steer wheel odometry and LIO poses "
-                  "(memnav/estimation/pose_ekf.hpp, `_core.PoseEkf`; not yet used by the navigator).",
+                  "(memnav/estimation/pose_ekf.hpp, `_core.PoseEkf`); the simulator's sim.localisation: ekf steers the "
+                  "navigator by it.",
     "sim": "The simulator and the runner (paper Sec. IV-A): sensors, cameras, people, noise, timing.",
 }
 
@@ -587,6 +612,9 @@ class MemnavConfig:
         if self.sim.person_legs and not self.sim.person_hip_height < self.sim.person_height:
             raise ConfigError(f"sim.person_hip_height ({self.sim.person_hip_height:g} m) must be below "
                               f"sim.person_height ({self.sim.person_height:g} m) when sim.person_legs is true")
+        if self.sim.lio_dropout_min > self.sim.lio_dropout_max:
+            raise ConfigError(f"sim.lio_dropout_min ({self.sim.lio_dropout_min:g} s) exceeds sim.lio_dropout_max "
+                              f"({self.sim.lio_dropout_max:g} s)")
         # Constraints across sections live in the C++ structs that hold the keys together.
         _validate(self.controller_config())
         _validate(self._core("RouteConfig"))

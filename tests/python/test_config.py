@@ -42,7 +42,10 @@ CONTEXT = {"route.tolerance": ({"robot.radius": 5.0}, {"robot_radius": 5.0}),
            "grid.z_max": ({"robot.height": 1e-9}, {}),
            # The hips must lie below the height only for people on legs.
            "sim.person_height": ({"sim.person_legs": False}, {}),
-           "sim.person_hip_height": ({"sim.person_legs": False}, {})}
+           "sim.person_hip_height": ({"sim.person_legs": False}, {}),
+           # A dropout's shortest length must not exceed its longest.
+           "sim.lio_dropout_min": ({"sim.lio_dropout_max": 600.0}, {}),
+           "sim.lio_dropout_max": ({"sim.lio_dropout_min": 0.0}, {})}
 
 
 def _cpp_accepts(s, value) -> tuple[bool, str]:

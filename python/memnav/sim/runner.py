@@ -32,6 +32,7 @@ from ..navigator import Navigator
 from ..sweep import Sweep, deskewed, point_lags
 from ..vision.sim_segmenter import SimSegmenter
 from .cameras import CameraRig
+from .localisation import localisation_for
 from .people import people_of
 from .world import SimWorld
 
@@ -100,6 +101,12 @@ def _median_p99(ms: list) -> dict:
     return {"median": float(np.median(ms)) if ms else None, "p99": float(np.percentile(ms, 99)) if ms else None}
 
 
+def _pose_error(errors: list) -> dict:
+    """Median, p99 and largest position error of the navigator's pose [m]."""
+    e = np.asarray(errors) if errors else np.zeros(1)
+    return {"median_m": float(np.median(e)), "p99_m": float(np.percentile(e, 99)), "max_m": float(e.max())}
+
+
 def _check_start_and_goal(world: SimWorld, sc, cfg: MemnavConfig) -> None:
     """Raises ValueError when the scenario's start or goal is nearer an obstacle than the
     robot radius."""
@@ -119,6 +126,7 @@ class _Records:
     states: list = field(default_factory=list)      # (x, y, yaw) true
     people: list = field(default_factory=list)      # P true centres (x, y)
     clearance: list = field(default_factory=list)   # robot disc to static geometry [m]
+    pose_error: list = field(default_factory=list)  # the navigator's position estimate to the truth [m]
     commands: list = field(default_factory=list)    # (v, omega) applied
     stages: list = field(default_factory=list)
     outcomes: list = field(default_factory=list)         # ControlOutcome per step
@@ -168,6 +176,7 @@ class _EpisodeRun:
         self.delay_steps = int(round(sim.track_delay / self.dt))
         self.frame_steps = max(1, int(round(frame_every / self.dt))) if frame_every else 0
         self.rng = np.random.default_rng(seed)  # localisation, track and camera noise
+        self.localisation = localisation_for(cfg, seed, sc.start, self.rng)
         self.lidar_rng = _core.Rng(int(seed) * 7919 + 17)
         self.lidar = _core.Lidar(sim.lidar_config())
         self.walkers = people_of(sc, seed, people, sim.person_walk_config(), cfg.robot.radius, self.dt)
@@ -204,7 +213,8 @@ class _EpisodeRun:
         if self.cfg.sim.contact_ends_episode and self.rec.clearance[-1] < 0.0:
             self.stopped_by_contact = True
             return False
-        est = self._localise()
+        est = self.localisation.pose(t, self.state, self.last)
+        self.rec.pose_error.append(math.hypot(est[0] - pos[0], est[1] - pos[1]))
         self.estimates.append(est)
         del self.estimates[:-(self.scan_every + 1)]
         if k % self.scan_every == 0:
@@ -226,13 +236,6 @@ class _EpisodeRun:
     def _touches_a_person(self, pos: np.ndarray, people_now: list) -> bool:
         return any(np.linalg.norm(p - pos) < w.radius + self.cfg.robot.radius
                    for w, (p, _) in zip(self.walkers, people_now))
-
-    def _localise(self) -> tuple:
-        """The pose the navigator is given: truth, or truth plus Gaussian noise (x, y [m], yaw [rad])."""
-        sim, state = self.cfg.sim, self.state
-        dx, dy = self.rng.normal(0.0, sim.localisation_noise_xy, 2) if sim.localisation_noise_xy else (0.0, 0.0)
-        dyaw = self.rng.normal(0.0, sim.localisation_noise_yaw) if sim.localisation_noise_yaw else 0.0
-        return (state.x + dx, state.y + dy, state.theta + dyaw)
 
     def _scan(self, t: float, pos: np.ndarray, est: tuple, people_now: list) -> None:
         """One sensor period: true tracks or camera images to the navigator, then the LiDAR
@@ -353,7 +356,7 @@ class _EpisodeRun:
         ghosts = rec.ghost_cells or [0]
         metrics.update({"world": self.world.name, "scenario": self.sc.id, "method": self.method, "seed": self.seed,
                         "people": len(self.walkers), "ghost_cells": {"max": int(max(ghosts)), "end": int(ghosts[-1])},
-                        "scan_ms": _median_p99(rec.scan_ms),
+                        "scan_ms": _median_p99(rec.scan_ms), "pose_error": _pose_error(rec.pose_error),
                         "route_plan_ms": _median_p99(rec.plan_ms), "perception": self.perception})
         if self.perception != "sim-truth":
             metrics["detection"] = {**self.score.summary(), "perception_ms": _median_p99(rec.perception_ms),

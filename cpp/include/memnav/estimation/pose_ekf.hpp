@@ -9,7 +9,8 @@
 // not slip). A LIO pose farther from the prediction than the Mahalanobis `gate` allows (a
 // relocalisation jump, a bad match) is refused. Without LIO poses the filter dead-reckons
 // on the wheels, its pose covariance growing, and a LIO pose within the gate brings it
-// back. Not yet wired into the navigator (Python: `_core.PoseEkf`).
+// back. Python: `_core.PoseEkf`; the simulator's `sim.localisation: ekf` drives the
+// navigator on it (memnav.sim.localisation).
 
 #include <Eigen/Core>
 
@@ -20,7 +21,7 @@ namespace memnav {
 
 struct PoseEkfConfig {
   double track_width = 0.5;
-  double slip = 1.0;
+  double slip = 1.5;
   double accel_std = 1.0;
   double alpha_std = 3.0;
   double wheel_std = 0.05;
@@ -35,7 +36,8 @@ inline const Settings<PoseEkfConfig>& PoseEkfConfig::settings() {
             "distance between the left and the right wheels (or tracks)")
       .real(MEMNAV_MEMBER(PoseEkfConfig, slip), "", Range().ge(1.0).le(10.0),
             "effective track width over track_width: how much slower a skid-steer base turns than its wheel "
-            "speeds say; 1: a unicycle that does not slip")
+            "speeds say; 1: a unicycle that does not slip. Calibrate it on your base: the wheels' turn rate "
+            "(v_right - v_left) / track_width over the true one, on a slow circle")
       .real(MEMNAV_MEMBER(PoseEkfConfig, accel_std), "m/s^2", Range().gt(0.0).le(100.0),
             "random walk of the speed: its change per second, one sigma")
       .real(MEMNAV_MEMBER(PoseEkfConfig, alpha_std), "rad/s^2", Range().gt(0.0).le(100.0),
