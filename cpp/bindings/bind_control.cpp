@@ -184,7 +184,8 @@ void bind_control(py::module_& m) {
   m.def("evaluate_barrier", &evaluate_barrier, py::arg("field"), py::arg("obstacle_velocity"), py::arg("state"),
         py::arg("config"), py::arg("margin"));
 
-  m.def("cbf_rows", &cbf_rows, py::arg("fields"), py::arg("state"), py::arg("config"), py::arg("params"),
+  m.def("cbf_rows",
+        py::overload_cast<const FieldSet&, const UnicycleState&, const BarrierConfig&, const BarrierParams&>(&cbf_rows), py::arg("fields"), py::arg("state"), py::arg("config"), py::arg("params"),
         "One row a u >= b per field within sensing range, every row with the gain and margin of params.");
 
   bind_settings<NominalConfig>(m, "NominalConfig");
@@ -290,7 +291,9 @@ void bind_control(py::module_& m) {
       .def_readonly("passage", &StageDecision::passage)
       .def_readonly("robot_confined", &StageDecision::robot_confined)
       .def_readonly("goal_confined", &StageDecision::goal_confined)
-      .def_readonly("dynamic_trigger", &StageDecision::dynamic_trigger);
+      .def_readonly("dynamic_trigger", &StageDecision::dynamic_trigger)
+      .def_readonly("environment_stage", &StageDecision::environment_stage,
+                    "the stage the environment alone selects: NARROW or NORMAL");
 
   py::class_<ControlOutput>(m, "ControlOutput")
       .def_readonly("command", &ControlOutput::command)

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <map>
+#include <optional>
 #include <string>
 #include <random>
 #include <utility>
@@ -147,6 +148,91 @@ TEST(LidarDetector, TwoPostsFartherApartThanAStrideAreNoLegPair) {
   const LidarScan scan = scene.scan(PolygonWorld({}), posts, rng);
   LidarDetector detector;
   EXPECT_TRUE(detector.detect(scan.points, scene.sensor_to_world()).candidates().empty());
+}
+
+// Candidates in `scans` scans of a 3 m corridor's walls (y = +-1.5 m, x from -2 to 22 m)
+// from its middle, with the simulator's dropout, and whether each found the walker
+// `walker_at` (if any) within 0.3 m.
+std::pair<int, int> corridor_candidates(const LidarDetectorConfig& config, int scans,
+                                        const std::optional<Vec2>& walker_at = std::nullopt) {
+  PerceptionScene scene;
+  scene.lidar.dropout_near = 0.02;
+  scene.lidar.dropout_far = 0.3;
+  const PolygonWorld world({test::wall(Vec2(-2.0, 1.5), Vec2(22.0, 1.5)), test::wall(Vec2(-2.0, -1.5), Vec2(22.0, -1.5))});
+  int phantoms = 0, found = 0;
+  for (int k = 0; k < scans; ++k) {
+    Rng rng(100 + static_cast<std::uint64_t>(k));
+    const LidarScan scan = scene.scan(world, walker_at ? walker(*walker_at) : std::vector<Cylinder>{}, rng);
+    LidarDetector detector(config);
+    const LidarDetections& out = detector.detect(scan.points, scene.sensor_to_world());
+    bool seen = false;
+    for (const int c : out.candidates()) {
+      const Vec2 at = out.clusters[static_cast<std::size_t>(c)].circle.center;
+      if (walker_at && (at - *walker_at).norm() < 0.3) {
+        seen = true;
+      } else {
+        ++phantoms;
+      }
+    }
+    found += seen ? 1 : 0;
+  }
+  return {phantoms, found};
+}
+
+TEST(LidarDetector, AWallSeenAtAGrazingAngleIsNoPerson) {
+  // Far down the corridor the rays meet the walls at a few degrees: each bearing's returns
+  // land in one floor cell, 0.2-0.5 m from the next, and the dropout breaks them into
+  // groups of three or four cells on a straight line, which a circle fits exactly.
+  LidarDetectorConfig any_three_cells;
+  any_three_cells.arc_line_rms_min = 0.0;
+  EXPECT_GE(corridor_candidates(any_three_cells, 20).first, 5);
+  EXPECT_EQ(corridor_candidates(LidarDetectorConfig{}, 20).first, 0);
+  // A walker 8 m down the corridor is still found on its legs.
+  const auto [phantoms, found] = corridor_candidates(LidarDetectorConfig{}, 20, Vec2(8.0, 0.3));
+  EXPECT_EQ(phantoms, 0);
+  EXPECT_GE(found, 18);
+}
+
+// Points of a vertical surface at world (x, 1.5) for each x, at heights 0.3, 0.6 and 0.9 m,
+// in the frame of a sensor 0.5 m up at the origin.
+PointsXYZ wall_pieces(const std::vector<double>& xs) {
+  PointsXYZ pts(static_cast<Eigen::Index>(3 * xs.size()), 3);
+  Eigen::Index r = 0;
+  for (const double x : xs) {
+    for (const double z : {0.3, 0.6, 0.9}) pts.row(r++) << x, 1.5, z - 0.5;
+  }
+  return pts;
+}
+
+TEST(LidarDetector, PiecesOfAWallAreNoLegPair) {
+  // Two short straight pieces 0.15 m apart, 10 m out (one group of two parts), pair as two
+  // legs; where the wall they lie on goes on beyond them, they are pieces of it.
+  Eigen::Matrix4d sensor = Eigen::Matrix4d::Identity();
+  sensor(2, 3) = 0.5;
+  const std::vector<double> pair = {10.0, 10.05, 10.2, 10.25};
+  const auto people_near_pair = [&](const std::vector<double>& xs, const LidarDetectorConfig& config = {}) {
+    LidarDetector detector(config);
+    const LidarDetections& out = detector.detect(wall_pieces(xs), sensor);
+    int n = 0;
+    for (const int c : out.candidates()) {
+      n += (out.clusters[static_cast<std::size_t>(c)].circle.center - Vec2(10.12, 1.5)).norm() < 0.3 ? 1 : 0;
+    }
+    return n;
+  };
+  EXPECT_EQ(people_near_pair(pair), 1);
+  std::vector<double> wall = pair;
+  for (int i = 0; i <= 8; ++i) {  // 0.4 m of wall either side, 0.3 m off: wider than a leg
+    wall.push_back(9.3 + 0.05 * i);
+    wall.push_back(10.55 + 0.05 * i);
+  }
+  EXPECT_EQ(people_near_pair(wall), 0);
+  // Nor are two single cells, as the far wall breaks into under dropout; a 0.14 m leg
+  // covers two 5 cm cells as far as the search reaches.
+  const std::vector<double> two_cells = {10.05, 10.2, 10.25};
+  LidarDetectorConfig single_cell_legs;
+  single_cell_legs.leg_cells_min = 1;
+  EXPECT_EQ(people_near_pair(two_cells, single_cell_legs), 1);
+  EXPECT_EQ(people_near_pair(two_cells), 0);
 }
 
 TEST(LidarDetector, AWallIsALineAndNoCandidate) {

@@ -402,6 +402,33 @@ TEST(Evasion, ASqueezeBetweenWallsIsLeftToTheLeastViolationCommand) {
   EXPECT_EQ(out.outcome, ControlOutcome::LeastViolation);
 }
 
+TEST(McbfController, InTheDynamicStageTheWallsKeepTheMarginOfTheStageTheyAloneSelect) {
+  // A person 1 m ahead closes at 1 m/s (the dynamic stage); a wall runs 0.6 m to the left.
+  // With dynamic_people_only the wall's rows take the normal stage's margin, the person's
+  // the dynamic stage's; without it (the paper, mcbf and cbf) every row takes the dynamic's.
+  FieldSet fields;
+  fields.add_circle(Track{1, Vec2(1.0, 0.0), Vec2(-1.0, 0.0), 0.3});
+  PointsXY wall(61, 2);
+  for (int i = 0; i <= 60; ++i) wall.row(i) << -3.0 + 0.1 * i, 0.6;
+  fields.add_gpdf(FieldKind::Environment, 7, wall, 6.0, Vec2::Zero(), GpdfConfig{});
+  const auto step = [&](bool people_only) {
+    ControllerConfig config;
+    config.barrier.form = BarrierForm::LookAhead;  // h = d(p_a) - (r + a) - delta: the margin enters as is
+    config.stages.dynamic_people_only = people_only;
+    return McbfController(config).step(UnicycleState{0.0, 0.0, 0.0}, Command{0.3, 0.0}, Vec2(8.0, 0.0), fields);
+  };
+  const ControlOutput own = step(true), paper = step(false);
+  ASSERT_EQ(own.stage, Stage::Dynamic);
+  ASSERT_EQ(own.decision.environment_stage, Stage::Normal);
+  const StageConfig stages;
+  const double margin_gap = stages.dynamic_margin - stages.normal_margin;
+  for (std::size_t i = 0; i < own.rows.size(); ++i) {
+    const bool is_wall = fields.entries()[static_cast<std::size_t>(own.rows[i].field_index)].kind ==
+                         FieldKind::Environment;
+    EXPECT_NEAR(own.rows[i].h - paper.rows[i].h, is_wall ? margin_gap : 0.0, 1e-12) << "row " << i;
+  }
+}
+
 TEST(McbfController, AStepWithAStateCommandOrGoalThatIsNotFiniteOrBeyondAnyMapIsRefused) {
   // Found by fuzzing: a finite state 1e300 m out made NaN bearings in the confinement test.
   FieldSet fields;

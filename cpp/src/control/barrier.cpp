@@ -68,7 +68,7 @@ BarrierValue evaluate_barrier(const DistanceField& field, const Vec2& obstacle_v
 }
 
 std::vector<CbfRow> cbf_rows(const FieldSet& fields, const UnicycleState& s, const BarrierConfig& config,
-                             const BarrierParams& params) {
+                             const RowParams& params) {
   std::vector<CbfRow> rows;
   const auto& entries = fields.entries();
   for (std::size_t i = 0; i < entries.size(); ++i) {
@@ -76,10 +76,16 @@ std::vector<CbfRow> cbf_rows(const FieldSet& fields, const UnicycleState& s, con
     // Range gate on the raw field distance at the robot: cheap, and a field out of range
     // cannot constrain the next step.
     if (e.field->distance(s.position()) > config.sensing_range) continue;
-    const BarrierValue b = evaluate_barrier(*e.field, e.velocity, s, config, params.margin);
-    rows.push_back({b.lg_h, -params.gain * b.h - b.drift, static_cast<int>(i), b.h});
+    const BarrierParams& p = e.kind == FieldKind::Environment ? params.environment : params.dynamic;
+    const BarrierValue b = evaluate_barrier(*e.field, e.velocity, s, config, p.margin);
+    rows.push_back({b.lg_h, -p.gain * b.h - b.drift, static_cast<int>(i), b.h});
   }
   return rows;
+}
+
+std::vector<CbfRow> cbf_rows(const FieldSet& fields, const UnicycleState& s, const BarrierConfig& config,
+                             const BarrierParams& params) {
+  return cbf_rows(fields, s, config, RowParams{params, params});
 }
 
 std::vector<CbfRow> stopping_rows(const FieldSet& fields, const UnicycleState& s, const Command& last,

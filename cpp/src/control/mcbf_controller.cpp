@@ -290,10 +290,11 @@ ControlOutput McbfController::step(const UnicycleState& s, const Command& last, 
   }
   out.nominal = out.preview.command;
 
-  // Every row takes the active stage's class-K gain and margin.
-  const BarrierParams params = config_.stages.params(out.stage);
+  // The rows take the active stage's class-K gain and margin (the environment's, those of
+  // the stage it selects alone, with stages.dynamic_people_only).
+  const RowParams params = out.decision.row_params(config_.stages);
   out.rows = cbf_rows(fields, s, config_.barrier, params);
-  const std::vector<CbfRow> stopping = stopping_rows(fields, s, last, config_.barrier, params,
+  const std::vector<CbfRow> stopping = stopping_rows(fields, s, last, config_.barrier, params.environment,
                                                      config_.limits.accel_max, config_.dt);
   out.rows.insert(out.rows.end(), stopping.begin(), stopping.end());
   out.yield_rows = yield_rows(fields, s, last, config_.barrier, config_.yielding);

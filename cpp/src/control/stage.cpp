@@ -290,10 +290,15 @@ StageDecision StageSelector::select(const FieldSet& fields, const UnicycleState&
                       confinement(fields, barriers, goal, config_).confined;
   const Vec2 along = phi ? *phi : Vec2(std::cos(robot.theta), std::sin(robot.theta));
   out.passage = passage_width(fields, p, along, config_);
-  if (out.stage == Stage::Dynamic) return out;
   const bool narrow = out.passage < config_.r_narrow || confined_ || out.goal_confined;
-  out.stage = narrow ? Stage::Narrow : Stage::Normal;
+  out.environment_stage = narrow ? Stage::Narrow : Stage::Normal;
+  if (out.stage != Stage::Dynamic) out.stage = out.environment_stage;
   return out;
+}
+
+RowParams StageDecision::row_params(const StageConfig& config) const {
+  const BarrierParams of_stage = config.params(stage);
+  return {of_stage, config.dynamic_people_only ? config.params(environment_stage) : of_stage};
 }
 
 }  // namespace memnav

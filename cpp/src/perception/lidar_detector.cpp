@@ -188,6 +188,7 @@ std::vector<std::vector<std::size_t>> LidarDetector::paired_legs(std::vector<std
 namespace {
 
 constexpr double kLegDepth = 0.06;  // a leg's centre lies about its radius behind its arc [m]
+constexpr double kWallPieceRms = 0.01;  // [m] cells of a wall's pieces lie this near one line
 // The velocity search across the seam: a (2 kSeamGridHalf + 1)^2 grid over the walking
 // speeds, then kSeamRounds - 1 finer ones around the best, each kSeamGridHalf times finer.
 constexpr int kSeamGridHalf = 4;
@@ -224,7 +225,7 @@ bool LidarDetector::person_circle(const CircleFit& f, const LineFit& line, const
   // A body is convex toward the sensor: its centre lies beyond the arc seen, where the
   // inside of a round wall would put it in front.
   const bool convex = (f.center - sensor_xy).norm() > (line.centroid - sensor_xy).norm();
-  return convex && line.rms >= c.line_ratio * f.rms;
+  return convex && line.rms >= std::max(c.line_ratio * f.rms, c.arc_line_rms_min);
 }
 
 bool LidarDetector::leg_pair(const std::vector<std::size_t>& group, const Vec2& sensor_xy, CircleFit& out) const {
@@ -252,16 +253,34 @@ bool LidarDetector::leg_pair(const std::vector<std::size_t>& group, const Vec2& 
     for (std::size_t i = 0; i < group.size(); ++i) {
       if (part[i] == labels[static_cast<std::size_t>(k)]) arc.push_back(cell_sum_[group[i]] / cell_count_[group[i]]);
     }
+    if (static_cast<int>(arc.size()) < config_.leg_cells_min) return false;
     const LineFit extent = fit_line(arc);
     if (extent.length > config_.leg_width_max) return false;
     leg[k] = extent.centroid + kLegDepth * (extent.centroid - sensor_xy).normalized();
   }
-  if ((leg[0] - leg[1]).norm() > config_.leg_gap_max) return false;
+  if ((leg[0] - leg[1]).norm() > config_.leg_gap_max || continues_a_line(group)) return false;
   out.valid = true;
   out.center = 0.5 * (leg[0] + leg[1]);
   out.radius = config_.leg_pair_radius;
   out.rms = 0.0;
   return true;
+}
+
+bool LidarDetector::continues_a_line(const std::vector<std::size_t>& group) const {
+  std::vector<Vec2> pts;
+  for (const std::size_t c : group) pts.push_back(cell_sum_[c] / cell_count_[c]);
+  const LineFit line = fit_line(pts);
+  // Two legs are two arcs: their cells lie off any one line by more than a wall's do.
+  if (line.rms > kWallPieceRms) return false;
+  const Vec2 normal(-line.direction.y(), line.direction.x());
+  const double half = 0.5 * line.length;
+  for (std::size_t c = 0; c < cells_.size(); ++c) {
+    if (std::find(group.begin(), group.end(), c) != group.end()) continue;
+    const Vec2 d = cell_sum_[c] / cell_count_[c] - line.centroid;
+    const double along = std::abs(d.dot(line.direction));
+    if (std::abs(d.dot(normal)) < config_.cell && along > half && along < half + config_.leg_gap_max) return true;
+  }
+  return false;
 }
 
 // A person that fits no circle as a whole, seen on its legs: the circle of the group's front

@@ -85,6 +85,12 @@ struct BarrierParams {
   double margin = 0.0;  ///< delta [m]
 };
 
+/// The class-K gain and margin of a step's rows: of the people's and of the environment's.
+struct RowParams {
+  BarrierParams dynamic;
+  BarrierParams environment;
+};
+
 /// The barrier of one field at one state.
 struct BarrierValue {
   double h = 0.0;              ///< [m]
@@ -107,6 +113,9 @@ struct CbfRow {
 
 std::vector<CbfRow> cbf_rows(const FieldSet& fields, const UnicycleState& s, const BarrierConfig& config,
                              const BarrierParams& params);
+/// The same with the people's rows on `params.dynamic` and the environment's on `params.environment`.
+std::vector<CbfRow> cbf_rows(const FieldSet& fields, const UnicycleState& s, const BarrierConfig& config,
+                             const RowParams& params);
 
 /// The stopping rows: for each environment field within sensing range, a row on the barrier
 /// h_s = d(p_s) - r - delta of the stopping point p_s = p + sigma e, sigma = v |v| / (2 b),

@@ -45,6 +45,7 @@ struct StageConfig {
   double normal_margin = 0.05;
   double narrow_margin = 0.0;
   double dynamic_margin = 0.2;
+  bool dynamic_people_only = true;
   static const Settings<StageConfig>& settings();
   /// Also checks alpha_dyn <= alpha_normal <= alpha_narrow and delta_narrow <= delta_normal <= delta_dyn.
   void validate() const;
@@ -84,7 +85,11 @@ inline const Settings<StageConfig>& StageConfig::settings() {
       .real(MEMNAV_MEMBER(StageConfig, normal_margin), "m", Range().ge(0.0).le(5.0), "delta, normal stage",
             "stages.narrow_margin <= stages.normal_margin <= stages.dynamic_margin")
       .real(MEMNAV_MEMBER(StageConfig, narrow_margin), "m", Range().ge(0.0).le(5.0), "delta, narrow stage")
-      .real(MEMNAV_MEMBER(StageConfig, dynamic_margin), "m", Range().ge(0.0).le(5.0), "delta, dynamic stage");
+      .real(MEMNAV_MEMBER(StageConfig, dynamic_margin), "m", Range().ge(0.0).le(5.0), "delta, dynamic stage")
+      .flag(MEMNAV_MEMBER(StageConfig, dynamic_people_only),
+            "in the dynamic stage only the rows of people take its gain and margin, and the rows of the environment "
+            "those of the stage it alone selects (narrow or normal); false: every row takes them (the paper; "
+            "mcbf and cbf)");
   return table;
 }
 
@@ -142,6 +147,10 @@ struct StageDecision {
   bool robot_confined = false;
   bool goal_confined = false;         ///< the goal confined and the robot within goal_near of it
   int dynamic_trigger = -1;           ///< FieldSet entry that triggered the dynamic stage
+  Stage environment_stage = Stage::Normal;  ///< the stage the environment alone selects: Narrow or Normal
+
+  /// The parameters of the rows under this decision (StageConfig::dynamic_people_only).
+  RowParams row_params(const StageConfig& config) const;
 };
 
 /// Keeps the temporary target between cycles.

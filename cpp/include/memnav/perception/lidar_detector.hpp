@@ -46,10 +46,12 @@ struct LidarDetectorConfig {
   double radius_max = 0.6;
   double circle_rms_max = 0.04;
   double line_ratio = 2.0;
+  double arc_line_rms_min = 0.005;
   double line_rms_max = 0.04;
   double leg_width_max = 0.3;
   double leg_gap_max = 0.8;
   double leg_pair_radius = 0.3;
+  int leg_cells_min = 2;
   static const Settings<LidarDetectorConfig>& settings();
   void validate() const;
 };
@@ -74,6 +76,9 @@ inline const Settings<LidarDetectorConfig>& LidarDetectorConfig::settings() {
             "a person's circle fits its points at least this well")
       .real(MEMNAV_MEMBER(LidarDetectorConfig, line_ratio), "", Range().ge(1.0).le(100.0),
             "and a line fits them at least this many times worse")
+      .real(MEMNAV_MEMBER(LidarDetectorConfig, arc_line_rms_min), "m", Range().ge(0.0).le(1.0),
+            "and at least this badly: a person's arc bends away from any straight line, where a piece of wall "
+            "seen at a grazing angle (three or four cells, which fit a circle exactly) does not")
       .real(MEMNAV_MEMBER(LidarDetectorConfig, line_rms_max), "m", Range().gt(0.0).le(1.0),
             "a group fitting a line this well is a wall")
       .real(MEMNAV_MEMBER(LidarDetectorConfig, leg_width_max), "m", Range().gt(0.0).le(2.0),
@@ -82,7 +87,10 @@ inline const Settings<LidarDetectorConfig>& LidarDetectorConfig::settings() {
             "two leg arcs at most this far apart (centre to centre) are one person: a stride's reach between a "
             "walker's knees; 0: people are single arcs, and groups that fit no circle are not tried again")
       .real(MEMNAV_MEMBER(LidarDetectorConfig, leg_pair_radius), "m", Range().gt(0.0).le(3.0),
-            "radius of a person seen as a leg pair: the torso above the legs is wider than they are");
+            "radius of a person seen as a leg pair: the torso above the legs is wider than they are")
+      .integer(MEMNAV_MEMBER(LidarDetectorConfig, leg_cells_min), "", Range().ge(1).le(100),
+            "a leg of a leg pair covers at least this many floor cells: a 0.14 m leg spans two 5 cm cells out to "
+            "the search range, where single cells along a wall seen at a grazing angle made pairs");
   return table;
 }
 
@@ -135,8 +143,12 @@ class LidarDetector {
   /// same points.
   bool person_circle(const CircleFit& f, const LineFit& line, const Vec2& sensor_xy) const;
   /// A person seen as two legs: the group's cells in exactly two 8-connected parts, each
-  /// no wider than a leg, at most leg_gap_max apart; the circle between them.
+  /// of at least leg_cells_min cells and no wider than a leg, at most leg_gap_max apart,
+  /// and no piece of a wall (continues_a_line); the circle between them.
   bool leg_pair(const std::vector<std::size_t>& group, const Vec2& sensor_xy, CircleFit& out) const;
+  /// Whether the group's cells lie on one straight line that other cells of the scan
+  /// continue beyond its ends, within leg_gap_max: a wall seen in pieces, not two legs.
+  bool continues_a_line(const std::vector<std::size_t>& group) const;
   /// The front-surface circle, or else the leg pair's, of a group whose points are in
   /// cluster_points_; false when neither is a person.
   bool refit_on_legs(const std::vector<std::size_t>& group, const Vec2& sensor_xy, CircleFit& circle) const;
